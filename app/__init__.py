@@ -1,0 +1,1 @@
+"""scoopcell room: app (see ARCHITECTURE.md)."""

@@ -1,0 +1,1 @@
+"""scoopcell room: behaviors (see ARCHITECTURE.md)."""

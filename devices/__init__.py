@@ -1,0 +1,1 @@
+"""Device interfaces, their messages, and (later) the zenoh transport and real drivers."""

@@ -1,0 +1,1 @@
+"""scoopcell room: planners (see ARCHITECTURE.md)."""

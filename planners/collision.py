@@ -1,0 +1,147 @@
+"""Collision checking of arm configurations and planned paths against the cell's furniture
+and containers, with pinocchio's geometry model and the coal library.
+
+The arm's links use the collision meshes of its URDF; the Double-Scoop Gripper is its pipe, its
+palm and the envelope of its closed fingers (ending a few millimetres above the TCP, so a scoop
+resting on a container floor does not count as a collision). Obstacles are the boxes of the
+cell config and the box walls and floors of every container.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from planners.cell_geometry import container_boxes
+from planners.cell_spec import CellSpec
+from planners.kinematics import ArmKinematics, se3_from_matrix
+from planners.trajectory import JointTrajectory
+
+SCOOP_FLOOR_CLEARANCE_M = 0.004
+
+
+class CollisionError(ValueError):
+    """A configuration or path would collide; the message names the link and the obstacle."""
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One colliding pair: a robot geometry and an obstacle."""
+
+    robot_part: str
+    obstacle: str
+
+
+class CollisionChecker:
+    """Answers whether the arm, at a configuration or along a path, hits the static cell."""
+
+    def __init__(self, kin: ArmKinematics, cell: CellSpec) -> None:
+        self.kin = kin
+        model = kin.model
+        arm = kin.arm
+        self.geom = pin.buildGeomFromUrdf(
+            model, str(arm.urdf_path), pin.COLLISION, package_dirs=[str(d) for d in arm.package_dirs]
+        )
+        robot_ids = list(range(self.geom.ngeoms))
+        parent_frame = model.frames[model.getFrameId(arm.flange_parent_link)]
+        joint = parent_frame.parentJoint
+        T_joint_flange = parent_frame.placement.homogeneous @ arm.T_link_flange
+        g = cell.gripper
+
+        def attach(name: str, shape: coal.CollisionGeometry, T_flange_part: np.ndarray) -> None:
+            placement = se3_from_matrix(T_joint_flange @ T_flange_part)
+            robot_ids.append(self.geom.addGeometryObject(pin.GeometryObject(name, joint, placement, shape)))
+
+        T = np.eye(4)
+        T[2, 3] = g.pipe_length_m / 2
+        attach("dsg_pipe", coal.Cylinder(g.pipe_radius_m, g.pipe_length_m), T.copy())
+        T[2, 3] = g.pipe_length_m + g.palm_thickness_m / 2
+        attach("dsg_palm", coal.Box(2 * g.pivot_offset_m + 0.03, g.scoop_width_m + 0.02, g.palm_thickness_m), T.copy())
+        finger_len = g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M
+        T[2, 3] = g.pipe_length_m + g.palm_thickness_m + finger_len / 2
+        attach("dsg_fingers", coal.Box(2 * (g.scoop_depth_m + 0.003), g.scoop_width_m + 0.02, finger_len), T.copy())
+
+        T_base_world = np.linalg.inv(kin.T_world_base)
+        self._obstacle_names: dict[int, str] = {}
+        universe = 0
+        for box in cell.furniture:
+            Tw = box.pose.matrix()
+            gid = self.geom.addGeometryObject(
+                pin.GeometryObject(f"{box.name}", universe, se3_from_matrix(T_base_world @ Tw), coal.Box(*box.size_m))
+            )
+            self._obstacle_names[gid] = box.name
+        for c in cell.containers:
+            Tc = c.pose.matrix()
+            for i, (half, centre, quat) in enumerate(container_boxes(c)):
+                Tp = np.eye(4)
+                Tp[:3, :3] = pin.Quaternion(quat[3], quat[0], quat[1], quat[2]).toRotationMatrix()
+                Tp[:3, 3] = centre
+                gid = self.geom.addGeometryObject(
+                    pin.GeometryObject(f"{c.name}#{i}", universe, se3_from_matrix(T_base_world @ Tc @ Tp), coal.Box(*(2 * half)))
+                )
+                self._obstacle_names[gid] = c.name
+        # The table top (z = 0 in the world), as a thin slab.
+        Tt = np.eye(4)
+        Tt[2, 3] = -0.01
+        gid = self.geom.addGeometryObject(
+            pin.GeometryObject("table", universe, se3_from_matrix(T_base_world @ Tt), coal.Box(4.0, 4.0, 0.02))
+        )
+        self._obstacle_names[gid] = "table"
+        base_names = {"base_link_0", "shoulder_link_0"}
+        for r in robot_ids:
+            rname = self.geom.geometryObjects[r].name
+            for o, oname in self._obstacle_names.items():
+                if rname in base_names and oname in ("pedestal", "table"):
+                    continue
+                self.geom.addCollisionPair(pin.CollisionPair(r, o))
+        self.gdata = pin.GeometryData(self.geom)
+        self._mdata = model.createData()
+        # Bounding spheres for a vectorised broad phase before coal's narrow phase.
+        radii = []
+        for go in self.geom.geometryObjects:
+            go.geometry.computeLocalAABB()
+            radii.append(go.geometry.aabb_radius)
+        self._radius = np.asarray(radii)
+        self._centre_local = np.array([go.geometry.aabb_center for go in self.geom.geometryObjects])
+        self._pairs = np.array([[p.first, p.second] for p in self.geom.collisionPairs], dtype=int)
+
+    def contacts(self, q_rad: np.ndarray, allow: frozenset[str] = frozenset()) -> list[Contact]:
+        """Every robot–obstacle pair in collision at ``q_rad``, except obstacles named in ``allow``."""
+        pin.updateGeometryPlacements(self.kin.model, self._mdata, self.geom, self.gdata, np.asarray(q_rad, dtype=float))
+        centres = np.array(
+            [m.rotation @ c + m.translation for m, c in zip(self.gdata.oMg, self._centre_local, strict=True)]
+        )
+        a, b = self._pairs[:, 0], self._pairs[:, 1]
+        near = np.linalg.norm(centres[a] - centres[b], axis=1) <= self._radius[a] + self._radius[b]
+        out = []
+        for k in np.flatnonzero(near):
+            oname = self._obstacle_names[int(b[k])]
+            if oname in allow:
+                continue
+            if pin.computeCollision(self.geom, self.gdata, int(k)):
+                out.append(Contact(self.geom.geometryObjects[int(a[k])].name, oname))
+        return out
+
+    def check_configuration(self, q_rad: np.ndarray, allow: frozenset[str] = frozenset()) -> None:
+        """Raise CollisionError naming the first colliding pair at ``q_rad``."""
+        hits = self.contacts(q_rad, allow)
+        if hits:
+            h = hits[0]
+            raise CollisionError(f"{h.robot_part} would hit {h.obstacle} at q = {np.round(q_rad, 3).tolist()} rad")
+
+    def check_path(self, traj: JointTrajectory, allow: frozenset[str] = frozenset(), max_step_rad: float = 0.05) -> None:
+        """Raise CollisionError if the path hits an obstacle; sampled so no joint moves more
+        than ``max_step_rad`` between checks."""
+        q_prev = traj.sample(0.0).q_rad
+        q_end = traj.sample(traj.duration_s).q_rad
+        span = float(np.max(np.abs(q_end - q_prev))) if q_prev.size else 0.0
+        n = max(int(np.ceil(span / max_step_rad)) * 2, 2)
+        for t in np.linspace(0.0, traj.duration_s, n + 1):
+            q = traj.sample(float(t)).q_rad
+            hits = self.contacts(q, allow)
+            if hits:
+                h = hits[0]
+                raise CollisionError(f"the planned path hits {h.obstacle} with {h.robot_part} at t = {t:.2f} s")

@@ -1,0 +1,142 @@
+"""Arm kinematics with pinocchio: forward kinematics of the TCP and a damped-least-squares IK.
+
+Frames: ``W`` the world, ``B`` the arm's base, ``TCP`` the tool frame of the gripper. Poses are
+4x4 homogeneous matrices in metres; joint vectors are radians in the arm's joint order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from planners.robot_models import ArmModel
+
+
+class UnreachableError(ValueError):
+    """No joint configuration within the limits reaches the requested TCP pose."""
+
+
+@dataclass(frozen=True)
+class IkResult:
+    """A converged IK solution and how closely it reaches the target."""
+
+    q_rad: np.ndarray
+    position_error_m: float
+    rotation_error_rad: float
+    iterations: int
+
+
+@dataclass(frozen=True)
+class IkSettings:
+    """Levenberg–Marquardt settings; tolerances are far below the 1 mm / 0.01 rad contract."""
+
+    position_tol_m: float = 1e-5
+    rotation_tol_rad: float = 1e-4
+    max_iterations: int = 60
+    damping: float = 1e-6
+    max_step_rad: float = 0.5
+    random_seeds: int = 12
+
+
+class ArmKinematics:
+    """Forward and inverse kinematics of an arm's TCP in the world frame.
+
+    ``T_world_base`` places the arm's base; ``T_flange_tcp`` is the tool offset of the gripper;
+    joint limits (radians) bound every IK solution.
+    """
+
+    def __init__(
+        self,
+        arm: ArmModel,
+        T_world_base: np.ndarray,
+        T_flange_tcp: np.ndarray,
+        lower_rad: np.ndarray,
+        upper_rad: np.ndarray,
+        settings: IkSettings | None = None,
+    ) -> None:
+        self.arm = arm
+        self.model = pin.buildModelFromUrdf(str(arm.urdf_path))
+        self.data = self.model.createData()
+        if self.model.nq != arm.dof:
+            raise ValueError(f"{arm.name}: pinocchio model has nq={self.model.nq}, expected {arm.dof}")
+        parent = self.model.frames[self.model.getFrameId(arm.flange_parent_link)]
+        placement = parent.placement * pin.SE3(se3_from_matrix(arm.T_link_flange @ T_flange_tcp))
+        self.tcp_frame = self.model.addFrame(pin.Frame("tcp", parent.parentJoint, placement, pin.FrameType.OP_FRAME))
+        self.data = self.model.createData()
+        self.T_world_base = np.asarray(T_world_base, dtype=float)
+        self._base = pin.SE3(se3_from_matrix(self.T_world_base))
+        self._base_inv = self._base.inverse()
+        self.lower_rad = np.asarray(lower_rad, dtype=float)
+        self.upper_rad = np.asarray(upper_rad, dtype=float)
+        self.settings = settings or IkSettings()
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+        return int(self.model.nq)
+
+    def fk(self, q_rad: np.ndarray) -> np.ndarray:
+        """T_world_tcp for joint vector ``q_rad``."""
+        pin.forwardKinematics(self.model, self.data, np.asarray(q_rad, dtype=float))
+        oMf = pin.updateFramePlacement(self.model, self.data, self.tcp_frame)
+        return (self._base * oMf).homogeneous
+
+    def within_limits(self, q_rad: np.ndarray) -> bool:
+        """True when every joint is inside its limits."""
+        return bool(np.all(q_rad >= self.lower_rad - 1e-9) and np.all(q_rad <= self.upper_rad + 1e-9))
+
+    def _solve_from(self, target_base: pin.SE3, q0: np.ndarray) -> IkResult | None:
+        s = self.settings
+        q = np.clip(np.asarray(q0, dtype=float), self.lower_rad, self.upper_rad)
+        model, data, fid = self.model, self.data, self.tcp_frame
+        eye6 = np.eye(6)
+        for it in range(s.max_iterations):
+            pin.computeJointJacobians(model, data, q)
+            oMf = pin.updateFramePlacement(model, data, fid)
+            err = pin.log6(oMf.actInv(target_base)).vector
+            pe, re = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
+            if pe < s.position_tol_m and re < s.rotation_tol_rad:
+                return IkResult(q.copy(), pe, re, it)
+            J = pin.getFrameJacobian(model, data, fid, pin.LOCAL)
+            lam = s.damping + 1e-3 * float(err @ err)
+            dq = J.T @ np.linalg.solve(J @ J.T + lam * eye6, err)
+            n = float(np.max(np.abs(dq)))
+            if n > s.max_step_rad:
+                dq *= s.max_step_rad / n
+            q = np.clip(q + dq, self.lower_rad, self.upper_rad)
+        return None
+
+    def ik(self, T_world_tcp: np.ndarray, q_seed_rad: np.ndarray, rng: np.random.Generator | None = None) -> IkResult:
+        """The joint vector reaching ``T_world_tcp`` nearest to ``q_seed_rad``.
+
+        Tries the seed first (a converged solution from it is the nearest in practice), then
+        random seeds within the limits, keeping the solution nearest to the seed.
+        Raises UnreachableError when none converges.
+        """
+        target = self._base_inv * pin.SE3(se3_from_matrix(T_world_tcp))
+        seed = np.asarray(q_seed_rad, dtype=float)
+        first = self._solve_from(target, seed)
+        if first is not None:
+            return first
+        rng = rng or np.random.default_rng(0)
+        best: IkResult | None = None
+        for _ in range(self.settings.random_seeds):
+            cand = self._solve_from(target, rng.uniform(self.lower_rad, self.upper_rad))
+            if cand is not None and (
+                best is None or np.linalg.norm(cand.q_rad - seed) < np.linalg.norm(best.q_rad - seed)
+            ):
+                best = cand
+        if best is None:
+            p = np.round(np.asarray(T_world_tcp)[:3, 3], 4).tolist()
+            raise UnreachableError(f"TCP target at {p} m (world) is out of reach of the {self.arm.name} within its joint limits")
+        return best
+
+
+def se3_from_matrix(T: np.ndarray) -> pin.SE3:
+    """A pinocchio SE3 from a 4x4 homogeneous matrix (rotation re-orthonormalised)."""
+    T = np.asarray(T, dtype=float)
+    U, _, Vt = np.linalg.svd(T[:3, :3])
+    R = U @ Vt
+    return pin.SE3(R, T[:3, 3].copy())

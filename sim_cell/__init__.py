@@ -1,0 +1,1 @@
+"""scoopcell room: sim_cell (see ARCHITECTURE.md)."""

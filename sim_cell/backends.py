@@ -1,0 +1,335 @@
+"""Sim backends of the device interfaces: the arm, the Double-Scoop Gripper, the palm camera
+and the wrist force/torque sensor of a ``SimWorld``.
+
+Each one is what a zenoh node serves in simulation; none knows of any transport. Motions are
+planned with the planners (pinocchio IK, ruckig, coal collision checks) exactly as a real
+backend's controller would receive them, then streamed to the simulated joints step by step.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections.abc import Callable
+
+import numpy as np
+import pybullet
+from scipy.spatial.transform import Rotation
+
+from devices.errors import MotionRejected
+from devices.interfaces import CameraIntrinsics, Frame, GripperState, JointState, MoveResult, Wrench
+from planners.cell_spec import CameraSpec, DoubleScoopGripperSpec, SafetyLimits
+from planners.collision import CollisionChecker, CollisionError
+from planners.kinematics import ArmKinematics, UnreachableError
+from planners.trajectory import (
+    JointTrajectory,
+    LimitViolation,
+    MotionLimits,
+    plan_joint_move,
+    plan_linear_move,
+)
+from sim_cell.world import SimWorld
+
+
+class SimForceTorque:
+    """The wrist F/T sensor: the reaction wrench in the gripper's flange joint, tared by ``zero``.
+
+    Reports the force the environment applies to the gripper in the flange frame, low-pass
+    filtered with a first-order filter of ``filter_time_constant_s`` (like a sensor's own filter).
+    """
+
+    def __init__(self, world: SimWorld, filter_time_constant_s: float = 0.004) -> None:
+        self.world = world
+        self._tare = np.zeros(6)
+        self._filtered = np.zeros(6)
+        self._alpha = min(1.0, world.dt_s / filter_time_constant_s)
+        world.add_step_hook(self._sample)
+
+    def _raw(self) -> np.ndarray:
+        # PyBullet gives the force the child link (gripper) exerts through the joint, in the
+        # joint frame (= flange frame); the environment's push on the gripper is its negative
+        # once the gripper's own weight is tared away.
+        return -np.asarray(self.world.bc.getJointState(self.world.robot, self.world.idx.flange_joint)[2], dtype=float)
+
+    def _sample(self) -> None:
+        self._filtered += self._alpha * (self._raw() - self._filtered)
+
+    def zero(self) -> None:
+        """Tare: the current (filtered) reading becomes zero."""
+        self._tare = self._filtered.copy()
+
+    def wrench(self) -> Wrench:
+        """The tared, filtered wrench on the gripper in the flange frame."""
+        w = self._filtered - self._tare
+        return Wrench(force_n=w[:3].copy(), torque_nm=w[3:].copy(), stamp_s=self.world.time_s)
+
+
+class SimArm:
+    """The simulated arm: plans each motion, checks it against limits and obstacles, then
+    streams it to the joints, stepping the world until it ends."""
+
+    def __init__(
+        self,
+        world: SimWorld,
+        kinematics: ArmKinematics,
+        collision: CollisionChecker,
+        safety: SafetyLimits,
+        ft: SimForceTorque,
+        settle_tolerance_rad: float = 2e-3,
+    ) -> None:
+        self.world = world
+        self.kin = kinematics
+        self.collision = collision
+        self.safety = safety
+        self.limits = MotionLimits.from_safety(safety)
+        self.ft = ft
+        self._joints = list(world.idx.arm_joints)
+        self._forces = list(world.idx.arm_max_force_nm)
+        self._traj: JointTrajectory | None = None
+        self._t0 = 0.0
+        self._hold = self.joint_state().q_rad
+        self._stop = threading.Event()
+        self._period_s = world.cell.sim.control_period_s
+        self._settle_tol = settle_tolerance_rad
+        world.add_step_hook(self._control, period_s=world.cell.sim.control_period_s)
+
+    # -- streaming ----------------------------------------------------------------------
+    def _control(self) -> None:
+        if self._traj is not None:
+            # Command the state one control period ahead: the joint servos track toward it.
+            s = self._traj.sample(self.world.time_s - self._t0 + self._period_s)
+            q, qd = s.q_rad, s.qd_rad_s
+        else:
+            q, qd = self._hold, np.zeros(len(self._joints))
+        self.world.bc.setJointMotorControlArray(
+            self.world.robot,
+            self._joints,
+            pybullet.POSITION_CONTROL,
+            targetPositions=q.tolist(),
+            targetVelocities=qd.tolist(),
+            forces=self._forces,
+            positionGains=[0.2] * len(self._joints),
+            velocityGains=[1.0] * len(self._joints),
+        )
+
+    def _execute(self, traj: JointTrajectory, guard: Callable[[], bool] | None = None) -> MoveResult:
+        self._stop.clear()
+        self._traj, self._t0 = traj, self.world.time_s
+        status = "done"
+        goal = traj.sample(traj.duration_s).q_rad
+        deadline = self._t0 + traj.duration_s + 0.5
+        while True:
+            self.world.step()
+            t = self.world.time_s - self._t0
+            if self._stop.is_set():
+                status = "stopped"
+                break
+            if guard is not None and guard():
+                status = "contact"
+                break
+            if t >= traj.duration_s:
+                err = float(np.max(np.abs(self.joint_state().q_rad - goal)))
+                if err < self._settle_tol or self.world.time_s >= deadline:
+                    break
+        self._hold = self.joint_state().q_rad if status != "done" else goal
+        self._traj = None
+        wrench = self.ft.wrench()
+        return MoveResult(status, self.world.time_s - self._t0, self.joint_state().q_rad, self.tcp_pose(), wrench)
+
+    def _check_target(self, T_world_tcp: np.ndarray) -> None:
+        p = np.asarray(T_world_tcp)[:3, 3]
+        lo, hi = np.asarray(self.safety.workspace_min_m), np.asarray(self.safety.workspace_max_m)
+        if np.any(p < lo) or np.any(p > hi):
+            raise MotionRejected(f"TCP target {np.round(p, 4).tolist()} m is outside the workspace box {lo.tolist()}..{hi.tolist()}")
+
+    # -- the Arm interface --------------------------------------------------------------
+    def joint_state(self) -> JointState:
+        """Measured joint positions, velocities and applied torques."""
+        states = self.world.bc.getJointStates(self.world.robot, self._joints)
+        return JointState(
+            q_rad=np.array([s[0] for s in states]),
+            qd_rad_s=np.array([s[1] for s in states]),
+            effort_nm=np.array([s[3] for s in states]),
+            stamp_s=self.world.time_s,
+        )
+
+    def tcp_pose(self) -> np.ndarray:
+        """T_world_tcp of the measured configuration."""
+        return self.kin.fk(self.joint_state().q_rad)
+
+    def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
+        """Jerk-limited time-optimal move to ``q_rad``; refused if beyond limits or colliding."""
+        q_goal = np.asarray(q_rad, dtype=float)
+        try:
+            limits = MotionLimits.from_safety(self.safety, speed_scale)
+            traj = plan_joint_move(self.joint_state().q_rad, q_goal, limits)
+            self.collision.check_path(traj)
+        except (LimitViolation, CollisionError) as e:
+            raise MotionRejected(str(e)) from e
+        return self._execute(traj)
+
+    def plan_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> JointTrajectory:
+        """The checked joint trajectory of a straight-line move (MotionRejected if impossible)."""
+        self._check_target(T_world_tcp)
+        try:
+            traj = plan_linear_move(
+                self.kin, self.joint_state().q_rad, T_world_tcp, self.limits, speed_m_s, period_s=0.01
+            )
+            self.collision.check_path(traj)
+        except (UnreachableError, LimitViolation, CollisionError) as e:
+            raise MotionRejected(str(e)) from e
+        return traj
+
+    def move_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> MoveResult:
+        """Straight-line TCP move at up to ``speed_m_s`` (default: the safety TCP speed)."""
+        return self._execute(self.plan_linear(T_world_tcp, speed_m_s))
+
+    def guarded_move_linear(
+        self, T_world_tcp: np.ndarray, force_threshold_n: float, speed_m_s: float | None = None
+    ) -> MoveResult:
+        """Straight-line move that ends with ``contact`` once the wrist force exceeds the threshold."""
+        if not force_threshold_n > 0:
+            raise MotionRejected(f"force_threshold_n must be positive, got {force_threshold_n}")
+        traj = self.plan_linear(T_world_tcp, speed_m_s)
+        self.ft.zero()
+        return self._execute(traj, guard=lambda: self.ft.wrench().force_norm_n > force_threshold_n)
+
+    def stop(self) -> None:
+        """Stop the running motion at the next physics step (thread-safe)."""
+        self._stop.set()
+
+    def wrench(self) -> Wrench:
+        """The wrist wrench from the F/T sensor."""
+        return self.ft.wrench()
+
+
+class SimGripper:
+    """The Double-Scoop Gripper's two tendon motors (MX-28-like position servos with speed and
+    torque limits) and the passive spring hinges of its scoops."""
+
+    def __init__(self, world: SimWorld, spec: DoubleScoopGripperSpec, wait_timeout_s: float = 3.0) -> None:
+        self.world = world
+        self.spec = spec
+        self.wait_timeout_s = wait_timeout_s
+        self._fingers = list(world.idx.finger_joints)
+        self._hinges = list(world.idx.hinge_joints)
+        self._target = 0.0
+        self._command(0.0, 1.0)
+        world.add_step_hook(self._hinge_springs)
+
+    def _hinge_springs(self) -> None:
+        states = self.world.bc.getJointStates(self.world.robot, self._hinges)
+        k, pre = self.spec.hinge_stiffness_nm_per_rad, self.spec.hinge_preload_nm
+        torques = [-(pre + k * s[0]) - 0.01 * s[1] for s in states]
+        self.world.bc.setJointMotorControlArray(self.world.robot, self._hinges, pybullet.TORQUE_CONTROL, forces=torques)
+
+    def _command(self, q_rad: float, effort: float) -> None:
+        ratio = self.spec.tendon_ratio
+        servo = self.spec.servo
+        self._target = q_rad
+        for j in self._fingers:
+            self.world.bc.setJointMotorControl2(
+                self.world.robot,
+                j,
+                pybullet.POSITION_CONTROL,
+                targetPosition=q_rad,
+                maxVelocity=servo.max_speed_rad_s * ratio,
+                force=effort * servo.stall_torque_nm / ratio,
+                positionGain=servo.position_gain,
+            )
+
+    def _finger_q(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        states = self.world.bc.getJointStates(self.world.robot, self._fingers)
+        return (
+            np.array([s[0] for s in states]),
+            np.array([s[1] for s in states]),
+            np.array([s[3] for s in states]),
+        )
+
+    def _settled(self) -> bool:
+        q, qd, _ = self._finger_q()
+        return bool(np.all(np.abs(q - self._target) < 0.01) or np.all(np.abs(qd) < 0.02))
+
+    def _wait(self) -> None:
+        self.world.step(10)
+        self.world.run_until(self._settled, self.wait_timeout_s)
+
+    def open(self, opening_m: float, wait: bool = True) -> GripperState:
+        """Open so the scoop tips are ``opening_m`` apart (clipped to the mechanical range)."""
+        if not math.isfinite(opening_m) or opening_m < 0:
+            raise MotionRejected(f"opening_m must be a non-negative number, got {opening_m}")
+        self._command(self.spec.open_angle_for_width(opening_m), 1.0)
+        if wait:
+            self._wait()
+        return self.state()
+
+    def close(self, effort: float = 1.0, wait: bool = True) -> GripperState:
+        """Close the scoops with at most ``effort`` of the stall torque."""
+        if not 0.0 < effort <= 1.0:
+            raise MotionRejected(f"effort must be in (0, 1], got {effort}")
+        self._command(0.0, effort)
+        if wait:
+            self._wait()
+        return self.state()
+
+    def state(self) -> GripperState:
+        """Motor positions and loads, the tip opening, and whether the fingers still move."""
+        q, qd, tau = self._finger_q()
+        ratio = self.spec.tendon_ratio
+        stall = self.spec.servo.stall_torque_nm
+        opening = 2.0 * float(np.mean([self.spec.tip_half_opening_m(float(qi)) for qi in q]))
+        return GripperState(
+            motor_position_rad=tuple(float(x) / ratio for x in q),
+            motor_load=tuple(float(t) * ratio / stall for t in tau),
+            opening_m=opening,
+            moving=bool(np.any(np.abs(qd) > 0.02)),
+            stamp_s=self.world.time_s,
+        )
+
+    def stop(self) -> None:
+        """Hold the fingers where they are."""
+        q, _, _ = self._finger_q()
+        self._command(float(np.mean(q)), 1.0)
+
+
+class SimCamera:
+    """The palm camera: renders the scene from the camera link (OpenCV axes: z forward,
+    x right, y down) with pybullet's CPU renderer, only when a frame is read."""
+
+    def __init__(self, world: SimWorld, spec: CameraSpec) -> None:
+        self.world = world
+        self.spec = spec
+        self._seq = 0
+        w, h = spec.width_px, spec.height_px
+        f = (w / 2.0) / math.tan(spec.hfov_rad / 2.0)
+        self._intr = CameraIntrinsics(w, h, f, f, w / 2.0, h / 2.0)
+        vfov_deg = math.degrees(2.0 * math.atan((h / 2.0) / f))
+        self._proj = world.bc.computeProjectionMatrixFOV(vfov_deg, w / h, spec.near_m, spec.far_m)
+
+    def intrinsics(self) -> CameraIntrinsics:
+        """Pinhole intrinsics of the rendered images."""
+        return self._intr
+
+    def T_world_camera(self) -> np.ndarray:
+        """Pose of the camera (OpenCV axes) in the world."""
+        ls = self.world.bc.getLinkState(self.world.robot, self.world.idx.camera_link, computeForwardKinematics=True)
+        T = np.eye(4)
+        T[:3, :3] = Rotation.from_quat(ls[5]).as_matrix()
+        T[:3, 3] = ls[4]
+        return T
+
+    def read(self) -> Frame:
+        """Render and return a new frame."""
+        T = self.T_world_camera()
+        eye = T[:3, 3]
+        fwd = T[:3, 2]
+        up = -T[:3, 1]
+        view = self.world.bc.computeViewMatrix(eye.tolist(), (eye + fwd).tolist(), up.tolist())
+        w, h = self.spec.width_px, self.spec.height_px
+        _, _, rgba, _, _ = self.world.bc.getCameraImage(
+            w, h, view, self._proj, renderer=pybullet.ER_TINY_RENDERER, flags=pybullet.ER_NO_SEGMENTATION_MASK
+        )
+        img = np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)
+        bgr = np.ascontiguousarray(img[:, :, [2, 1, 0]])
+        self._seq += 1
+        return Frame(image_bgr=bgr, stamp_s=self.world.time_s, seq=self._seq, intrinsics=self._intr)

@@ -1,0 +1,194 @@
+"""The simulated cell: one PyBullet world with the arm, the gripper, furniture and food.
+
+The world owns its physics client (no module-level pybullet state) and its clock. It advances
+only when asked: device backends step it while a motion runs, so a run goes as fast as the CPU
+allows and never waits on the wall clock. Controllers (the arm's trajectory streamer, the
+scoop hinges' springs) run before every physics step.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet
+from pybullet_utils.bullet_client import BulletClient
+
+from planners.cell_spec import CellSpec, ItemCatalogue
+from planners.robot_models import load_arm_model
+from sim_cell import dsg_model
+from sim_cell.food import spawn_item
+from sim_cell.furniture import add_box_obstacle, add_container, add_table
+from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
+
+StepHook = Callable[[], None]
+
+
+@dataclass(frozen=True)
+class RobotIndices:
+    """PyBullet joint and link indices of the arm-with-gripper body."""
+
+    arm_joints: tuple[int, ...]
+    arm_max_force_nm: tuple[float, ...]
+    finger_joints: tuple[int, ...]
+    hinge_joints: tuple[int, ...]
+    scoop_links: tuple[int, ...]
+    finger_links: tuple[int, ...]
+    flange_joint: int
+    tcp_link: int
+    camera_link: int
+
+
+@dataclass
+class SpawnedItem:
+    """A food item in the world: its body id, item name and kind."""
+
+    body: int
+    name: str
+    kind: str
+
+
+def default_cache_dir() -> Path:
+    """Where generated URDFs and meshes are written (inside the project, ignored by git)."""
+    return Path.cwd() / ".cache" / "models"
+
+
+class SimWorld:
+    """A seeded PyBullet cell built from a cell spec and an item catalogue."""
+
+    def __init__(
+        self,
+        cell: CellSpec,
+        items: ItemCatalogue,
+        seed: int = 0,
+        gui: bool = False,
+        cache_dir: Path | None = None,
+    ) -> None:
+        self.cell = cell
+        self.items = items
+        self.rng = np.random.default_rng(seed)
+        self.bc = BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        bc = self.bc
+        bc.resetSimulation()
+        bc.setPhysicsEngineParameter(
+            fixedTimeStep=cell.sim.time_step_s,
+            numSolverIterations=cell.sim.solver_iterations,
+            numSubSteps=0,
+            deterministicOverlappingPairs=1,
+        )
+        bc.setGravity(0.0, 0.0, cell.sim.gravity_m_s2)
+        self.dt_s = cell.sim.time_step_s
+        self.time_s = 0.0
+        self._hooks: list[tuple[StepHook, int]] = []
+        self._step_count = 0
+        self.table = add_table(bc)
+        self.furniture = {f.name: add_box_obstacle(bc, f) for f in cell.furniture}
+        self.containers = {c.name: add_container(bc, c) for c in cell.containers}
+        self.arm_model = load_arm_model(cell.arm.model)
+        urdf = build_arm_with_gripper_urdf(self.arm_model, cell.gripper, cache_dir or default_cache_dir())
+        base = cell.arm.base_pose
+        self.robot = bc.loadURDF(
+            str(urdf),
+            basePosition=list(base.xyz_m),
+            baseOrientation=base.quaternion_xyzw(),
+            useFixedBase=True,
+            flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
+        )
+        self.idx = self._index_robot()
+        self.items_in_world: list[SpawnedItem] = []
+        self._reset_arm(np.asarray(cell.arm.home_q_rad))
+
+    # -- construction -------------------------------------------------------------------
+    def _index_robot(self) -> RobotIndices:
+        bc, rid = self.bc, self.robot
+        by_joint: dict[str, int] = {}
+        by_link: dict[str, int] = {}
+        limits: dict[str, float] = {}
+        for j in range(bc.getNumJoints(rid)):
+            info = bc.getJointInfo(rid, j)
+            by_joint[info[1].decode()] = j
+            by_link[info[12].decode()] = j
+            limits[info[1].decode()] = float(info[10])
+        arm = tuple(by_joint[n] for n in self.arm_model.joint_names)
+        return RobotIndices(
+            arm_joints=arm,
+            arm_max_force_nm=tuple(limits[n] for n in self.arm_model.joint_names),
+            finger_joints=tuple(by_joint[n] for n in dsg_model.FINGER_JOINTS),
+            hinge_joints=tuple(by_joint[n] for n in dsg_model.HINGE_JOINTS),
+            scoop_links=tuple(by_link[n] for n in dsg_model.SCOOP_LINKS),
+            finger_links=tuple(by_link[n] for n in ("dsg_finger_r", "dsg_finger_l")),
+            flange_joint=by_joint[FLANGE_JOINT],
+            tcp_link=by_link[dsg_model.TCP_LINK],
+            camera_link=by_link[dsg_model.CAMERA_LINK],
+        )
+
+    def _reset_arm(self, q: np.ndarray) -> None:
+        for j, qi in zip(self.idx.arm_joints, q, strict=True):
+            self.bc.resetJointState(self.robot, j, float(qi))
+        # Arm joints hold their position until a trajectory is streamed.
+        self.bc.setJointMotorControlArray(
+            self.robot,
+            list(self.idx.arm_joints),
+            pybullet.POSITION_CONTROL,
+            targetPositions=list(map(float, q)),
+            forces=list(self.idx.arm_max_force_nm),
+        )
+        # Hinges are passive springs: switch off their default velocity motors.
+        for j in self.idx.hinge_joints:
+            self.bc.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0.0)
+        self.bc.enableJointForceTorqueSensor(self.robot, self.idx.flange_joint, True)
+        for link in (*self.idx.scoop_links, *self.idx.finger_links):
+            self.bc.changeDynamics(self.robot, link, lateralFriction=0.35)
+
+    # -- clock and stepping -------------------------------------------------------------
+    def add_step_hook(self, hook: StepHook, period_s: float | None = None) -> None:
+        """Run ``hook`` before every physics step, or once per ``period_s`` (a controller's rate)."""
+        every = 1 if period_s is None else max(int(round(period_s / self.dt_s)), 1)
+        self._hooks.append((hook, every))
+
+    def step(self, n: int = 1) -> None:
+        """Advance the physics by ``n`` steps of ``dt_s``."""
+        for _ in range(n):
+            k = self._step_count
+            for hook, every in self._hooks:
+                if k % every == 0:
+                    hook()
+            self.bc.stepSimulation()
+            self._step_count = k + 1
+            self.time_s = self._step_count * self.dt_s
+
+    def advance(self, duration_s: float) -> None:
+        """Advance the physics by ``duration_s`` simulated seconds (nothing commanded changes)."""
+        self.step(max(int(math.ceil(duration_s / self.dt_s)), 0))
+
+    def run_until(self, done: Callable[[], bool], timeout_s: float) -> bool:
+        """Step until ``done()`` is true (True) or ``timeout_s`` simulated seconds pass (False)."""
+        t_end = self.time_s + timeout_s
+        while self.time_s < t_end:
+            if done():
+                return True
+            self.step()
+        return done()
+
+    # -- food ---------------------------------------------------------------------------
+    def spawn(self, item_name: str, xy_m: tuple[float, float], floor_z_m: float, yaw_rad: float) -> SpawnedItem:
+        """Spawn item ``item_name`` of the catalogue resting on a floor at ``floor_z_m``."""
+        spec = self.items.get(item_name)
+        body = spawn_item(self.bc, spec, xy_m, floor_z_m, yaw_rad)
+        s = SpawnedItem(body=body, name=f"{item_name}_{len(self.items_in_world)}", kind=item_name)
+        self.items_in_world.append(s)
+        return s
+
+    def item_position(self, item: SpawnedItem) -> np.ndarray:
+        """Centre of an item's body in the world, metres."""
+        return np.asarray(self.bc.getBasePositionAndOrientation(item.body)[0])
+
+    def close(self) -> None:
+        """Disconnect the physics client."""
+        try:
+            self.bc.disconnect()
+        except pybullet.error:
+            pass

@@ -1,0 +1,1 @@
+"""scoopcell room: vision (see ARCHITECTURE.md)."""
