@@ -103,6 +103,10 @@ class Arm(Protocol):
 
     def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult: ...
 
+    def move_to_pose(self, T_world_tcp: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
+        """Joint-space move to the IK solution of ``T_world_tcp`` nearest the current joints."""
+        ...
+
     def move_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> MoveResult: ...
 
     def guarded_move_linear(

@@ -221,9 +221,15 @@ class SafetyLimits(StrictModel):
 
 
 class SimSpec(StrictModel):
-    """Physics settings of the simulated cell."""
+    """Physics settings of the simulated cell.
 
-    time_step_s: Annotated[float, Field(gt=1e-4, le=0.02)] = 1.0 / 480.0
+    The world steps at ``time_step_s`` in free motion and at the finer ``contact_time_step_s``
+    while the scoops are actuated or a guarded move runs: thin plates sliding under flat food
+    need the small step, a carried or resting item does not.
+    """
+
+    time_step_s: Annotated[float, Field(gt=1e-4, le=0.02)] = 1.0 / 240.0
+    contact_time_step_s: Annotated[float, Field(gt=1e-4, le=0.02)] = 1.0 / 480.0
     solver_iterations: Annotated[int, Field(ge=1, le=500)] = 30
     gravity_m_s2: float = -9.81
     control_period_s: Annotated[float, Field(gt=1e-4, le=0.1)] = 1.0 / 240.0

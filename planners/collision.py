@@ -107,13 +107,21 @@ class CollisionChecker:
         self._radius = np.asarray(radii)
         self._centre_local = np.array([go.geometry.aabb_center for go in self.geom.geometryObjects])
         self._pairs = np.array([[p.first, p.second] for p in self.geom.collisionPairs], dtype=int)
+        self._robot_ids = np.array(robot_ids, dtype=int)
+        # Obstacles never move: their world centres are computed once.
+        pin.updateGeometryPlacements(model, self._mdata, self.geom, self.gdata, pin.neutral(model))
+        self._centres = np.array(
+            [m.rotation @ c + m.translation for m, c in zip(self.gdata.oMg, self._centre_local, strict=True)]
+        )
 
     def contacts(self, q_rad: np.ndarray, allow: frozenset[str] = frozenset()) -> list[Contact]:
         """Every robot–obstacle pair in collision at ``q_rad``, except obstacles named in ``allow``."""
         pin.updateGeometryPlacements(self.kin.model, self._mdata, self.geom, self.gdata, np.asarray(q_rad, dtype=float))
-        centres = np.array(
-            [m.rotation @ c + m.translation for m, c in zip(self.gdata.oMg, self._centre_local, strict=True)]
-        )
+        centres = self._centres
+        oMg = self.gdata.oMg
+        for r in self._robot_ids:
+            m = oMg[int(r)]
+            centres[r] = m.rotation @ self._centre_local[r] + m.translation
         a, b = self._pairs[:, 0], self._pairs[:, 1]
         near = np.linalg.norm(centres[a] - centres[b], axis=1) <= self._radius[a] + self._radius[b]
         out = []

@@ -42,8 +42,9 @@ class SimForceTorque:
         self.world = world
         self._tare = np.zeros(6)
         self._filtered = np.zeros(6)
-        self._alpha = min(1.0, world.dt_s / filter_time_constant_s)
-        world.add_step_hook(self._sample)
+        period = world.cell.sim.control_period_s
+        self._alpha = min(1.0, period / filter_time_constant_s)
+        world.add_step_hook(self._sample, period_s=period)
 
     def _raw(self) -> np.ndarray:
         # PyBullet gives the force the child link (gripper) exerts through the joint, in the
@@ -168,12 +169,21 @@ class SimArm:
             raise MotionRejected(str(e)) from e
         return self._execute(traj)
 
+    def move_to_pose(self, T_world_tcp: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
+        """Joint-space move to the IK solution of ``T_world_tcp`` nearest the current joints."""
+        self._check_target(T_world_tcp)
+        try:
+            q = self.kin.ik(T_world_tcp, self.joint_state().q_rad).q_rad
+        except UnreachableError as e:
+            raise MotionRejected(str(e)) from e
+        return self.move_joints(q, speed_scale)
+
     def plan_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> JointTrajectory:
         """The checked joint trajectory of a straight-line move (MotionRejected if impossible)."""
         self._check_target(T_world_tcp)
         try:
             traj = plan_linear_move(
-                self.kin, self.joint_state().q_rad, T_world_tcp, self.limits, speed_m_s, period_s=0.01
+                self.kin, self.joint_state().q_rad, T_world_tcp, self.limits, speed_m_s, period_s=0.02
             )
             self.collision.check_path(traj)
         except (UnreachableError, LimitViolation, CollisionError) as e:
@@ -192,7 +202,11 @@ class SimArm:
             raise MotionRejected(f"force_threshold_n must be positive, got {force_threshold_n}")
         traj = self.plan_linear(T_world_tcp, speed_m_s)
         self.ft.zero()
-        return self._execute(traj, guard=lambda: self.ft.wrench().force_norm_n > force_threshold_n)
+        self.world.request_fine_steps("arm_guarded_move", True)
+        try:
+            return self._execute(traj, guard=lambda: self.ft.wrench().force_norm_n > force_threshold_n)
+        finally:
+            self.world.request_fine_steps("arm_guarded_move", False)
 
     def stop(self) -> None:
         """Stop the running motion at the next physics step (thread-safe)."""
@@ -214,8 +228,11 @@ class SimGripper:
         self._fingers = list(world.idx.finger_joints)
         self._hinges = list(world.idx.hinge_joints)
         self._target = 0.0
+        self._moving_since_command = False
+        self._command_time_s = 0.0
         self._command(0.0, 1.0)
-        world.add_step_hook(self._hinge_springs)
+        world.add_step_hook(self._hinge_springs, period_s=world.cell.sim.control_period_s)
+        world.add_step_hook(self._watch_motion, period_s=world.cell.sim.control_period_s)
 
     def _hinge_springs(self) -> None:
         states = self.world.bc.getJointStates(self.world.robot, self._hinges)
@@ -227,6 +244,9 @@ class SimGripper:
         ratio = self.spec.tendon_ratio
         servo = self.spec.servo
         self._target = q_rad
+        self._moving_since_command = True
+        self._command_time_s = self.world.time_s
+        self.world.request_fine_steps("gripper", True)
         for j in self._fingers:
             self.world.bc.setJointMotorControl2(
                 self.world.robot,
@@ -249,6 +269,12 @@ class SimGripper:
     def _settled(self) -> bool:
         q, qd, _ = self._finger_q()
         return bool(np.all(np.abs(q - self._target) < 0.01) or np.all(np.abs(qd) < 0.02))
+
+    def _watch_motion(self) -> None:
+        # Scoops in motion get the fine contact step until they come to rest.
+        if self._moving_since_command and self.world.time_s - self._command_time_s > 0.02 and self._settled():
+            self._moving_since_command = False
+            self.world.request_fine_steps("gripper", False)
 
     def _wait(self) -> None:
         self.world.step(10)

@@ -43,6 +43,13 @@ class RobotIndices:
 
 
 @dataclass
+class _Hook:
+    fn: StepHook
+    period_s: float
+    next_due_s: float = 0.0
+
+
+@dataclass
 class SpawnedItem:
     """A food item in the world: its body id, item name and kind."""
 
@@ -80,10 +87,12 @@ class SimWorld:
             deterministicOverlappingPairs=1,
         )
         bc.setGravity(0.0, 0.0, cell.sim.gravity_m_s2)
-        self.dt_s = cell.sim.time_step_s
+        self.coarse_dt_s = cell.sim.time_step_s
+        self.fine_dt_s = min(cell.sim.contact_time_step_s, cell.sim.time_step_s)
+        self.dt_s = self.coarse_dt_s
         self.time_s = 0.0
-        self._hooks: list[tuple[StepHook, int]] = []
-        self._step_count = 0
+        self._hooks: list[_Hook] = []
+        self._fine_requests: set[str] = set()
         self.table = add_table(bc)
         self.furniture = {f.name: add_box_obstacle(bc, f) for f in cell.furniture}
         self.containers = {c.name: add_container(bc, c) for c in cell.containers}
@@ -145,20 +154,32 @@ class SimWorld:
 
     # -- clock and stepping -------------------------------------------------------------
     def add_step_hook(self, hook: StepHook, period_s: float | None = None) -> None:
-        """Run ``hook`` before every physics step, or once per ``period_s`` (a controller's rate)."""
-        every = 1 if period_s is None else max(int(round(period_s / self.dt_s)), 1)
-        self._hooks.append((hook, every))
+        """Run ``hook`` before every physics step, or at most once per ``period_s`` of simulated
+        time (a controller's rate)."""
+        self._hooks.append(_Hook(hook, period_s or 0.0))
+
+    def request_fine_steps(self, owner: str, fine: bool) -> None:
+        """Ask for (or release) the fine contact time step; fine while anyone asks."""
+        if fine:
+            self._fine_requests.add(owner)
+        else:
+            self._fine_requests.discard(owner)
+        dt = self.fine_dt_s if self._fine_requests else self.coarse_dt_s
+        if dt != self.dt_s:
+            self.dt_s = dt
+            self.bc.setPhysicsEngineParameter(fixedTimeStep=dt)
 
     def step(self, n: int = 1) -> None:
-        """Advance the physics by ``n`` steps of ``dt_s``."""
+        """Advance the physics by ``n`` steps of the current ``dt_s``."""
+        eps = 1e-9
         for _ in range(n):
-            k = self._step_count
-            for hook, every in self._hooks:
-                if k % every == 0:
-                    hook()
+            t = self.time_s
+            for h in self._hooks:
+                if t + eps >= h.next_due_s:
+                    h.fn()
+                    h.next_due_s = t + h.period_s if h.period_s > 0 else 0.0
             self.bc.stepSimulation()
-            self._step_count = k + 1
-            self.time_s = self._step_count * self.dt_s
+            self.time_s = t + self.dt_s
 
     def advance(self, duration_s: float) -> None:
         """Advance the physics by ``duration_s`` simulated seconds (nothing commanded changes)."""

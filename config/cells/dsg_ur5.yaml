@@ -16,34 +16,34 @@ gripper:
   payload_kg: 0.65             # measured payload of the real DSG
   servo: {max_speed_rad_s: 5.76, stall_torque_nm: 2.5}   # Dynamixel MX-28AT at 12 V
 camera:
-  width_px: 640                # the ESP32 camera gives 1280 x 1024; half size keeps sim renders cheap
-  height_px: 512
+  width_px: 320                # the real ESP32 camera gives 1280 x 1024; a quarter of that keeps the
+  height_px: 256               # CPU renderer at ~30 ms a frame and still resolves 0.7 mm per pixel
   hfov_rad: 1.15
 furniture:
   - {name: pedestal, pose: {xyz_m: [0.0, 0.0, 0.15]}, size_m: [0.20, 0.20, 0.30], rgba: [0.3, 0.3, 0.3, 1]}
-  - {name: shelf_low, pose: {xyz_m: [0.05, 0.58, 0.14]}, size_m: [0.32, 0.30, 0.02]}
-  - {name: shelf_high, pose: {xyz_m: [0.05, 0.58, 0.56]}, size_m: [0.32, 0.30, 0.02]}
-  - {name: shelf_side_l, pose: {xyz_m: [-0.12, 0.58, 0.35]}, size_m: [0.02, 0.30, 0.44]}
+  - {name: shelf_low, pose: {xyz_m: [0.05, 0.58, 0.14]}, size_m: [0.36, 0.32, 0.02]}
+  - {name: shelf_high, pose: {xyz_m: [0.05, 0.58, 0.56]}, size_m: [0.36, 0.32, 0.02]}
+  - {name: shelf_side_l, pose: {xyz_m: [-0.14, 0.58, 0.35]}, size_m: [0.02, 0.32, 0.44]}
 containers:
   - name: bin_table
     kind: box
     role: source
     pose: {xyz_m: [0.50, -0.20, 0.005]}
-    inner_size_m: [0.24, 0.20]
+    inner_size_m: [0.30, 0.24]       # a GN 1/2 food pan
     wall_height_m: 0.05
     rgba: [0.95, 0.95, 0.95, 1]
   - name: bin_mid_shelf
     kind: box
     role: source
     pose: {xyz_m: [0.05, 0.58, 0.155]}
-    inner_size_m: [0.24, 0.20]
+    inner_size_m: [0.30, 0.24]       # a GN 1/2 food pan
     wall_height_m: 0.05
     rgba: [0.95, 0.95, 0.95, 1]
   - name: bin_top_shelf
     kind: box
     role: source
     pose: {xyz_m: [0.05, 0.58, 0.575]}
-    inner_size_m: [0.24, 0.20]
+    inner_size_m: [0.30, 0.24]       # a GN 1/2 food pan
     wall_height_m: 0.05
     rgba: [0.95, 0.95, 0.95, 1]
   - name: plate                # a 26 cm dinner plate, flat 20 cm floor
@@ -78,5 +78,7 @@ safety:
   workspace_min_m: [-0.6, -0.8, -0.005]
   workspace_max_m: [0.9, 0.9, 1.2]
 sim:
-  time_step_s: 0.0020833333    # 1/480 s: thin scoop plates on flat food need the small step
-  solver_iterations: 30
+  time_step_s: 0.0041666667          # 1/240 s in free motion
+  contact_time_step_s: 0.0020833333  # 1/480 s while the scoops move or a guarded move runs:
+                                     # thin plates sliding under flat food need the small step
+  solver_iterations: 20

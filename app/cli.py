@@ -1,0 +1,74 @@
+"""The ``scoopcell`` command line.
+
+Exit codes: 0 success, 1 a failure at run time (the task was not done), 2 bad input (bad
+arguments or configuration; the message names the file and the field).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import asdict
+from pathlib import Path
+
+from app.config import ConfigError, load_task
+
+DEFAULT_TASK = Path("config/tasks/scripted_pick.yaml")
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse exits 2 on bad arguments, as we want
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from app.scripted_run import run_scripted_task
+
+    resolved = load_task(Path(args.config), overrides={"seed": args.seed, "item": args.item})
+    runs_dir = Path(args.runs_dir or resolved.task.runs_dir)
+    say = (lambda line: print(line, file=sys.stderr)) if not args.quiet else (lambda line: None)
+    say(f"scoopcell run: {resolved.task.item} from {resolved.task.source} to {resolved.task.target} (seed {resolved.task.seed})")
+    summary = run_scripted_task(resolved, runs_dir, gui=args.gui, printer=say)
+    if args.json:
+        print(json.dumps(asdict(summary)))
+    else:
+        verdict = "SUCCESS" if summary.success else "FAILED"
+        where = ", ".join(f"{v:.3f}" for v in summary.item_final_xyz_m)
+        print(f"{verdict}: {summary.item} {'is on' if summary.success else 'is not on'} the {summary.target} (item at [{where}] m)")
+        if summary.failure:
+            print(f"  reason: {summary.failure}")
+        print(f"  simulated {summary.sim_time_s:.2f} s in {summary.wall_time_s:.2f} s wall (x{summary.realtime_factor:.1f}); run folder runs/{summary.run_id}" if runs_dir == Path("runs") else f"  run folder {runs_dir / summary.run_id}")
+    return EXIT_OK if summary.success else EXIT_FAILED
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every subcommand."""
+    p = _Parser(prog="scoopcell", description="Food-tray assembly cell controller for scoop grippers.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    run = sub.add_parser("run", help="run one task from a YAML config (default: the simulated scripted pick)")
+    run.add_argument("config", nargs="?", default=str(DEFAULT_TASK), help="task YAML file")
+    run.add_argument("--seed", type=int, default=None, help="override the task's seed")
+    run.add_argument("--item", default=None, help="override the task's item (a name from the items file)")
+    run.add_argument("--runs-dir", default=None, help="where to create the run folder (default: the task's runs_dir)")
+    run.add_argument("--gui", action="store_true", help="open the PyBullet window to watch")
+    run.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    run.add_argument("--quiet", action="store_true", help="no progress lines")
+    run.set_defaults(func=_cmd_run)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``scoopcell`` console script."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except ConfigError as e:
+        print(f"scoopcell: bad configuration:\n{e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,130 @@
+"""Loading and validating YAML configuration: cell files, item files and task files.
+
+Every file is checked completely before anything starts. A bad file raises ConfigError with
+the file's path and the dotted path of the offending field; the CLI turns it into exit code 2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal, TypeVar
+
+import yaml
+from pydantic import BaseModel, Field, ValidationError
+
+from planners.cell_spec import CellSpec, ItemCatalogue, StrictModel
+
+M = TypeVar("M", bound=BaseModel)
+
+
+class ConfigError(ValueError):
+    """A configuration file is missing, unreadable or invalid; the message names file and field."""
+
+
+def _field_path(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "(top level)"
+
+
+def read_yaml(path: Path) -> Any:
+    """Parse a YAML file; ConfigError if it is missing or not YAML."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read: {e.strerror or e}") from e
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"{path}: not valid YAML: {e}") from e
+
+
+def validate(model: type[M], data: Any, path: Path) -> M:
+    """Validate ``data`` against ``model``; ConfigError naming every bad field otherwise."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping at the top level, got {type(data).__name__}")
+    try:
+        return model.model_validate(data)
+    except ValidationError as e:
+        lines = []
+        for err in e.errors():
+            msg = err["msg"]
+            if err["type"] == "extra_forbidden":
+                msg = "unknown field"
+            lines.append(f"{path}: field {_field_path(tuple(err['loc']))}: {msg}")
+        raise ConfigError("\n".join(lines)) from None
+
+
+def load_cell(path: Path) -> CellSpec:
+    """Load and validate a cell file."""
+    return validate(CellSpec, read_yaml(path), path)
+
+
+def load_items(path: Path) -> ItemCatalogue:
+    """Load and validate an items file."""
+    return validate(ItemCatalogue, read_yaml(path), path)
+
+
+class ScriptedPickTask(StrictModel):
+    """The task file of the scripted first job: one item from a source container to a target."""
+
+    task: Literal["scripted_pick_place"]
+    cell: str
+    items: str
+    seed: Annotated[int, Field(ge=0)] = 0
+    item: str
+    source: str
+    target: str
+    runs_dir: str = "runs"
+
+
+@dataclass(frozen=True)
+class ResolvedTask:
+    """A task with its cell and items loaded and cross-checked; paths made absolute."""
+
+    path: Path
+    task: ScriptedPickTask
+    cell: CellSpec
+    items: ItemCatalogue
+    cell_path: Path
+    items_path: Path
+
+    def as_dict(self) -> dict[str, Any]:
+        """The fully resolved configuration, as written into a run folder."""
+        return {
+            "task": self.task.model_dump(mode="json"),
+            "task_file": str(self.path),
+            "cell_file": str(self.cell_path),
+            "items_file": str(self.items_path),
+            "cell": self.cell.model_dump(mode="json"),
+            "items": self.items.model_dump(mode="json"),
+        }
+
+
+def load_task(path: Path, overrides: dict[str, Any] | None = None) -> ResolvedTask:
+    """Load a task file, the cell and items files it names (relative to it), and check that the
+    item, source and target it names exist and fit (a source must be a source container)."""
+    data = read_yaml(path)
+    if isinstance(data, dict) and overrides:
+        data = {**data, **{k: v for k, v in overrides.items() if v is not None}}
+    task = validate(ScriptedPickTask, data, path)
+    base = path.parent
+    cell_path = (base / task.cell).resolve()
+    items_path = (base / task.items).resolve()
+    cell = load_cell(cell_path)
+    items = load_items(items_path)
+    if task.item not in items.items:
+        raise ConfigError(f"{path}: field item: unknown item {task.item!r} (known: {sorted(items.items)})")
+    names = {c.name: c for c in cell.containers}
+    for fld, role in (("source", "source"), ("target", "target")):
+        name = getattr(task, fld)
+        if name not in names:
+            raise ConfigError(f"{path}: field {fld}: unknown container {name!r} (known: {sorted(names)})")
+        if names[name].role != role:
+            raise ConfigError(f"{path}: field {fld}: container {name!r} is a {names[name].role}, not a {role}")
+    return ResolvedTask(path=path.resolve(), task=task, cell=cell, items=items, cell_path=cell_path, items_path=items_path)

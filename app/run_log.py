@@ -1,0 +1,96 @@
+"""The run folder: an append-only event log, the resolved config and a summary.
+
+``runs/<run_id>/events.jsonl`` gets one JSON object per line, flushed and fsync'd per event,
+so a crash at any instant leaves every earlier event readable; ``read_events`` ignores a torn
+last line. ``summary.json`` and ``config.json`` are written atomically (temp file + rename).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+
+def new_run_id(prefix: str = "run") -> str:
+    """A sortable, unique run id: UTC time to the millisecond plus the process id."""
+    t = time.time()
+    return f"{prefix}-{time.strftime('%Y%m%d-%H%M%S', time.gmtime(t))}-{int(t * 1000) % 1000:03d}-{os.getpid()}"
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """Write JSON to ``path`` via a temp file and rename, so readers never see half a file."""
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    with tmp.open("w", encoding="utf-8") as f:
+        json.dump(data, f, indent=2, default=_jsonable)
+        f.flush()
+        os.fsync(f.fileno())
+    tmp.replace(path)
+
+
+def _jsonable(obj: Any) -> Any:
+    try:
+        import numpy as np
+
+        if isinstance(obj, np.ndarray):
+            return obj.tolist()
+        if isinstance(obj, np.generic):
+            return obj.item()
+    except ImportError:  # pragma: no cover
+        pass
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+class RunLog:
+    """An open run folder. Use as a context manager; every ``event`` is on disk when it returns."""
+
+    def __init__(self, runs_dir: Path, run_id: str | None = None) -> None:
+        self.run_id = run_id or new_run_id()
+        self.dir = runs_dir / self.run_id
+        self.dir.mkdir(parents=True, exist_ok=False)
+        self._f = (self.dir / "events.jsonl").open("a", encoding="utf-8")
+        self._seq = 0
+
+    def event(self, kind: str, **data: Any) -> None:
+        """Append one event ``{"seq", "wall_time", "kind", ...data}`` and sync it to disk."""
+        self._seq += 1
+        rec = {"seq": self._seq, "wall_time": time.time(), "kind": kind, **data}
+        self._f.write(json.dumps(rec, default=_jsonable) + "\n")
+        self._f.flush()
+        os.fsync(self._f.fileno())
+
+    def write_config(self, resolved: dict[str, Any]) -> None:
+        """Store the fully resolved configuration the run used."""
+        write_json_atomic(self.dir / "config.json", resolved)
+
+    def write_summary(self, summary: dict[str, Any]) -> None:
+        """Store the run's summary."""
+        write_json_atomic(self.dir / "summary.json", summary)
+
+    def close(self) -> None:
+        """Close the event log."""
+        if not self._f.closed:
+            self._f.close()
+
+    def __enter__(self) -> RunLog:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def read_events(path: Path) -> list[dict[str, Any]]:
+    """All complete events of an ``events.jsonl``; a torn (partial) last line is skipped."""
+    out = []
+    with path.open(encoding="utf-8") as f:
+        lines = f.readlines()
+    for i, line in enumerate(lines):
+        try:
+            out.append(json.loads(line))
+        except json.JSONDecodeError:
+            if i == len(lines) - 1:
+                break
+            raise
+    return out
