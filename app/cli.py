@@ -30,17 +30,25 @@ def _cmd_run(args: argparse.Namespace) -> int:
     resolved = load_task(Path(args.config), overrides={"seed": args.seed, "item": args.item})
     runs_dir = Path(args.runs_dir or resolved.task.runs_dir)
     say = (lambda line: print(line, file=sys.stderr)) if not args.quiet else (lambda line: None)
-    say(f"scoopcell run: {resolved.task.item} from {resolved.task.source} to {resolved.task.target} (seed {resolved.task.seed})")
+    say(
+        f"scoopcell run: {resolved.task.item} from {resolved.task.source} to {resolved.task.target} (seed {resolved.task.seed})"
+    )
     summary = run_scripted_task(resolved, runs_dir, gui=args.gui, printer=say)
     if args.json:
         print(json.dumps(asdict(summary)))
     else:
         verdict = "SUCCESS" if summary.success else "FAILED"
         where = ", ".join(f"{v:.3f}" for v in summary.item_final_xyz_m)
-        print(f"{verdict}: {summary.item} {'is on' if summary.success else 'is not on'} the {summary.target} (item at [{where}] m)")
+        print(
+            f"{verdict}: {summary.item} {'is on' if summary.success else 'is not on'} the {summary.target} (item at [{where}] m)"
+        )
         if summary.failure:
             print(f"  reason: {summary.failure}")
-        print(f"  simulated {summary.sim_time_s:.2f} s in {summary.wall_time_s:.2f} s wall (x{summary.realtime_factor:.1f}); run folder runs/{summary.run_id}" if runs_dir == Path("runs") else f"  run folder {runs_dir / summary.run_id}")
+        print(
+            f"  simulated {summary.sim_time_s:.2f} s in {summary.wall_time_s:.2f} s wall (x{summary.realtime_factor:.1f}); run folder runs/{summary.run_id}"
+            if runs_dir == Path("runs")
+            else f"  run folder {runs_dir / summary.run_id}"
+        )
     return EXIT_OK if summary.success else EXIT_FAILED
 
 
@@ -52,7 +60,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("config", nargs="?", default=str(DEFAULT_TASK), help="task YAML file")
     run.add_argument("--seed", type=int, default=None, help="override the task's seed")
     run.add_argument("--item", default=None, help="override the task's item (a name from the items file)")
-    run.add_argument("--runs-dir", default=None, help="where to create the run folder (default: the task's runs_dir)")
+    run.add_argument(
+        "--runs-dir", default=None, help="where to create the run folder (default: the task's runs_dir)"
+    )
     run.add_argument("--gui", action="store_true", help="open the PyBullet window to watch")
     run.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     run.add_argument("--quiet", action="store_true", help="no progress lines")

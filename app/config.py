@@ -126,5 +126,9 @@ def load_task(path: Path, overrides: dict[str, Any] | None = None) -> ResolvedTa
         if name not in names:
             raise ConfigError(f"{path}: field {fld}: unknown container {name!r} (known: {sorted(names)})")
         if names[name].role != role:
-            raise ConfigError(f"{path}: field {fld}: container {name!r} is a {names[name].role}, not a {role}")
-    return ResolvedTask(path=path.resolve(), task=task, cell=cell, items=items, cell_path=cell_path, items_path=items_path)
+            raise ConfigError(
+                f"{path}: field {fld}: container {name!r} is a {names[name].role}, not a {role}"
+            )
+    return ResolvedTask(
+        path=path.resolve(), task=task, cell=cell, items=items, cell_path=cell_path, items_path=items_path
+    )

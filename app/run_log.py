@@ -17,7 +17,9 @@ from typing import Any
 def new_run_id(prefix: str = "run") -> str:
     """A sortable, unique run id: UTC time to the millisecond plus the process id."""
     t = time.time()
-    return f"{prefix}-{time.strftime('%Y%m%d-%H%M%S', time.gmtime(t))}-{int(t * 1000) % 1000:03d}-{os.getpid()}"
+    return (
+        f"{prefix}-{time.strftime('%Y%m%d-%H%M%S', time.gmtime(t))}-{int(t * 1000) % 1000:03d}-{os.getpid()}"
+    )
 
 
 def write_json_atomic(path: Path, data: Any) -> None:

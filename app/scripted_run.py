@@ -51,7 +51,11 @@ def free_zone_m(resolved: ResolvedTask) -> tuple[float, float]:
     item = resolved.items.get(resolved.task.item)
     sx, sy = sorted(src.inner_size_m or (0.0, 0.0), reverse=True)
     open_rad = g.open_angle_for_width(item.footprint_m[1] + 0.035)
-    reach_along = g.pivot_offset_m + (g.scoop_depth_m + 0.001 - g.pivot_offset_m) * math.cos(open_rad) + g.finger_drop_m * math.sin(open_rad)
+    reach_along = (
+        g.pivot_offset_m
+        + (g.scoop_depth_m + 0.001 - g.pivot_offset_m) * math.cos(open_rad)
+        + g.finger_drop_m * math.sin(open_rad)
+    )
     reach_across = g.scoop_width_m / 2 + 0.008
     margin = 0.01
     if item.footprint_m[0] > 1.5 * item.footprint_m[1]:
@@ -74,12 +78,25 @@ def run_scripted_task(
     t_wall = time.perf_counter()
     task, cell = resolved.task, resolved.cell
     if camera_resolution is not None:
-        cell = cell.model_copy(update={"camera": cell.camera.model_copy(update={"width_px": camera_resolution[0], "height_px": camera_resolution[1]})})
+        cell = cell.model_copy(
+            update={
+                "camera": cell.camera.model_copy(
+                    update={"width_px": camera_resolution[0], "height_px": camera_resolution[1]}
+                )
+            }
+        )
     rng = np.random.default_rng(task.seed)
     sim = build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
     with RunLog(runs_dir) as log:
         log.write_config(resolved.as_dict())
-        log.event("run_started", task=task.task, seed=task.seed, item=task.item, source=task.source, target=task.target)
+        log.event(
+            "run_started",
+            task=task.task,
+            seed=task.seed,
+            item=task.item,
+            source=task.source,
+            target=task.target,
+        )
         try:
             src = cell.container(task.source)
             dst = cell.container(task.target)
@@ -108,8 +125,13 @@ def run_scripted_task(
             failure: str | None = None
             try:
                 outcome = scripted_pick_place(
-                    sim.arm, sim.gripper, sim.camera, np.asarray(cell.arm.home_q_rad), resolved.items.get(task.item),
-                    geometry, on_event=on_event,
+                    sim.arm,
+                    sim.gripper,
+                    sim.camera,
+                    np.asarray(cell.arm.home_q_rad),
+                    resolved.items.get(task.item),
+                    geometry,
+                    on_event=on_event,
                 )
                 failure = outcome.failure
                 phases = outcome.phases

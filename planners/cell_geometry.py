@@ -10,7 +10,9 @@ from scipy.spatial.transform import Rotation
 from planners.cell_spec import ContainerSpec
 
 
-def container_boxes(spec: ContainerSpec, segments: int = 20) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+def container_boxes(
+    spec: ContainerSpec, segments: int = 20
+) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """The container as boxes (half extents, centre, quaternion xyzw) in its own floor frame.
 
     The floor frame has its origin at the centre of the inner floor, z up.
@@ -23,8 +25,16 @@ def container_boxes(spec: ContainerSpec, segments: int = 20) -> list[tuple[np.nd
         sx, sy = spec.inner_size_m
         boxes.append((np.array([sx / 2 + wt, sy / 2 + wt, ft / 2]), np.array([0.0, 0.0, -ft / 2]), ident))
         for sgn in (-1.0, 1.0):
-            boxes.append((np.array([wt / 2, sy / 2 + wt, wh / 2]), np.array([sgn * (sx / 2 + wt / 2), 0.0, wh / 2]), ident))
-            boxes.append((np.array([sx / 2, wt / 2, wh / 2]), np.array([0.0, sgn * (sy / 2 + wt / 2), wh / 2]), ident))
+            boxes.append(
+                (
+                    np.array([wt / 2, sy / 2 + wt, wh / 2]),
+                    np.array([sgn * (sx / 2 + wt / 2), 0.0, wh / 2]),
+                    ident,
+                )
+            )
+            boxes.append(
+                (np.array([sx / 2, wt / 2, wh / 2]), np.array([0.0, sgn * (sy / 2 + wt / 2), wh / 2]), ident)
+            )
         return boxes
     assert spec.inner_diameter_m is not None
     r0 = spec.inner_diameter_m / 2

@@ -58,7 +58,9 @@ class ArmSpec(StrictModel):
     def _home_matches_dof(self) -> ArmSpec:
         dof = 6 if self.model == "ur5" else 7
         if len(self.home_q_rad) != dof:
-            raise ValueError(f"home_q_rad has {len(self.home_q_rad)} values, the {self.model} has {dof} joints")
+            raise ValueError(
+                f"home_q_rad has {len(self.home_q_rad)} values, the {self.model} has {dof} joints"
+            )
         return self
 
 
@@ -209,7 +211,12 @@ class SafetyLimits(StrictModel):
     @model_validator(mode="after")
     def _consistent(self) -> SafetyLimits:
         n = len(self.joint_lower_rad)
-        for name in ("joint_upper_rad", "max_joint_speed_rad_s", "max_joint_acc_rad_s2", "max_joint_jerk_rad_s3"):
+        for name in (
+            "joint_upper_rad",
+            "max_joint_speed_rad_s",
+            "max_joint_acc_rad_s2",
+            "max_joint_jerk_rad_s3",
+        ):
             if len(getattr(self, name)) != n:
                 raise ValueError(f"{name} has {len(getattr(self, name))} values, joint_lower_rad has {n}")
         for i, (lo, hi) in enumerate(zip(self.joint_lower_rad, self.joint_upper_rad, strict=True)):
@@ -255,7 +262,9 @@ class CellSpec(StrictModel):
             raise ValueError(f"container names must be unique, repeated: {sorted(dup)}")
         dof = len(self.arm.home_q_rad)
         if len(self.safety.joint_lower_rad) != dof:
-            raise ValueError(f"safety limits are for {len(self.safety.joint_lower_rad)} joints, the arm has {dof}")
+            raise ValueError(
+                f"safety limits are for {len(self.safety.joint_lower_rad)} joints, the arm has {dof}"
+            )
         for i, q in enumerate(self.arm.home_q_rad):
             if not self.safety.joint_lower_rad[i] <= q <= self.safety.joint_upper_rad[i]:
                 raise ValueError(f"arm.home_q_rad[{i}] = {q} is outside the safety joint limits")
@@ -266,7 +275,9 @@ class CellSpec(StrictModel):
         for c in self.containers:
             if c.name == name:
                 return c
-        raise KeyError(f"no container {name!r} in cell {self.name!r} (known: {[c.name for c in self.containers]})")
+        raise KeyError(
+            f"no container {name!r} in cell {self.name!r} (known: {[c.name for c in self.containers]})"
+        )
 
 
 class ItemCompliance(StrictModel):
@@ -297,7 +308,9 @@ class ItemSpec(StrictModel):
     restitution: Annotated[float, Field(ge=0.0, le=1.0)] = 0.05
     compliance: ItemCompliance
     colour_rgb: tuple[
-        Annotated[int, Field(ge=0, le=255)], Annotated[int, Field(ge=0, le=255)], Annotated[int, Field(ge=0, le=255)]
+        Annotated[int, Field(ge=0, le=255)],
+        Annotated[int, Field(ge=0, le=255)],
+        Annotated[int, Field(ge=0, le=255)],
     ]
     source: str = ""
 
@@ -312,7 +325,11 @@ class ItemSpec(StrictModel):
         missing = [f for f in needed if getattr(self, f) is None]
         if missing:
             raise ValueError(f"a {self.shape} item needs {', '.join(missing)}")
-        if self.shape == "disc" and self.thickness_m is not None and 2 * self.edge_radius_m > self.thickness_m:
+        if (
+            self.shape == "disc"
+            and self.thickness_m is not None
+            and 2 * self.edge_radius_m > self.thickness_m
+        ):
             raise ValueError("edge_radius_m must be at most half of thickness_m")
         return self
 

@@ -59,10 +59,18 @@ class CollisionChecker:
         T[2, 3] = g.pipe_length_m / 2
         attach("dsg_pipe", coal.Cylinder(g.pipe_radius_m, g.pipe_length_m), T.copy())
         T[2, 3] = g.pipe_length_m + g.palm_thickness_m / 2
-        attach("dsg_palm", coal.Box(2 * g.pivot_offset_m + 0.03, g.scoop_width_m + 0.02, g.palm_thickness_m), T.copy())
+        attach(
+            "dsg_palm",
+            coal.Box(2 * g.pivot_offset_m + 0.03, g.scoop_width_m + 0.02, g.palm_thickness_m),
+            T.copy(),
+        )
         finger_len = g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M
         T[2, 3] = g.pipe_length_m + g.palm_thickness_m + finger_len / 2
-        attach("dsg_fingers", coal.Box(2 * (g.scoop_depth_m + 0.003), g.scoop_width_m + 0.02, finger_len), T.copy())
+        attach(
+            "dsg_fingers",
+            coal.Box(2 * (g.scoop_depth_m + 0.003), g.scoop_width_m + 0.02, finger_len),
+            T.copy(),
+        )
 
         T_base_world = np.linalg.inv(kin.T_world_base)
         self._obstacle_names: dict[int, str] = {}
@@ -70,7 +78,9 @@ class CollisionChecker:
         for box in cell.furniture:
             Tw = box.pose.matrix()
             gid = self.geom.addGeometryObject(
-                pin.GeometryObject(f"{box.name}", universe, se3_from_matrix(T_base_world @ Tw), coal.Box(*box.size_m))
+                pin.GeometryObject(
+                    f"{box.name}", universe, se3_from_matrix(T_base_world @ Tw), coal.Box(*box.size_m)
+                )
             )
             self._obstacle_names[gid] = box.name
         for c in cell.containers:
@@ -80,22 +90,25 @@ class CollisionChecker:
                 Tp[:3, :3] = pin.Quaternion(quat[3], quat[0], quat[1], quat[2]).toRotationMatrix()
                 Tp[:3, 3] = centre
                 gid = self.geom.addGeometryObject(
-                    pin.GeometryObject(f"{c.name}#{i}", universe, se3_from_matrix(T_base_world @ Tc @ Tp), coal.Box(*(2 * half)))
+                    pin.GeometryObject(
+                        f"{c.name}#{i}",
+                        universe,
+                        se3_from_matrix(T_base_world @ Tc @ Tp),
+                        coal.Box(*(2 * half)),
+                    )
                 )
                 self._obstacle_names[gid] = c.name
         # The table top (z = 0 in the world), as a thin slab.
         Tt = np.eye(4)
         Tt[2, 3] = -0.01
         gid = self.geom.addGeometryObject(
-            pin.GeometryObject("table", universe, se3_from_matrix(T_base_world @ Tt), coal.Box(4.0, 4.0, 0.02))
+            pin.GeometryObject(
+                "table", universe, se3_from_matrix(T_base_world @ Tt), coal.Box(4.0, 4.0, 0.02)
+            )
         )
         self._obstacle_names[gid] = "table"
-        base_names = {"base_link_0", "shoulder_link_0"}
         for r in robot_ids:
-            rname = self.geom.geometryObjects[r].name
-            for o, oname in self._obstacle_names.items():
-                if rname in base_names and oname in ("pedestal", "table"):
-                    continue
+            for o in self._obstacle_names:
                 self.geom.addCollisionPair(pin.CollisionPair(r, o))
         self.gdata = pin.GeometryData(self.geom)
         self._mdata = model.createData()
@@ -106,7 +119,17 @@ class CollisionChecker:
             radii.append(go.geometry.aabb_radius)
         self._radius = np.asarray(radii)
         self._centre_local = np.array([go.geometry.aabb_center for go in self.geom.geometryObjects])
-        self._pairs = np.array([[p.first, p.second] for p in self.geom.collisionPairs], dtype=int)
+        # The arm's base and first link stand on their mount (pedestal, table): those pairs touch
+        # at home by construction and are dropped; every other pair is checked.
+        home = np.asarray(cell.arm.home_q_rad, dtype=float)
+        pin.computeCollisions(model, self._mdata, self.geom, self.gdata, home, False)
+        keep = []
+        for k, pair in enumerate(self.geom.collisionPairs):
+            base_part = self.geom.geometryObjects[pair.first].parentJoint <= 1
+            if not (base_part and self.gdata.collisionResults[k].isCollision()):
+                keep.append([pair.first, pair.second])
+        self._pairs = np.array(keep, dtype=int)
+        self._pair_index = {(p.first, p.second): i for i, p in enumerate(self.geom.collisionPairs)}
         self._robot_ids = np.array(robot_ids, dtype=int)
         # Obstacles never move: their world centres are computed once.
         pin.updateGeometryPlacements(model, self._mdata, self.geom, self.gdata, pin.neutral(model))
@@ -116,7 +139,9 @@ class CollisionChecker:
 
     def contacts(self, q_rad: np.ndarray, allow: frozenset[str] = frozenset()) -> list[Contact]:
         """Every robot–obstacle pair in collision at ``q_rad``, except obstacles named in ``allow``."""
-        pin.updateGeometryPlacements(self.kin.model, self._mdata, self.geom, self.gdata, np.asarray(q_rad, dtype=float))
+        pin.updateGeometryPlacements(
+            self.kin.model, self._mdata, self.geom, self.gdata, np.asarray(q_rad, dtype=float)
+        )
         centres = self._centres
         oMg = self.gdata.oMg
         for r in self._robot_ids:
@@ -129,7 +154,7 @@ class CollisionChecker:
             oname = self._obstacle_names[int(b[k])]
             if oname in allow:
                 continue
-            if pin.computeCollision(self.geom, self.gdata, int(k)):
+            if pin.computeCollision(self.geom, self.gdata, self._pair_index[(int(a[k]), int(b[k]))]):
                 out.append(Contact(self.geom.geometryObjects[int(a[k])].name, oname))
         return out
 
@@ -138,9 +163,13 @@ class CollisionChecker:
         hits = self.contacts(q_rad, allow)
         if hits:
             h = hits[0]
-            raise CollisionError(f"{h.robot_part} would hit {h.obstacle} at q = {np.round(q_rad, 3).tolist()} rad")
+            raise CollisionError(
+                f"{h.robot_part} would hit {h.obstacle} at q = {np.round(q_rad, 3).tolist()} rad"
+            )
 
-    def check_path(self, traj: JointTrajectory, allow: frozenset[str] = frozenset(), max_step_rad: float = 0.05) -> None:
+    def check_path(
+        self, traj: JointTrajectory, allow: frozenset[str] = frozenset(), max_step_rad: float = 0.05
+    ) -> None:
         """Raise CollisionError if the path hits an obstacle; sampled so no joint moves more
         than ``max_step_rad`` between checks."""
         q_prev = traj.sample(0.0).q_rad
@@ -152,4 +181,6 @@ class CollisionChecker:
             hits = self.contacts(q, allow)
             if hits:
                 h = hits[0]
-                raise CollisionError(f"the planned path hits {h.obstacle} with {h.robot_part} at t = {t:.2f} s")
+                raise CollisionError(
+                    f"the planned path hits {h.obstacle} with {h.robot_part} at t = {t:.2f} s"
+                )

@@ -6,8 +6,10 @@ Frames: ``W`` the world, ``B`` the arm's base, ``TCP`` the tool frame of the gri
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import eigenpy
 import numpy as np
 import pinocchio as pin
 
@@ -32,8 +34,8 @@ class IkResult:
 class IkSettings:
     """Levenberg–Marquardt settings; tolerances are far below the 1 mm / 0.01 rad contract."""
 
-    position_tol_m: float = 1e-5
-    rotation_tol_rad: float = 1e-4
+    position_tol_m: float = 2e-5
+    rotation_tol_rad: float = 2e-4
     max_iterations: int = 60
     damping: float = 1e-6
     max_step_rad: float = 0.5
@@ -63,7 +65,9 @@ class ArmKinematics:
             raise ValueError(f"{arm.name}: pinocchio model has nq={self.model.nq}, expected {arm.dof}")
         parent = self.model.frames[self.model.getFrameId(arm.flange_parent_link)]
         placement = parent.placement * pin.SE3(se3_from_matrix(arm.T_link_flange @ T_flange_tcp))
-        self.tcp_frame = self.model.addFrame(pin.Frame("tcp", parent.parentJoint, placement, pin.FrameType.OP_FRAME))
+        self.tcp_frame = self.model.addFrame(
+            pin.Frame("tcp", parent.parentJoint, placement, pin.FrameType.OP_FRAME)
+        )
         self.data = self.model.createData()
         self.T_world_base = np.asarray(T_world_base, dtype=float)
         self._base = pin.SE3(se3_from_matrix(self.T_world_base))
@@ -71,6 +75,7 @@ class ArmKinematics:
         self.lower_rad = np.asarray(lower_rad, dtype=float)
         self.upper_rad = np.asarray(upper_rad, dtype=float)
         self.settings = settings or IkSettings()
+        self._eye6 = np.eye(6)
 
     @property
     def dof(self) -> int:
@@ -89,26 +94,37 @@ class ArmKinematics:
 
     def _solve_from(self, target_base: pin.SE3, q0: np.ndarray) -> IkResult | None:
         s = self.settings
-        q = np.clip(np.asarray(q0, dtype=float), self.lower_rad, self.upper_rad)
+        lo, hi = self.lower_rad, self.upper_rad
+        q = np.minimum(np.maximum(np.asarray(q0, dtype=float), lo), hi)
         model, data, fid = self.model, self.data, self.tcp_frame
-        eye6 = np.eye(6)
+        ptol2, rtol2 = s.position_tol_m**2, s.rotation_tol_rad**2
+        eye6 = self._eye6
+        jacobians, placement, log6, frame_jacobian, local = (
+            pin.computeJointJacobians,
+            pin.updateFramePlacement,
+            pin.log6,
+            pin.getFrameJacobian,
+            pin.LOCAL,
+        )
         for it in range(s.max_iterations):
-            pin.computeJointJacobians(model, data, q)
-            oMf = pin.updateFramePlacement(model, data, fid)
-            err = pin.log6(oMf.actInv(target_base)).vector
-            pe, re = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
-            if pe < s.position_tol_m and re < s.rotation_tol_rad:
-                return IkResult(q.copy(), pe, re, it)
-            J = pin.getFrameJacobian(model, data, fid, pin.LOCAL)
-            lam = s.damping + 1e-3 * float(err @ err)
-            dq = J.T @ np.linalg.solve(J @ J.T + lam * eye6, err)
-            n = float(np.max(np.abs(dq)))
+            jacobians(model, data, q)
+            err = log6(placement(model, data, fid).actInv(target_base)).vector
+            pe2 = err[0] * err[0] + err[1] * err[1] + err[2] * err[2]
+            re2 = err[3] * err[3] + err[4] * err[4] + err[5] * err[5]
+            if pe2 < ptol2 and re2 < rtol2:
+                return IkResult(q, math.sqrt(pe2), math.sqrt(re2), it)
+            J = frame_jacobian(model, data, fid, local)
+            JJt = J @ J.T + (s.damping + 1e-3 * (pe2 + re2)) * eye6
+            dq = J.T @ eigenpy.LLT(JJt).solve(err)  # SPD: Cholesky, far cheaper than np.linalg for 6×6
+            n = max(dq.max(), -dq.min())
             if n > s.max_step_rad:
                 dq *= s.max_step_rad / n
-            q = np.clip(q + dq, self.lower_rad, self.upper_rad)
+            q = np.minimum(np.maximum(q + dq, lo), hi)
         return None
 
-    def ik(self, T_world_tcp: np.ndarray, q_seed_rad: np.ndarray, rng: np.random.Generator | None = None) -> IkResult:
+    def ik(
+        self, T_world_tcp: np.ndarray, q_seed_rad: np.ndarray, rng: np.random.Generator | None = None
+    ) -> IkResult:
         """The joint vector reaching ``T_world_tcp`` nearest to ``q_seed_rad``.
 
         Tries the seed first (a converged solution from it is the nearest in practice), then
@@ -130,7 +146,9 @@ class ArmKinematics:
                 best = cand
         if best is None:
             p = np.round(np.asarray(T_world_tcp)[:3, 3], 4).tolist()
-            raise UnreachableError(f"TCP target at {p} m (world) is out of reach of the {self.arm.name} within its joint limits")
+            raise UnreachableError(
+                f"TCP target at {p} m (world) is out of reach of the {self.arm.name} within its joint limits"
+            )
         return best
 
 

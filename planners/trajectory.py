@@ -127,7 +127,11 @@ class SampledTrajectory:
     qd_rad_s: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
-        self.qd_rad_s = np.gradient(self.q_rad, self.times_s, axis=0) if len(self.times_s) > 1 else np.zeros_like(self.q_rad)
+        self.qd_rad_s = (
+            np.gradient(self.q_rad, self.times_s, axis=0)
+            if len(self.times_s) > 1
+            else np.zeros_like(self.q_rad)
+        )
 
     @property
     def duration_s(self) -> float:
@@ -202,4 +206,6 @@ def plan_linear_move(
         qd = np.abs(np.gradient(q, times, axis=0)) if len(times) > 1 else np.zeros_like(q)
         if np.all(qd <= limits.max_velocity * 1.001):
             return SampledTrajectory(times, q)
-    raise LimitViolation("the straight line needs joint speeds beyond the limits even at a quarter of the TCP speed")
+    raise LimitViolation(
+        "the straight line needs joint speeds beyond the limits even at a quarter of the TCP speed"
+    )

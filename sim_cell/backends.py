@@ -42,6 +42,7 @@ class SimForceTorque:
         self.world = world
         self._tare = np.zeros(6)
         self._filtered = np.zeros(6)
+        self.streaming = False  # sampled every control period while True (a guarded move)
         period = world.cell.sim.control_period_s
         self._alpha = min(1.0, period / filter_time_constant_s)
         world.add_step_hook(self._sample, period_s=period)
@@ -50,17 +51,23 @@ class SimForceTorque:
         # PyBullet gives the force the child link (gripper) exerts through the joint, in the
         # joint frame (= flange frame); the environment's push on the gripper is its negative
         # once the gripper's own weight is tared away.
-        return -np.asarray(self.world.bc.getJointState(self.world.robot, self.world.idx.flange_joint)[2], dtype=float)
+        return -np.asarray(
+            self.world.bc.getJointState(self.world.robot, self.world.idx.flange_joint)[2], dtype=float
+        )
 
     def _sample(self) -> None:
-        self._filtered += self._alpha * (self._raw() - self._filtered)
+        if self.streaming:
+            self._filtered += self._alpha * (self._raw() - self._filtered)
 
     def zero(self) -> None:
-        """Tare: the current (filtered) reading becomes zero."""
+        """Tare: the current reading becomes zero."""
+        self._filtered = self._raw()
         self._tare = self._filtered.copy()
 
     def wrench(self) -> Wrench:
-        """The tared, filtered wrench on the gripper in the flange frame."""
+        """The tared wrench on the gripper in the flange frame (filtered while streaming)."""
+        if not self.streaming:
+            self._filtered = self._raw()
         w = self._filtered - self._tare
         return Wrench(force_n=w[:3].copy(), torque_nm=w[3:].copy(), stamp_s=self.world.time_s)
 
@@ -89,6 +96,7 @@ class SimArm:
         self._traj: JointTrajectory | None = None
         self._t0 = 0.0
         self._hold = self.joint_state().q_rad
+        self._hold_sent = False
         self._stop = threading.Event()
         self._period_s = world.cell.sim.control_period_s
         self._settle_tol = settle_tolerance_rad
@@ -100,8 +108,12 @@ class SimArm:
             # Command the state one control period ahead: the joint servos track toward it.
             s = self._traj.sample(self.world.time_s - self._t0 + self._period_s)
             q, qd = s.q_rad, s.qd_rad_s
+            self._hold_sent = False
+        elif self._hold_sent:
+            return  # the servos keep their last hold target
         else:
             q, qd = self._hold, np.zeros(len(self._joints))
+            self._hold_sent = True
         self.world.bc.setJointMotorControlArray(
             self.world.robot,
             self._joints,
@@ -133,15 +145,20 @@ class SimArm:
                 if err < self._settle_tol or self.world.time_s >= deadline:
                     break
         self._hold = self.joint_state().q_rad if status != "done" else goal
+        self._hold_sent = False
         self._traj = None
         wrench = self.ft.wrench()
-        return MoveResult(status, self.world.time_s - self._t0, self.joint_state().q_rad, self.tcp_pose(), wrench)
+        return MoveResult(
+            status, self.world.time_s - self._t0, self.joint_state().q_rad, self.tcp_pose(), wrench
+        )
 
     def _check_target(self, T_world_tcp: np.ndarray) -> None:
         p = np.asarray(T_world_tcp)[:3, 3]
         lo, hi = np.asarray(self.safety.workspace_min_m), np.asarray(self.safety.workspace_max_m)
         if np.any(p < lo) or np.any(p > hi):
-            raise MotionRejected(f"TCP target {np.round(p, 4).tolist()} m is outside the workspace box {lo.tolist()}..{hi.tolist()}")
+            raise MotionRejected(
+                f"TCP target {np.round(p, 4).tolist()} m is outside the workspace box {lo.tolist()}..{hi.tolist()}"
+            )
 
     # -- the Arm interface --------------------------------------------------------------
     def joint_state(self) -> JointState:
@@ -202,10 +219,12 @@ class SimArm:
             raise MotionRejected(f"force_threshold_n must be positive, got {force_threshold_n}")
         traj = self.plan_linear(T_world_tcp, speed_m_s)
         self.ft.zero()
+        self.ft.streaming = True
         self.world.request_fine_steps("arm_guarded_move", True)
         try:
             return self._execute(traj, guard=lambda: self.ft.wrench().force_norm_n > force_threshold_n)
         finally:
+            self.ft.streaming = False
             self.world.request_fine_steps("arm_guarded_move", False)
 
     def stop(self) -> None:
@@ -230,6 +249,7 @@ class SimGripper:
         self._target = 0.0
         self._moving_since_command = False
         self._command_time_s = 0.0
+        self._last_hinge_torques: list[float] = []
         self._command(0.0, 1.0)
         world.add_step_hook(self._hinge_springs, period_s=world.cell.sim.control_period_s)
         world.add_step_hook(self._watch_motion, period_s=world.cell.sim.control_period_s)
@@ -238,7 +258,11 @@ class SimGripper:
         states = self.world.bc.getJointStates(self.world.robot, self._hinges)
         k, pre = self.spec.hinge_stiffness_nm_per_rad, self.spec.hinge_preload_nm
         torques = [-(pre + k * s[0]) - 0.01 * s[1] for s in states]
-        self.world.bc.setJointMotorControlArray(self.world.robot, self._hinges, pybullet.TORQUE_CONTROL, forces=torques)
+        if torques != self._last_hinge_torques:  # at rest on its stop a hinge needs no new command
+            self.world.bc.setJointMotorControlArray(
+                self.world.robot, self._hinges, pybullet.TORQUE_CONTROL, forces=torques
+            )
+            self._last_hinge_torques = torques
 
     def _command(self, q_rad: float, effort: float) -> None:
         ratio = self.spec.tendon_ratio
@@ -267,12 +291,15 @@ class SimGripper:
         )
 
     def _settled(self) -> bool:
-        q, qd, _ = self._finger_q()
-        return bool(np.all(np.abs(q - self._target) < 0.01) or np.all(np.abs(qd) < 0.02))
+        # At rest: at the target, or held back by what the scoops press on (load limit).
+        _, qd, _ = self._finger_q()
+        return bool(np.all(np.abs(qd) < 0.02))
 
     def _watch_motion(self) -> None:
         # Scoops in motion get the fine contact step until they come to rest.
-        if self._moving_since_command and self.world.time_s - self._command_time_s > 0.02 and self._settled():
+        if not self._moving_since_command:
+            return
+        if self.world.time_s - self._command_time_s > 0.02 and self._settled():
             self._moving_since_command = False
             self.world.request_fine_steps("gripper", False)
 
@@ -338,7 +365,9 @@ class SimCamera:
 
     def T_world_camera(self) -> np.ndarray:
         """Pose of the camera (OpenCV axes) in the world."""
-        ls = self.world.bc.getLinkState(self.world.robot, self.world.idx.camera_link, computeForwardKinematics=True)
+        ls = self.world.bc.getLinkState(
+            self.world.robot, self.world.idx.camera_link, computeForwardKinematics=True
+        )
         T = np.eye(4)
         T[:3, :3] = Rotation.from_quat(ls[5]).as_matrix()
         T[:3, 3] = ls[4]

@@ -51,11 +51,16 @@ def _box_inertia(mass_kg: float, size_m: tuple[float, float, float]) -> str:
     return f'<inertia ixx="{ixx:.3e}" ixy="0" ixz="0" iyy="{iyy:.3e}" iyz="0" izz="{izz:.3e}"/>'
 
 
-def _box(xyz: tuple[float, float, float], size: tuple[float, float, float], rpy=(0.0, 0.0, 0.0), rgba="0.2 0.4 0.8 1") -> str:
+def _box(
+    xyz: tuple[float, float, float],
+    size: tuple[float, float, float],
+    rpy=(0.0, 0.0, 0.0),
+    rgba="0.2 0.4 0.8 1",
+) -> str:
     o = f'<origin xyz="{xyz[0]:.5f} {xyz[1]:.5f} {xyz[2]:.5f}" rpy="{rpy[0]:.5f} {rpy[1]:.5f} {rpy[2]:.5f}"/>'
     g = f'<geometry><box size="{size[0]:.5f} {size[1]:.5f} {size[2]:.5f}"/></geometry>'
     return (
-        f"<visual>{o}{g}<material name=\"m\"><color rgba=\"{rgba}\"/></material></visual>"
+        f'<visual>{o}{g}<material name="m"><color rgba="{rgba}"/></material></visual>'
         f"<collision>{o}{g}</collision>"
     )
 
@@ -99,7 +104,11 @@ def _finger_xml(spec: DoubleScoopGripperSpec, side: str, mesh_path: Path, pivot_
     wall_t = 0.002
     side_len = d - 0.0005
     walls = _box((-wall_t / 2, 0.0, -(t + wh / 2)), (wall_t, W, wh), rgba="0.9 0.5 0.1 1") + "".join(
-        _box((-side_len / 2, s * (W / 2 - wall_t / 2), -(t + wh / 2)), (side_len, wall_t, wh), rgba="0.9 0.5 0.1 1")
+        _box(
+            (-side_len / 2, s * (W / 2 - wall_t / 2), -(t + wh / 2)),
+            (side_len, wall_t, wh),
+            rgba="0.9 0.5 0.1 1",
+        )
         for s in (-1.0, 1.0)
     )
     mesh = f'<geometry><mesh filename="{mesh_path}"/></geometry>'

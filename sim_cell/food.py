@@ -16,13 +16,17 @@ from scipy.spatial.transform import Rotation
 from planners.cell_spec import ItemSpec
 
 
-def rounded_disc_vertices(radius_m: float, thickness_m: float, edge_radius_m: float, n: int = 32) -> np.ndarray:
+def rounded_disc_vertices(
+    radius_m: float, thickness_m: float, edge_radius_m: float, n: int = 32
+) -> np.ndarray:
     """Vertices of a disc (axis z, centred at 0) whose rim is rounded by ``edge_radius_m``."""
     e = max(edge_radius_m, 1e-4)
     profile = []
     for k in range(5):
         a = -math.pi / 2 + math.pi * k / 4
-        profile.append((radius_m - e + e * math.cos(a), (thickness_m / 2 - e) * np.sign(math.sin(a)) + e * math.sin(a)))
+        profile.append(
+            (radius_m - e + e * math.cos(a), (thickness_m / 2 - e) * np.sign(math.sin(a)) + e * math.sin(a))
+        )
     pts = []
     for i in range(n):
         phi = 2 * math.pi * i / n
@@ -36,13 +40,19 @@ def _collision_shape(bc: BulletClient, spec: ItemSpec) -> tuple[int, int, float]
     rgba = [c / 255.0 for c in spec.colour_rgb] + [1.0]
     if spec.shape == "sphere":
         r = float(spec.radius_m or 0.0)
-        return (bc.createCollisionShape(bc.GEOM_SPHERE, radius=r), bc.createVisualShape(bc.GEOM_SPHERE, radius=r, rgbaColor=rgba), r)
+        return (
+            bc.createCollisionShape(bc.GEOM_SPHERE, radius=r),
+            bc.createVisualShape(bc.GEOM_SPHERE, radius=r, rgbaColor=rgba),
+            r,
+        )
     if spec.shape == "cylinder":
         r, L = float(spec.radius_m or 0.0), float(spec.length_m or 0.0)
         # Lying along the item's x axis.
         q = Rotation.from_euler("y", math.pi / 2).as_quat().tolist()
         col = bc.createCollisionShape(bc.GEOM_CYLINDER, radius=r, height=L, collisionFrameOrientation=q)
-        vis = bc.createVisualShape(bc.GEOM_CYLINDER, radius=r, length=L, visualFrameOrientation=q, rgbaColor=rgba)
+        vis = bc.createVisualShape(
+            bc.GEOM_CYLINDER, radius=r, length=L, visualFrameOrientation=q, rgbaColor=rgba
+        )
         return col, vis, r
     if spec.shape == "disc":
         r, t = float(spec.radius_m or 0.0), float(spec.thickness_m or 0.0)
@@ -52,14 +62,22 @@ def _collision_shape(bc: BulletClient, spec: ItemSpec) -> tuple[int, int, float]
         return col, vis, t / 2
     sx, sy, sz = spec.size_m or (0.0, 0.0, 0.0)
     half = [sx / 2, sy / 2, sz / 2]
-    return bc.createCollisionShape(bc.GEOM_BOX, halfExtents=half), bc.createVisualShape(bc.GEOM_BOX, halfExtents=half, rgbaColor=rgba), sz / 2
+    return (
+        bc.createCollisionShape(bc.GEOM_BOX, halfExtents=half),
+        bc.createVisualShape(bc.GEOM_BOX, halfExtents=half, rgbaColor=rgba),
+        sz / 2,
+    )
 
 
-def spawn_item(bc: BulletClient, spec: ItemSpec, xy_m: tuple[float, float], floor_z_m: float, yaw_rad: float) -> int:
+def spawn_item(
+    bc: BulletClient, spec: ItemSpec, xy_m: tuple[float, float], floor_z_m: float, yaw_rad: float
+) -> int:
     """Place one item resting on a floor at height ``floor_z_m``; returns its body id."""
     col, vis, h = _collision_shape(bc, spec)
     q = Rotation.from_euler("z", yaw_rad).as_quat().tolist()
-    body = bc.createMultiBody(spec.mass_kg, col, vis, basePosition=[xy_m[0], xy_m[1], floor_z_m + h + 1e-4], baseOrientation=q)
+    body = bc.createMultiBody(
+        spec.mass_kg, col, vis, basePosition=[xy_m[0], xy_m[1], floor_z_m + h + 1e-4], baseOrientation=q
+    )
     bc.changeDynamics(
         body,
         -1,

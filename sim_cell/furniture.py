@@ -34,7 +34,9 @@ def add_box_obstacle(bc: BulletClient, spec: BoxObstacleSpec) -> int:
     half = [s / 2 for s in spec.size_m]
     col = bc.createCollisionShape(bc.GEOM_BOX, halfExtents=half)
     vis = bc.createVisualShape(bc.GEOM_BOX, halfExtents=half, rgbaColor=list(spec.rgba))
-    return bc.createMultiBody(0, col, vis, basePosition=list(spec.pose.xyz_m), baseOrientation=spec.pose.quaternion_xyzw())
+    return bc.createMultiBody(
+        0, col, vis, basePosition=list(spec.pose.xyz_m), baseOrientation=spec.pose.quaternion_xyzw()
+    )
 
 
 def add_container(bc: BulletClient, spec: ContainerSpec) -> int:
@@ -46,11 +48,15 @@ def add_container(bc: BulletClient, spec: ContainerSpec) -> int:
     pos = [b[1].tolist() for b in boxes]
     orn = [b[2].tolist() for b in boxes]
     n = len(boxes)
-    col = bc.createCollisionShapeArray([bc.GEOM_BOX] * n, halfExtents=half, collisionFramePositions=pos,
-                                       collisionFrameOrientations=orn)
-    vis = bc.createVisualShapeArray([bc.GEOM_BOX] * n, halfExtents=half, visualFramePositions=pos,
-                                    visualFrameOrientations=orn)
-    body = bc.createMultiBody(0, col, vis, basePosition=T[:3, 3].tolist(), baseOrientation=R.as_quat().tolist())
+    col = bc.createCollisionShapeArray(
+        [bc.GEOM_BOX] * n, halfExtents=half, collisionFramePositions=pos, collisionFrameOrientations=orn
+    )
+    vis = bc.createVisualShapeArray(
+        [bc.GEOM_BOX] * n, halfExtents=half, visualFramePositions=pos, visualFrameOrientations=orn
+    )
+    body = bc.createMultiBody(
+        0, col, vis, basePosition=T[:3, 3].tolist(), baseOrientation=R.as_quat().tolist()
+    )
     bc.changeDynamics(body, -1, lateralFriction=spec.lateral_friction)
     bc.changeVisualShape(body, -1, rgbaColor=list(spec.rgba))
     return body

@@ -11,7 +11,11 @@ from sim_cell.world import SimWorld, SpawnedItem
 
 
 def place_free_item(
-    world: SimWorld, container: ContainerSpec, item_name: str, rng: np.random.Generator, free_half_extent_m: tuple[float, float]
+    world: SimWorld,
+    container: ContainerSpec,
+    item_name: str,
+    rng: np.random.Generator,
+    free_half_extent_m: tuple[float, float],
 ) -> SpawnedItem:
     """Spawn one item at a seeded position within ``free_half_extent_m`` (x, y) of the
     container's floor centre, with a seeded yaw, and let it settle."""
@@ -34,11 +38,11 @@ def item_in_container(world: SimWorld, item: SpawnedItem, container: ContainerSp
         return False
     if container.kind == "box":
         sx, sy = container.inner_size_m or (0.0, 0.0)
-        return abs(d[0]) <= sx / 2 and abs(d[1]) <= sy / 2
+        return bool(abs(d[0]) <= sx / 2 and abs(d[1]) <= sy / 2)
     r0 = (container.inner_diameter_m or 0.0) / 2
     r1 = (container.top_diameter_m or container.inner_diameter_m or 0.0) / 2
     r_at = r0 + (r1 - r0) * min(max(d[2] / container.wall_height_m, 0.0), 1.0)
-    return math.hypot(d[0], d[1]) <= r_at
+    return bool(math.hypot(d[0], d[1]) <= r_at)
 
 
 def item_is_resting(world: SimWorld, item: SpawnedItem, speed_tol_m_s: float = 0.01) -> bool:

@@ -8,6 +8,7 @@ scoop hinges' springs) run before every physics step.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,6 +23,7 @@ from planners.robot_models import load_arm_model
 from sim_cell import dsg_model
 from sim_cell.food import spawn_item
 from sim_cell.furniture import add_box_obstacle, add_container, add_table
+from sim_cell.quiet_stdout import c_stdout_to_stderr
 from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
 
 StepHook = Callable[[], None]
@@ -77,7 +79,8 @@ class SimWorld:
         self.cell = cell
         self.items = items
         self.rng = np.random.default_rng(seed)
-        self.bc = BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        with c_stdout_to_stderr():
+            self.bc = BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
         bc = self.bc
         bc.resetSimulation()
         bc.setPhysicsEngineParameter(
@@ -183,7 +186,7 @@ class SimWorld:
 
     def advance(self, duration_s: float) -> None:
         """Advance the physics by ``duration_s`` simulated seconds (nothing commanded changes)."""
-        self.step(max(int(math.ceil(duration_s / self.dt_s)), 0))
+        self.step(max(math.ceil(duration_s / self.dt_s), 0))
 
     def run_until(self, done: Callable[[], bool], timeout_s: float) -> bool:
         """Step until ``done()`` is true (True) or ``timeout_s`` simulated seconds pass (False)."""
@@ -195,7 +198,9 @@ class SimWorld:
         return done()
 
     # -- food ---------------------------------------------------------------------------
-    def spawn(self, item_name: str, xy_m: tuple[float, float], floor_z_m: float, yaw_rad: float) -> SpawnedItem:
+    def spawn(
+        self, item_name: str, xy_m: tuple[float, float], floor_z_m: float, yaw_rad: float
+    ) -> SpawnedItem:
         """Spawn item ``item_name`` of the catalogue resting on a floor at ``floor_z_m``."""
         spec = self.items.get(item_name)
         body = spawn_item(self.bc, spec, xy_m, floor_z_m, yaw_rad)
@@ -209,7 +214,5 @@ class SimWorld:
 
     def close(self) -> None:
         """Disconnect the physics client."""
-        try:
+        with contextlib.suppress(pybullet.error):
             self.bc.disconnect()
-        except pybullet.error:
-            pass

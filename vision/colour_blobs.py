@@ -22,10 +22,12 @@ class HsvRange:
     high: tuple[int, int, int]
 
     @classmethod
-    def around_rgb(cls, rgb: tuple[int, int, int], hue_tol: int = 10, min_sat: int = 60, min_val: int = 40) -> HsvRange:
+    def around_rgb(
+        cls, rgb: tuple[int, int, int], hue_tol: int = 10, min_sat: int = 60, min_val: int = 40
+    ) -> HsvRange:
         """A range around an item's nominal colour: ±``hue_tol`` in hue, any shade above minima."""
         h, _, _ = colorsys.rgb_to_hsv(*(c / 255.0 for c in rgb))
-        hc = int(round(h * 179))
+        hc = round(h * 179)
         return cls((max(hc - hue_tol, 0), min_sat, min_val), (min(hc + hue_tol, 179), 255, 255))
 
 
@@ -44,7 +46,9 @@ class Blob:
 def detect_blobs(image_bgr: np.ndarray, colour: HsvRange, min_area_px: float = 30.0) -> list[Blob]:
     """Blobs of ``colour`` in ``image_bgr``, largest first."""
     if image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.dtype != np.uint8:
-        raise ValueError(f"expected an H×W×3 uint8 BGR image, got shape {image_bgr.shape} dtype {image_bgr.dtype}")
+        raise ValueError(
+            f"expected an H×W×3 uint8 BGR image, got shape {image_bgr.shape} dtype {image_bgr.dtype}"
+        )
     blurred = cv2.GaussianBlur(image_bgr, (7, 7), 0)
     hsv = cv2.cvtColor(blurred, cv2.COLOR_BGR2HSV)
     mask = cv2.inRange(hsv, np.array(colour.low, np.uint8), np.array(colour.high, np.uint8))
@@ -58,7 +62,7 @@ def detect_blobs(image_bgr: np.ndarray, colour: HsvRange, min_area_px: float = 3
         pts = c.reshape(-1, 2).astype(float)
         centre = pts.mean(axis=0)
         cov = np.cov((pts - centre).T) if len(pts) > 2 else np.eye(2)
-        evals, evecs = np.linalg.eigh(cov)
+        _evals, evecs = np.linalg.eigh(cov)
         major = evecs[:, 1]
         proj_major = (pts - centre) @ major
         proj_minor = (pts - centre) @ evecs[:, 0]

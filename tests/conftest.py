@@ -1,0 +1,33 @@
+"""Shared fixtures: the default cell and items, and fresh simulated cells."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from app.config import load_cell, load_items
+from planners.cell_spec import CellSpec, ItemCatalogue
+from sim_cell.cell import SimCell, build_sim_cell
+
+ROOT = Path(__file__).resolve().parents[1]
+CELL_FILE = ROOT / "config" / "cells" / "dsg_ur5.yaml"
+ITEMS_FILE = ROOT / "config" / "items" / "food.yaml"
+
+
+@pytest.fixture(scope="session")
+def cell() -> CellSpec:
+    return load_cell(CELL_FILE)
+
+
+@pytest.fixture(scope="session")
+def items() -> ItemCatalogue:
+    return load_items(ITEMS_FILE)
+
+
+@pytest.fixture()
+def sim(cell: CellSpec, items: ItemCatalogue, tmp_path: Path) -> Iterator[SimCell]:
+    s = build_sim_cell(cell, items, seed=0, cache_dir=tmp_path / "models")
+    yield s
+    s.close()

@@ -1,0 +1,76 @@
+"""The scripted first job runs end to end in the simulated cell, judged by physics."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from app.config import load_task
+from app.run_log import read_events
+from app.scripted_run import run_scripted_task
+from tests.conftest import ROOT
+
+TASK = ROOT / "config" / "tasks" / "scripted_pick.yaml"
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize(("item", "seed"), [("meatball", 1), ("cookie", 2), ("sausage", 3)])
+def test_item_ends_on_the_plate(item: str, seed: int, tmp_path: Path) -> None:
+    resolved = load_task(TASK, overrides={"item": item, "seed": seed})
+    s = run_scripted_task(resolved, tmp_path, printer=lambda line: None)
+    assert s.success, s.failure
+    assert s.phases[-1] == "retreated"
+    run = tmp_path / s.run_id
+    events = read_events(run / "events.jsonl")
+    assert events[0]["kind"] == "run_started" and events[-1]["kind"] == "run_finished"
+    assert {"touched", "closed", "released"} <= {e.get("phase") for e in events}
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["success"] is True and summary["item"] == item
+    config = json.loads((run / "config.json").read_text())
+    assert config["task"]["seed"] == seed and "meatball" in config["items"]["items"]
+
+
+@pytest.mark.integration
+def test_same_seed_same_outcome(tmp_path: Path) -> None:
+    resolved = load_task(TASK, overrides={"seed": 5})
+    a = run_scripted_task(resolved, tmp_path / "a", printer=lambda line: None)
+    b = run_scripted_task(resolved, tmp_path / "b", printer=lambda line: None)
+    assert a.item_final_xyz_m == b.item_final_xyz_m
+    assert a.sim_time_s == b.sim_time_s
+
+
+@pytest.mark.integration
+def test_missing_item_is_reported_not_faked(tmp_path: Path) -> None:
+    """With an item the camera cannot see (its colour matches nothing), the run fails honestly."""
+    import yaml
+
+    items = yaml.safe_load((ROOT / "config" / "items" / "food.yaml").read_text())
+    items["items"]["meatball"]["colour_rgb"] = [235, 235, 235]  # as white as the bin floor: invisible
+    items_path = tmp_path / "items.yaml"
+    items_path.write_text(yaml.safe_dump(items))
+    task = yaml.safe_load(TASK.read_text())
+    task.update(items=str(items_path), cell=str(ROOT / "config" / "cells" / "dsg_ur5.yaml"))
+    task_path = tmp_path / "task.yaml"
+    task_path.write_text(yaml.safe_dump(task))
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "app.cli",
+            "run",
+            str(task_path),
+            "--json",
+            "--runs-dir",
+            str(tmp_path / "runs"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert r.returncode == 1
+    out = json.loads(r.stdout)
+    assert out["success"] is False and "no item" in out["failure"]
