@@ -13,6 +13,7 @@ from typing import Annotated, Any, Literal, TypeVar
 import yaml
 from pydantic import BaseModel, Field, ValidationError
 
+from devices.zenoh_config import ZenohSettings
 from planners.cell_spec import CellSpec, ItemCatalogue, StrictModel
 
 M = TypeVar("M", bound=BaseModel)
@@ -60,9 +61,16 @@ def validate(model: type[M], data: Any, path: Path) -> M:
         raise ConfigError("\n".join(lines)) from None
 
 
-def load_cell(path: Path) -> CellSpec:
+class CellFile(CellSpec):
+    """A cell file: the cell's physical description plus how its processes meet on zenoh."""
+
+    cell_id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = "cell1"
+    zenoh: ZenohSettings = ZenohSettings()
+
+
+def load_cell(path: Path) -> CellFile:
     """Load and validate a cell file."""
-    return validate(CellSpec, read_yaml(path), path)
+    return validate(CellFile, read_yaml(path), path)
 
 
 def load_items(path: Path) -> ItemCatalogue:
@@ -89,7 +97,7 @@ class ResolvedTask:
 
     path: Path
     task: ScriptedPickTask
-    cell: CellSpec
+    cell: CellFile
     items: ItemCatalogue
     cell_path: Path
     items_path: Path

@@ -11,11 +11,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import zenoh
 
 from app.config import ResolvedTask
 from app.run_log import RunLog
+from app.sim_service import connect_cell, serve_sim_cell
 from behaviors.scripted_pick_place import PickPlaceGeometry, scripted_pick_place
 from devices.errors import DeviceError
+from devices.zenoh_config import ZenohSettings, make_zenoh_config
 from sim_cell.cell import build_sim_cell
 from sim_cell.scenes import item_in_container, item_is_resting, place_free_item
 
@@ -87,6 +90,12 @@ def run_scripted_task(
         )
     rng = np.random.default_rng(task.seed)
     sim = build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
+    # The devices are zenoh nodes hosted in this process; the skill reaches them through
+    # zenoh clients only, exactly as it would reach real drivers. Loopback, no scouting.
+    local = ZenohSettings(listen=["tcp/127.0.0.1:0"], multicast_scouting=False)
+    session = zenoh.open(make_zenoh_config(local))
+    served = serve_sim_cell(session, resolved.cell.cell_id, sim)
+    devices = connect_cell(session, resolved.cell.cell_id)
     with RunLog(runs_dir) as log:
         log.write_config(resolved.as_dict())
         log.event(
@@ -125,9 +134,9 @@ def run_scripted_task(
             failure: str | None = None
             try:
                 outcome = scripted_pick_place(
-                    sim.arm,
-                    sim.gripper,
-                    sim.camera,
+                    devices.arm,
+                    devices.gripper,
+                    devices.camera,
                     np.asarray(cell.arm.home_q_rad),
                     resolved.items.get(task.item),
                     geometry,
@@ -163,5 +172,8 @@ def run_scripted_task(
             log.event("run_finished", success=placed, failure=failure, item_final_xyz_m=final)
             log.write_summary(asdict(summary))
         finally:
+            devices.disconnect()
+            served.close()
+            session.close()
             sim.close()
     return summary

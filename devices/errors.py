@@ -17,3 +17,35 @@ class DeviceLost(DeviceError, ConnectionError):
 
 class MotionRejected(DeviceError, ValueError):
     """A motion command was refused before anything moved: unreachable, colliding or beyond a limit."""
+
+
+class BadRequest(DeviceError, ValueError):
+    """A request was malformed (not JSON, unknown method, wrong or out-of-range arguments)."""
+
+
+class DeviceBusy(DeviceError):
+    """The device is executing a motion and refuses a second one."""
+
+
+class DeviceTimeout(DeviceError, TimeoutError):
+    """A device call got no reply within its timeout."""
+
+
+ERROR_KINDS: dict[str, type[DeviceError]] = {
+    cls.__name__: cls
+    for cls in (
+        DeviceError,
+        DeviceNotConnectedError,
+        DeviceLost,
+        MotionRejected,
+        BadRequest,
+        DeviceBusy,
+        DeviceTimeout,
+    )
+}
+
+
+def error_from_reply(kind: str, message: str) -> DeviceError:
+    """The typed exception for an error reply's kind (DeviceError for kinds we do not know)."""
+    cls = ERROR_KINDS.get(kind, DeviceError)
+    return cls(message if cls is not DeviceError or kind == "DeviceError" else f"{kind}: {message}")

@@ -61,14 +61,16 @@ class SimForceTorque:
 
     def zero(self) -> None:
         """Tare: the current reading becomes zero."""
-        self._filtered = self._raw()
+        with self.world.lock:
+            self._filtered = self._raw()
         self._tare = self._filtered.copy()
 
     def wrench(self) -> Wrench:
         """The tared wrench on the gripper in the flange frame (filtered while streaming)."""
-        if not self.streaming:
-            self._filtered = self._raw()
-        w = self._filtered - self._tare
+        with self.world.lock:
+            if not self.streaming:
+                self._filtered = self._raw()
+            w = self._filtered - self._tare
         return Wrench(force_n=w[:3].copy(), torque_nm=w[3:].copy(), stamp_s=self.world.time_s)
 
 
@@ -163,7 +165,8 @@ class SimArm:
     # -- the Arm interface --------------------------------------------------------------
     def joint_state(self) -> JointState:
         """Measured joint positions, velocities and applied torques."""
-        states = self.world.bc.getJointStates(self.world.robot, self._joints)
+        with self.world.lock:
+            states = self.world.bc.getJointStates(self.world.robot, self._joints)
         return JointState(
             q_rad=np.array([s[0] for s in states]),
             qd_rad_s=np.array([s[1] for s in states]),
@@ -327,7 +330,8 @@ class SimGripper:
 
     def state(self) -> GripperState:
         """Motor positions and loads, the tip opening, and whether the fingers still move."""
-        q, qd, tau = self._finger_q()
+        with self.world.lock:
+            q, qd, tau = self._finger_q()
         ratio = self.spec.tendon_ratio
         stall = self.spec.servo.stall_torque_nm
         opening = 2.0 * float(np.mean([self.spec.tip_half_opening_m(float(qi)) for qi in q]))
@@ -341,8 +345,9 @@ class SimGripper:
 
     def stop(self) -> None:
         """Hold the fingers where they are."""
-        q, _, _ = self._finger_q()
-        self._command(float(np.mean(q)), 1.0)
+        with self.world.lock:
+            q, _, _ = self._finger_q()
+            self._command(float(np.mean(q)), 1.0)
 
 
 class SimCamera:
@@ -375,6 +380,10 @@ class SimCamera:
 
     def read(self) -> Frame:
         """Render and return a new frame."""
+        with self.world.lock:
+            return self._render()
+
+    def _render(self) -> Frame:
         T = self.T_world_camera()
         eye = T[:3, 3]
         fwd = T[:3, 2]

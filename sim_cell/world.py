@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -96,6 +97,9 @@ class SimWorld:
         self.time_s = 0.0
         self._hooks: list[_Hook] = []
         self._fine_requests: set[str] = set()
+        # Served over zenoh, a motion steps the world on one thread while state is read on
+        # others: each step and each read holds this lock.
+        self.lock = threading.RLock()
         self.table = add_table(bc)
         self.furniture = {f.name: add_box_obstacle(bc, f) for f in cell.furniture}
         self.containers = {c.name: add_container(bc, c) for c in cell.containers}
@@ -176,13 +180,14 @@ class SimWorld:
         """Advance the physics by ``n`` steps of the current ``dt_s``."""
         eps = 1e-9
         for _ in range(n):
-            t = self.time_s
-            for h in self._hooks:
-                if t + eps >= h.next_due_s:
-                    h.fn()
-                    h.next_due_s = t + h.period_s if h.period_s > 0 else 0.0
-            self.bc.stepSimulation()
-            self.time_s = t + self.dt_s
+            with self.lock:
+                t = self.time_s
+                for h in self._hooks:
+                    if t + eps >= h.next_due_s:
+                        h.fn()
+                        h.next_due_s = t + h.period_s if h.period_s > 0 else 0.0
+                self.bc.stepSimulation()
+                self.time_s = t + self.dt_s
 
     def advance(self, duration_s: float) -> None:
         """Advance the physics by ``duration_s`` simulated seconds (nothing commanded changes)."""

@@ -6,6 +6,13 @@
 # between two shelves, above the top shelf) and a place area with a plate, a bowl and a glass.
 # World frame: table top at z = 0, the robot's pedestal centred at the origin, x to the front.
 name: dsg_iiwa_sim
+cell_id: cell1
+zenoh:                          # how this cell's processes meet (scoopcell sim / device / run)
+  mode: peer
+  listen: []                    # e.g. ["tcp/127.0.0.1:7447"]; empty: the process's default
+  connect: []
+  multicast_scouting: false
+  lease_ms: 1000                # a vanished device is noticed within about this time
 arm:
   model: iiwa7
   base_pose: {xyz_m: [0.0, 0.0, 0.30], rpy_rad: [0.0, 0.0, 0.0]}

@@ -1,0 +1,238 @@
+"""Zenoh clients of the device nodes; each implements the same Protocol as its backend, so a
+behavior cannot tell whether it holds a sim backend, a real driver or one of these.
+
+Every call has a timeout. A client watches its device's liveliness token: when the token goes
+(the node died, or its peer's lease ran out) every call in flight and every later call raises
+``DeviceLost``, until the token comes back.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import threading
+from collections.abc import Callable
+from typing import Any
+
+import cv2
+import numpy as np
+import zenoh
+
+from devices.codec import (
+    gripper_state_from,
+    intrinsics_from,
+    joint_state_from,
+    move_result_from,
+    to_jsonable,
+    wrench_from,
+)
+from devices.errors import DeviceError, DeviceLost, DeviceTimeout, error_from_reply
+from devices.interfaces import CameraIntrinsics, Frame, GripperState, JointState, MoveResult, Wrench
+from devices.zenoh_node import device_prefix
+
+
+class DeviceClient:
+    """The RPC and presence plumbing shared by every device client."""
+
+    def __init__(
+        self,
+        session: zenoh.Session,
+        cell_id: str,
+        name: str,
+        call_timeout_s: float = 2.0,
+        motion_timeout_s: float = 600.0,
+    ) -> None:
+        self.session, self.name = session, name
+        self.prefix = device_prefix(cell_id, name)
+        self.call_timeout_s = call_timeout_s
+        self.motion_timeout_s = motion_timeout_s
+        self._alive = threading.Event()
+        self._lost = threading.Event()
+        self._in_flight: set[threading.Event] = set()
+        self._in_flight_lock = threading.Lock()
+        self._presence = session.liveliness().declare_subscriber(
+            f"{self.prefix}/alive", self._on_presence, history=True
+        )
+
+    def _on_presence(self, sample: zenoh.Sample) -> None:
+        if sample.kind == zenoh.SampleKind.PUT:
+            self._lost.clear()
+            self._alive.set()
+        else:
+            self._alive.clear()
+            self._lost.set()
+            with self._in_flight_lock:
+                for wake in self._in_flight:
+                    wake.set()  # calls in flight see the loss at once
+
+    @property
+    def alive(self) -> bool:
+        """Whether the device's presence token is currently seen."""
+        return self._alive.is_set()
+
+    def wait_alive(self, timeout_s: float = 5.0) -> bool:
+        """Block until the device is present (True) or the timeout passes (False)."""
+        return self._alive.wait(timeout_s)
+
+    def _request(
+        self, verb: str, args: dict[str, Any] | None, timeout_s: float
+    ) -> tuple[bytes, bytes | None]:
+        if not self._alive.is_set():
+            raise DeviceLost(f"{self.name} is not present (no liveliness token)")
+        done = threading.Event()
+        replies: list[zenoh.Reply] = []
+        token = zenoh.CancellationToken()
+        with self._in_flight_lock:
+            self._in_flight.add(done)
+        try:
+            self.session.get(
+                f"{self.prefix}/rpc/{verb}",
+                zenoh.handlers.Callback(replies.append, drop=done.set),
+                payload=json.dumps({"args": to_jsonable(args or {})}).encode(),
+                timeout=timeout_s,
+                cancellation_token=token,
+            )
+            finished = done.wait(timeout_s + 1.0)
+        finally:
+            with self._in_flight_lock:
+                self._in_flight.discard(done)
+        if self._lost.is_set() and not replies:
+            token.cancel()
+            raise DeviceLost(f"{self.name} vanished during {verb}")
+        if not finished:
+            token.cancel()
+            raise DeviceTimeout(f"{self.name}.{verb}: no reply in {timeout_s:.1f} s")
+        if self._lost.is_set() and not replies:
+            raise DeviceLost(f"{self.name} vanished during {verb}")
+        if not replies:
+            raise DeviceTimeout(f"{self.name}.{verb}: no reply in {timeout_s:.1f} s")
+        r = replies[0]
+        if r.ok is None:
+            raise DeviceError(
+                f"{self.name}.{verb}: zenoh error reply: {r.err.payload.to_string() if r.err else '?'}"
+            )
+        att = r.ok.attachment.to_bytes() if r.ok.attachment is not None else None
+        return r.ok.payload.to_bytes(), att
+
+    def call(self, verb: str, args: dict[str, Any] | None = None, motion: bool = False) -> Any:
+        """Call ``verb`` with JSON ``args``; returns the result or raises the typed error."""
+        body, _ = self._request(verb, args, self.motion_timeout_s if motion else self.call_timeout_s)
+        msg = json.loads(body)
+        if not msg.get("ok"):
+            err = msg.get("error") or {}
+            raise error_from_reply(str(err.get("kind", "DeviceError")), str(err.get("message", "")))
+        return msg.get("result")
+
+    def subscribe_state(self, callback: Callable[[dict[str, Any]], None]) -> zenoh.Subscriber:
+        """Receive the node's periodic state messages (``{"seq", "stamp_s", "state"}``)."""
+        return self.session.declare_subscriber(
+            f"{self.prefix}/state", lambda s: callback(json.loads(s.payload.to_bytes()))
+        )
+
+    def disconnect(self) -> None:
+        """Stop watching the device."""
+        with contextlib.suppress(Exception):
+            self._presence.undeclare()
+
+
+class ArmClient(DeviceClient):
+    """The Arm interface over zenoh."""
+
+    def joint_state(self) -> JointState:
+        return joint_state_from(self.call("joint_state"))
+
+    def tcp_pose(self) -> np.ndarray:
+        return np.asarray(self.call("tcp_pose"), dtype=float)
+
+    def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
+        return move_result_from(
+            self.call("move_joints", {"q_rad": q_rad, "speed_scale": speed_scale}, motion=True)
+        )
+
+    def move_to_pose(self, T_world_tcp: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
+        return move_result_from(
+            self.call("move_to_pose", {"T_world_tcp": T_world_tcp, "speed_scale": speed_scale}, motion=True)
+        )
+
+    def move_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> MoveResult:
+        return move_result_from(
+            self.call("move_linear", {"T_world_tcp": T_world_tcp, "speed_m_s": speed_m_s}, motion=True)
+        )
+
+    def guarded_move_linear(
+        self, T_world_tcp: np.ndarray, force_threshold_n: float, speed_m_s: float | None = None
+    ) -> MoveResult:
+        args = {"T_world_tcp": T_world_tcp, "force_threshold_n": force_threshold_n, "speed_m_s": speed_m_s}
+        return move_result_from(self.call("guarded_move_linear", args, motion=True))
+
+    def stop(self) -> None:
+        self.call("stop")
+
+    def wrench(self) -> Wrench:
+        return wrench_from(self.call("wrench"))
+
+
+class GripperClient(DeviceClient):
+    """The Gripper interface over zenoh."""
+
+    def open(self, opening_m: float, wait: bool = True) -> GripperState:
+        return gripper_state_from(self.call("open", {"opening_m": opening_m, "wait": wait}, motion=True))
+
+    def close(self, effort: float = 1.0, wait: bool = True) -> GripperState:
+        return gripper_state_from(self.call("close", {"effort": effort, "wait": wait}, motion=True))
+
+    def state(self) -> GripperState:
+        return gripper_state_from(self.call("state"))
+
+    def stop(self) -> None:
+        self.call("stop")
+
+
+class ForceTorqueClient(DeviceClient):
+    """The ForceTorqueSensor interface over zenoh."""
+
+    def wrench(self) -> Wrench:
+        return wrench_from(self.call("wrench"))
+
+    def zero(self) -> None:
+        self.call("zero")
+
+
+def decode_frame(jpeg: bytes, meta: bytes | None) -> Frame:
+    """A Frame from a JPEG payload and its JSON metadata attachment."""
+    img = cv2.imdecode(np.frombuffer(jpeg, np.uint8), cv2.IMREAD_COLOR)
+    if img is None:
+        raise DeviceError("camera frame is not a decodable JPEG")
+    m = json.loads(meta or b"{}")
+    intr = (
+        intrinsics_from(m["intrinsics"])
+        if "intrinsics" in m
+        else CameraIntrinsics(img.shape[1], img.shape[0], 1, 1, 0, 0)
+    )
+    return Frame(
+        image_bgr=img, stamp_s=float(m.get("stamp_s", 0.0)), seq=int(m.get("seq", 0)), intrinsics=intr
+    )
+
+
+class CameraClient(DeviceClient):
+    """The Camera interface over zenoh: ``read`` asks the node for a fresh frame; ``subscribe``
+    receives the node's frame stream."""
+
+    def intrinsics(self) -> CameraIntrinsics:
+        return intrinsics_from(self.call("intrinsics"))
+
+    def read(self) -> Frame:
+        body, meta = self._request("read", None, self.call_timeout_s)
+        if meta is None:  # an error reply is JSON
+            msg = json.loads(body)
+            err = msg.get("error") or {}
+            raise error_from_reply(str(err.get("kind", "DeviceError")), str(err.get("message", "")))
+        return decode_frame(body, meta)
+
+    def subscribe(self, callback: Callable[[Frame], None]) -> zenoh.Subscriber:
+        """Decode every streamed frame and hand it to ``callback`` (on a zenoh thread: be quick)."""
+
+        def on_sample(s: zenoh.Sample) -> None:
+            callback(decode_frame(s.payload.to_bytes(), s.attachment.to_bytes() if s.attachment else None))
+
+        return self.session.declare_subscriber(f"{self.prefix}/frame", on_sample)

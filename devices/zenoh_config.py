@@ -1,0 +1,41 @@
+"""The one place that builds zenoh session configurations, from the cell's transport settings."""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Literal
+
+import zenoh
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class ZenohSettings(BaseModel):
+    """How a process joins the cell's zenoh network.
+
+    ``listen`` / ``connect`` are zenoh endpoints (``tcp/127.0.0.1:7447``). With no ``listen`` a
+    peer listens on every interface; name an endpoint to keep a cell on one network. Multicast
+    scouting is off unless asked for. ``lease_ms`` bounds how long a vanished peer (and so a
+    device's presence token) goes unnoticed.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    mode: Literal["peer", "client", "router"] = "peer"
+    listen: list[str] = []
+    connect: list[str] = []
+    multicast_scouting: bool = False
+    lease_ms: Annotated[int, Field(ge=100, le=60_000)] = 1000
+
+
+def make_zenoh_config(s: ZenohSettings) -> zenoh.Config:
+    """A zenoh.Config from the settings."""
+    c = zenoh.Config()
+    c.insert_json5("mode", json.dumps(s.mode))
+    c.insert_json5("scouting/multicast/enabled", json.dumps(s.multicast_scouting))
+    if s.listen:
+        c.insert_json5("listen/endpoints", json.dumps(s.listen))
+    if s.connect:
+        c.insert_json5("connect/endpoints", json.dumps(s.connect))
+    c.insert_json5("transport/link/tx/lease", json.dumps(s.lease_ms))
+    c.insert_json5("transport/link/tx/keep_alive", json.dumps(4))
+    return c

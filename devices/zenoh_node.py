@@ -1,0 +1,232 @@
+"""A zenoh node that serves one device backend: RPC queryables, a state publication and a
+presence (liveliness) token, all under ``scoopcell/<cell_id>/dev/<name>/``.
+
+Keys: ``rpc/<verb>`` (JSON in, JSON out; a camera ``read`` replies with a JPEG payload and its
+metadata as attachment), ``state`` (JSON, with ``stamp_s`` and ``seq``, at ``state_period_s``),
+``frame`` (JPEG stream at ``frame_period_s``, cameras only), ``alive`` (liveliness token).
+
+Zenoh runs callbacks on its own threads, so the node never works in them: each query is
+validated there and handed to a worker. Long motions run one at a time on a motion worker;
+reads and ``stop`` run on a separate pool, so ``stop`` is served while a motion is in flight.
+Nothing a client sends can crash the node: a bad request gets an error reply and moves nothing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import logging
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Any
+
+import cv2
+import numpy as np
+import zenoh
+from pydantic import ValidationError
+
+from devices.codec import to_jsonable
+from devices.errors import DeviceError
+from devices.interfaces import Frame
+from devices.rpc_schema import STATE_VERB, VERBS, DeviceKind
+
+log = logging.getLogger(__name__)
+ARRAY_ARGS = {"q_rad", "T_world_tcp"}
+MAX_REQUEST_BYTES = 64 * 1024
+
+
+def device_prefix(cell_id: str, name: str) -> str:
+    """The key prefix of a device: ``scoopcell/<cell_id>/dev/<name>``."""
+    return f"scoopcell/{cell_id}/dev/{name}"
+
+
+def error_reply(kind: str, message: str) -> bytes:
+    """The JSON bytes of an error reply."""
+    return json.dumps({"ok": False, "error": {"kind": kind, "message": message}}).encode()
+
+
+def encode_frame(frame: Frame, jpeg_quality: int = 90) -> tuple[bytes, bytes]:
+    """JPEG bytes of a frame and its JSON metadata (stamp, seq, intrinsics)."""
+    ok, buf = cv2.imencode(".jpg", frame.image_bgr, [cv2.IMWRITE_JPEG_QUALITY, jpeg_quality])
+    if not ok:
+        raise DeviceError("JPEG encoding failed")
+    meta = {"stamp_s": frame.stamp_s, "seq": frame.seq, "intrinsics": to_jsonable(frame.intrinsics)}
+    return buf.tobytes(), json.dumps(meta).encode()
+
+
+@dataclass
+class NodeStats:
+    """Counters a test or an operator can read."""
+
+    served: int = 0
+    refused: int = 0
+
+
+class DeviceNode:
+    """Serves ``backend`` (an object satisfying the device interface of ``kind``) on zenoh."""
+
+    def __init__(
+        self,
+        session: zenoh.Session,
+        cell_id: str,
+        name: str,
+        kind: DeviceKind,
+        backend: Any,
+        state_period_s: float | None = 0.05,
+        frame_period_s: float | None = None,
+    ) -> None:
+        self.session, self.name, self.kind, self.backend = session, name, kind, backend
+        self.prefix = device_prefix(cell_id, name)
+        self.verbs = VERBS[kind]
+        self.stats = NodeStats()
+        self._motion_pool = ThreadPoolExecutor(1, thread_name_prefix=f"{name}-motion")
+        self._quick_pool = ThreadPoolExecutor(2, thread_name_prefix=f"{name}-rpc")
+        self._motion_busy = threading.Lock()
+        self._closing = threading.Event()
+        self._seq = 0
+        self._state_pub = session.declare_publisher(
+            f"{self.prefix}/state", encoding=zenoh.Encoding.APPLICATION_JSON
+        )
+        self._frame_pub = (
+            session.declare_publisher(f"{self.prefix}/frame", encoding=zenoh.Encoding.IMAGE_JPEG)
+            if kind == "camera"
+            else None
+        )
+        self._queryable = session.declare_queryable(f"{self.prefix}/rpc/*", self._on_query)
+        self._token = session.liveliness().declare_token(f"{self.prefix}/alive")
+        self._threads = []
+        if state_period_s and STATE_VERB[kind]:
+            self._threads.append(
+                threading.Thread(target=self._publish_state, args=(state_period_s,), daemon=True)
+            )
+        if frame_period_s and kind == "camera":
+            self._threads.append(
+                threading.Thread(target=self._publish_frames, args=(frame_period_s,), daemon=True)
+            )
+        for t in self._threads:
+            t.start()
+
+    # -- queries (on zenoh's threads: validate and hand off, never block) --------------
+    def _on_query(self, query: zenoh.Query) -> None:
+        verb_name = str(query.key_expr).rsplit("/", 1)[-1]
+        verb = self.verbs.get(verb_name)
+        if verb is None:
+            self._refuse(
+                query,
+                "BadRequest",
+                f"unknown method {verb_name!r} for a {self.kind} (known: {sorted(self.verbs)})",
+            )
+            return
+        raw = query.payload.to_bytes() if query.payload is not None else b"{}"
+        if len(raw) > MAX_REQUEST_BYTES:
+            self._refuse(query, "BadRequest", f"request of {len(raw)} bytes exceeds {MAX_REQUEST_BYTES}")
+            return
+        try:
+            body = json.loads(raw or b"{}")
+        except (json.JSONDecodeError, UnicodeDecodeError) as e:
+            self._refuse(query, "BadRequest", f"request is not JSON: {e}")
+            return
+        if not isinstance(body, dict) or not isinstance(body.get("args", {}), dict) or set(body) - {"args"}:
+            self._refuse(query, "BadRequest", 'request must be an object {"args": {...}}')
+            return
+        try:
+            args = verb.args.model_validate(body.get("args", {})).model_dump()
+        except ValidationError as e:
+            first = e.errors()[0]
+            where = ".".join(str(p) for p in first["loc"]) or "args"
+            self._refuse(query, "BadRequest", f"argument {where}: {first['msg']}")
+            return
+        if verb.motion:
+            if not self._motion_busy.acquire(blocking=False):
+                self._refuse(query, "DeviceBusy", f"{self.name} is executing a motion; stop it first")
+                return
+            self._motion_pool.submit(self._serve, query, verb_name, args, True)
+        else:
+            self._quick_pool.submit(self._serve, query, verb_name, args, False)
+
+    def _refuse(self, query: zenoh.Query, kind: str, message: str) -> None:
+        self.stats.refused += 1
+        try:
+            query.reply(query.key_expr, error_reply(kind, message), encoding=zenoh.Encoding.APPLICATION_JSON)
+        finally:
+            query.drop()
+
+    # -- workers -----------------------------------------------------------------------
+    def _serve(self, query: zenoh.Query, verb: str, args: dict[str, Any], motion: bool) -> None:
+        try:
+            call_args = {k: (np.asarray(v, dtype=float) if k in ARRAY_ARGS else v) for k, v in args.items()}
+            if verb == "ping":
+                result: Any = {"name": self.name, "kind": self.kind}
+            else:
+                result = getattr(self.backend, verb)(**call_args)
+            if isinstance(result, Frame):
+                jpeg, meta = encode_frame(result)
+                query.reply(query.key_expr, jpeg, encoding=zenoh.Encoding.IMAGE_JPEG, attachment=meta)
+            else:
+                payload = json.dumps({"ok": True, "result": to_jsonable(result)}).encode()
+                query.reply(query.key_expr, payload, encoding=zenoh.Encoding.APPLICATION_JSON)
+            self.stats.served += 1
+        except Exception as e:  # every failure becomes an error reply, the node lives on
+            kind = type(e).__name__ if isinstance(e, DeviceError | ValueError) else "DeviceError"
+            if not isinstance(e, DeviceError | ValueError):
+                log.exception("%s.%s failed", self.name, verb)
+            try:
+                query.reply(
+                    query.key_expr, error_reply(kind, str(e)), encoding=zenoh.Encoding.APPLICATION_JSON
+                )
+            except Exception:  # the client may be gone
+                log.debug("could not reply to %s", verb)
+        finally:
+            query.drop()
+            if motion:
+                self._motion_busy.release()
+
+    def _publish_state(self, period_s: float) -> None:
+        verb = STATE_VERB[self.kind]
+        assert verb is not None
+        while not self._closing.wait(period_s):
+            try:
+                if not self._state_pub.matching_status.matching:
+                    continue  # nobody listens: do not read the device for nothing
+                state = getattr(self.backend, verb)()
+                self._seq += 1
+                msg = {
+                    "seq": self._seq,
+                    "stamp_s": float(getattr(state, "stamp_s", 0.0)),
+                    "state": to_jsonable(state),
+                }
+                self._state_pub.put(json.dumps(msg).encode())
+            except Exception:  # a publishing hiccup must not kill the node
+                log.exception("%s: state publication failed", self.name)
+
+    def _publish_frames(self, period_s: float) -> None:
+        assert self._frame_pub is not None
+        while not self._closing.wait(period_s):
+            try:
+                if not self._frame_pub.matching_status.matching:
+                    continue
+                jpeg, meta = encode_frame(self.backend.read())
+                self._frame_pub.put(jpeg, attachment=meta)
+            except Exception:
+                log.exception("%s: frame publication failed", self.name)
+
+    def close(self) -> None:
+        """Withdraw the presence token first (clients see the device go), then everything else."""
+        self._closing.set()
+        for undeclare in (self._token.undeclare, self._queryable.undeclare, self._state_pub.undeclare):
+            try:
+                undeclare()
+            except Exception:  # the session may already be closed
+                pass
+        if self._frame_pub is not None:
+            with contextlib.suppress(Exception):
+                self._frame_pub.undeclare()
+        self._motion_pool.shutdown(wait=False, cancel_futures=True)
+        self._quick_pool.shutdown(wait=False, cancel_futures=True)
+
+    def __enter__(self) -> DeviceNode:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
