@@ -52,6 +52,19 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return EXIT_OK if summary.success else EXIT_FAILED
 
 
+def _cmd_sim(args: argparse.Namespace) -> int:
+    from app.sim_process import run_sim_process
+
+    return run_sim_process(
+        Path(args.config),
+        args.cell_id,
+        args.listen,
+        args.gui,
+        args.seed,
+        say=lambda m: print(m, file=sys.stderr),
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     p = _Parser(prog="scoopcell", description="Food-tray assembly cell controller for scoop grippers.")
@@ -67,6 +80,17 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     run.add_argument("--quiet", action="store_true", help="no progress lines")
     run.set_defaults(func=_cmd_run)
+    sim = sub.add_parser(
+        "sim", help="serve the simulated cell's devices as zenoh nodes (one process, one world)"
+    )
+    sim.add_argument("config", help="cell YAML file, or a task file whose item is placed in its source")
+    sim.add_argument("--cell-id", default=None, help="override the cell file's cell_id")
+    sim.add_argument(
+        "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
+    )
+    sim.add_argument("--seed", type=int, default=None)
+    sim.add_argument("--gui", action="store_true")
+    sim.set_defaults(func=_cmd_sim)
     return p
 
 

@@ -86,11 +86,13 @@ class CloseArgs(Args):
 
 @dataclass(frozen=True)
 class Verb:
-    """One RPC verb: its argument model and whether it is a long motion (served one at a time,
-    cancellable by ``stop``)."""
+    """One RPC verb: its argument model, whether it is a long motion (served one at a time on
+    the motion worker, cancellable by ``stop``), and whether it takes long enough (a render) to
+    need a worker instead of being answered at once."""
 
     args: type[Args]
     motion: bool = False
+    slow: bool = False
 
 
 VERBS: dict[DeviceKind, dict[str, Verb]] = {
@@ -114,7 +116,7 @@ VERBS: dict[DeviceKind, dict[str, Verb]] = {
     },
     "camera": {
         "intrinsics": Verb(NoArgs),
-        "read": Verb(NoArgs),
+        "read": Verb(NoArgs, slow=True),
         "ping": Verb(NoArgs),
     },
     "ft": {

@@ -48,7 +48,7 @@ class DeviceClient:
         self.motion_timeout_s = motion_timeout_s
         self._alive = threading.Event()
         self._lost = threading.Event()
-        self._in_flight: set[threading.Event] = set()
+        self._in_flight: set[zenoh.CancellationToken] = set()
         self._in_flight_lock = threading.Lock()
         self._presence = session.liveliness().declare_subscriber(
             f"{self.prefix}/alive", self._on_presence, history=True
@@ -62,8 +62,8 @@ class DeviceClient:
             self._alive.clear()
             self._lost.set()
             with self._in_flight_lock:
-                for wake in self._in_flight:
-                    wake.set()  # calls in flight see the loss at once
+                for token in self._in_flight:
+                    token.cancel()  # calls in flight end at once and raise DeviceLost
 
     @property
     def alive(self) -> bool:
@@ -79,29 +79,20 @@ class DeviceClient:
     ) -> tuple[bytes, bytes | None]:
         if not self._alive.is_set():
             raise DeviceLost(f"{self.name} is not present (no liveliness token)")
-        done = threading.Event()
-        replies: list[zenoh.Reply] = []
         token = zenoh.CancellationToken()
         with self._in_flight_lock:
-            self._in_flight.add(done)
+            self._in_flight.add(token)
         try:
-            self.session.get(
+            handler = self.session.get(
                 f"{self.prefix}/rpc/{verb}",
-                zenoh.handlers.Callback(replies.append, drop=done.set),
                 payload=json.dumps({"args": to_jsonable(args or {})}).encode(),
                 timeout=timeout_s,
                 cancellation_token=token,
             )
-            finished = done.wait(timeout_s + 1.0)
+            replies = list(handler)  # blocks in zenoh (GIL released) until the reply, a timeout or a cancel
         finally:
             with self._in_flight_lock:
-                self._in_flight.discard(done)
-        if self._lost.is_set() and not replies:
-            token.cancel()
-            raise DeviceLost(f"{self.name} vanished during {verb}")
-        if not finished:
-            token.cancel()
-            raise DeviceTimeout(f"{self.name}.{verb}: no reply in {timeout_s:.1f} s")
+                self._in_flight.discard(token)
         if self._lost.is_set() and not replies:
             raise DeviceLost(f"{self.name} vanished during {verb}")
         if not replies:

@@ -5,9 +5,10 @@ Keys: ``rpc/<verb>`` (JSON in, JSON out; a camera ``read`` replies with a JPEG p
 metadata as attachment), ``state`` (JSON, with ``stamp_s`` and ``seq``, at ``state_period_s``),
 ``frame`` (JPEG stream at ``frame_period_s``, cameras only), ``alive`` (liveliness token).
 
-Zenoh runs callbacks on its own threads, so the node never works in them: each query is
-validated there and handed to a worker. Long motions run one at a time on a motion worker;
-reads and ``stop`` run on a separate pool, so ``stop`` is served while a motion is in flight.
+Zenoh runs callbacks on its own threads, so the node never blocks in them: each query is
+validated there; quick reads and ``stop`` are answered at once, long motions run one at a time
+on a motion worker (so ``stop`` is served while a motion is in flight) and slow reads (a camera
+render) on a small pool.
 Nothing a client sends can crash the node: a bad request gets an error reply and moves nothing.
 """
 
@@ -142,8 +143,10 @@ class DeviceNode:
                 self._refuse(query, "DeviceBusy", f"{self.name} is executing a motion; stop it first")
                 return
             self._motion_pool.submit(self._serve, query, verb_name, args, True)
-        else:
+        elif verb.slow:
             self._quick_pool.submit(self._serve, query, verb_name, args, False)
+        else:
+            self._serve(query, verb_name, args, False)  # a quick read or stop: answered at once
 
     def _refuse(self, query: zenoh.Query, kind: str, message: str) -> None:
         self.stats.refused += 1
@@ -215,10 +218,8 @@ class DeviceNode:
         """Withdraw the presence token first (clients see the device go), then everything else."""
         self._closing.set()
         for undeclare in (self._token.undeclare, self._queryable.undeclare, self._state_pub.undeclare):
-            try:
+            with contextlib.suppress(Exception):  # the session may already be closed
                 undeclare()
-            except Exception:  # the session may already be closed
-                pass
         if self._frame_pub is not None:
             with contextlib.suppress(Exception):
                 self._frame_pub.undeclare()

@@ -1,0 +1,106 @@
+"""Benchmark of the zenoh device transport on loopback; prints one JSON object.
+
+- rpc_roundtrip_us: median of a no-op device call (``ping``) through our ArmClient to a node.
+- raw_get_roundtrip_us: median of a bare zenoh ``get`` to a bare queryable, same sessions and run.
+- overhead_ratio: their ratio (target ≤ 1.5).
+- frame_latency_ms: a 1280×1024 camera frame from the node's publish to the client's decoded
+  image (median; JPEG encode is before the publish stamp, decode is counted).
+
+Usage: .venv/bin/python benchmarks/zenoh_rpc.py [--calls N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import zenoh
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from devices.interfaces import CameraIntrinsics, Frame  # noqa: E402
+from devices.zenoh_client import ArmClient, decode_frame  # noqa: E402
+from devices.zenoh_node import DeviceNode, encode_frame  # noqa: E402
+from tests.slow_arm_node import SlowArm  # noqa: E402
+from tests.zenoh_helpers import connecting_session, free_port, listening_session  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--calls", type=int, default=2000)
+    args = ap.parse_args()
+    port = free_port()
+    node_s, client_s = listening_session(port), connecting_session(port)
+    node = DeviceNode(node_s, "bench", "arm", "arm", SlowArm(), state_period_s=None)
+    raw_q = node_s.declare_queryable("bench/raw", lambda q: (q.reply(q.key_expr, b'{"ok":true}'), q.drop()))
+    arm = ArmClient(client_s, "bench", "arm")
+    arm.wait_alive(5.0)
+    time.sleep(0.3)
+    for _ in range(100):  # warm up both paths
+        arm.call("ping")
+        list(client_s.get("bench/raw", payload=b"{}", timeout=2.0))
+    rpc, raw = [], []
+    for _ in range(args.calls):
+        t0 = time.perf_counter()
+        arm.call("ping")
+        rpc.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        list(client_s.get("bench/raw", payload=b'{"args":{}}', timeout=2.0))
+        raw.append(time.perf_counter() - t0)
+
+    # Frames: 1280x1024 through a publisher/subscriber pair, publish stamp in the attachment.
+    rng = np.random.default_rng(0)
+    base = rng.integers(0, 255, (1024 // 8, 1280 // 8, 3), dtype=np.uint8)
+    img = np.kron(base, np.ones((8, 8, 1), np.uint8))  # a blocky, camera-like JPEG load
+    intr = CameraIntrinsics(1280, 1024, 900.0, 900.0, 640.0, 512.0)
+    latencies: list[float] = []
+    got = threading.Event()
+
+    def on_frame(s: zenoh.Sample) -> None:
+        meta = json.loads(s.attachment.to_bytes())
+        frame = decode_frame(s.payload.to_bytes(), s.attachment.to_bytes())
+        assert frame.image_bgr.shape == (1024, 1280, 3)
+        latencies.append(time.perf_counter() - meta["t_pub"])
+        got.set()
+
+    sub = client_s.declare_subscriber("bench/frame", on_frame)
+    pub = node_s.declare_publisher("bench/frame", encoding=zenoh.Encoding.IMAGE_JPEG)
+    time.sleep(0.5)
+    for i in range(60):
+        jpeg, meta = encode_frame(Frame(img, float(i), i, intr))
+        m = json.loads(meta)
+        m["t_pub"] = time.perf_counter()
+        got.clear()
+        pub.put(jpeg, attachment=json.dumps(m).encode())
+        got.wait(2.0)
+    sub.undeclare()
+    pub.undeclare()
+    raw_q.undeclare()
+    arm.disconnect()
+    node.close()
+    client_s.close()
+    node_s.close()
+    r, g = statistics.median(rpc) * 1e6, statistics.median(raw) * 1e6
+    print(
+        json.dumps(
+            {
+                "rpc_roundtrip_us": round(r, 1),
+                "raw_get_roundtrip_us": round(g, 1),
+                "overhead_ratio": round(r / g, 3),
+                "frame_latency_ms": round(statistics.median(latencies[5:]) * 1e3, 2),
+                "frames": len(latencies),
+                "calls": args.calls,
+            }
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()

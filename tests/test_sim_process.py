@@ -1,0 +1,58 @@
+"""``scoopcell sim`` in one process, a script in another moving arm and gripper through zenoh."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from tests.conftest import ROOT
+from tests.zenoh_helpers import free_port
+
+
+@pytest.mark.integration
+def test_sim_process_and_client_script() -> None:
+    port = free_port()
+    sim = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "app.cli",
+            "sim",
+            "config/cells/dsg_ur5.yaml",
+            "--listen",
+            f"tcp/127.0.0.1:{port}",
+        ],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert sim.stderr is not None
+        deadline = time.monotonic() + 30
+        line = ""
+        while "serving" not in line and time.monotonic() < deadline:
+            line = sim.stderr.readline()
+        assert "serving arm, gripper, camera, ft" in line
+        r = subprocess.run(
+            [sys.executable, "examples/move_via_zenoh.py", "--connect", f"tcp/127.0.0.1:{port}"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        assert r.returncode == 0, r.stderr
+        assert "moved: done TCP at [0.5, -0.2, 0.15]" in r.stdout
+        assert "opened to 0.08 m" in r.stdout
+    finally:
+        sim.send_signal(signal.SIGTERM)
+        try:
+            assert sim.wait(10) == 0
+        finally:
+            sim.kill()
+            if sim.stderr is not None:
+                sim.stderr.close()

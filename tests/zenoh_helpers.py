@@ -1,0 +1,26 @@
+"""Loopback zenoh sessions for tests: fixed 127.0.0.1 endpoints, multicast scouting off."""
+
+from __future__ import annotations
+
+import socket
+
+import zenoh
+
+from devices.zenoh_config import ZenohSettings, make_zenoh_config
+
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that was free a moment ago."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def listening_session(port: int) -> zenoh.Session:
+    return zenoh.open(make_zenoh_config(ZenohSettings(listen=[f"tcp/127.0.0.1:{port}"])))
+
+
+def connecting_session(port: int) -> zenoh.Session:
+    return zenoh.open(
+        make_zenoh_config(ZenohSettings(listen=["tcp/127.0.0.1:0"], connect=[f"tcp/127.0.0.1:{port}"]))
+    )
