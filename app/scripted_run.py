@@ -75,6 +75,7 @@ def run_scripted_task(
     gui: bool = False,
     printer: Printer | None = None,
     camera_resolution: tuple[int, int] | None = None,
+    via_zenoh: bool = True,
 ) -> ScriptedRunSummary:
     """Build the cell, seed the scene, run the skill, judge it by physics; write the run folder."""
     say = printer or (lambda line: print(line, file=sys.stderr))
@@ -96,6 +97,10 @@ def run_scripted_task(
     session = zenoh.open(make_zenoh_config(local))
     served = serve_sim_cell(session, resolved.cell.cell_id, sim)
     devices = connect_cell(session, resolved.cell.cell_id)
+    # Benchmarks may call the sim backends directly to separate transport cost from physics.
+    arm, gripper, camera = (
+        (devices.arm, devices.gripper, devices.camera) if via_zenoh else (sim.arm, sim.gripper, sim.camera)
+    )
     with RunLog(runs_dir) as log:
         log.write_config(resolved.as_dict())
         log.event(
@@ -134,9 +139,9 @@ def run_scripted_task(
             failure: str | None = None
             try:
                 outcome = scripted_pick_place(
-                    devices.arm,
-                    devices.gripper,
-                    devices.camera,
+                    arm,
+                    gripper,
+                    camera,
                     np.asarray(cell.arm.home_q_rad),
                     resolved.items.get(task.item),
                     geometry,

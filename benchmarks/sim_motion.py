@@ -1,7 +1,9 @@
 """Benchmark of the simulated cell and the motion planners; prints one JSON object.
 
 - realtime_factor: simulated seconds per wall second of the scripted pick-and-place (the default
-  task, palm-camera frame included), median of several seeds; construction of the world excluded.
+  task, palm-camera frame included) as ``scoopcell run`` runs it, through zenoh clients, median
+  of several seeds; construction of the world excluded. realtime_factor_direct_backends: the
+  same with the skill calling the sim backends directly (physics and planning alone).
 - ik_us_pinocchio / ik_us_pybullet: median time of our pinocchio IK and of pybullet's
   calculateInverseKinematics on the same 100 TCP targets (FK of home ± U(1 rad) per joint),
   both started from the home configuration; ik_success_*: the share within 1 mm and 0.01 rad.
@@ -34,12 +36,20 @@ from sim_cell.cell import build_sim_cell  # noqa: E402
 TASK = ROOT / "config" / "tasks" / "scripted_pick.yaml"
 
 
-def realtime(seeds: int, resolution: tuple[int, int] | None = None) -> tuple[float, int]:
+def realtime(
+    seeds: int, resolution: tuple[int, int] | None = None, via_zenoh: bool = True
+) -> tuple[float, int]:
     factors, ok = [], 0
     with tempfile.TemporaryDirectory() as d:
         for seed in range(1, seeds + 1):
             resolved = load_task(TASK, overrides={"seed": seed})
-            s = run_scripted_task(resolved, Path(d), printer=lambda line: None, camera_resolution=resolution)
+            s = run_scripted_task(
+                resolved,
+                Path(d),
+                printer=lambda line: None,
+                camera_resolution=resolution,
+                via_zenoh=via_zenoh,
+            )
             factors.append(s.realtime_factor)
             ok += int(s.success)
     return statistics.median(factors), ok
@@ -128,9 +138,11 @@ def main() -> None:
     resolved = load_task(TASK)
     cam = resolved.cell.camera
     rtf, ok = realtime(args.seeds)
+    rtf_direct, _ = realtime(args.seeds, via_zenoh=False)
     rtf_640, _ = realtime(max(args.seeds // 2, 1), (640, 512))
     out = {
         "realtime_factor": rtf,
+        "realtime_factor_direct_backends": rtf_direct,
         "realtime_camera_px": [cam.width_px, cam.height_px],
         "realtime_factor_camera_640x512": rtf_640,
         "scripted_success": f"{ok}/{args.seeds}",

@@ -76,7 +76,7 @@ def test_typed_errors_reach_the_caller(served) -> None:
 
 
 def test_stop_from_another_thread_cancels_a_long_move(served) -> None:
-    srv, c, _ = served
+    _, c, _ = served
     q0 = c.arm.joint_state().q_rad
     out: list = []
     t = threading.Thread(
