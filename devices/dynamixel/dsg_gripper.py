@@ -1,0 +1,176 @@
+"""The Double-Scoop Gripper on two Dynamixel MX-28 tendon motors, as a Gripper backend.
+
+The gripper interface maps onto motor positions with a per-motor calibration from config: the
+goal position (ticks) when the scoops are closed, and when the fingers are opened by the
+gripper spec's ``max_open_rad``; finger angles in between are linear in ticks. ``close`` limits
+the effort with the motors' goal PWM. A motor that reports a hardware error is rebooted (when
+configured) and the command fails with the error named.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from devices.dynamixel.bus import BusConfig, DynamixelBus, MotorHardwareError
+from devices.dynamixel.control_table import LOAD_UNIT, MX28_MODEL_NUMBER, PWM_LIMIT, TICKS_PER_REV, Register
+from devices.errors import DeviceError, MotionRejected
+from devices.interfaces import GripperState
+from planners.cell_spec import DoubleScoopGripperSpec
+
+
+class MotorCalibration(BaseModel):
+    """One tendon motor: its bus ID and its goal positions (ticks) closed and fully open."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    id: Annotated[int, Field(ge=0, le=252)]
+    closed_ticks: Annotated[int, Field(ge=0, le=4095)]
+    open_ticks: Annotated[int, Field(ge=0, le=4095)]
+
+
+class DynamixelGripperConfig(BaseModel):
+    """The gripper's motors on their bus, from the cell config."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    port: str
+    baud_rate: int = 57600
+    protocol: float = 2.0
+    motors: Annotated[list[MotorCalibration], Field(min_length=1, max_length=4)]
+    profile_velocity: Annotated[int, Field(ge=0, le=1023)] = 200  # 0.229 rev/min units; 0 = maximum
+    registers: dict[str, tuple[int, int]] = {}
+    reboot_on_error: bool = True
+    wait_timeout_s: Annotated[float, Field(gt=0.0, le=30.0)] = 3.0
+    position_tolerance_ticks: Annotated[int, Field(ge=1, le=200)] = 15
+
+
+class DynamixelScoopGripper:
+    """Gripper backend for the DSG's two MX-28 motors (Protocol 2.0, dynamixel-sdk)."""
+
+    def __init__(
+        self, config: DynamixelGripperConfig, spec: DoubleScoopGripperSpec, clock=time.monotonic
+    ) -> None:
+        self.config, self.spec, self._clock = config, spec, clock
+        overrides = {Register[name]: tuple(v) for name, v in config.registers.items()}
+        self.bus = DynamixelBus(BusConfig(config.port, config.baud_rate, config.protocol), overrides)  # type: ignore[arg-type]
+        self._goal: dict[int, int] = {}
+
+    # -- connection ---------------------------------------------------------------------
+    def connect(self) -> None:
+        """Open the bus, check every motor answers and is an MX-28, set position mode and profile."""
+        self.bus.open()
+        for m in self.config.motors:
+            model = self.bus.ping(m.id)
+            if model != MX28_MODEL_NUMBER:
+                raise DeviceError(f"motor {m.id} is model {model}, expected an MX-28 ({MX28_MODEL_NUMBER})")
+            self._init_motor(m.id)
+
+    def _init_motor(self, motor_id: int) -> None:
+        self.bus.write(motor_id, Register.TORQUE_ENABLE, 0)
+        self.bus.write(motor_id, Register.OPERATING_MODE, 3)  # position control
+        self.bus.write(motor_id, Register.PROFILE_VELOCITY, self.config.profile_velocity)
+        self.bus.write(motor_id, Register.GOAL_PWM, PWM_LIMIT)
+        self.bus.write(motor_id, Register.TORQUE_ENABLE, 1)
+
+    def disconnect(self) -> None:
+        """Close the bus (the motors keep their last goal)."""
+        self.bus.close()
+
+    def __enter__(self) -> DynamixelScoopGripper:
+        self.connect()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.disconnect()
+
+    # -- mapping ------------------------------------------------------------------------
+    def _ticks_for_angle(self, m: MotorCalibration, angle_rad: float) -> int:
+        frac = min(max(angle_rad / self.spec.max_open_rad, 0.0), 1.0)
+        return round(m.closed_ticks + frac * (m.open_ticks - m.closed_ticks))
+
+    def _angle_for_ticks(self, m: MotorCalibration, ticks: int) -> float:
+        span = m.open_ticks - m.closed_ticks
+        return self.spec.max_open_rad * (ticks - m.closed_ticks) / span if span else 0.0
+
+    def _recover(self, e: MotorHardwareError) -> None:
+        if self.config.reboot_on_error:
+            self.bus.reboot(e.motor_id)
+            time.sleep(0.05)
+            self._init_motor(e.motor_id)
+
+    def _command(self, angle_rad: float, pwm: int) -> None:
+        try:
+            for m in self.config.motors:
+                self.bus.write(m.id, Register.GOAL_PWM, pwm)
+                goal = self._ticks_for_angle(m, angle_rad)
+                self.bus.write(m.id, Register.GOAL_POSITION, goal)
+                self._goal[m.id] = goal
+        except MotorHardwareError as e:
+            self._recover(e)
+            raise
+
+    def _wait(self) -> None:
+        """Until every motor is at its goal or has stopped moving (held back by a load)."""
+        deadline = self._clock() + self.config.wait_timeout_s
+        last: dict[int, int] = {}
+        still = 0
+        while self._clock() < deadline:
+            try:
+                pos = {m.id: self.bus.read(m.id, Register.PRESENT_POSITION) for m in self.config.motors}
+            except MotorHardwareError as e:
+                self._recover(e)
+                raise
+            if all(abs(pos[i] - self._goal[i]) <= self.config.position_tolerance_ticks for i in pos):
+                return
+            still = still + 1 if last and all(abs(pos[i] - last[i]) <= 1 for i in pos) else 0
+            if still >= 5:
+                return  # stalled on what the scoops hold: the effort limit holds it
+            last = pos
+            time.sleep(0.01)
+        raise DeviceError(f"gripper did not settle within {self.config.wait_timeout_s:.1f} s")
+
+    # -- the Gripper interface ------------------------------------------------------------
+    def open(self, opening_m: float, wait: bool = True) -> GripperState:
+        """Open so the scoop tips are ``opening_m`` apart (clipped to the mechanical range)."""
+        if not math.isfinite(opening_m) or opening_m < 0:
+            raise MotionRejected(f"opening_m must be a non-negative number, got {opening_m}")
+        self._command(self.spec.open_angle_for_width(opening_m), PWM_LIMIT)
+        if wait:
+            self._wait()
+        return self.state()
+
+    def close(self, effort: float = 1.0, wait: bool = True) -> GripperState:
+        """Close with the motors' PWM limited to ``effort`` of full scale."""
+        if not 0.0 < effort <= 1.0:
+            raise MotionRejected(f"effort must be in (0, 1], got {effort}")
+        self._command(0.0, max(1, round(effort * PWM_LIMIT)))
+        if wait:
+            self._wait()
+        return self.state()
+
+    def state(self) -> GripperState:
+        """Present positions (rad at the horn from closed), loads, tip opening and motion."""
+        pos, load, moving, angles = [], [], False, []
+        try:
+            for m in self.config.motors:
+                t = self.bus.read(m.id, Register.PRESENT_POSITION)
+                pos.append((t - m.closed_ticks) * 2 * math.pi / TICKS_PER_REV)
+                load.append(self.bus.read_signed(m.id, Register.PRESENT_LOAD) * LOAD_UNIT)
+                moving = moving or bool(self.bus.read(m.id, Register.MOVING))
+                angles.append(self._angle_for_ticks(m, t))
+        except MotorHardwareError as e:
+            self._recover(e)
+            raise
+        opening = 2.0 * sum(self.spec.tip_half_opening_m(max(a, 0.0)) for a in angles) / len(angles)
+        return GripperState(tuple(pos), tuple(load), opening, moving, self._clock())
+
+    def stop(self) -> None:
+        """Hold every motor where it is."""
+        for m in self.config.motors:
+            here = self.bus.read(m.id, Register.PRESENT_POSITION)
+            self.bus.write(m.id, Register.GOAL_POSITION, here)
+            self._goal[m.id] = here
