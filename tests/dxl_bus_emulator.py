@@ -8,6 +8,7 @@ and can be told to stop answering, to meet an obstacle, or to overload.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pty
 import select
@@ -201,7 +202,5 @@ class DynamixelBusEmulator:
         self._stop.set()
         self._thread.join(1.0)
         for fd in (self._master, self._slave):
-            try:
+            with contextlib.suppress(OSError):
                 os.close(fd)
-            except OSError:
-                pass

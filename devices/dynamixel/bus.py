@@ -117,7 +117,7 @@ class DynamixelBus:
     def ping(self, motor_id: int) -> int:
         """The motor's model number (DeviceLost if it does not answer)."""
         with self._lock:
-            model, comm, error = self._packets.ping(self._port, motor_id)
+            model, comm, _error = self._packets.ping(self._port, motor_id)
         if comm != COMM_SUCCESS:
             raise DeviceLost(f"motor {motor_id} did not answer ping: {self._packets.getTxRxResult(comm)}")
         return int(model)
@@ -125,6 +125,6 @@ class DynamixelBus:
     def reboot(self, motor_id: int) -> None:
         """Reboot a motor (clears a hardware error; torque comes back disabled)."""
         with self._lock:
-            comm, error = self._packets.reboot(self._port, motor_id)
+            comm, _error = self._packets.reboot(self._port, motor_id)
         if comm != COMM_SUCCESS:
             raise DeviceLost(f"motor {motor_id} did not answer reboot: {self._packets.getTxRxResult(comm)}")
