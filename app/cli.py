@@ -65,6 +65,39 @@ def _cmd_sim(args: argparse.Namespace) -> int:
     )
 
 
+def _board(text: str) -> tuple[int, int]:
+    try:
+        c, r = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"board must be COLSxROWS inner corners, e.g. 9x6, not {text!r}"
+        ) from None
+    return c, r
+
+
+def _cmd_calibrate(args: argparse.Namespace) -> int:
+    from app.calibrate_camera import images_from_folder, images_from_stream, run_calibration
+
+    try:
+        if args.images:
+            images = images_from_folder(Path(args.images))
+        else:
+            images = images_from_stream(
+                args.url, args.frames, args.interval_s, say=lambda m: print(m, file=sys.stderr)
+            )
+        cal = run_calibration(images, args.board, args.square_m, Path(args.out))
+    except ValueError as e:
+        print(f"scoopcell calibrate: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.json:
+        print(json.dumps(asdict(cal)))
+    else:
+        print(
+            f"calibrated from {cal.views} views: fx={cal.fx_px:.1f} fy={cal.fy_px:.1f} cx={cal.cx_px:.1f} cy={cal.cy_px:.1f} px, RMS {cal.rms_px:.3f} px -> {args.out}"
+        )
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     p = _Parser(prog="scoopcell", description="Food-tray assembly cell controller for scoop grippers.")
@@ -91,6 +124,18 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--seed", type=int, default=None)
     sim.add_argument("--gui", action="store_true")
     sim.set_defaults(func=_cmd_sim)
+    cal = sub.add_parser("calibrate", help="calibrate a device (camera: chessboard intrinsics)")
+    cal.add_argument("what", choices=["camera"])
+    src = cal.add_mutually_exclusive_group(required=True)
+    src.add_argument("--images", help="folder of chessboard images")
+    src.add_argument("--url", help="live stream (rtsp:// or http:// MJPEG)")
+    cal.add_argument("--frames", type=int, default=15, help="frames to grab from --url")
+    cal.add_argument("--interval-s", type=float, default=1.0, help="seconds between grabbed frames")
+    cal.add_argument("--board", type=_board, default=(9, 6), help="inner corners COLSxROWS (default 9x6)")
+    cal.add_argument("--square-m", type=float, default=0.025, help="chessboard square size in metres")
+    cal.add_argument("--out", required=True, help="calibration file to write (JSON)")
+    cal.add_argument("--json", action="store_true")
+    cal.set_defaults(func=_cmd_calibrate)
     return p
 
 
