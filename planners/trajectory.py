@@ -47,6 +47,19 @@ class MotionLimits:
             upper_rad=np.asarray(s.joint_upper_rad),
         )
 
+    def scaled(self, speed_scale: float) -> MotionLimits:
+        """The same limits with velocities (and TCP speed) scaled by ``speed_scale`` (0, 1]."""
+        if not 0.0 < speed_scale <= 1.0:
+            raise LimitViolation(f"speed_scale {speed_scale} must be in (0, 1]")
+        return MotionLimits(
+            self.max_velocity * speed_scale,
+            self.max_acceleration,
+            self.max_jerk,
+            self.max_tcp_speed_m_s * speed_scale,
+            self.lower_rad,
+            self.upper_rad,
+        )
+
 
 @dataclass(frozen=True)
 class JointSample:
