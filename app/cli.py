@@ -98,6 +98,24 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_device(args: argparse.Namespace) -> int:
+    from app.config import load_cell
+    from app.device_process import NoSuchBackend, run_device_process
+
+    cell = load_cell(Path(args.config))
+    if args.cell_id:
+        cell = cell.model_copy(update={"cell_id": args.cell_id})
+    overrides = {"backend": args.backend, "port": args.port, "host": args.host, "url": args.url}
+    overrides = {k: v for k, v in overrides.items() if v is not None}
+    try:
+        return run_device_process(
+            cell, args.kind, overrides, args.listen, say=lambda m: print(m, file=sys.stderr)
+        )
+    except NoSuchBackend as e:
+        print(f"scoopcell device: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     p = _Parser(prog="scoopcell", description="Food-tray assembly cell controller for scoop grippers.")
@@ -124,6 +142,18 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--seed", type=int, default=None)
     sim.add_argument("--gui", action="store_true")
     sim.set_defaults(func=_cmd_sim)
+    dev = sub.add_parser("device", help="run one real device driver as a zenoh node")
+    dev.add_argument("kind", choices=["arm", "gripper", "camera", "ft"])
+    dev.add_argument("--config", required=True, help="cell YAML file with a devices: section")
+    dev.add_argument("--backend", default=None, help="must match the cell file's devices.<kind>.backend")
+    dev.add_argument("--port", default=None, help="serial port (gripper)")
+    dev.add_argument("--host", default=None, help="robot / sensor address (arm, ft)")
+    dev.add_argument("--url", default=None, help="stream address (camera)")
+    dev.add_argument("--cell-id", default=None)
+    dev.add_argument(
+        "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
+    )
+    dev.set_defaults(func=_cmd_device)
     cal = sub.add_parser("calibrate", help="calibrate a device (camera: chessboard intrinsics)")
     cal.add_argument("what", choices=["camera"])
     src = cal.add_mutually_exclusive_group(required=True)

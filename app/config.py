@@ -13,6 +13,7 @@ from typing import Annotated, Any, Literal, TypeVar
 import yaml
 from pydantic import BaseModel, Field, ValidationError
 
+from app.device_config import DevicesConfig
 from devices.zenoh_config import ZenohSettings
 from planners.cell_spec import CellSpec, ItemCatalogue, StrictModel
 
@@ -66,6 +67,7 @@ class CellFile(CellSpec):
 
     cell_id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = "cell1"
     zenoh: ZenohSettings = ZenohSettings()
+    devices: DevicesConfig = DevicesConfig()
 
 
 def load_cell(path: Path) -> CellFile:

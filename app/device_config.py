@@ -1,0 +1,47 @@
+"""The ``devices:`` section of a cell file: which real driver serves each device, and its settings."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from devices.ati_netft import NetFtConfig
+from devices.dynamixel.dsg_gripper import DynamixelGripperConfig
+from devices.esp32_camera import Esp32CameraConfig
+from devices.ur.rtde_arm import URConfig
+
+
+class URArmDevice(URConfig):
+    backend: Literal["ur_rtde"]
+
+
+class DynamixelGripperDevice(DynamixelGripperConfig):
+    backend: Literal["dynamixel"]
+
+
+class Esp32CameraDevice(Esp32CameraConfig):
+    backend: Literal["esp32"]
+
+
+class NetFtDevice(NetFtConfig):
+    backend: Literal["ati_netft"]
+
+
+class URTcpForceDevice(BaseModel):
+    """The UR's own TCP force/torque (from its joint currents or e-Series wrist sensor)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    backend: Literal["ur_tcp"]
+    host: str
+
+
+class DevicesConfig(BaseModel):
+    """The real drivers of a cell, per device."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    arm: URArmDevice | None = None
+    gripper: DynamixelGripperDevice | None = None
+    camera: Esp32CameraDevice | None = None
+    ft: Annotated[NetFtDevice | URTcpForceDevice, Field(discriminator="backend")] | None = None
