@@ -41,11 +41,13 @@ class DeviceClient:
         name: str,
         call_timeout_s: float = 2.0,
         motion_timeout_s: float = 600.0,
+        lost_grace_s: float = 1.0,
     ) -> None:
         self.session, self.name = session, name
         self.prefix = device_prefix(cell_id, name)
         self.call_timeout_s = call_timeout_s
         self.motion_timeout_s = motion_timeout_s
+        self.lost_grace_s = lost_grace_s
         self._alive = threading.Event()
         self._lost = threading.Event()
         self._in_flight: set[zenoh.CancellationToken] = set()
@@ -93,9 +95,11 @@ class DeviceClient:
         finally:
             with self._in_flight_lock:
                 self._in_flight.discard(token)
-        if self._lost.is_set() and not replies:
-            raise DeviceLost(f"{self.name} vanished during {verb}")
         if not replies:
+            # A dead peer can end the query before its presence token's loss arrives: give the
+            # loss the lease time to show up before calling it a timeout.
+            if self._lost.wait(self.lost_grace_s):
+                raise DeviceLost(f"{self.name} vanished during {verb}")
             raise DeviceTimeout(f"{self.name}.{verb}: no reply in {timeout_s:.1f} s")
         r = replies[0]
         if r.ok is None:

@@ -93,6 +93,7 @@ def test_overload_error_is_named_and_the_motor_rebooted(bus: DynamixelBusEmulato
             g.close(1.0)
             g.state()
         # Rebooted and re-initialised: the error is cleared and torque is back on.
+        assert g.motor_status()[0] == {"id": 1, "temperature_c": 31, "hardware_error": 0}
         assert bus.motors[1].get("hw_error", 1) == 0
         assert bus.motors[1].get("torque", 1) == 1
         bus.motors[1].obstacle_ticks = None

@@ -12,7 +12,7 @@ ALLOWED: dict[str, set[str]] = {
     "app": set(ROOMS),
     "behaviors": {"planners", "vision", "devices"},
     "vision": set(),
-    "devices": {"planners"},
+    "devices": {"planners", "vision"},  # drivers may use pure maths (camera calibration files)
     "sim_cell": {"devices", "planners"},
     "planners": set(),
 }

@@ -168,6 +168,17 @@ class DynamixelScoopGripper:
         opening = 2.0 * sum(self.spec.tip_half_opening_m(max(a, 0.0)) for a in angles) / len(angles)
         return GripperState(tuple(pos), tuple(load), opening, moving, self._clock())
 
+    def motor_status(self) -> list[dict[str, int]]:
+        """Per motor: ID, temperature (°C) and hardware error status byte (0 = healthy)."""
+        return [
+            {
+                "id": m.id,
+                "temperature_c": self.bus.read(m.id, Register.PRESENT_TEMPERATURE, check_alert=False),
+                "hardware_error": self.bus.read(m.id, Register.HARDWARE_ERROR_STATUS, check_alert=False),
+            }
+            for m in self.config.motors
+        ]
+
     def stop(self) -> None:
         """Hold every motor where it is."""
         for m in self.config.motors:
