@@ -9,11 +9,16 @@ from pydantic import BaseModel, ConfigDict, Field
 from devices.ati_netft import NetFtConfig
 from devices.dynamixel.dsg_gripper import DynamixelGripperConfig
 from devices.esp32_camera import Esp32CameraConfig
+from devices.kuka.sunrise_arm import SunriseConfig
 from devices.ur.rtde_arm import URConfig
 
 
 class URArmDevice(URConfig):
     backend: Literal["ur_rtde"]
+
+
+class SunriseArmDevice(SunriseConfig):
+    backend: Literal["sunrise"]
 
 
 class DynamixelGripperDevice(DynamixelGripperConfig):
@@ -41,7 +46,7 @@ class DevicesConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    arm: URArmDevice | None = None
+    arm: Annotated[URArmDevice | SunriseArmDevice, Field(discriminator="backend")] | None = None
     gripper: DynamixelGripperDevice | None = None
     camera: Esp32CameraDevice | None = None
     ft: Annotated[NetFtDevice | URTcpForceDevice, Field(discriminator="backend")] | None = None

@@ -31,6 +31,18 @@ def _ur_arm(cell: CellFile, cfg: Any) -> Any:
     )
 
 
+def _sunrise_arm(cell: CellFile, cfg: Any) -> Any:
+    from devices.kuka.sunrise_arm import SunriseConfig, SunriseIiwaArm
+    from planners.trajectory import MotionLimits
+    from sim_cell.cell import make_kinematics
+
+    return SunriseIiwaArm(
+        SunriseConfig(**cfg.model_dump(exclude={"backend"})),
+        make_kinematics(cell),
+        MotionLimits.from_safety(cell.safety),
+    )
+
+
 def _dxl_gripper(cell: CellFile, cfg: Any) -> Any:
     from devices.dynamixel.dsg_gripper import DynamixelGripperConfig, DynamixelScoopGripper
 
@@ -57,6 +69,7 @@ def _ur_tcp(cell: CellFile, cfg: Any) -> Any:
 
 BACKENDS: dict[tuple[str, str], Callable[[CellFile, Any], Any]] = {
     ("arm", "ur_rtde"): _ur_arm,
+    ("arm", "sunrise"): _sunrise_arm,
     ("gripper", "dynamixel"): _dxl_gripper,
     ("camera", "esp32"): _esp32,
     ("ft", "ati_netft"): _netft,

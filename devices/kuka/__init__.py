@@ -1,0 +1,1 @@
+"""KUKA LBR iiwa through a Sunrise application speaking scoopcell's line protocol over TCP."""
