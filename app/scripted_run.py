@@ -95,8 +95,10 @@ def run_scripted_task(
     # zenoh clients only, exactly as it would reach real drivers. Loopback, no scouting.
     local = ZenohSettings(listen=["tcp/127.0.0.1:0"], multicast_scouting=False)
     session = zenoh.open(make_zenoh_config(local))
-    served = serve_sim_cell(session, resolved.cell.cell_id, sim)
-    devices = connect_cell(session, resolved.cell.cell_id)
+    served = serve_sim_cell(
+        session, resolved.cell.cell_id, sim, state_period_s=resolved.cell.zenoh.state_period_s
+    )
+    devices = connect_cell(session, resolved.cell.cell_id, call_timeout_s=resolved.cell.zenoh.call_timeout_s)
     # Benchmarks may call the sim backends directly to separate transport cost from physics.
     arm, gripper, camera = (
         (devices.arm, devices.gripper, devices.camera) if via_zenoh else (sim.arm, sim.gripper, sim.camera)

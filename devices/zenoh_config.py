@@ -15,7 +15,8 @@ class ZenohSettings(BaseModel):
     ``listen`` / ``connect`` are zenoh endpoints (``tcp/127.0.0.1:7447``). With no ``listen`` a
     peer listens on every interface; name an endpoint to keep a cell on one network. Multicast
     scouting is off unless asked for. ``lease_ms`` bounds how long a vanished peer (and so a
-    device's presence token) goes unnoticed.
+    device's presence token) goes unnoticed. Device nodes publish their state every
+    ``state_period_s``; a client's non-motion calls time out after ``call_timeout_s``.
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -25,6 +26,8 @@ class ZenohSettings(BaseModel):
     connect: list[str] = []
     multicast_scouting: bool = False
     lease_ms: Annotated[int, Field(ge=100, le=60_000)] = 1000
+    state_period_s: Annotated[float, Field(gt=0.0, le=10.0)] = 0.05
+    call_timeout_s: Annotated[float, Field(gt=0.0, le=60.0)] = 5.0
 
 
 def make_zenoh_config(s: ZenohSettings) -> zenoh.Config:

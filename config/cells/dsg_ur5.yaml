@@ -10,6 +10,8 @@ zenoh:                          # how this cell's processes meet (scoopcell sim 
   connect: []
   multicast_scouting: false
   lease_ms: 1000                # a vanished device is noticed within about this time
+  state_period_s: 0.05          # device state publication period
+  call_timeout_s: 5.0           # timeout of a device call that is not a motion
 arm:
   model: ur5
   base_pose: {xyz_m: [0.0, 0.0, 0.30], rpy_rad: [0.0, 0.0, 0.0]}
