@@ -16,6 +16,7 @@ import numpy as np
 import pybullet
 from scipy.spatial.transform import Rotation
 
+from devices.command_checks import check_effort, check_force_threshold, check_opening
 from devices.errors import MotionRejected
 from devices.interfaces import CameraIntrinsics, Frame, GripperState, JointState, MoveResult, Wrench
 from planners.cell_spec import CameraSpec, DoubleScoopGripperSpec, SafetyLimits
@@ -218,8 +219,7 @@ class SimArm:
         self, T_world_tcp: np.ndarray, force_threshold_n: float, speed_m_s: float | None = None
     ) -> MoveResult:
         """Straight-line move that ends with ``contact`` once the wrist force exceeds the threshold."""
-        if not force_threshold_n > 0:
-            raise MotionRejected(f"force_threshold_n must be positive, got {force_threshold_n}")
+        check_force_threshold(force_threshold_n)
         traj = self.plan_linear(T_world_tcp, speed_m_s)
         self.ft.zero()
         self.ft.streaming = True
@@ -312,8 +312,7 @@ class SimGripper:
 
     def open(self, opening_m: float, wait: bool = True) -> GripperState:
         """Open so the scoop tips are ``opening_m`` apart (clipped to the mechanical range)."""
-        if not math.isfinite(opening_m) or opening_m < 0:
-            raise MotionRejected(f"opening_m must be a non-negative number, got {opening_m}")
+        check_opening(opening_m)
         self._command(self.spec.open_angle_for_width(opening_m), 1.0)
         if wait:
             self._wait()
@@ -321,8 +320,7 @@ class SimGripper:
 
     def close(self, effort: float = 1.0, wait: bool = True) -> GripperState:
         """Close the scoops with at most ``effort`` of the stall torque."""
-        if not 0.0 < effort <= 1.0:
-            raise MotionRejected(f"effort must be in (0, 1], got {effort}")
+        check_effort(effort)
         self._command(0.0, effort)
         if wait:
             self._wait()

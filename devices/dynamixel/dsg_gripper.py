@@ -15,9 +15,10 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from devices.command_checks import check_effort, check_opening
 from devices.dynamixel.bus import BusConfig, DynamixelBus, MotorHardwareError
 from devices.dynamixel.control_table import LOAD_UNIT, MX28_MODEL_NUMBER, PWM_LIMIT, TICKS_PER_REV, Register
-from devices.errors import DeviceError, MotionRejected
+from devices.errors import DeviceError
 from devices.interfaces import GripperState
 from planners.cell_spec import DoubleScoopGripperSpec
 
@@ -136,8 +137,7 @@ class DynamixelScoopGripper:
     # -- the Gripper interface ------------------------------------------------------------
     def open(self, opening_m: float, wait: bool = True) -> GripperState:
         """Open so the scoop tips are ``opening_m`` apart (clipped to the mechanical range)."""
-        if not math.isfinite(opening_m) or opening_m < 0:
-            raise MotionRejected(f"opening_m must be a non-negative number, got {opening_m}")
+        check_opening(opening_m)
         self._command(self.spec.open_angle_for_width(opening_m), PWM_LIMIT)
         if wait:
             self._wait()
@@ -145,8 +145,7 @@ class DynamixelScoopGripper:
 
     def close(self, effort: float = 1.0, wait: bool = True) -> GripperState:
         """Close with the motors' PWM limited to ``effort`` of full scale."""
-        if not 0.0 < effort <= 1.0:
-            raise MotionRejected(f"effort must be in (0, 1], got {effort}")
+        check_effort(effort)
         self._command(0.0, max(1, round(effort * PWM_LIMIT)))
         if wait:
             self._wait()

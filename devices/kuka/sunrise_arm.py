@@ -29,6 +29,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 from scipy.spatial.transform import Rotation
 
+from devices.command_checks import check_force_threshold
 from devices.errors import DeviceError, DeviceLost, DeviceNotConnectedError, MotionRejected
 from devices.interfaces import JointState, MoveResult, Wrench
 from planners.kinematics import ArmKinematics, UnreachableError
@@ -183,8 +184,7 @@ class SunriseIiwaArm:
     def guarded_move_linear(
         self, T_world_tcp: np.ndarray, force_threshold_n: float, speed_m_s: float | None = None
     ) -> MoveResult:
-        if not force_threshold_n > 0:
-            raise MotionRejected(f"force_threshold_n must be positive, got {force_threshold_n}")
+        check_force_threshold(force_threshold_n)
         return self._lin(T_world_tcp, speed_m_s, force_threshold_n)
 
     def stop(self) -> None:
