@@ -7,6 +7,7 @@ velocity and acceleration; a backend streams them to the arm at its control peri
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -140,6 +141,7 @@ class SampledTrajectory:
     qd_rad_s: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
+        self._times = [float(t) for t in self.times_s]
         self.qd_rad_s = (
             np.gradient(self.q_rad, self.times_s, axis=0)
             if len(self.times_s) > 1
@@ -151,14 +153,14 @@ class SampledTrajectory:
         return float(self.times_s[-1])
 
     def sample(self, t_s: float) -> JointSample:
-        t = min(max(t_s, 0.0), self.duration_s)
-        i = int(np.searchsorted(self.times_s, t, side="right") - 1)
-        i = min(max(i, 0), len(self.times_s) - 2) if len(self.times_s) > 1 else 0
-        if len(self.times_s) == 1:
+        n = len(self._times)
+        if n == 1:
             return JointSample(self.q_rad[0], np.zeros(self.q_rad.shape[1]), np.zeros(self.q_rad.shape[1]))
-        a = (t - self.times_s[i]) / (self.times_s[i + 1] - self.times_s[i])
-        q = (1 - a) * self.q_rad[i] + a * self.q_rad[i + 1]
-        qd = (1 - a) * self.qd_rad_s[i] + a * self.qd_rad_s[i + 1]
+        t = min(max(t_s, 0.0), self._times[-1])
+        i = min(max(bisect.bisect_right(self._times, t) - 1, 0), n - 2)
+        a = (t - self._times[i]) / (self._times[i + 1] - self._times[i])
+        q = self.q_rad[i] + a * (self.q_rad[i + 1] - self.q_rad[i])
+        qd = self.qd_rad_s[i] + a * (self.qd_rad_s[i + 1] - self.qd_rad_s[i])
         return JointSample(q, qd, np.zeros_like(q))
 
 
@@ -205,12 +207,13 @@ def plan_linear_move(
         prof = _path_profile(length, speed * scale, tcp_acc_m_s2, 20.0 * tcp_acc_m_s2)
         n = max(int(np.ceil(prof.duration / period_s)), 1)
         times = np.linspace(0.0, prof.duration, n + 1)
+        s_all = np.clip([prof.at_time(float(t))[0][0] / length for t in times[1:]], 0.0, 1.0)
+        R_all = slerp(s_all).as_matrix()  # one vectorised slerp for the whole line
         qs = [np.asarray(q_start_rad, dtype=float)]
-        for t in times[1:]:
-            s = min(max(prof.at_time(t)[0][0] / length, 0.0), 1.0)
-            T = np.eye(4)
-            T[:3, :3] = slerp([s]).as_matrix()[0]
-            T[:3, 3] = T0[:3, 3] + s * dp
+        T = np.eye(4)
+        for s_i, R in zip(s_all, R_all, strict=True):
+            T[:3, :3] = R
+            T[:3, 3] = T0[:3, 3] + s_i * dp
             qs.append(kin.ik(T, qs[-1]).q_rad)
         q = np.stack(qs)
         step = np.abs(np.diff(q, axis=0))

@@ -95,6 +95,8 @@ class SimArm:
         self.limits = MotionLimits.from_safety(safety)
         self.ft = ft
         self._joints = list(world.idx.arm_joints)
+        self._set_motors = world.bc.setJointMotorControlArray  # bound once (hot path)
+        self._get_states = world.bc.getJointStates
         self._forces = list(world.idx.arm_max_force_nm)
         self._traj: JointTrajectory | None = None
         self._t0 = 0.0
@@ -117,7 +119,7 @@ class SimArm:
         else:
             q, qd = self._hold, np.zeros(len(self._joints))
             self._hold_sent = True
-        self.world.bc.setJointMotorControlArray(
+        self._set_motors(
             self.world.robot,
             self._joints,
             pybullet.POSITION_CONTROL,
@@ -167,7 +169,7 @@ class SimArm:
     def joint_state(self) -> JointState:
         """Measured joint positions, velocities and applied torques."""
         with self.world.lock:
-            states = self.world.bc.getJointStates(self.world.robot, self._joints)
+            states = self._get_states(self.world.robot, self._joints)
         return JointState(
             q_rad=np.array([s[0] for s in states]),
             qd_rad_s=np.array([s[1] for s in states]),
@@ -253,12 +255,13 @@ class SimGripper:
         self._moving_since_command = False
         self._command_time_s = 0.0
         self._last_hinge_torques: list[float] = []
+        self._get_states = world.bc.getJointStates
         self._command(0.0, 1.0)
         world.add_step_hook(self._hinge_springs, period_s=world.cell.sim.control_period_s)
         world.add_step_hook(self._watch_motion, period_s=world.cell.sim.control_period_s)
 
     def _hinge_springs(self) -> None:
-        states = self.world.bc.getJointStates(self.world.robot, self._hinges)
+        states = self._get_states(self.world.robot, self._hinges)
         k, pre = self.spec.hinge_stiffness_nm_per_rad, self.spec.hinge_preload_nm
         torques = [-(pre + k * s[0]) - 0.01 * s[1] for s in states]
         if torques != self._last_hinge_torques:  # at rest on its stop a hinge needs no new command

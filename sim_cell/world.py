@@ -100,6 +100,7 @@ class SimWorld:
         # Served over zenoh, a motion steps the world on one thread while state is read on
         # others: each step and each read holds this lock.
         self.lock = threading.RLock()
+        self._step_physics = bc.stepSimulation  # bound once: BulletClient builds a partial per lookup
         self.table = add_table(bc)
         self.furniture = {f.name: add_box_obstacle(bc, f) for f in cell.furniture}
         self.containers = {c.name: add_container(bc, c) for c in cell.containers}
@@ -186,7 +187,7 @@ class SimWorld:
                     if t + eps >= h.next_due_s:
                         h.fn()
                         h.next_due_s = t + h.period_s if h.period_s > 0 else 0.0
-                self.bc.stepSimulation()
+                self._step_physics()
                 self.time_s = t + self.dt_s
 
     def advance(self, duration_s: float) -> None:
