@@ -109,7 +109,15 @@ def run_device_process(
     z = cell.zenoh.model_copy(update={"listen": listen}) if listen else cell.zenoh
     backend.connect()
     session = zenoh.open(make_zenoh_config(z))
-    node = DeviceNode(session, cell.cell_id, kind, kind, backend, state_period_s=z.state_period_s)  # type: ignore[arg-type]
+    node = DeviceNode(
+        session,
+        cell.cell_id,
+        kind,
+        kind,
+        backend,
+        state_period_s=z.state_period_s,
+        frame_period_s=z.frame_period_s,  # type: ignore[arg-type]
+    )
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())

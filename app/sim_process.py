@@ -43,7 +43,9 @@ def run_sim_process(
     if item and source:
         place_free_item(sim.world, cell.container(source), item, np.random.default_rng(seed), (0.02, 0.02))
     session = zenoh.open(make_zenoh_config(z))
-    served = serve_sim_cell(session, cid, sim, state_period_s=z.state_period_s)
+    served = serve_sim_cell(
+        session, cid, sim, state_period_s=z.state_period_s, frame_period_s=z.frame_period_s
+    )
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())

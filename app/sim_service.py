@@ -31,14 +31,18 @@ class ServedSimCell:
 
 
 def serve_sim_cell(
-    session: zenoh.Session, cell_id: str, sim: SimCell, state_period_s: float = 0.05
+    session: zenoh.Session,
+    cell_id: str,
+    sim: SimCell,
+    state_period_s: float | None = 0.05,
+    frame_period_s: float | None = None,
 ) -> ServedSimCell:
     """Declare the arm, gripper, camera and F/T nodes of ``sim`` on ``session``."""
     served = ServedSimCell(sim)
     served.nodes = [
         DeviceNode(session, cell_id, "arm", "arm", sim.arm, state_period_s),
         DeviceNode(session, cell_id, "gripper", "gripper", sim.gripper, state_period_s),
-        DeviceNode(session, cell_id, "camera", "camera", sim.camera, None),
+        DeviceNode(session, cell_id, "camera", "camera", sim.camera, None, frame_period_s),
         DeviceNode(session, cell_id, "ft", "ft", sim.ft, state_period_s),
     ]
     return served

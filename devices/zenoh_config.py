@@ -16,7 +16,7 @@ class ZenohSettings(BaseModel):
     peer listens on every interface; name an endpoint to keep a cell on one network. Multicast
     scouting is off unless asked for. ``lease_ms`` bounds how long a vanished peer (and so a
     device's presence token) goes unnoticed. Device nodes publish their state every
-    ``state_period_s``; a client's non-motion calls time out after ``call_timeout_s``.
+    ``state_period_s`` and camera nodes a frame every ``frame_period_s`` (while subscribed); a client's non-motion calls time out after ``call_timeout_s``.
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -27,6 +27,7 @@ class ZenohSettings(BaseModel):
     multicast_scouting: bool = False
     lease_ms: Annotated[int, Field(ge=100, le=60_000)] = 1000
     state_period_s: Annotated[float, Field(gt=0.0, le=10.0)] = 0.05
+    frame_period_s: Annotated[float, Field(gt=0.0, le=10.0)] = 0.1
     call_timeout_s: Annotated[float, Field(gt=0.0, le=60.0)] = 5.0
 
 

@@ -191,3 +191,23 @@ def test_client_raises_device_lost_when_the_node_is_killed_mid_call() -> None:
         if proc.stdout is not None:
             proc.stdout.close()
         session.close()
+
+
+def test_camera_stream_publishes_jpeg_frames_while_subscribed(sim: SimCell) -> None:
+    port = free_port()
+    node_s, client_s = listening_session(port), connecting_session(port)
+    srv = serve_sim_cell(node_s, "cam1", sim, state_period_s=None, frame_period_s=0.05)
+    try:
+        cam = connect_cell(client_s, "cam1").camera
+        frames = []
+        sub = cam.subscribe(frames.append)
+        deadline = time.monotonic() + 10
+        while len(frames) < 3 and time.monotonic() < deadline:
+            time.sleep(0.02)
+        sub.undeclare()
+        assert len(frames) >= 3
+        assert frames[-1].seq > frames[0].seq and frames[-1].intrinsics.width_px == sim.camera.spec.width_px
+    finally:
+        srv.close()
+        client_s.close()
+        node_s.close()

@@ -15,6 +15,7 @@ zenoh:                          # how this cell's processes meet (scoopcell sim 
   multicast_scouting: false
   lease_ms: 1000                # a vanished device is noticed within about this time
   state_period_s: 0.05          # device state publication period
+  frame_period_s: 0.1           # camera frame stream period (frames are rendered/sent only while subscribed)
   call_timeout_s: 5.0           # timeout of a device call that is not a motion
 devices:
   arm: {backend: ur_rtde, host: 192.168.1.10}
