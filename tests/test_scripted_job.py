@@ -74,3 +74,16 @@ def test_missing_item_is_reported_not_faked(tmp_path: Path) -> None:
     assert r.returncode == 1
     out = json.loads(r.stdout)
     assert out["success"] is False and "no item" in out["failure"]
+
+
+@pytest.mark.slow
+def test_all_items_over_many_seeds(tmp_path: Path) -> None:
+    """The five items × 6 seeds; run with ``pytest -m slow``. Measured here: 30/30."""
+    ok = 0
+    for item in ("meatball", "cookie", "carrot", "sausage", "zucchini"):
+        for seed in range(1, 7):
+            s = run_scripted_task(
+                load_task(TASK, {"item": item, "seed": seed}), tmp_path, printer=lambda line: None
+            )
+            ok += int(s.success)
+    assert ok >= 27

@@ -34,7 +34,7 @@ items:
     length_m: 0.060
     mass_kg: 0.016
     lateral_friction: 0.5
-    rolling_friction: 0.0005
+    rolling_friction: 0.002        # tapered and soft: it rolls in a short arc, not far
     spinning_friction: 0.0005
     compliance: {contact_stiffness_n_m: 15000.0, contact_damping_n_s_m: 40.0, damage_force_n: 30.0}
     colour_rgb: [235, 120, 30]
@@ -45,7 +45,7 @@ items:
     length_m: 0.070
     mass_kg: 0.022
     lateral_friction: 0.45
-    rolling_friction: 0.0005
+    rolling_friction: 0.002        # soft skin, slightly bent: rolls less than a rigid rod
     spinning_friction: 0.0005
     compliance: {contact_stiffness_n_m: 5000.0, contact_damping_n_s_m: 25.0, damage_force_n: 12.0}
     colour_rgb: [190, 90, 70]
