@@ -188,3 +188,24 @@ def test_refusals_send_nothing(ur) -> None:
     with pytest.raises(DeviceError, match="protective stop"):
         arm.move_joints(robot.q)
     assert not [n for n, _ in robot.calls[n0:] if n in ("servoJ", "moveL")]
+
+
+def test_force_mode_move_keeps_a_set_force_along_the_normal(ur) -> None:
+    arm, robot = ur
+    T = arm.tcp_pose()
+    T[2, 3] -= 0.05  # slide down ...
+    r = arm.force_mode_move_linear(T, normal_world=np.array([1.0, 0.0, 0.0]), force_n=5.0, speed_m_s=0.05)
+    assert r.status == "done"
+    fm = [a for n, a in robot.calls if n == "forceMode"]
+    assert len(fm) >= 2  # refreshed while the move runs
+    task, selection, wrench, ftype, limits = fm[0]
+    assert selection == [0, 0, 1, 0, 0, 0] and wrench[2] == 5.0 and ftype == 2
+    # ... pressing along world +x: the task frame's z axis is +x of the base (base not rotated).
+    z_axis = pose_matrix(task)[:3, 2]
+    np.testing.assert_allclose(z_axis, [1.0, 0.0, 0.0], atol=1e-9)
+    names = [n for n, _ in robot.calls]
+    assert (
+        names.index("forceMode") < names.index("moveL") < len(names) - 1 - names[::-1].index("forceModeStop")
+    )
+    with pytest.raises(MotionRejected):
+        arm.force_mode_move_linear(T, normal_world=np.zeros(3), force_n=5.0)

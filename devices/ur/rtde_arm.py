@@ -233,6 +233,57 @@ class URRtdeArm:
         self.control.zeroFtSensor()
         return self._move_l(T_world_tcp, speed_m_s, lambda: self.wrench().force_norm_n > force_threshold_n)
 
+    def force_mode_move_linear(
+        self,
+        T_world_tcp: np.ndarray,
+        normal_world: np.ndarray,
+        force_n: float,
+        speed_m_s: float | None = None,
+        compliance_speed_m_s: float = 0.05,
+    ) -> MoveResult:
+        """Hybrid force–velocity move: ``moveL`` toward the target while ``forceMode`` keeps a
+        constant ``force_n`` along ``normal_world`` (the robot is compliant along that axis only,
+        up to ``compliance_speed_m_s``). This is how a scoop slides down a wall or along a floor
+        in contact. ``forceMode`` is refreshed every servo period, as the controller requires."""
+        check_force_threshold(force_n)
+        n = np.asarray(normal_world, float)
+        if n.shape != (3,) or not np.isfinite(n).all() or np.linalg.norm(n) < 1e-9:
+            raise MotionRejected(f"normal_world must be a non-zero 3-vector, got {normal_world}")
+        n_base = self.T_base_world[:3, :3] @ (n / np.linalg.norm(n))
+        # A task frame whose z axis is the contact normal (base frame, at the base origin).
+        R = Rotation.align_vectors([n_base], [[0.0, 0.0, 1.0]])[0].as_matrix()
+        T_task = np.eye(4)
+        T_task[:3, :3] = R
+        task = pose_vector(T_task)
+        selection = [0, 0, 1, 0, 0, 0]
+        wrench = [0.0, 0.0, float(force_n), 0.0, 0.0, 0.0]
+        limits = [2.0, 2.0, compliance_speed_m_s, 1.0, 1.0, 1.0]  # speed limit on the compliant axis
+        self._check_safety()
+        try:
+            self.kin.ik(T_world_tcp, self.joint_state().q_rad)
+        except UnreachableError as e:
+            raise MotionRejected(str(e)) from e
+        speed = min(speed_m_s or self.limits.max_tcp_speed_m_s, self.limits.max_tcp_speed_m_s)
+        c = self.control
+        self._stop.clear()
+        t0 = time.monotonic()
+        c.forceMode(task, selection, wrench, 2, limits)
+        c.moveL(pose_vector(self.T_base_world @ T_world_tcp), speed, self.config.linear_acc_m_s2, True)
+        status = "done"
+        try:
+            while c.getAsyncOperationProgress() >= 0:
+                t_start = c.initPeriod()
+                if self._stop.is_set():
+                    status = "stopped"
+                    c.stopL(self.config.stop_deceleration)
+                    break
+                c.forceMode(task, selection, wrench, 2, limits)
+                self._check_safety()
+                c.waitPeriod(t_start)
+        finally:
+            c.forceModeStop()
+        return self._result(status, t0)
+
     def stop(self) -> None:
         """Stop now: flag the running motion and tell the controller to decelerate."""
         self._stop.set()
