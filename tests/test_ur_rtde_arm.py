@@ -199,6 +199,7 @@ def test_force_mode_move_keeps_a_set_force_along_the_normal(ur) -> None:
     fm = [a for n, a in robot.calls if n == "forceMode"]
     assert len(fm) >= 2  # refreshed while the move runs
     task, selection, wrench, ftype, limits = fm[0]
+    assert limits[2] == 0.05  # the compliant axis is speed-limited
     assert selection == [0, 0, 1, 0, 0, 0] and wrench[2] == 5.0 and ftype == 2
     # ... pressing along world +x: the task frame's z axis is +x of the base (base not rotated).
     z_axis = pose_matrix(task)[:3, 2]
