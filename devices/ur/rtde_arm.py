@@ -196,15 +196,19 @@ class URRtdeArm:
             raise MotionRejected(str(e)) from e
         return self.move_joints(q, speed_scale)
 
-    def _move_l(
-        self, T_world_tcp: np.ndarray, speed_m_s: float | None, guard: Callable[[], bool] | None
-    ) -> MoveResult:
+    def _prepare_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None) -> float:
+        """Refuse an unsafe or unreachable straight-line target; the TCP speed clipped to the limit."""
         self._check_safety()
         try:
             self.kin.ik(T_world_tcp, self.joint_state().q_rad)
         except UnreachableError as e:
             raise MotionRejected(str(e)) from e
-        speed = min(speed_m_s or self.limits.max_tcp_speed_m_s, self.limits.max_tcp_speed_m_s)
+        return min(speed_m_s or self.limits.max_tcp_speed_m_s, self.limits.max_tcp_speed_m_s)
+
+    def _move_l(
+        self, T_world_tcp: np.ndarray, speed_m_s: float | None, guard: Callable[[], bool] | None
+    ) -> MoveResult:
+        speed = self._prepare_linear(T_world_tcp, speed_m_s)
         c = self.control
         self._stop.clear()
         t0 = time.monotonic()
@@ -258,12 +262,7 @@ class URRtdeArm:
         selection = [0, 0, 1, 0, 0, 0]
         wrench = [0.0, 0.0, float(force_n), 0.0, 0.0, 0.0]
         limits = [2.0, 2.0, compliance_speed_m_s, 1.0, 1.0, 1.0]  # speed limit on the compliant axis
-        self._check_safety()
-        try:
-            self.kin.ik(T_world_tcp, self.joint_state().q_rad)
-        except UnreachableError as e:
-            raise MotionRejected(str(e)) from e
-        speed = min(speed_m_s or self.limits.max_tcp_speed_m_s, self.limits.max_tcp_speed_m_s)
+        speed = self._prepare_linear(T_world_tcp, speed_m_s)
         c = self.control
         self._stop.clear()
         t0 = time.monotonic()
