@@ -32,13 +32,14 @@ class IkResult:
 
 @dataclass(frozen=True)
 class IkSettings:
-    """Levenberg–Marquardt settings; tolerances are far below the 1 mm / 0.01 rad contract."""
+    """Levenberg–Marquardt settings; the tolerances (0.1 mm, 1 mrad) are ten times tighter
+    than the cell's 1 mm / 0.01 rad contract."""
 
-    position_tol_m: float = 2e-5
-    rotation_tol_rad: float = 2e-4
+    position_tol_m: float = 1e-4
+    rotation_tol_rad: float = 1e-3
     max_iterations: int = 60
     damping: float = 1e-6
-    max_step_rad: float = 0.5
+    max_step_rad: float = 1.0
     random_seeds: int = 12
 
 

@@ -91,4 +91,4 @@ sim:
   time_step_s: 0.0041666667          # 1/240 s in free motion
   contact_time_step_s: 0.0020833333  # 1/480 s while the scoops move or a guarded move runs:
                                      # thin plates sliding under flat food need the small step
-  solver_iterations: 20
+  solver_iterations: 10
