@@ -37,7 +37,10 @@ TASK = ROOT / "config" / "tasks" / "scripted_pick.yaml"
 
 
 def realtime(
-    seeds: int, resolution: tuple[int, int] | None = None, via_zenoh: bool = True
+    seeds: int,
+    resolution: tuple[int, int] | None = None,
+    via_zenoh: bool = True,
+    spread: list[float] | None = None,
 ) -> tuple[float, int]:
     factors, ok = [], 0
     with tempfile.TemporaryDirectory() as d:
@@ -52,6 +55,8 @@ def realtime(
             )
             factors.append(s.realtime_factor)
             ok += int(s.success)
+    if spread is not None:
+        spread[:] = [min(factors), max(factors)]
     return statistics.median(factors), ok
 
 
@@ -133,15 +138,17 @@ def trajectory_us(n: int = 200) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=5, help="scripted runs for the real-time factor")
+    ap.add_argument("--seeds", type=int, default=9, help="scripted runs for the real-time factor")
     args = ap.parse_args()
     resolved = load_task(TASK)
     cam = resolved.cell.camera
-    rtf, ok = realtime(args.seeds)
+    spread: list[float] = []
+    rtf, ok = realtime(args.seeds, spread=spread)
     rtf_direct, _ = realtime(args.seeds, via_zenoh=False)
     rtf_640, _ = realtime(max(args.seeds // 2, 1), (640, 512))
     out = {
         "realtime_factor": rtf,
+        "realtime_factor_min_max": spread,
         "realtime_factor_direct_backends": rtf_direct,
         "realtime_camera_px": [cam.width_px, cam.height_px],
         "realtime_factor_camera_640x512": rtf_640,

@@ -77,7 +77,7 @@ class DeviceClient:
         return self._alive.wait(timeout_s)
 
     def _request(
-        self, verb: str, args: dict[str, Any] | None, timeout_s: float
+        self, verb: str, args: dict[str, Any] | None, timeout_s: float, long_call: bool = False
     ) -> tuple[bytes, bytes | None]:
         if not self._alive.is_set():
             raise DeviceLost(f"{self.name} is not present (no liveliness token)")
@@ -85,13 +85,27 @@ class DeviceClient:
         with self._in_flight_lock:
             self._in_flight.add(token)
         try:
-            handler = self.session.get(
-                f"{self.prefix}/rpc/{verb}",
-                payload=json.dumps({"args": to_jsonable(args or {})}).encode(),
-                timeout=timeout_s,
-                cancellation_token=token,
-            )
-            replies = list(handler)  # blocks in zenoh (GIL released) until the reply, a timeout or a cancel
+            payload = json.dumps({"args": to_jsonable(args or {})}).encode()
+            key = f"{self.prefix}/rpc/{verb}"
+            if long_call:
+                # A motion: wait on an Event, which leaves the GIL to the threads doing the work
+                # (in-process sim nodes step physics meanwhile). Ends on the reply, zenoh's
+                # timeout, or a cancel by the presence watcher.
+                replies: list[zenoh.Reply] = []
+                done = threading.Event()
+                self.session.get(
+                    key,
+                    zenoh.handlers.Callback(replies.append, drop=done.set),
+                    payload=payload,
+                    timeout=timeout_s,
+                    cancellation_token=token,
+                )
+                done.wait(timeout_s + 1.0)
+            else:
+                # A quick call: block in zenoh's own channel, the cheapest round trip.
+                replies = list(
+                    self.session.get(key, payload=payload, timeout=timeout_s, cancellation_token=token)
+                )
         finally:
             with self._in_flight_lock:
                 self._in_flight.discard(token)
@@ -111,7 +125,9 @@ class DeviceClient:
 
     def call(self, verb: str, args: dict[str, Any] | None = None, motion: bool = False) -> Any:
         """Call ``verb`` with JSON ``args``; returns the result or raises the typed error."""
-        body, _ = self._request(verb, args, self.motion_timeout_s if motion else self.call_timeout_s)
+        body, _ = self._request(
+            verb, args, self.motion_timeout_s if motion else self.call_timeout_s, long_call=motion
+        )
         msg = json.loads(body)
         if not msg.get("ok"):
             err = msg.get("error") or {}
