@@ -1,0 +1,96 @@
+"""The ch. 8.2.2 detection pipeline on synthetic images with known answers."""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from vision.colour_blobs import HsvRange
+from vision.food_detection import ContainerView, detect_food
+
+K = np.array([[500.0, 0, 320.0], [0, 500.0, 256.0], [0, 0, 1]])
+H = 0.3  # camera 30 cm above the floor: 0.6 mm per pixel, the whole pan in view
+FLOOR = HsvRange((0, 0, 200), (179, 40, 255))  # a white pan
+VIEW = ContainerView(camera_height_m=H, half_size_m=(0.15, 0.12))
+
+
+def _px(x_m: float, y_m: float) -> tuple[int, int]:
+    return (round(320 + x_m * 500 / H), round(256 + y_m * 500 / H))
+
+
+def _scene(items: list[tuple[str, tuple[float, float], float]]) -> np.ndarray:
+    img = np.full((512, 640, 3), 235, np.uint8)
+    rng = np.random.default_rng(0)
+    img = np.clip(img + rng.normal(0, 3, img.shape), 0, 255).astype(np.uint8)  # sensor noise
+    for shape, (x, y), angle in items:
+        c = _px(x, y)
+        if shape == "ball":  # 3 cm meatball
+            cv2.circle(img, c, round(0.015 * 500 / H), (35, 60, 110), -1, cv2.LINE_AA)
+        else:  # 7 × 2 cm sausage at ``angle``
+            box = cv2.boxPoints((c, (0.07 * 500 / H, 0.02 * 500 / H), math.degrees(angle)))
+            cv2.fillPoly(img, [box.astype(np.int32)], (70, 90, 190), cv2.LINE_AA)
+    return img
+
+
+def test_counts_centres_sizes_and_orientation() -> None:
+    truth = [("ball", (-0.05, 0.03), 0.0), ("ball", (0.04, -0.05), 0.0), ("sausage", (0.06, 0.05), 0.5)]
+    found = detect_food(_scene(truth), K, VIEW, FLOOR)
+    assert len(found) == 3
+    sausage = found[0]  # the largest
+    assert sausage.centre_m == pytest.approx((0.06, 0.05), abs=0.002)
+    assert sausage.length_m == pytest.approx(0.07, abs=0.004) and sausage.width_m == pytest.approx(
+        0.02, abs=0.003
+    )
+    assert sausage.angle_rad == pytest.approx(0.5, abs=0.03)
+    balls = sorted(found[1:], key=lambda d: d.centre_m[0])
+    for d, (_, xy, _) in zip(balls, truth[:2], strict=True):
+        assert d.centre_m == pytest.approx(xy, abs=0.002)
+        assert d.length_m == pytest.approx(0.03, abs=0.003)
+
+
+def test_distance_to_the_nearest_wall() -> None:
+    # A ball 1 cm from the +x wall: centre at 0.15 - 0.01 - 0.015.
+    (d,) = detect_food(_scene([("ball", (0.125, 0.0), 0.0)]), K, VIEW, FLOOR)
+    assert d.wall_distance_m == pytest.approx(0.01, abs=0.002)
+
+
+def test_empty_container_and_noise_give_nothing() -> None:
+    img = _scene([])
+    cv2.circle(img, (100, 100), 3, (35, 60, 110), -1)  # a crumb: below the area threshold
+    assert detect_food(img, K, VIEW, FLOOR) == []
+
+
+def test_on_a_rendered_sim_frame(sim, cell) -> None:
+    """Items in the simulated pan, seen by the palm camera: counted exactly, centres within 5 mm."""
+    from behaviors.top_down import T_world_tcp_down
+
+    src = cell.container("bin_table")
+    fx_, fy_, fz = src.pose.xyz_m
+    placed = [
+        ("meatball", (fx_ - 0.06, fy_ + 0.03)),
+        ("cookie", (fx_ + 0.05, fy_ - 0.04)),
+        ("carrot", (fx_ + 0.02, fy_ + 0.05)),
+    ]
+    items = [sim.world.spawn(n, xy, fz, 0.4) for n, xy in placed]
+    sim.world.advance(0.5)
+    scan_h = 0.17
+    sim.arm.move_to_pose(T_world_tcp_down((fx_, fy_, fz + scan_h), 0.0))
+    sim.gripper.open(0.14)
+    frame = sim.camera.read()
+    cam_h = scan_h + cell.gripper.finger_drop_m - 0.001
+    view = ContainerView(
+        camera_height_m=cam_h, half_size_m=(src.inner_size_m[0] / 2, src.inner_size_m[1] / 2)
+    )
+    found = detect_food(
+        frame.image_bgr, frame.intrinsics.matrix(), view, HsvRange((0, 0, 150), (179, 60, 255))
+    )
+    assert len(found) == 3
+    # Tool frame = world x, -world y: the image's y axis points along -world y.
+    seen = sorted((fx_ + d.centre_m[0], fy_ - d.centre_m[1]) for d in found)
+    true = sorted(tuple(sim.world.item_position(i)[:2]) for i in items)
+    for (sx, sy), (tx, ty) in zip(seen, true, strict=True):
+        # Measured on the floor plane; an item's top is nearer the camera, so allow a few mm.
+        assert math.hypot(sx - tx, sy - ty) < 0.006
