@@ -85,9 +85,9 @@ def detect_food(
     hx, hy = view.half_size_m
     ox, oy = view.camera_offset_m
     H_img, W_img = image_bgr.shape[:2]
-    u_off = min(max(int(math.ceil(cx + (-hx - ox) * fx / h)), 0), W_img)
+    u_off = min(max(math.ceil(cx + (-hx - ox) * fx / h), 0), W_img)
     u_end = min(max(int(cx + (hx - ox) * fx / h), u_off), W_img)
-    v_off = min(max(int(math.ceil(cy + (-hy - oy) * fy / h)), 0), H_img)
+    v_off = min(max(math.ceil(cy + (-hy - oy) * fy / h), 0), H_img)
     v_end = min(max(int(cy + (hy - oy) * fy / h), v_off), H_img)
     if u_end - u_off < 3 or v_end - v_off < 3:
         return []
