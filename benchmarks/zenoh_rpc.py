@@ -27,9 +27,31 @@ sys.path.insert(0, str(ROOT))
 
 from devices.interfaces import CameraIntrinsics, Frame  # noqa: E402
 from devices.zenoh_client import ArmClient, decode_frame  # noqa: E402
+from devices.zenoh_config import ZenohSettings, make_zenoh_config  # noqa: E402
 from devices.zenoh_node import DeviceNode, encode_frame  # noqa: E402
-from tests.slow_arm_node import SlowArm  # noqa: E402
-from tests.zenoh_helpers import connecting_session, free_port, listening_session  # noqa: E402
+
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that was free a moment ago."""
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def listening_session(port: int) -> zenoh.Session:
+    return zenoh.open(make_zenoh_config(ZenohSettings(listen=[f"tcp/127.0.0.1:{port}"])))
+
+
+def connecting_session(port: int) -> zenoh.Session:
+    return zenoh.open(
+        make_zenoh_config(ZenohSettings(listen=["tcp/127.0.0.1:0"], connect=[f"tcp/127.0.0.1:{port}"]))
+    )
+
+
+class IdleArm:
+    """A backend that is never called: ``ping`` is answered by the node itself."""
 
 
 def main() -> None:
@@ -38,7 +60,7 @@ def main() -> None:
     args = ap.parse_args()
     port = free_port()
     node_s, client_s = listening_session(port), connecting_session(port)
-    node = DeviceNode(node_s, "bench", "arm", "arm", SlowArm(), state_period_s=None)
+    node = DeviceNode(node_s, "bench", "arm", "arm", IdleArm(), state_period_s=None)
     raw_q = node_s.declare_queryable("bench/raw", lambda q: (q.reply(q.key_expr, b'{"ok":true}'), q.drop()))
     arm = ArmClient(client_s, "bench", "arm")
     arm.wait_alive(5.0)
