@@ -30,6 +30,8 @@ from devices.errors import DeviceError, DeviceLost, DeviceTimeout, error_from_re
 from devices.interfaces import CameraIntrinsics, Frame, GripperState, JointState, MoveResult, Wrench
 from devices.zenoh_node import device_prefix
 
+NO_ARGS = b'{"args":{}}'
+
 
 class DeviceClient:
     """The RPC and presence plumbing shared by every device client."""
@@ -85,7 +87,7 @@ class DeviceClient:
         with self._in_flight_lock:
             self._in_flight.add(token)
         try:
-            payload = json.dumps({"args": to_jsonable(args or {})}).encode()
+            payload = json.dumps({"args": to_jsonable(args)}).encode() if args else NO_ARGS
             key = f"{self.prefix}/rpc/{verb}"
             if long_call:
                 # A motion: wait on an Event, which leaves the GIL to the threads doing the work

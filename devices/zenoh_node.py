@@ -30,7 +30,7 @@ from pydantic import ValidationError
 from devices.codec import to_jsonable
 from devices.errors import DeviceError
 from devices.interfaces import Frame
-from devices.rpc_schema import STATE_VERB, VERBS, DeviceKind
+from devices.rpc_schema import STATE_VERB, VERBS, DeviceKind, NoArgs
 
 log = logging.getLogger(__name__)
 ARRAY_ARGS = {"q_rad", "T_world_tcp"}
@@ -132,7 +132,9 @@ class DeviceNode:
             self._refuse(query, "BadRequest", 'request must be an object {"args": {...}}')
             return
         try:
-            args = verb.args.model_validate(body.get("args", {})).model_dump()
+            given = body.get("args", {})
+            # A verb without arguments called without arguments needs no model round trip.
+            args = {} if (verb.args is NoArgs and not given) else verb.args.model_validate(given).model_dump()
         except ValidationError as e:
             first = e.errors()[0]
             where = ".".join(str(p) for p in first["loc"]) or "args"
