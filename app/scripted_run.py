@@ -130,6 +130,8 @@ def run_scripted_task(
                 target_floor_z_m=dst.pose.xyz_m[2],
                 T_tcp_camera=T_tcp_camera,
                 max_opening_m=2 * cell.gripper.tip_half_opening_m(cell.gripper.max_open_rad),
+                source_half_size_m=(max(sx, sy) / 2, min(sx, sy) / 2),
+                source_floor_rgb=(src.rgba[0], src.rgba[1], src.rgba[2]),
                 source_long_axis_yaw_rad=src.pose.rpy_rad[2] + (0.0 if sx >= sy else math.pi / 2),
             )
 

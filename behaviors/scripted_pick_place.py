@@ -19,14 +19,17 @@ import numpy as np
 from behaviors.top_down import T_world_tcp_down, nearest_equivalent_yaw, tool_yaw
 from devices.interfaces import Arm, Camera, Gripper
 from planners.cell_spec import ItemSpec
-from vision.colour_blobs import HsvRange, detect_blobs, pixel_to_plane
+from vision.food_detection import ContainerView, FoodDetection, detect_food
+from vision.hsv import HsvRange
+from vision.projection import pixel_to_plane
 
 EventSink = Callable[[str, dict[str, Any]], None]
 
 
 @dataclass(frozen=True)
 class PickPlaceGeometry:
-    """Where to pick and place, in the world frame (m): container floor centres and heights."""
+    """Where to pick and place, in the world frame (m): container floor centres and heights;
+    the source's inner half sizes along its long and short sides, and its floor colour (0..1)."""
 
     source_xy_m: tuple[float, float]
     source_floor_z_m: float
@@ -34,6 +37,8 @@ class PickPlaceGeometry:
     target_floor_z_m: float
     T_tcp_camera: np.ndarray
     max_opening_m: float
+    source_half_size_m: tuple[float, float]
+    source_floor_rgb: tuple[float, float, float]
     source_long_axis_yaw_rad: float = 0.0
 
 
@@ -67,23 +72,41 @@ class ItemNotFound(RuntimeError):
     """The camera saw no item of the requested colour."""
 
 
+def _best_match(found: list[FoodDetection], item: ItemSpec) -> FoodDetection:
+    """The detection whose size is nearest the item's footprint."""
+    long_m, short_m = item.footprint_m
+    return min(found, key=lambda d: abs(d.length_m - long_m) + abs(d.width_m - short_m))
+
+
 def locate_item(
-    camera: Camera, T_world_tcp: np.ndarray, T_tcp_camera: np.ndarray, item: ItemSpec, floor_z_m: float
+    camera: Camera,
+    T_world_tcp: np.ndarray,
+    geometry: PickPlaceGeometry,
+    item: ItemSpec,
 ) -> tuple[np.ndarray, float | None]:
-    """Find the largest blob of the item's colour; return its centre on the floor (world, m) and
-    the world yaw of its long axis (None when the blob is round)."""
+    """Scan the source container with the ch. 8.2.2 pipeline and pick the detection that best
+    fits the item; return its centre on the floor (world, m) and the world yaw of its long
+    axis (None when it is round). The tool must look straight down with its x axis along the
+    container's long side."""
+    g = geometry
     frame = camera.read()
-    blobs = detect_blobs(frame.image_bgr, HsvRange.around_rgb(item.colour_rgb))
-    if not blobs:
-        raise ItemNotFound("no item of the requested colour in the camera image")
-    b = blobs[0]
-    T_wc = T_world_tcp @ T_tcp_camera
+    T_wc = T_world_tcp @ g.T_tcp_camera
+    centre_w = np.array([*g.source_xy_m, g.source_floor_z_m])
+    offset = (T_wc[:3, :3].T @ (T_wc[:3, 3] - centre_w))[:2]
+    view = ContainerView(
+        camera_height_m=float(T_wc[2, 3] - g.source_floor_z_m),
+        half_size_m=g.source_half_size_m,
+        camera_offset_m=(float(offset[0]), float(offset[1])),
+    )
     K = frame.intrinsics.matrix()
-    centre = pixel_to_plane(b.centre_px, K, T_wc, floor_z_m + item.height_m / 2)
+    found = detect_food(frame.image_bgr, K, view, HsvRange.for_surface(g.source_floor_rgb))
+    if not found:
+        raise ItemNotFound("no item in the camera image of the source container")
+    d = _best_match(found, item)
+    centre = pixel_to_plane(d.centre_px, K, T_wc, g.source_floor_z_m + item.height_m / 2)
     long_axis_yaw = None
-    if b.width_px > 0 and b.length_px / b.width_px > PickPlaceSettings().elongation_ratio:
-        d_img = np.array([math.cos(b.angle_rad), math.sin(b.angle_rad), 0.0])
-        d_world = T_wc[:3, :3] @ d_img
+    if d.width_m > 0 and d.length_m / d.width_m > PickPlaceSettings().elongation_ratio:
+        d_world = T_wc[:3, :3] @ np.array([math.cos(d.angle_rad), math.sin(d.angle_rad), 0.0])
         long_axis_yaw = math.atan2(d_world[1], d_world[0])
     return centre, long_axis_yaw
 
@@ -117,7 +140,7 @@ def scripted_pick_place(
     arm.move_to_pose(above)
     gripper.open(g.max_opening_m)
     try:
-        centre, long_yaw = locate_item(camera, arm.tcp_pose(), g.T_tcp_camera, item, g.source_floor_z_m)
+        centre, long_yaw = locate_item(camera, arm.tcp_pose(), g, item)
     except ItemNotFound as e:
         out.failure = str(e)
         phase("scan_failed", reason=str(e))

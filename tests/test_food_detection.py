@@ -8,8 +8,8 @@ import cv2
 import numpy as np
 import pytest
 
-from vision.colour_blobs import HsvRange
 from vision.food_detection import ContainerView, detect_food
+from vision.hsv import HsvRange
 
 K = np.array([[500.0, 0, 320.0], [0, 500.0, 256.0], [0, 0, 1]])
 H = 0.3  # camera 30 cm above the floor: 0.6 mm per pixel, the whole pan in view

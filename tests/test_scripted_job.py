@@ -44,12 +44,39 @@ def test_same_seed_same_outcome(tmp_path: Path) -> None:
 
 
 @pytest.mark.integration
-def test_missing_item_is_reported_not_faked(tmp_path: Path) -> None:
-    """With an item the camera cannot see (its colour matches nothing), the run fails honestly."""
+def test_empty_bin_is_reported_not_faked(sim, cell, items) -> None:
+    """Nothing in the source pan: the scan finds nothing, the skill says so and goes home."""
+    import numpy as np
+
+    from behaviors.scripted_pick_place import PickPlaceGeometry, scripted_pick_place
+
+    src, dst = cell.container("bin_table"), cell.container("plate")
+    T_tcp_camera = np.eye(4)
+    T_tcp_camera[2, 3] = -(cell.gripper.finger_drop_m - 0.001)
+    geometry = PickPlaceGeometry(
+        source_xy_m=src.pose.xyz_m[:2],
+        source_floor_z_m=src.pose.xyz_m[2],
+        target_xy_m=dst.pose.xyz_m[:2],
+        target_floor_z_m=dst.pose.xyz_m[2],
+        T_tcp_camera=T_tcp_camera,
+        max_opening_m=0.14,
+        source_half_size_m=(0.15, 0.12),
+        source_floor_rgb=src.rgba[:3],
+    )
+    home = np.asarray(cell.arm.home_q_rad)
+    out = scripted_pick_place(sim.arm, sim.gripper, sim.camera, home, items.get("meatball"), geometry)
+    assert not out.completed and "no item" in (out.failure or "")
+    assert "descend" not in out.phases
+    np.testing.assert_allclose(sim.arm.joint_state().q_rad, home, atol=5e-3)
+
+
+@pytest.mark.integration
+def test_a_failed_run_exits_1_with_the_reason(tmp_path: Path) -> None:
+    """An item as white as the pan floor: the run fails honestly (exit 1, success false, a reason)."""
     import yaml
 
     items = yaml.safe_load((ROOT / "config" / "items" / "food.yaml").read_text())
-    items["items"]["meatball"]["colour_rgb"] = [235, 235, 235]  # as white as the bin floor: invisible
+    items["items"]["meatball"]["colour_rgb"] = [242, 242, 242]
     items_path = tmp_path / "items.yaml"
     items_path.write_text(yaml.safe_dump(items))
     task = yaml.safe_load(TASK.read_text())
@@ -57,23 +84,11 @@ def test_missing_item_is_reported_not_faked(tmp_path: Path) -> None:
     task_path = tmp_path / "task.yaml"
     task_path.write_text(yaml.safe_dump(task))
     r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "app.cli",
-            "run",
-            str(task_path),
-            "--json",
-            "--runs-dir",
-            str(tmp_path / "runs"),
-        ],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
-    assert r.returncode == 1
+        [sys.executable, "-m", "app.cli", "run", str(task_path), "--json", "--runs-dir", str(tmp_path / "runs")],
+        capture_output=True, text=True, cwd=ROOT,
+    )  # fmt: skip
     out = json.loads(r.stdout)
-    assert out["success"] is False and "no item" in out["failure"]
+    assert r.returncode == 1 and out["success"] is False and out["failure"]
 
 
 @pytest.mark.slow

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from vision.colour_blobs import HsvRange
+from vision.hsv import HsvRange
 
 
 @dataclass(frozen=True)
