@@ -33,6 +33,19 @@ def _absolute_mesh_paths(root: ET.Element, model: ArmModel) -> None:
             mesh.set("filename", str((model.urdf_path.parent / fn).resolve()))
 
 
+def _render_with_collision_meshes(root: ET.Element) -> None:
+    """Draw each arm link with its collision mesh: the packaged visual meshes (COLLADA, up to
+    2 MB a link) made the CPU renderer spend 40 % of a palm-camera frame on the arm."""
+    for link in root.iter("link"):
+        col = link.find("collision/geometry/mesh")
+        vis = link.find("visual/geometry/mesh")
+        if col is not None and vis is not None:
+            vis.set("filename", col.get("filename", ""))
+            vis.attrib.pop("scale", None)
+            if col.get("scale"):
+                vis.set("scale", col.get("scale", ""))
+
+
 def _rpy_from_matrix(R) -> tuple[float, float, float]:
     from scipy.spatial.transform import Rotation
 
@@ -42,7 +55,7 @@ def _rpy_from_matrix(R) -> tuple[float, float, float]:
 
 def build_arm_with_gripper_urdf(model: ArmModel, gripper: DoubleScoopGripperSpec, cache_dir: Path) -> Path:
     """Write (once per distinct gripper spec) and return the combined URDF file's path."""
-    key = hashlib.sha1((model.name + gripper.model_dump_json()).encode()).hexdigest()[:12]
+    key = hashlib.sha1((model.name + gripper.model_dump_json() + "collision-visuals").encode()).hexdigest()[:12]
     out_dir = cache_dir / f"{model.name}_dsg_{key}"
     out = out_dir / "robot.urdf"
     if out.is_file():
@@ -53,6 +66,7 @@ def build_arm_with_gripper_urdf(model: ArmModel, gripper: DoubleScoopGripperSpec
     for tr in list(root.iter("transmission")):
         root.remove(tr)
     _absolute_mesh_paths(root, model)
+    _render_with_collision_meshes(root)
     parts = gripper_urdf_parts(gripper, out_dir)
     T = model.T_link_flange
     x, y, z = (float(v) for v in T[:3, 3])

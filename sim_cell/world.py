@@ -115,6 +115,8 @@ class SimWorld:
             flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
         )
         self.idx = self._index_robot()
+        for link in (-1, *self.idx.arm_joints):  # the arm's links are drawn with collision meshes
+            bc.changeVisualShape(self.robot, link, rgbaColor=[0.62, 0.66, 0.72, 1.0])
         self.items_in_world: list[SpawnedItem] = []
         self._reset_arm(np.asarray(cell.arm.home_q_rad))
 
