@@ -55,7 +55,9 @@ def _rpy_from_matrix(R) -> tuple[float, float, float]:
 
 def build_arm_with_gripper_urdf(model: ArmModel, gripper: DoubleScoopGripperSpec, cache_dir: Path) -> Path:
     """Write (once per distinct gripper spec) and return the combined URDF file's path."""
-    key = hashlib.sha1((model.name + gripper.model_dump_json() + "collision-visuals").encode()).hexdigest()[:12]
+    key = hashlib.sha1((model.name + gripper.model_dump_json() + "collision-visuals").encode()).hexdigest()[
+        :12
+    ]
     out_dir = cache_dir / f"{model.name}_dsg_{key}"
     out = out_dir / "robot.urdf"
     if out.is_file():
