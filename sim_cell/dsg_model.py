@@ -18,6 +18,7 @@ closed plate sits on the stop instead of bending it.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -155,7 +156,10 @@ def gripper_urdf_parts(spec: DoubleScoopGripperSpec, mesh_dir: Path) -> GripperU
     """
     mesh_dir.mkdir(parents=True, exist_ok=True)
     mesh_path = mesh_dir / "dsg_scoop_plate.obj"
-    wedge_plate_mesh(spec).export(mesh_path)
+    # Written to a private temp name and renamed: another process may be loading this file.
+    tmp = mesh_dir / f".dsg_scoop_plate.{os.getpid()}.obj"
+    wedge_plate_mesh(spec).export(tmp)
+    tmp.replace(mesh_path)
     pl, pr, pt = spec.pipe_length_m, spec.pipe_radius_m, spec.palm_thickness_m
     palm_size = (2 * spec.pivot_offset_m + 0.03, spec.scoop_width_m + 0.02, pt)
     base_mass = max(spec.mass_kg - 2 * (0.03 + 0.04), 0.05)

@@ -8,6 +8,7 @@ for arm and gripper keeps the gripper rigidly on the flange, with no constraint 
 from __future__ import annotations
 
 import hashlib
+import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -80,7 +81,7 @@ def build_arm_with_gripper_urdf(model: ArmModel, gripper: DoubleScoopGripperSpec
     extra = ET.fromstring(f"<extra>{joint}{parts.xml}</extra>")
     for el in extra:
         root.append(el)
-    tmp = out.with_suffix(".tmp")
+    tmp = out.with_suffix(f".{os.getpid()}.tmp")
     tree.write(tmp, encoding="unicode")
     tmp.replace(out)
     return out
