@@ -121,14 +121,12 @@ def run_scripted_task(
             sim_t0 = sim.world.time_s
             t_wall = time.perf_counter()
             sx, sy = src.inner_size_m or (1.0, 0.0)
-            T_tcp_camera = np.eye(4)
-            T_tcp_camera[2, 3] = -(cell.gripper.finger_drop_m - 0.001)
             geometry = PickPlaceGeometry(
                 source_xy_m=(src.pose.xyz_m[0], src.pose.xyz_m[1]),
                 source_floor_z_m=src.pose.xyz_m[2],
                 target_xy_m=(dst.pose.xyz_m[0], dst.pose.xyz_m[1]),
                 target_floor_z_m=dst.pose.xyz_m[2],
-                T_tcp_camera=T_tcp_camera,
+                T_tcp_camera=cell.gripper.T_tcp_camera(),
                 max_opening_m=2 * cell.gripper.tip_half_opening_m(cell.gripper.max_open_rad),
                 source_half_size_m=(max(sx, sy) / 2, min(sx, sy) / 2),
                 source_floor_rgb=(src.rgba[0], src.rgba[1], src.rgba[2]),

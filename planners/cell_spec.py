@@ -115,6 +115,17 @@ class DoubleScoopGripperSpec(StrictModel):
         T[2, 3] = self.tcp_offset_m
         return T
 
+    @property
+    def camera_offset_m(self) -> float:
+        """Distance along the flange z axis from the flange to the palm camera's optical centre."""
+        return self.pipe_length_m + self.palm_thickness_m + 0.001
+
+    def T_tcp_camera(self) -> np.ndarray:
+        """The palm camera (OpenCV axes, aligned with the tool frame) in the TCP frame."""
+        T = np.eye(4)
+        T[2, 3] = self.camera_offset_m - self.tcp_offset_m
+        return T
+
     def tip_half_opening_m(self, open_rad: float) -> float:
         """Distance of each scoop tip from the gripper axis with the fingers opened by ``open_rad``."""
         w = self.pivot_offset_m

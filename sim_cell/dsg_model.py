@@ -182,7 +182,7 @@ def gripper_urdf_parts(spec: DoubleScoopGripperSpec, mesh_dir: Path) -> GripperU
   </link>
   <joint name="dsg_camera_joint" type="fixed">
     <parent link="dsg_base"/><child link="{CAMERA_LINK}"/>
-    <origin xyz="0 0 {pivot_z + 0.001:.5f}"/>
+    <origin xyz="0 0 {spec.camera_offset_m:.5f}"/>
   </joint>
   <link name="{CAMERA_LINK}">{_TINY_INERTIAL}</link>
   <joint name="dsg_tcp_joint" type="fixed">

@@ -54,3 +54,10 @@ def test_arm_with_gripper_loads_in_pybullet(arm: str, cell: CellSpec, tmp_path: 
         assert total == pytest.approx(cell.gripper.mass_kg, rel=0.05)
     finally:
         bc.disconnect()
+
+
+def test_camera_pose_matches_the_generated_model(sim) -> None:
+    """The spec's T_tcp_camera is where the simulated palm camera really is."""
+    T_world_cam = sim.camera.T_world_camera()
+    expected = sim.arm.tcp_pose() @ sim.world.cell.gripper.T_tcp_camera()
+    np.testing.assert_allclose(T_world_cam, expected, atol=1e-6)

@@ -80,7 +80,7 @@ def test_on_a_rendered_sim_frame(sim, cell) -> None:
     sim.arm.move_to_pose(T_world_tcp_down((fx_, fy_, fz + scan_h), 0.0))
     sim.gripper.open(0.14)
     frame = sim.camera.read()
-    cam_h = scan_h + cell.gripper.finger_drop_m - 0.001
+    cam_h = scan_h - cell.gripper.T_tcp_camera()[2, 3]
     view = ContainerView(
         camera_height_m=cam_h, half_size_m=(src.inner_size_m[0] / 2, src.inner_size_m[1] / 2)
     )

@@ -51,14 +51,12 @@ def test_empty_bin_is_reported_not_faked(sim, cell, items) -> None:
     from behaviors.scripted_pick_place import PickPlaceGeometry, scripted_pick_place
 
     src, dst = cell.container("bin_table"), cell.container("plate")
-    T_tcp_camera = np.eye(4)
-    T_tcp_camera[2, 3] = -(cell.gripper.finger_drop_m - 0.001)
     geometry = PickPlaceGeometry(
         source_xy_m=src.pose.xyz_m[:2],
         source_floor_z_m=src.pose.xyz_m[2],
         target_xy_m=dst.pose.xyz_m[:2],
         target_floor_z_m=dst.pose.xyz_m[2],
-        T_tcp_camera=T_tcp_camera,
+        T_tcp_camera=cell.gripper.T_tcp_camera(),
         max_opening_m=0.14,
         source_half_size_m=(0.15, 0.12),
         source_floor_rgb=src.rgba[:3],
