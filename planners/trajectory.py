@@ -8,11 +8,12 @@ velocity and acceleration; a backend streams them to the arm at its control peri
 from __future__ import annotations
 
 import bisect
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Trajectory
+from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, Slerp
 
 from planners.cell_spec import SafetyLimits
@@ -134,34 +135,55 @@ def plan_joint_move(
 
 @dataclass
 class SampledTrajectory:
-    """A joint path sampled at fixed times (from a Cartesian move), linearly interpolated."""
+    """A joint path through IK samples at known times (from a Cartesian move), interpolated by
+    a clamped cubic spline: continuous position, velocity and acceleration, at rest at both
+    ends. Evaluated with the spline's own polynomial coefficients (a bisect and a Horner step:
+    this runs every control period)."""
 
     times_s: np.ndarray
     q_rad: np.ndarray
-    qd_rad_s: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
         self._times = [float(t) for t in self.times_s]
-        self.qd_rad_s = (
-            np.gradient(self.q_rad, self.times_s, axis=0)
-            if len(self.times_s) > 1
-            else np.zeros_like(self.q_rad)
-        )
+        if len(self._times) > 1:
+            spline = CubicSpline(self.times_s, self.q_rad, axis=0, bc_type="clamped")
+            self._c = spline.c  # (4, segments, dof), highest power first
+        else:
+            self._c = None
 
     @property
     def duration_s(self) -> float:
         return float(self.times_s[-1])
 
     def sample(self, t_s: float) -> JointSample:
-        n = len(self._times)
-        if n == 1:
-            return JointSample(self.q_rad[0], np.zeros(self.q_rad.shape[1]), np.zeros(self.q_rad.shape[1]))
+        if self._c is None:
+            z = np.zeros(self.q_rad.shape[1])
+            return JointSample(self.q_rad[0], z, z)
         t = min(max(t_s, 0.0), self._times[-1])
-        i = min(max(bisect.bisect_right(self._times, t) - 1, 0), n - 2)
-        a = (t - self._times[i]) / (self._times[i + 1] - self._times[i])
-        q = self.q_rad[i] + a * (self.q_rad[i + 1] - self.q_rad[i])
-        qd = self.qd_rad_s[i] + a * (self.qd_rad_s[i + 1] - self.qd_rad_s[i])
-        return JointSample(q, qd, np.zeros_like(q))
+        i = min(max(bisect.bisect_right(self._times, t) - 1, 0), len(self._times) - 2)
+        dt = t - self._times[i]
+        c3, c2, c1, c0 = self._c[0, i], self._c[1, i], self._c[2, i], self._c[3, i]
+        q = ((c3 * dt + c2) * dt + c1) * dt + c0
+        qd = (3.0 * c3 * dt + 2.0 * c2) * dt + c1
+        qdd = 6.0 * c3 * dt + 2.0 * c2
+        return JointSample(q, qd, qdd)
+
+    def max_derivatives(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per-joint maxima of |velocity|, |acceleration| and |jerk| over the whole spline."""
+        if self._c is None:
+            z = np.zeros(self.q_rad.shape[1])
+            return z, z, z
+        c3, c2, c1 = self._c[0], self._c[1], self._c[2]
+        h = np.diff(self.times_s)[:, None]
+        jerk = np.abs(6.0 * c3).max(axis=0)
+        acc = np.maximum(np.abs(2.0 * c2), np.abs(6.0 * c3 * h + 2.0 * c2)).max(axis=0)
+        # |velocity| peaks at a segment end or where the acceleration crosses zero inside it.
+        v_ends = np.maximum(np.abs(c1), np.abs((3.0 * c3 * h + 2.0 * c2) * h + c1))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_star = np.where(c3 != 0.0, -c2 / (3.0 * c3), -1.0)
+        inside = (t_star > 0.0) & (t_star < h)
+        v_star = np.where(inside, np.abs((3.0 * c3 * t_star + 2.0 * c2) * t_star + c1), 0.0)
+        return np.maximum(v_ends, v_star).max(axis=0), acc, jerk
 
 
 def _path_profile(length: float, v_max: float, a_max: float, j_max: float) -> Trajectory:
@@ -183,7 +205,7 @@ def plan_linear_move(
     T_world_tcp_goal: np.ndarray,
     limits: MotionLimits,
     speed_m_s: float | None = None,
-    period_s: float = 0.01,
+    period_s: float = 0.04,
     tcp_acc_m_s2: float = 1.5,
     max_angular_speed_rad_s: float = 1.5,
 ) -> SampledTrajectory:
@@ -204,7 +226,8 @@ def plan_linear_move(
     length = max(float(np.linalg.norm(dp)), angle * speed / max_angular_speed_rad_s, 1e-6)
     slerp = Slerp([0.0, 1.0], rots)
     for scale in (1.0, 0.5, 0.25):
-        prof = _path_profile(length, speed * scale, tcp_acc_m_s2, 20.0 * tcp_acc_m_s2)
+        # Slower retries scale the whole profile (speed, acceleration, jerk), not just the speed.
+        prof = _path_profile(length, speed * scale, tcp_acc_m_s2 * scale, 8.0 * tcp_acc_m_s2 * scale)
         n = max(int(np.ceil(prof.duration / period_s)), 1)
         times = np.linspace(0.0, prof.duration, n + 1)
         s_all = np.clip([prof.at_time(float(t))[0][0] / length for t in times[1:]], 0.0, 1.0)
@@ -219,9 +242,15 @@ def plan_linear_move(
         step = np.abs(np.diff(q, axis=0))
         if np.any(step > 0.2):
             raise LimitViolation("the straight line passes a singularity or needs a joint flip")
-        qd = np.abs(np.gradient(q, times, axis=0)) if len(times) > 1 else np.zeros_like(q)
-        if np.all(qd <= limits.max_velocity * 1.001):
-            return SampledTrajectory(times, q)
+        traj = SampledTrajectory(times, q)
+        v, a, j = traj.max_derivatives()
+        if (
+            np.all(v <= limits.max_velocity * 1.001)
+            and np.all(a <= limits.max_acceleration * 1.001)
+            and np.all(j <= limits.max_jerk * 1.001)
+        ):
+            return traj
     raise LimitViolation(
-        "the straight line needs joint speeds beyond the limits even at a quarter of the TCP speed"
+        "the straight line needs joint speeds, accelerations or jerks beyond the limits"
+        " even at a quarter of the TCP speed"
     )

@@ -205,9 +205,7 @@ class SimArm:
         """The checked joint trajectory of a straight-line move (MotionRejected if impossible)."""
         self._check_target(T_world_tcp)
         try:
-            traj = plan_linear_move(
-                self.kin, self.joint_state().q_rad, T_world_tcp, self.limits, speed_m_s, period_s=0.02
-            )
+            traj = plan_linear_move(self.kin, self.joint_state().q_rad, T_world_tcp, self.limits, speed_m_s)
             self.collision.check_path(traj)
         except (UnreachableError, LimitViolation, CollisionError) as e:
             raise MotionRejected(str(e)) from e

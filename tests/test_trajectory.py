@@ -60,7 +60,7 @@ def test_linear_move_stays_on_the_line_within_tcp_speed(cell: CellSpec, limits: 
     T0 = kin.fk(q0)
     T1 = T0.copy()
     T1[:3, 3] += [-0.10, 0.20, -0.15]
-    traj = plan_linear_move(kin, q0, T1, limits, speed_m_s=0.4, period_s=0.01)
+    traj = plan_linear_move(kin, q0, T1, limits, speed_m_s=0.4)
     p0, p1 = T0[:3, 3], T1[:3, 3]
     u = (p1 - p0) / np.linalg.norm(p1 - p0)
     ts = np.linspace(0.0, traj.duration_s, 200)
@@ -70,5 +70,14 @@ def test_linear_move_stays_on_the_line_within_tcp_speed(cell: CellSpec, limits: 
     speed = np.linalg.norm(np.diff(ps, axis=0), axis=1) / np.diff(ts)
     assert speed.max() <= 0.4 * 1.05
     assert np.linalg.norm(ps[-1] - p1) < 1e-3
-    qd = np.abs(np.gradient(np.array([traj.sample(float(t)).q_rad for t in ts]), ts, axis=0))
-    assert np.all(qd <= limits.max_velocity * 1.01)
+    # Every joint limit holds along the streamed path, not only the velocity.
+    dt = 1e-3
+    fine = np.arange(0.0, traj.duration_s, dt)
+    samples = [traj.sample(float(t)) for t in fine]
+    qd = np.array([x.qd_rad_s for x in samples])
+    qdd = np.array([x.qdd_rad_s2 for x in samples])
+    jerk = np.diff(qdd, axis=0) / dt
+    assert np.all(np.abs(qd) <= limits.max_velocity * 1.01)
+    assert np.all(np.abs(qdd) <= limits.max_acceleration * 1.01)
+    assert np.all(np.abs(jerk) <= limits.max_jerk * 1.01)
+    np.testing.assert_allclose(samples[0].qd_rad_s, 0.0, atol=1e-9)  # starts at rest
