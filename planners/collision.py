@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from planners.cell_geometry import container_boxes
-from planners.cell_spec import CellSpec
+from planners.cell_spec import CellSpec, DoubleScoopGripperSpec
 from planners.kinematics import ArmKinematics, se3_from_matrix
 from planners.trajectory import JointTrajectory
 
@@ -66,11 +66,9 @@ class CollisionChecker:
         )
         finger_len = g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M
         T[2, 3] = g.pipe_length_m + g.palm_thickness_m + finger_len / 2
-        attach(
-            "dsg_fingers",
-            coal.Box(2 * (g.scoop_depth_m + 0.003), g.scoop_width_m + 0.02, finger_len),
-            T.copy(),
-        )
+        self._fingers_id = self.geom.ngeoms  # the id the next geometry object gets
+        attach("dsg_fingers", self._finger_envelope(g, 0.0), T.copy())
+        self._gripper = g
 
         T_base_world = np.linalg.inv(kin.T_world_base)
         self._obstacle_names: dict[int, str] = {}
@@ -137,6 +135,26 @@ class CollisionChecker:
             [m.rotation @ c + m.translation for m, c in zip(self.gdata.oMg, self._centre_local, strict=True)]
         )
 
+    @staticmethod
+    def _finger_envelope(g: DoubleScoopGripperSpec, open_rad: float) -> coal.Box:
+        """A box around both fingers opened by ``open_rad``: the yokes and the scoops' outer
+        edges and walls swing out with the angle (the tips stay at the floor line, below the box)."""
+        outer = g.scoop_depth_m + 0.001 - g.pivot_offset_m
+        reach = (
+            g.pivot_offset_m
+            + outer * np.cos(open_rad)
+            + (g.finger_drop_m + g.wall_height_m) * np.sin(open_rad)
+        )
+        half_x = max(reach, g.scoop_depth_m + 0.003)
+        return coal.Box(2 * half_x, g.scoop_width_m + 0.02, g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M)
+
+    def set_finger_angle(self, open_rad: float) -> None:
+        """Size the fingers' envelope for the gripper's current opening (rad)."""
+        box = self._finger_envelope(self._gripper, max(open_rad, 0.0))
+        box.computeLocalAABB()
+        self.geom.geometryObjects[self._fingers_id].geometry = box
+        self._radius[self._fingers_id] = box.aabb_radius
+
     def contacts(self, q_rad: np.ndarray, allow: frozenset[str] = frozenset()) -> list[Contact]:
         """Every robot–obstacle pair in collision at ``q_rad``, except obstacles named in ``allow``."""
         pin.updateGeometryPlacements(
@@ -171,8 +189,11 @@ class CollisionChecker:
         self, traj: JointTrajectory, allow: frozenset[str] = frozenset(), max_step_rad: float = 0.05
     ) -> None:
         """Raise CollisionError if the path hits an obstacle; sampled so no joint moves more
-        than ``max_step_rad`` between checks."""
+        than ``max_step_rad`` between checks. Obstacles the gripper's envelope already touches
+        at the start (scoops resting in a plate, fingers opened inside a bin) are allowed for
+        this path, so the arm can always move away from where it is."""
         q_prev = traj.sample(0.0).q_rad
+        allow = allow | {c.obstacle for c in self.contacts(q_prev, allow) if c.robot_part.startswith("dsg_")}
         q_end = traj.sample(traj.duration_s).q_rad
         span = float(np.max(np.abs(q_end - q_prev))) if q_prev.size else 0.0
         n = max(int(np.ceil(span / max_step_rad)) * 2, 2)

@@ -181,9 +181,16 @@ class SimArm:
         """T_world_tcp of the measured configuration."""
         return self.kin.fk(self.joint_state().q_rad)
 
+    def _sync_finger_envelope(self) -> None:
+        """Size the collision checker's finger envelope for the fingers' present opening."""
+        with self.world.lock:
+            states = self._get_states(self.world.robot, list(self.world.idx.finger_joints))
+        self.collision.set_finger_angle(max(s[0] for s in states))
+
     def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         """Jerk-limited time-optimal move to ``q_rad``; refused if beyond limits or colliding."""
         q_goal = np.asarray(q_rad, dtype=float)
+        self._sync_finger_envelope()
         try:
             limits = MotionLimits.from_safety(self.safety, speed_scale)
             traj = plan_joint_move(self.joint_state().q_rad, q_goal, limits)
@@ -204,6 +211,7 @@ class SimArm:
     def plan_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> JointTrajectory:
         """The checked joint trajectory of a straight-line move (MotionRejected if impossible)."""
         self._check_target(T_world_tcp)
+        self._sync_finger_envelope()
         try:
             traj = plan_linear_move(self.kin, self.joint_state().q_rad, T_world_tcp, self.limits, speed_m_s)
             self.collision.check_path(traj)

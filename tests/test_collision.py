@@ -52,3 +52,23 @@ def test_sim_arm_refuses_target_outside_workspace(sim: SimCell) -> None:
     T[2, 3] = -0.2  # below the table top
     with pytest.raises(MotionRejected, match="workspace"):
         sim.arm.move_linear(T)
+
+
+def test_finger_envelope_follows_the_opening(sim: SimCell) -> None:
+    """Closed fingers fit 7 cm from a pan wall; wide open, their outer parts would hit it."""
+    from behaviors.top_down import T_world_tcp_down
+
+    cell = sim.world.cell
+    src = cell.container("bin_table")
+    x, y, z = src.pose.xyz_m
+    near_wall = T_world_tcp_down((x + src.inner_size_m[0] / 2 - 0.07, y, z + 0.001), 0.0)
+    q = sim.kinematics.ik(near_wall, np.asarray(cell.arm.home_q_rad)).q_rad
+    cc = sim.arm.collision
+    assert cc.contacts(q) == []
+    cc.set_finger_angle(0.9)
+    assert [(c.robot_part, c.obstacle) for c in cc.contacts(q)] == [("dsg_fingers", "bin_table")]
+    cc.set_finger_angle(0.0)
+    # The sim arm sizes the envelope from the fingers' real opening before planning.
+    sim.gripper.open(0.14)
+    with pytest.raises(MotionRejected, match="bin_table"):
+        sim.arm.move_to_pose(near_wall)
