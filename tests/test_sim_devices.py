@@ -128,3 +128,40 @@ def test_camera_frame_has_intrinsics_and_sees_food(sim: SimCell, cell) -> None:
     # It lies under the camera: near the image centre.
     assert abs(xs.mean() - f.intrinsics.cx_px) < 0.15 * cell.camera.width_px
     assert abs(ys.mean() - f.intrinsics.cy_px) < 0.15 * cell.camera.height_px
+
+
+def test_closed_scoops_carry_the_rated_payload(cell, items, tmp_path) -> None:
+    """A 600 g weight (the DSG's payload is 650 g) rests on the closed scoops through a move."""
+    from planners.cell_spec import ItemCatalogue, ItemSpec
+    from sim_cell.cell import build_sim_cell
+
+    weight = ItemSpec(
+        shape="box",
+        size_m=(0.07, 0.07, 0.02),
+        mass_kg=0.6,
+        lateral_friction=0.5,
+        compliance={
+            "contact_stiffness_n_m": 50000.0,
+            "contact_damping_n_s_m": 100.0,
+            "damage_force_n": 100.0,
+        },
+        colour_rgb=(90, 90, 90),
+    )
+    catalogue = ItemCatalogue(items={**items.items, "weight": weight})
+    sim = build_sim_cell(cell, catalogue, cache_dir=tmp_path / "models")
+    try:
+        sim.arm.move_to_pose(T_world_tcp_down((0.45, 0.0, 0.25), 0.0))
+        sim.gripper.close()
+        p = sim.arm.tcp_pose()[:3, 3]
+        body = sim.world.spawn("weight", (float(p[0]), float(p[1])), float(p[2]) + 0.003 + 0.005, 0.0)
+        sim.world.advance(0.6)
+        before = sim.gripper.state()
+        T = sim.arm.tcp_pose()
+        T[:3, 3] += [0.0, -0.2, 0.05]
+        sim.arm.move_linear(T, speed_m_s=0.25)
+        rel = _item_in_tcp(sim, body.body)
+        assert np.linalg.norm(rel[:2]) < 0.03 and -0.03 < rel[2] < 0.0, f"the weight left the scoops: {rel}"
+        after = sim.gripper.state()
+        assert after.opening_m < 0.01 and before.opening_m < 0.01  # the scoops did not part
+    finally:
+        sim.close()
