@@ -18,7 +18,7 @@ from app.run_log import RunLog
 from app.sim_service import connect_cell, serve_sim_cell
 from behaviors.scripted_pick_place import PickPlaceGeometry, scripted_pick_place
 from devices.errors import DeviceError
-from devices.zenoh_config import ZenohSettings, make_zenoh_config
+from devices.zenoh_config import loopback_settings, make_zenoh_config
 from sim_cell.cell import build_sim_cell
 from sim_cell.scenes import item_in_container, item_is_resting, place_free_item
 
@@ -93,8 +93,7 @@ def run_scripted_task(
     sim = build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
     # The devices are zenoh nodes hosted in this process; the skill reaches them through
     # zenoh clients only, exactly as it would reach real drivers. Loopback, no scouting.
-    local = ZenohSettings(listen=["tcp/127.0.0.1:0"], multicast_scouting=False)
-    session = zenoh.open(make_zenoh_config(local))
+    session = zenoh.open(make_zenoh_config(loopback_settings()))
     served = serve_sim_cell(
         session, resolved.cell.cell_id, sim, state_period_s=resolved.cell.zenoh.state_period_s
     )

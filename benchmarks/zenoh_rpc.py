@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 
 from devices.interfaces import CameraIntrinsics, Frame  # noqa: E402
 from devices.zenoh_client import ArmClient, decode_frame  # noqa: E402
-from devices.zenoh_config import ZenohSettings, make_zenoh_config  # noqa: E402
+from devices.zenoh_config import loopback_settings, make_zenoh_config  # noqa: E402
 from devices.zenoh_node import DeviceNode, encode_frame  # noqa: E402
 
 
@@ -40,16 +40,6 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def listening_session(port: int) -> zenoh.Session:
-    return zenoh.open(make_zenoh_config(ZenohSettings(listen=[f"tcp/127.0.0.1:{port}"])))
-
-
-def connecting_session(port: int) -> zenoh.Session:
-    return zenoh.open(
-        make_zenoh_config(ZenohSettings(listen=["tcp/127.0.0.1:0"], connect=[f"tcp/127.0.0.1:{port}"]))
-    )
-
-
 class IdleArm:
     """A backend that is never called: ``ping`` is answered by the node itself."""
 
@@ -59,7 +49,8 @@ def main() -> None:
     ap.add_argument("--calls", type=int, default=2000)
     args = ap.parse_args()
     port = free_port()
-    node_s, client_s = listening_session(port), connecting_session(port)
+    node_s = zenoh.open(make_zenoh_config(loopback_settings(listen_port=port)))
+    client_s = zenoh.open(make_zenoh_config(loopback_settings(connect_port=port)))
     node = DeviceNode(node_s, "bench", "arm", "arm", IdleArm(), state_period_s=None)
     raw_q = node_s.declare_queryable("bench/raw", lambda q: (q.reply(q.key_expr, b'{"ok":true}'), q.drop()))
     arm = ArmClient(client_s, "bench", "arm")

@@ -43,3 +43,13 @@ def make_zenoh_config(s: ZenohSettings) -> zenoh.Config:
     c.insert_json5("transport/link/tx/lease", json.dumps(s.lease_ms))
     c.insert_json5("transport/link/tx/keep_alive", json.dumps(4))
     return c
+
+
+def loopback_settings(listen_port: int | None = None, connect_port: int | None = None) -> ZenohSettings:
+    """A peer on 127.0.0.1 only (multicast scouting off): listening on ``listen_port`` (an
+    ephemeral port when None), connecting to ``connect_port`` when given. For single-machine
+    runs, tests and benchmarks."""
+    return ZenohSettings(
+        listen=[f"tcp/127.0.0.1:{listen_port or 0}"],
+        connect=[f"tcp/127.0.0.1:{connect_port}"] if connect_port else [],
+    )

@@ -6,7 +6,7 @@ import socket
 
 import zenoh
 
-from devices.zenoh_config import ZenohSettings, make_zenoh_config
+from devices.zenoh_config import loopback_settings, make_zenoh_config
 
 
 def free_port() -> int:
@@ -17,10 +17,8 @@ def free_port() -> int:
 
 
 def listening_session(port: int) -> zenoh.Session:
-    return zenoh.open(make_zenoh_config(ZenohSettings(listen=[f"tcp/127.0.0.1:{port}"])))
+    return zenoh.open(make_zenoh_config(loopback_settings(listen_port=port)))
 
 
 def connecting_session(port: int) -> zenoh.Session:
-    return zenoh.open(
-        make_zenoh_config(ZenohSettings(listen=["tcp/127.0.0.1:0"], connect=[f"tcp/127.0.0.1:{port}"]))
-    )
+    return zenoh.open(make_zenoh_config(loopback_settings(connect_port=port)))
