@@ -219,9 +219,13 @@ class DeviceNode:
     def close(self) -> None:
         """Withdraw the presence token first (clients see the device go), then everything else."""
         self._closing.set()
-        for undeclare in (self._token.undeclare, self._queryable.undeclare, self._state_pub.undeclare):
+        for undeclare in (self._token.undeclare, self._queryable.undeclare):
             with contextlib.suppress(Exception):  # the session may already be closed
                 undeclare()
+        for t in self._threads:  # the publishers' threads use their publishers until they stop
+            t.join(timeout=2.0)
+        with contextlib.suppress(Exception):
+            self._state_pub.undeclare()
         if self._frame_pub is not None:
             with contextlib.suppress(Exception):
                 self._frame_pub.undeclare()
