@@ -1,0 +1,73 @@
+"""The cell machine's rules: safe-point pause, estop and abort from anywhere, clear refusals."""
+
+from __future__ import annotations
+
+import pytest
+
+from behaviors.cell_machine import CELL_MACHINE, CellController
+
+
+@pytest.fixture()
+def cell():
+    stops: list[str] = []
+    events: list[dict] = []
+    c = CellController(stop_arm=lambda: stops.append("stop"), on_event=events.append)
+    return c, stops, events
+
+
+def test_a_run_from_start_to_done(cell) -> None:
+    c, stops, events = cell
+    assert c.command("start").ok and c.state == "homing"
+    c.homed()
+    c.finished()
+    assert c.state == "done" and not stops
+    assert [e["state"] for e in events] == ["homing", "running", "done"]
+    assert c.command("reset").state == "idle"
+
+
+def test_pause_waits_for_a_safe_point(cell) -> None:
+    c, _, _ = cell
+    c.command("start")
+    c.homed()
+    assert c.command("pause").state == "pausing"  # e.g. an item half-lifted against a wall
+    assert c.command("resume").ok is False  # not paused yet
+    c.safe_point()
+    assert c.state == "paused"
+    assert c.command("resume").state == "running"
+
+
+@pytest.mark.parametrize("where", ["idle", "homing", "running", "pausing", "paused", "fault", "done"])
+def test_estop_from_every_state_stops_the_arm(cell, where: str) -> None:
+    c, stops, _ = cell
+    c.machine.set_state(where)
+    r = c.command("estop")
+    assert r.ok and c.state == "estopped" and stops == ["stop"]
+
+
+def test_abort_stops_the_arm_and_returns_to_idle(cell) -> None:
+    c, stops, _ = cell
+    c.command("start")
+    c.homed()
+    assert c.command("abort").state == "aborting" and stops == ["stop"]
+    c.stopped()
+    assert c.state == "idle"
+
+
+def test_out_of_state_and_unknown_commands_change_nothing(cell) -> None:
+    c, stops, events = cell
+    for verb, why in [("resume", "cannot resume while idle"), ("pause", "cannot pause while idle"),
+                      ("abort", "cannot abort while idle"), ("reset", "cannot reset while idle"),
+                      ("fly", "unknown command 'fly'")]:  # fmt: skip
+        r = c.command(verb)
+        assert r.ok is False and why in (r.error or "") and r.state == "idle"
+    c.command("start")
+    r = c.command("start")
+    assert r.ok is False and r.error == "cannot start while homing"
+    assert c.state == "homing" and not stops and [e["state"] for e in events] == ["homing"]
+
+
+def test_the_rulebook_is_data() -> None:
+    triggers = {t["trigger"] for t in CELL_MACHINE["transitions"]}
+    assert {"start", "pause", "resume", "abort", "estop", "fault", "reset"} <= triggers
+    estop = next(t for t in CELL_MACHINE["transitions"] if t["trigger"] == "estop")
+    assert estop["source"] == "*"
