@@ -116,6 +116,18 @@ def _cmd_device(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
 
 
+def _cmd_diagram(args: argparse.Namespace) -> int:
+    from app.diagram import MACHINES, mermaid
+
+    names = list(MACHINES) if args.machine == "all" else [args.machine]
+    text = "\n".join(f"```mermaid\n{mermaid(n)}\n```" if args.markdown else mermaid(n) for n in names)
+    if args.out:
+        Path(args.out).write_text(text + "\n", encoding="utf-8")
+    else:
+        print(text)
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     p = _Parser(prog="scoopcell", description="Food-tray assembly cell controller for scoop grippers.")
@@ -154,6 +166,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
     )
     dev.set_defaults(func=_cmd_device)
+    dia = sub.add_parser("diagram", help="write the state machines as mermaid")
+    dia.add_argument("machine", nargs="?", default="all", choices=["all", "cell"])
+    dia.add_argument("--markdown", action="store_true", help="wrap each diagram in a ```mermaid fence")
+    dia.add_argument("--out", default=None, help="file to write (default: standard output)")
+    dia.set_defaults(func=_cmd_diagram)
     cal = sub.add_parser("calibrate", help="calibrate a device (camera: chessboard intrinsics)")
     cal.add_argument("what", choices=["camera"])
     src = cal.add_mutually_exclusive_group(required=True)

@@ -71,3 +71,22 @@ def test_the_rulebook_is_data() -> None:
     assert {"start", "pause", "resume", "abort", "estop", "fault", "reset"} <= triggers
     estop = next(t for t in CELL_MACHINE["transitions"] if t["trigger"] == "estop")
     assert estop["source"] == "*"
+
+
+def test_diagram_command_writes_mermaid(tmp_path) -> None:
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    out = tmp_path / "cell.md"
+    r = subprocess.run(
+        [sys.executable, "-m", "app.cli", "diagram", "cell", "--markdown", "--out", str(out)],
+        cwd=ROOT, capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    text = out.read_text()
+    assert text.startswith("```mermaid") and "stateDiagram-v2" in text
+    for state in CELL_MACHINE["states"]:
+        assert f'state "{state}"' in text
+    assert "pausing --> paused: safe_point" in text
