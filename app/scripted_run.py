@@ -16,6 +16,7 @@ import zenoh
 from app.config import ResolvedTask
 from app.run_log import RunLog
 from app.sim_service import connect_cell, serve_sim_cell
+from behaviors.cell_machine import CellController
 from behaviors.scripted_pick_place import PickPlaceGeometry, scripted_pick_place
 from devices.errors import DeviceError
 from devices.zenoh_config import loopback_settings, make_zenoh_config
@@ -132,12 +133,23 @@ def run_scripted_task(
                 source_long_axis_yaw_rad=src.pose.rpy_rad[2] + (0.0 if sx >= sy else math.pi / 2),
             )
 
+            # The cell machine frames the run: every transition is an event in the log.
+            cell_sm = CellController(
+                stop_arm=arm.stop,
+                on_event=lambda e: log.event(
+                    "transition", state=e["state"], sim_time_s=round(sim.world.time_s - sim_t0, 4)
+                ),
+            )
+
             def on_event(name: str, data: dict[str, Any]) -> None:
                 t = sim.world.time_s - sim_t0
                 log.event("phase", phase=name, sim_time_s=round(t, 4), **data)
                 say(f"[{t:6.2f} s] {name}")
+                if name == "above_source" and cell_sm.state == "homing":
+                    cell_sm.homed()
 
             failure: str | None = None
+            cell_sm.command("start")
             try:
                 outcome = scripted_pick_place(
                     arm,
@@ -150,11 +162,17 @@ def run_scripted_task(
                 )
                 failure = outcome.failure
                 phases = outcome.phases
+                if outcome.completed:
+                    cell_sm.finished()
+                else:
+                    cell_sm.command("abort")
+                    cell_sm.stopped()
             except DeviceError as e:
                 failure = f"{type(e).__name__}: {e}"
                 phases = []
                 log.event("fault", error=failure)
                 say(f"fault: {failure}")
+                cell_sm.fault()
             sim.world.run_until(lambda: item_is_resting(sim.world, item), 2.0)
             placed = item_in_container(sim.world, item, dst)
             final = sim.world.item_position(item).tolist()

@@ -28,6 +28,7 @@ def test_item_ends_on_the_plate(item: str, seed: int, tmp_path: Path) -> None:
     events = read_events(run / "events.jsonl")
     assert events[0]["kind"] == "run_started" and events[-1]["kind"] == "run_finished"
     assert {"touched", "closed", "released"} <= {e.get("phase") for e in events}
+    assert [e["state"] for e in events if e["kind"] == "transition"] == ["homing", "running", "done"]
     summary = json.loads((run / "summary.json").read_text())
     assert summary["success"] is True and summary["item"] == item
     config = json.loads((run / "config.json").read_text())
