@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -31,3 +33,10 @@ def sim(cell: CellSpec, items: ItemCatalogue, tmp_path: Path) -> Iterator[SimCel
     s = build_sim_cell(cell, items, seed=0, cache_dir=tmp_path / "models")
     yield s
     s.close()
+
+
+def run_cli(*args: str, timeout_s: float = 120.0) -> subprocess.CompletedProcess[str]:
+    """Run ``scoopcell ARGS`` in a fresh interpreter from the project root, capturing output."""
+    return subprocess.run(
+        [sys.executable, "-m", "app.cli", *args], cwd=ROOT, capture_output=True, text=True, timeout=timeout_s
+    )

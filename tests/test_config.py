@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -11,7 +9,7 @@ import yaml
 
 from app.config import ConfigError, load_cell, load_items, load_task
 from sim_cell.world import SimWorld
-from tests.conftest import CELL_FILE, ITEMS_FILE, ROOT
+from tests.conftest import CELL_FILE, ITEMS_FILE, ROOT, run_cli
 
 TASK_FILE = ROOT / "config" / "tasks" / "scripted_pick.yaml"
 
@@ -90,25 +88,13 @@ def test_cli_exits_2_and_names_the_field(tmp_path: Path) -> None:
     data = yaml.safe_load(TASK_FILE.read_text())
     data.update(cell=str(CELL_FILE), items=str(ITEMS_FILE), seed=-3)
     path = _write(tmp_path, "task.yaml", data)
-    r = subprocess.run(
-        [sys.executable, "-m", "app.cli", "run", str(path)], capture_output=True, text=True, cwd=ROOT
-    )
+    r = run_cli("run", str(path))
     assert r.returncode == 2
     assert "field seed" in r.stderr and str(path) in r.stderr
-    r = subprocess.run(
-        [sys.executable, "-m", "app.cli", "run", str(tmp_path / "missing.yaml")],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+    r = run_cli("run", str(tmp_path / "missing.yaml"))
     assert r.returncode == 2 and "cannot read" in r.stderr
     (tmp_path / "broken.yaml").write_text("task: [unclosed\n")
-    r = subprocess.run(
-        [sys.executable, "-m", "app.cli", "run", str(tmp_path / "broken.yaml")],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+    r = run_cli("run", str(tmp_path / "broken.yaml"))
     assert r.returncode == 2 and "not valid YAML" in r.stderr
 
 

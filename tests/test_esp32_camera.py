@@ -92,10 +92,8 @@ def test_calibration_recovers_known_intrinsics(tmp_path: Path) -> None:
 
 def test_calibrate_command_writes_a_file_the_camera_uses(tmp_path: Path) -> None:
     import json
-    import subprocess
-    import sys
 
-    from tests.conftest import ROOT
+    from tests.conftest import run_cli
 
     K = np.array([[600.0, 0, 320.0], [0, 600.0, 240.0], [0, 0, 1]])
     rng = np.random.default_rng(1)
@@ -105,41 +103,10 @@ def test_calibrate_command_writes_a_file_the_camera_uses(tmp_path: Path) -> None
         img = _board_image(K, rng.uniform(-0.3, 0.3, 3), np.array([-0.1, -0.06, rng.uniform(0.35, 0.5)]))
         cv2.imwrite(str(folder / f"v{i:02d}.png"), img)
     out = tmp_path / "cal.json"
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "app.cli",
-            "calibrate",
-            "camera",
-            "--images",
-            str(folder),
-            "--out",
-            str(out),
-            "--json",
-        ],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-    )
+    r = run_cli("calibrate", "camera", "--images", str(folder), "--out", str(out), "--json")
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["fx_px"] == pytest.approx(600.0, rel=0.03)
     cam = Esp32Camera(Esp32CameraConfig(url="http://127.0.0.1:9/none", calibration_file=out))
     assert cam.intrinsics().fx_px == pytest.approx(600.0, rel=0.03)
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "app.cli",
-            "calibrate",
-            "camera",
-            "--images",
-            str(tmp_path / "nope"),
-            "--out",
-            str(out),
-        ],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-    )
+    r = run_cli("calibrate", "camera", "--images", str(tmp_path / "nope"), "--out", str(out))
     assert r.returncode == 2 and "not a folder" in r.stderr
