@@ -38,13 +38,24 @@ def free_threshold_m(container_longest_side_m: float, gripper_max_opening_m: flo
     return max(container_longest_side_m / 2.0 - gripper_max_opening_m / 2.0, 0.0)
 
 
+def item_count(d: FoodDetection, item_area_m2: float | None) -> int:
+    """How many items one detection holds: touching items merge into one outline, whose area
+    is then a multiple of one item's footprint."""
+    if not item_area_m2:
+        return 1
+    return max(1, round(d.area_m2 / item_area_m2))
+
+
 def choose_pick(
     detections: list[FoodDetection],
     wanted: int,
     container_longest_side_m: float,
     gripper_max_opening_m: float,
+    item_area_m2: float | None = None,
 ) -> PickChoice:
-    """The pick strategy for taking ``wanted`` items from what the camera saw.
+    """The pick strategy for taking ``wanted`` items from what the camera saw. With
+    ``item_area_m2`` (one item's footprint seen from above) a large outline counts as several
+    touching items.
 
     Raises ValueError when nothing was seen or ``wanted`` is not positive.
     """
@@ -53,7 +64,12 @@ def choose_pick(
     if not detections:
         raise ValueError("no item detected")
     thr = free_threshold_m(container_longest_side_m, gripper_max_opening_m)
-    if wanted >= 2 and len(detections) >= 2:
+    counts = {id(d): item_count(d, item_area_m2) for d in detections}
+    seen = sum(counts.values())
+    if wanted >= 2 and seen >= 2:
+        pile = max(detections, key=lambda d: counts[id(d)])
+        if counts[id(pile)] >= min(wanted, seen) and pile.length_m <= gripper_max_opening_m:
+            return PickChoice("multi", (pile,), f"{counts[id(pile)]} touching items, one grasp")
         group = _closest_group(detections, wanted)
         span = _span_m(group)
         if span <= gripper_max_opening_m:

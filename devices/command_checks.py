@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from devices.errors import MotionRejected
 
 
@@ -27,3 +29,11 @@ def check_force_threshold(force_threshold_n: float) -> float:
     if not force_threshold_n > 0:
         raise MotionRejected(f"force_threshold_n must be positive, got {force_threshold_n}")
     return force_threshold_n
+
+
+def check_contact_normal(normal_world: object) -> np.ndarray:
+    """A force move's contact normal must be a finite, non-zero 3-vector; returned unit length."""
+    n = np.asarray(normal_world, dtype=float)
+    if n.shape != (3,) or not np.isfinite(n).all() or np.linalg.norm(n) < 1e-9:
+        raise MotionRejected(f"normal_world must be a finite non-zero 3-vector, got {normal_world!r}")
+    return n / np.linalg.norm(n)

@@ -116,6 +116,22 @@ class Arm(Protocol):
         ``contact``) or the target is reached (``done``). The sensor is zeroed at the start."""
         ...
 
+    def force_move_linear(
+        self,
+        T_world_tcp: np.ndarray,
+        normal_world: np.ndarray,
+        force_n: float,
+        speed_m_s: float | None = None,
+        stop_force_n: float | None = None,
+    ) -> MoveResult:
+        """Hybrid force–velocity move: follow the straight line to ``T_world_tcp`` while the arm
+        is compliant along ``normal_world`` (a world direction) and keeps pressing ``force_n``
+        along it — a scoop sliding down a wall or along a floor in contact. Ends ``contact``
+        when the force against the direction of travel exceeds ``stop_force_n`` (if given),
+        ``done`` at the end of the line. The sensor is not zeroed (the move may start in
+        contact): forces are read against the last tare (``guarded_move_linear`` zeroes)."""
+        ...
+
     def stop(self) -> None:
         """Stop any motion now (from any thread); the running motion returns ``stopped``."""
         ...

@@ -74,6 +74,14 @@ class GuardedMoveArgs(Args):
     speed_m_s: Annotated[float, Field(gt=0.0, le=5.0)] | None = None
 
 
+class ForceMoveArgs(Args):
+    T_world_tcp: Pose4x4
+    normal_world: Annotated[list[Finite], Field(min_length=3, max_length=3)]
+    force_n: Annotated[float, Field(gt=0.0, le=200.0)]
+    speed_m_s: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
+    stop_force_n: Annotated[float, Field(gt=0.0, le=500.0)] | None = None
+
+
 class OpenArgs(Args):
     opening_m: Annotated[float, Field(ge=0.0, le=0.5)]
     wait: bool = True
@@ -104,6 +112,7 @@ VERBS: dict[DeviceKind, dict[str, Verb]] = {
         "move_to_pose": Verb(MoveToPoseArgs, motion=True),
         "move_linear": Verb(MoveLinearArgs, motion=True),
         "guarded_move_linear": Verb(GuardedMoveArgs, motion=True),
+        "force_move_linear": Verb(ForceMoveArgs, motion=True),
         "stop": Verb(NoArgs),
         "ping": Verb(NoArgs),
     },

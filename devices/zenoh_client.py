@@ -178,6 +178,23 @@ class ArmClient(DeviceClient):
         args = {"T_world_tcp": T_world_tcp, "force_threshold_n": force_threshold_n, "speed_m_s": speed_m_s}
         return move_result_from(self.call("guarded_move_linear", args, motion=True))
 
+    def force_move_linear(
+        self,
+        T_world_tcp: np.ndarray,
+        normal_world: np.ndarray,
+        force_n: float,
+        speed_m_s: float | None = None,
+        stop_force_n: float | None = None,
+    ) -> MoveResult:
+        args = {
+            "T_world_tcp": T_world_tcp,
+            "normal_world": normal_world,
+            "force_n": force_n,
+            "speed_m_s": speed_m_s,
+            "stop_force_n": stop_force_n,
+        }
+        return move_result_from(self.call("force_move_linear", args, motion=True))
+
     def stop(self) -> None:
         self.call("stop")
 

@@ -356,6 +356,14 @@ class ItemSpec(StrictModel):
         return (max(sx, sy), min(sx, sy))
 
     @property
+    def top_area_m2(self) -> float:
+        """Area of the item's outline seen from above (m²)."""
+        long_m, short_m = self.footprint_m
+        if self.shape in ("sphere", "disc"):
+            return math.pi * long_m * long_m / 4.0
+        return long_m * short_m
+
+    @property
     def height_m(self) -> float:
         """Height of the item resting on the floor, in metres."""
         if self.shape in ("sphere", "cylinder"):

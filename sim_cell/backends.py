@@ -16,7 +16,7 @@ import numpy as np
 import pybullet
 from scipy.spatial.transform import Rotation
 
-from devices.command_checks import check_effort, check_force_threshold, check_opening
+from devices.command_checks import check_contact_normal, check_effort, check_force_threshold, check_opening
 from devices.errors import MotionRejected
 from devices.interfaces import CameraIntrinsics, Frame, GripperState, JointState, MoveResult, Wrench
 from planners.cell_spec import CameraSpec, DoubleScoopGripperSpec, SafetyLimits
@@ -237,6 +237,80 @@ class SimArm:
         finally:
             self.ft.streaming = False
             self.world.request_fine_steps("arm_guarded_move", False)
+
+    def force_move_linear(
+        self,
+        T_world_tcp: np.ndarray,
+        normal_world: np.ndarray,
+        force_n: float,
+        speed_m_s: float | None = None,
+        stop_force_n: float | None = None,
+    ) -> MoveResult:
+        """Hybrid force–velocity move (see ``Arm.force_move_linear``), as an admittance loop:
+        every control period the TCP target advances along the line at ``speed_m_s`` and is
+        offset along ``normal_world`` by an offset whose rate is proportional to the force
+        error (capped at ``compliance_speed_m_s``); the IK of that target is the joints' next
+        set point. A contact move: obstacles are not checked, the offset is bounded instead."""
+        check_force_threshold(force_n)
+        if stop_force_n is not None:
+            check_force_threshold(stop_force_n)
+        n = check_contact_normal(normal_world)
+        self._check_target(T_world_tcp)
+        speed = min(speed_m_s or 0.05, self.limits.max_tcp_speed_m_s)
+        q = self.joint_state().q_rad
+        try:
+            self.kin.ik(T_world_tcp, q)
+        except UnreachableError as e:
+            raise MotionRejected(str(e)) from e
+        T0 = self.tcp_pose()
+        p0, p1 = T0[:3, 3], np.asarray(T_world_tcp, dtype=float)[:3, 3]
+        R0, R1 = Rotation.from_matrix(T0[:3, :3]), Rotation.from_matrix(np.asarray(T_world_tcp)[:3, :3])
+        rotvec = (R0.inv() * R1).as_rotvec()
+        length = float(np.linalg.norm(p1 - p0))
+        duration = max(length / speed, float(np.linalg.norm(rotvec)) / 0.5, 1e-3)
+        travel = (p1 - p0) / length if length > 1e-9 else np.zeros(3)
+        gain_m_s_per_n, compliance_speed, max_offset = 0.01, 0.05, 0.06
+        offset, t = 0.0, 0.0
+        status = "done"
+        self._stop.clear()
+        self.ft.streaming = True
+        self.world.request_fine_steps("arm_force_move", True)
+        t0 = self.world.time_s
+        try:
+            while True:
+                F_world = T0[:3, :3] @ self.ft.wrench().force_n  # the tool keeps its orientation
+                pressing_n = -float(F_world @ n)  # what the surface pushes back along -normal
+                if self._stop.is_set():
+                    status = "stopped"
+                    break
+                if stop_force_n is not None and -float(F_world @ travel) > stop_force_n:
+                    status = "contact"
+                    break
+                if t >= duration:
+                    break
+                t = min(t + self._period_s, duration)
+                rate = float(
+                    np.clip(gain_m_s_per_n * (force_n - pressing_n), -compliance_speed, compliance_speed)
+                )
+                offset = float(np.clip(offset + rate * self._period_s, -max_offset, max_offset))
+                s_path = t / duration
+                T = np.eye(4)
+                T[:3, :3] = (R0 * Rotation.from_rotvec(rotvec * s_path)).as_matrix()
+                T[:3, 3] = p0 + (p1 - p0) * s_path + offset * n
+                try:
+                    q = self.kin.ik(T, q).q_rad
+                except UnreachableError:
+                    status = "stopped"
+                    break
+                self._hold, self._hold_sent = q, False
+                self.world.advance(self._period_s)
+        finally:
+            self.ft.streaming = False
+            self.world.request_fine_steps("arm_force_move", False)
+            self._hold, self._hold_sent = self.joint_state().q_rad, False
+        return MoveResult(
+            status, self.world.time_s - t0, self.joint_state().q_rad, self.tcp_pose(), self.ft.wrench()
+        )
 
     def stop(self) -> None:
         """Stop the running motion at the next physics step (thread-safe)."""

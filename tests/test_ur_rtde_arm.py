@@ -194,7 +194,7 @@ def test_force_mode_move_keeps_a_set_force_along_the_normal(ur) -> None:
     arm, robot = ur
     T = arm.tcp_pose()
     T[2, 3] -= 0.05  # slide down ...
-    r = arm.force_mode_move_linear(T, normal_world=np.array([1.0, 0.0, 0.0]), force_n=5.0, speed_m_s=0.05)
+    r = arm.force_move_linear(T, normal_world=np.array([1.0, 0.0, 0.0]), force_n=5.0, speed_m_s=0.05)
     assert r.status == "done"
     fm = [a for n, a in robot.calls if n == "forceMode"]
     assert len(fm) >= 2  # refreshed while the move runs
@@ -209,4 +209,4 @@ def test_force_mode_move_keeps_a_set_force_along_the_normal(ur) -> None:
         names.index("forceMode") < names.index("moveL") < len(names) - 1 - names[::-1].index("forceModeStop")
     )
     with pytest.raises(MotionRejected):
-        arm.force_mode_move_linear(T, normal_world=np.zeros(3), force_n=5.0)
+        arm.force_move_linear(T, normal_world=np.zeros(3), force_n=5.0)

@@ -11,6 +11,10 @@ frame, metres and quaternions x y z w):
 - ``{"cmd": "lin", "pose": [7], "speed_m_s": v, "force_stop_n": f|null}`` → ``{"ok": true,
   "status": "done"|"contact"|"stopped"}`` (the Sunrise side uses a ForceCondition break
   condition for ``force_stop_n``)
+- ``{"cmd": "lin", ..., "compliance": {"normal": [3], "force_n": f}}`` → the same reply: the
+  line under a CartesianImpedanceControlMode that is soft along ``normal`` (base frame) and
+  adds ``force_n`` along it (a force-controlled slide); ``force_stop_n`` then breaks on the
+  force against the direction of travel
 - ``{"cmd": "stop"}`` → ``{"ok": true}``, on its own connection, while a motion runs
 - errors: ``{"ok": false, "error": "..."}``
 
@@ -29,7 +33,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 from scipy.spatial.transform import Rotation
 
-from devices.command_checks import check_force_threshold
+from devices.command_checks import check_contact_normal, check_force_threshold
 from devices.errors import DeviceError, DeviceLost, DeviceNotConnectedError, MotionRejected
 from devices.interfaces import JointState, MoveResult, Wrench
 from planners.kinematics import ArmKinematics, UnreachableError
@@ -160,7 +164,11 @@ class SunriseIiwaArm:
         return self.move_joints(q, speed_scale)
 
     def _lin(
-        self, T_world_tcp: np.ndarray, speed_m_s: float | None, force_stop_n: float | None
+        self,
+        T_world_tcp: np.ndarray,
+        speed_m_s: float | None,
+        force_stop_n: float | None,
+        compliance: dict[str, Any] | None = None,
     ) -> MoveResult:
         st = self._state()
         self._check_safety(st)
@@ -176,6 +184,8 @@ class SunriseIiwaArm:
             "speed_m_s": speed,
             "force_stop_n": force_stop_n,
         }
+        if compliance is not None:
+            msg["compliance"] = compliance
         return self._result(self._request(msg, self.config.motion_timeout_s)["status"], t0)
 
     def move_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> MoveResult:
@@ -186,6 +196,22 @@ class SunriseIiwaArm:
     ) -> MoveResult:
         check_force_threshold(force_threshold_n)
         return self._lin(T_world_tcp, speed_m_s, force_threshold_n)
+
+    def force_move_linear(
+        self,
+        T_world_tcp: np.ndarray,
+        normal_world: np.ndarray,
+        force_n: float,
+        speed_m_s: float | None = None,
+        stop_force_n: float | None = None,
+    ) -> MoveResult:
+        """The force-controlled slide as a ``lin`` with ``compliance`` (see the protocol)."""
+        check_force_threshold(force_n)
+        if stop_force_n is not None:
+            check_force_threshold(stop_force_n)
+        n_base = self.T_base_world[:3, :3] @ check_contact_normal(normal_world)
+        compliance = {"normal": n_base.tolist(), "force_n": float(force_n)}
+        return self._lin(T_world_tcp, speed_m_s, stop_force_n, compliance)
 
     def stop(self) -> None:
         self._request({"cmd": "stop"}, self.config.connect_timeout_s)

@@ -20,7 +20,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 from scipy.spatial.transform import Rotation
 
-from devices.command_checks import check_force_threshold
+from devices.command_checks import check_contact_normal, check_force_threshold
 from devices.errors import DeviceError, DeviceNotConnectedError, MotionRejected
 from devices.interfaces import JointState, MoveResult, Wrench
 from planners.kinematics import ArmKinematics, UnreachableError
@@ -151,6 +151,10 @@ class URRtdeArm:
     def tcp_pose(self) -> np.ndarray:
         return self.T_world_base @ pose_matrix(list(self._rx().getActualTCPPose()))
 
+    def _base_force(self) -> np.ndarray:
+        """The force on the tool (N) in the robot base frame, as the controller reports it."""
+        return np.asarray(self._rx().getActualTCPForce(), float)[:3]
+
     def wrench(self) -> Wrench:
         """TCP force/torque, rotated from the base frame into the TCP frame."""
         f = np.asarray(self._rx().getActualTCPForce(), float)
@@ -237,12 +241,13 @@ class URRtdeArm:
         self.control.zeroFtSensor()
         return self._move_l(T_world_tcp, speed_m_s, lambda: self.wrench().force_norm_n > force_threshold_n)
 
-    def force_mode_move_linear(
+    def force_move_linear(
         self,
         T_world_tcp: np.ndarray,
         normal_world: np.ndarray,
         force_n: float,
         speed_m_s: float | None = None,
+        stop_force_n: float | None = None,
         compliance_speed_m_s: float = 0.05,
     ) -> MoveResult:
         """Hybrid force–velocity move: ``moveL`` toward the target while ``forceMode`` keeps a
@@ -250,10 +255,11 @@ class URRtdeArm:
         up to ``compliance_speed_m_s``). This is how a scoop slides down a wall or along a floor
         in contact. ``forceMode`` is refreshed every servo period, as the controller requires."""
         check_force_threshold(force_n)
-        n = np.asarray(normal_world, float)
-        if n.shape != (3,) or not np.isfinite(n).all() or np.linalg.norm(n) < 1e-9:
-            raise MotionRejected(f"normal_world must be a non-zero 3-vector, got {normal_world}")
-        n_base = self.T_base_world[:3, :3] @ (n / np.linalg.norm(n))
+        if stop_force_n is not None:
+            check_force_threshold(stop_force_n)
+        n_base = self.T_base_world[:3, :3] @ check_contact_normal(normal_world)
+        travel_base = self.T_base_world[:3, :3] @ (np.asarray(T_world_tcp)[:3, 3] - self.tcp_pose()[:3, 3])
+        travel_base /= max(float(np.linalg.norm(travel_base)), 1e-9)
         # A task frame whose z axis is the contact normal (base frame, at the base origin).
         R = Rotation.align_vectors([n_base], [[0.0, 0.0, 1.0]])[0].as_matrix()
         T_task = np.eye(4)
@@ -274,6 +280,10 @@ class URRtdeArm:
                 t_start = c.initPeriod()
                 if self._stop.is_set():
                     status = "stopped"
+                    c.stopL(self.config.stop_deceleration)
+                    break
+                if stop_force_n is not None and -float(self._base_force() @ travel_base) > stop_force_n:
+                    status = "contact"
                     c.stopL(self.config.stop_deceleration)
                     break
                 c.forceMode(task, selection, wrench, 2, limits)

@@ -1,0 +1,290 @@
+"""The four pick strategies of thesis ch. 8.2.3 (Fig. 8.4) as narrow skills over the Arm and
+Gripper interfaces. Each takes the scan pose's sightings and ends with the scoops closed under
+the item(s), still in the source container; ``lift`` raises them out.
+
+- ``free``: top grasp centred on the item, the scoop tips running along the floor under it;
+- ``wall``: the wall as the second finger — the gripper tilted toward the wall so its far scoop
+  lies flat on the floor behind the item, slid toward the wall under force control (pressing
+  the floor at a set force) until the item, wedged against the wall, stops it; then the
+  wall-side scoop closes over it;
+- ``target``: a narrow opening set by the target's own size, the closing direction turned to
+  where its neighbours are, so the tips enter the gaps and push the neighbours away;
+- ``multi``: a top grasp on the group's centre with an opening that spans the group.
+
+Frames: world (m, rad); the tool's x axis is the closing direction, z points down at a grasp.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from behaviors.scan import Sighting, SourceContainer
+from behaviors.strategy_choice import PickStrategy
+from behaviors.top_down import T_world_tcp_down, nearest_equivalent_yaw, tool_yaw
+from devices.errors import MotionRejected
+from devices.interfaces import Arm, Gripper, MoveResult
+from planners.cell_spec import DoubleScoopGripperSpec
+
+
+@dataclass(frozen=True)
+class PickSettings:
+    """Heights above the source floor (m), speeds (m/s), forces (N) and angles (rad) of the picks."""
+
+    scan_height_m: float = 0.17
+    approach_height_m: float = 0.06
+    lift_height_m: float = 0.16
+    floor_clearance_m: float = 0.0005
+    descent_speed_m_s: float = 0.08
+    contact_force_n: float = 8.0
+    opening_margin_m: float = 0.0175
+    target_margin_m: float = 0.008
+    close_effort: float = 1.0
+    wall_force_n: float = 3.0
+    wall_floor_stop_n: float = 4.0
+    wall_slide_speed_m_s: float = 0.04
+    wall_standoff_m: float = 0.015
+
+
+@dataclass(frozen=True)
+class GraspPlan:
+    """Where and how to grasp: the grasp centre on the floor (world, m), the tool yaw (rad), the
+    tip opening (m), the strategy, and for a wall grasp the wall's inward normal (world)."""
+
+    strategy: PickStrategy
+    centre_xy_m: tuple[float, float]
+    yaw_rad: float
+    opening_m: float
+    wall_normal_in: tuple[float, float, float] | None = None
+    tilt_rad: float = 0.0  # rotation about tool y; positive raises the tool's +x side
+    item_half_across_m: float = 0.0
+
+
+def _across_m(s: Sighting) -> float:
+    """The item's size across the closing direction (its width if elongated: the long axis is
+    put along the scoops' width)."""
+    return s.width_m if s.long_axis_yaw_rad is not None else s.length_m
+
+
+def _yaw_for(s: Sighting, reference_yaw_rad: float) -> float:
+    """Tool yaw for one item: an elongated item's long axis along tool y (the scoops' width)."""
+    if s.long_axis_yaw_rad is None:
+        return reference_yaw_rad
+    return nearest_equivalent_yaw(s.long_axis_yaw_rad + math.pi / 2, reference_yaw_rad)
+
+
+def flat_opening_m(gripper: DoubleScoopGripperSpec) -> float:
+    """The widest tip opening from which the tips still run along the floor when closing."""
+    return 2.0 * gripper.tip_half_opening_m(gripper.flat_sweep_rad)
+
+
+def plan_free(
+    s: Sighting, reference_yaw_rad: float, gripper: DoubleScoopGripperSpec, settings: PickSettings
+) -> GraspPlan:
+    """Top grasp centred on a single free item."""
+    opening = min(_across_m(s) + 2 * settings.opening_margin_m, flat_opening_m(gripper))
+    return GraspPlan(
+        "free", (float(s.centre_m[0]), float(s.centre_m[1])), _yaw_for(s, reference_yaw_rad), opening
+    )
+
+
+def plan_multi(
+    group: list[Sighting], reference_yaw_rad: float, gripper: DoubleScoopGripperSpec, settings: PickSettings
+) -> GraspPlan:
+    """One top grasp under a group: centred on the group's extent, closing across its narrower
+    side, opened to span it."""
+    pts = np.array([g.centre_m[:2] for g in group])
+    elongated = [g for g in group if g.long_axis_yaw_rad is not None]
+    if elongated:
+        # Lying side by side: keep their long axes along the scoops' width.
+        yaw = _yaw_for(elongated[0], reference_yaw_rad)
+    elif len(group) >= 2:
+        # Close along the group's narrower direction.
+        _, vecs = np.linalg.eigh(np.cov((pts - pts.mean(axis=0)).T))
+        minor = vecs[:, 0]
+        yaw = nearest_equivalent_yaw(math.atan2(minor[1], minor[0]), reference_yaw_rad)
+    else:
+        yaw = reference_yaw_rad
+    x_axis = np.array([math.cos(yaw), math.sin(yaw)])
+    y_axis = np.array([-x_axis[1], x_axis[0]])
+    half_across = np.array([_across_m(g) / 2 for g in group])
+    half_along = np.array([g.length_m / 2 for g in group])
+    ax = pts @ x_axis
+    ay = pts @ y_axis
+    lo_x, hi_x = float(np.min(ax - half_across)), float(np.max(ax + half_across))
+    lo_y, hi_y = float(np.min(ay - half_along)), float(np.max(ay + half_along))
+    centre = x_axis * (lo_x + hi_x) / 2 + y_axis * (lo_y + hi_y) / 2
+    opening = min(hi_x - lo_x + 2 * settings.opening_margin_m, flat_opening_m(gripper))
+    return GraspPlan("multi", (float(centre[0]), float(centre[1])), yaw, opening)
+
+
+def plan_target(
+    target: Sighting,
+    others: list[Sighting],
+    reference_yaw_rad: float,
+    gripper: DoubleScoopGripperSpec,
+    settings: PickSettings,
+) -> GraspPlan:
+    """A narrow grasp of one item among others: the closing direction is turned so that as few
+    neighbours as possible lie in the band the scoops sweep (their 10 cm width), and the
+    opening is the item's size plus a small margin, so the tips slide between the items."""
+    c = target.centre_m[:2]
+    half_width = gripper.scoop_width_m / 2 + 0.01
+    best_yaw, best_cost = reference_yaw_rad, math.inf
+    candidates = [reference_yaw_rad + k * math.pi / 12 for k in range(12)]
+    if target.long_axis_yaw_rad is not None:
+        candidates = [_yaw_for(target, reference_yaw_rad)]
+    for yaw in candidates:
+        y_axis = np.array([-math.sin(yaw), math.cos(yaw)])
+        x_axis = np.array([math.cos(yaw), math.sin(yaw)])
+        cost = 0.0
+        for o in others:
+            d = o.centre_m[:2] - c
+            in_band = abs(float(d @ y_axis)) < half_width + o.length_m / 2
+            near = abs(float(d @ x_axis)) < 0.09
+            cost += 1.0 if (in_band and near) else 0.0
+        cost += 0.01 * abs(yaw - reference_yaw_rad)
+        if cost < best_cost:
+            best_yaw, best_cost = yaw, cost
+    opening = min(_across_m(target) + 2 * settings.target_margin_m, flat_opening_m(gripper))
+    return GraspPlan(
+        "target", (float(c[0]), float(c[1])), nearest_equivalent_yaw(best_yaw, reference_yaw_rad), opening
+    )
+
+
+def plan_wall(
+    s: Sighting, reference_yaw_rad: float, gripper: DoubleScoopGripperSpec, settings: PickSettings
+) -> GraspPlan:
+    """A wall grasp: the tool's +x (the wall-side scoop) points into the nearest wall."""
+    n_in = np.asarray(s.wall_normal_in, dtype=float)
+    into_wall = math.atan2(-n_in[1], -n_in[0])
+    # The DSG is symmetric: keep the yaw nearest the present one (no wrist flip) and tilt the
+    # other way when the tool's +x then points away from the wall.
+    yaw = nearest_equivalent_yaw(into_wall, reference_yaw_rad)
+    sign = 1.0 if math.cos(yaw - into_wall) > 0 else -1.0
+    return GraspPlan(
+        "wall",
+        (float(s.centre_m[0]), float(s.centre_m[1])),
+        yaw,
+        flat_opening_m(gripper),
+        wall_normal_in=(float(n_in[0]), float(n_in[1]), 0.0),
+        tilt_rad=sign * gripper.flat_sweep_rad,
+        item_half_across_m=_across_toward(s, yaw) / 2,
+    )
+
+
+def _across_toward(s: Sighting, yaw_rad: float) -> float:
+    """The item's extent along the direction ``yaw_rad``."""
+    if s.long_axis_yaw_rad is None:
+        return s.length_m
+    a = s.long_axis_yaw_rad - yaw_rad
+    return abs(math.cos(a)) * s.length_m + abs(math.sin(a)) * s.width_m
+
+
+def _tilted(T: np.ndarray, tilt_rad: float) -> np.ndarray:
+    """``T`` rotated about its own y axis so that its +x side points down by ``tilt_rad`` (the
+    tool's bottom swings toward +x)."""
+    out = T.copy()
+    out[:3, :3] = T[:3, :3] @ Rotation.from_rotvec([0.0, tilt_rad, 0.0]).as_matrix()
+    return out
+
+
+def grasp(
+    arm: Arm,
+    gripper: Gripper,
+    plan: GraspPlan,
+    source: SourceContainer,
+    settings: PickSettings,
+) -> MoveResult:
+    """Execute ``plan`` from above the source: approach, reach the floor, close the scoops."""
+    s = settings
+    z0 = source.floor_z_m
+    cx, cy = plan.centre_xy_m
+    if plan.strategy == "wall":
+        return _wall_grasp(arm, gripper, plan, source, s)
+    arm.move_linear(T_world_tcp_down((cx, cy, z0 + s.approach_height_m), plan.yaw_rad))
+    gripper.open(plan.opening_m)
+    r = arm.guarded_move_linear(
+        T_world_tcp_down((cx, cy, z0 + s.floor_clearance_m), plan.yaw_rad),
+        s.contact_force_n,
+        s.descent_speed_m_s,
+    )
+    gripper.close(s.close_effort)
+    return r
+
+
+def _wall_grasp(
+    arm: Arm, gripper: Gripper, plan: GraspPlan, source: SourceContainer, s: PickSettings
+) -> MoveResult:
+    """The wall as the second finger: tilt the tool so the scoop away from the wall lies flat on
+    the floor behind the item, slide it along the floor toward the wall under force control
+    (pressing the floor at a set force, so the wedge stays under the item whatever the floor's
+    height) until the item, wedged against the wall, stops it; then close the wall-side scoop
+    over the item and turn back to level while lifting."""
+    assert plan.wall_normal_in is not None
+    n_in = np.asarray(plan.wall_normal_in)
+    to_wall = -n_in
+    z0 = source.floor_z_m
+    c = np.array([*plan.centre_xy_m, z0])
+    g_open = plan.opening_m
+    phi = abs(plan.tilt_rad)
+    # The far tip, behind the item by the standoff; the TCP is half an opening toward the wall.
+    far_tip = c - to_wall * (plan.item_half_across_m + s.wall_standoff_m)
+    tcp_xy = far_tip + to_wall * (g_open / 2) * math.cos(phi)
+    tcp_z = z0 + (g_open / 2) * math.sin(phi)
+    gripper.open(g_open)
+    # Turn in place high above, then straight lines down to the start and into the tilt: the
+    # arm stays on its IK branch and the open fingers never sweep over the walls.
+    plan = turn_in_place(arm, plan)
+    level = T_world_tcp_down(
+        (tcp_xy[0], tcp_xy[1], z0 + source.wall_height_m + s.approach_height_m), plan.yaw_rad
+    )
+    arm.move_linear(level)
+    above = _tilted(level, plan.tilt_rad)
+    arm.move_linear(above)
+    touch = above.copy()
+    touch[2, 3] = tcp_z - 0.01
+    # Down to the floor as a contact move (the envelope check would refuse the wall's nearness):
+    # zero the sensor in free air first, then every force below is against that tare.
+    arm.guarded_move_linear(above, s.contact_force_n, s.descent_speed_m_s)
+    arm.force_move_linear(
+        touch, np.array([0.0, 0.0, -1.0]), 1.0, s.descent_speed_m_s, stop_force_n=s.wall_floor_stop_n
+    )
+    slide = arm.tcp_pose()
+    slide[:3, 3] += to_wall * (plan.item_half_across_m * 2 + s.wall_standoff_m + 0.03)
+    r = arm.force_move_linear(
+        slide,
+        np.array([0.0, 0.0, -1.0]),
+        s.wall_force_n,
+        s.wall_slide_speed_m_s,
+        stop_force_n=s.wall_floor_stop_n,
+    )
+    gripper.close(s.close_effort)
+    return r
+
+
+def turn_in_place(arm: Arm, plan: GraspPlan) -> GraspPlan:
+    """Turn the tool to the plan's yaw where it is; if the wrist cannot get there within its
+    limits, turn to the symmetric yaw (+π, the tilt mirrored) instead. Returns the plan used."""
+    here = arm.tcp_pose()[:3, 3]
+    try:
+        arm.move_linear(T_world_tcp_down(here, plan.yaw_rad))
+        return plan
+    except MotionRejected:
+        flipped = replace(
+            plan, yaw_rad=plan.yaw_rad + (math.pi if plan.yaw_rad < 0 else -math.pi), tilt_rad=-plan.tilt_rad
+        )
+        arm.move_linear(T_world_tcp_down(here, flipped.yaw_rad))
+        return flipped
+
+
+def lift(arm: Arm, plan: GraspPlan, source: SourceContainer, settings: PickSettings) -> MoveResult:
+    """Raise the closed scoops straight up to the lift height above the source floor, turning
+    the tool level (about its present heading) on the way."""
+    here = arm.tcp_pose()
+    return arm.move_linear(
+        T_world_tcp_down((here[0, 3], here[1, 3], source.floor_z_m + settings.lift_height_m), tool_yaw(here))
+    )

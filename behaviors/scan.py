@@ -1,0 +1,103 @@
+"""Scanning a source container with the palm camera: the ch. 8.2.2 detections, lifted into the
+world frame with what a pick needs (centre on the floor, long-axis yaw, nearest wall)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from devices.interfaces import Camera
+from vision.food_detection import ContainerView, FoodDetection, detect_food
+from vision.hsv import HsvRange
+from vision.projection import pixel_to_plane
+
+
+@dataclass(frozen=True)
+class SourceContainer:
+    """A source container as the pick skills see it, in the world frame (m, rad): its floor
+    centre and height, inner half sizes along its long and short sides, the yaw of its long
+    side, its floor colour (0..1) and its wall height."""
+
+    name: str
+    centre_xy_m: tuple[float, float]
+    floor_z_m: float
+    half_size_m: tuple[float, float]
+    long_axis_yaw_rad: float
+    floor_rgb: tuple[float, float, float]
+    wall_height_m: float
+
+    def to_world_dir(self, v_local: np.ndarray) -> np.ndarray:
+        """A container-frame direction (x along the long side) in the world frame."""
+        c, s = math.cos(self.long_axis_yaw_rad), math.sin(self.long_axis_yaw_rad)
+        return np.array([c * v_local[0] - s * v_local[1], s * v_local[0] + c * v_local[1], 0.0])
+
+
+@dataclass(frozen=True, eq=False)
+class Sighting:
+    """One item seen in the source: its centre on the floor (world, m), the world yaw of its
+    long axis (None when it is round), its size (m), its distance to the nearest wall (m) and
+    that wall's inward normal (world, unit)."""
+
+    centre_m: np.ndarray
+    long_axis_yaw_rad: float | None
+    length_m: float
+    width_m: float
+    wall_distance_m: float
+    wall_normal_in: np.ndarray
+    detection: FoodDetection
+
+
+def _nearest_wall_normal(d: FoodDetection, half_size_m: tuple[float, float]) -> np.ndarray:
+    """Inward normal (container frame, as seen by the camera) of the wall nearest the item."""
+    hx, hy = half_size_m
+    x, y = d.centre_m
+    gaps = {(-1.0, 0.0): hx - x, (1.0, 0.0): x + hx, (0.0, -1.0): hy - y, (0.0, 1.0): y + hy}
+    return np.array(min(gaps, key=gaps.__getitem__))
+
+
+def scan_source(
+    camera: Camera,
+    T_world_tcp: np.ndarray,
+    T_tcp_camera: np.ndarray,
+    source: SourceContainer,
+    item_height_m: float,
+    elongation_ratio: float = 1.6,
+) -> list[Sighting]:
+    """Read one frame and return every item on the source's floor. The tool must look straight
+    down with its x axis along the container's long side (so the camera axes are the
+    container's)."""
+    frame = camera.read()
+    T_wc = T_world_tcp @ T_tcp_camera
+    centre_w = np.array([*source.centre_xy_m, source.floor_z_m])
+    offset = (T_wc[:3, :3].T @ (T_wc[:3, 3] - centre_w))[:2]
+    view = ContainerView(
+        camera_height_m=float(T_wc[2, 3] - source.floor_z_m),
+        half_size_m=source.half_size_m,
+        camera_offset_m=(float(offset[0]), float(offset[1])),
+    )
+    K = frame.intrinsics.matrix()
+    found = detect_food(frame.image_bgr, K, view, HsvRange.for_surface(source.floor_rgb))
+    out = []
+    for d in found:
+        centre = pixel_to_plane(d.centre_px, K, T_wc, source.floor_z_m + item_height_m / 2)
+        long_yaw = None
+        if d.width_m > 0 and d.length_m / d.width_m > elongation_ratio:
+            d_world = T_wc[:3, :3] @ np.array([math.cos(d.angle_rad), math.sin(d.angle_rad), 0.0])
+            long_yaw = math.atan2(d_world[1], d_world[0])
+        n_cam = _nearest_wall_normal(d, source.half_size_m)
+        n_world = T_wc[:3, :3] @ np.array([n_cam[0], n_cam[1], 0.0])
+        n_world[2] = 0.0
+        out.append(
+            Sighting(
+                centre_m=centre,
+                long_axis_yaw_rad=long_yaw,
+                length_m=d.length_m,
+                width_m=d.width_m,
+                wall_distance_m=d.wall_distance_m,
+                wall_normal_in=n_world / np.linalg.norm(n_world),
+                detection=d,
+            )
+        )
+    return out
