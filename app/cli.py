@@ -14,7 +14,7 @@ from pathlib import Path
 
 from app.config import ConfigError, load_task
 
-DEFAULT_TASK = Path("config/tasks/scripted_pick.yaml")
+DEFAULT_TASK = Path("config/tasks/tray_assembly.yaml")
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
@@ -25,29 +25,32 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from app.scripted_run import run_scripted_task
+    from app.tray_run import run_tray_task
 
-    resolved = load_task(Path(args.config), overrides={"seed": args.seed, "item": args.item})
+    resolved = load_task(Path(args.config), overrides={"seed": args.seed})
     runs_dir = Path(args.runs_dir or resolved.task.runs_dir)
     say = (lambda line: print(line, file=sys.stderr)) if not args.quiet else (lambda line: None)
-    say(
-        f"scoopcell run: {resolved.task.item} from {resolved.task.source} to {resolved.task.target} (seed {resolved.task.seed})"
-    )
-    summary = run_scripted_task(resolved, runs_dir, gui=args.gui, printer=say)
+    wanted = ", ".join(f"{o.count} {o.item} → {o.target}" for o in resolved.task.order)
+    say(f"scoopcell run: {wanted} (seed {resolved.task.seed})")
+    summary = run_tray_task(resolved, runs_dir, gui=args.gui, printer=say)
     if args.json:
         print(json.dumps(asdict(summary)))
     else:
-        verdict = "SUCCESS" if summary.success else "FAILED"
-        where = ", ".join(f"{v:.3f}" for v in summary.item_final_xyz_m)
+        print(f"{'DONE' if summary.success else 'NOT DONE'}: the tray order ended {summary.final_state}")
+        for line in summary.order:
+            print(f"  {line['placed']}/{line['wanted']} {line['item']} in the {line['target']}")
+        for target, kinds in summary.placed.items():
+            extra = {k: v for k, v in kinds.items() if not any(o["item"] == k and o["target"] == target for o in summary.order)}
+            for k, v in extra.items():
+                print(f"  also {v} {k} in the {target} (not ordered there)")
+        lost = [name for name, where in summary.items_final.items() if where in ("dropped", "gripper")]
+        if lost:
+            print(f"  lost on the way: {', '.join(f'{n} ({summary.items_final[n]})' for n in lost)}")
+        for nd in summary.not_done:
+            print(f"  not done: {nd}")
         print(
-            f"{verdict}: {summary.item} {'is on' if summary.success else 'is not on'} the {summary.target} (item at [{where}] m)"
-        )
-        if summary.failure:
-            print(f"  reason: {summary.failure}")
-        print(
-            f"  simulated {summary.sim_time_s:.2f} s in {summary.wall_time_s:.2f} s wall (x{summary.realtime_factor:.1f}); run folder runs/{summary.run_id}"
-            if runs_dir == Path("runs")
-            else f"  run folder {runs_dir / summary.run_id}"
+            f"  simulated {summary.sim_time_s:.1f} s in {summary.wall_time_s:.1f} s wall (x{summary.realtime_factor:.1f}); "
+            f"run folder {runs_dir / summary.run_id}"
         )
     return EXIT_OK if summary.success else EXIT_FAILED
 
@@ -132,10 +135,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     p = _Parser(prog="scoopcell", description="Food-tray assembly cell controller for scoop grippers.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    run = sub.add_parser("run", help="run one task from a YAML config (default: the simulated scripted pick)")
+    run = sub.add_parser("run", help="run a tray order from a task YAML file (default: the simulated tray)")
     run.add_argument("config", nargs="?", default=str(DEFAULT_TASK), help="task YAML file")
     run.add_argument("--seed", type=int, default=None, help="override the task's seed")
-    run.add_argument("--item", default=None, help="override the task's item (a name from the items file)")
     run.add_argument(
         "--runs-dir", default=None, help="where to create the run folder (default: the task's runs_dir)"
     )

@@ -80,17 +80,41 @@ def load_items(path: Path) -> ItemCatalogue:
     return validate(ItemCatalogue, read_yaml(path), path)
 
 
-class ScriptedPickTask(StrictModel):
-    """The task file of the scripted first job: one item from a source container to a target."""
+class SourceFill(StrictModel):
+    """What a source container holds at the start (in simulation: what is spawned in it)."""
 
-    task: Literal["scripted_pick_place"]
+    item: str
+    count: Annotated[int, Field(ge=0, le=20)]
+
+
+class OrderLineConfig(StrictModel):
+    """One line of a tray order: ``count`` of ``item`` into ``target``; ``per_grasp`` items
+    may be taken in one grasp (strategy (iv)); the source is the container holding the item."""
+
+    item: str
+    count: Annotated[int, Field(ge=1, le=20)]
+    target: str
+    per_grasp: Annotated[int, Field(ge=1, le=5)] = 1
+
+
+class TrayTask(StrictModel):
+    """A tray-assembly task: the cell, the items, what the sources hold and the tray order."""
+
+    task: Literal["tray_assembly"]
     cell: str
     items: str
     seed: Annotated[int, Field(ge=0)] = 0
-    item: str
-    source: str
-    target: str
     runs_dir: str = "runs"
+    retries: Annotated[int, Field(ge=0, le=10)] = 2
+    sources: dict[str, SourceFill]
+    order: Annotated[list[OrderLineConfig], Field(min_length=1, max_length=50)]
+
+    def source_of(self, item: str) -> str:
+        """The source container that holds ``item`` (the first, in file order)."""
+        for name, fill in self.sources.items():
+            if fill.item == item and fill.count > 0:
+                return name
+        raise KeyError(item)
 
 
 @dataclass(frozen=True)
@@ -98,7 +122,7 @@ class ResolvedTask:
     """A task with its cell and items loaded and cross-checked; paths made absolute."""
 
     path: Path
-    task: ScriptedPickTask
+    task: TrayTask
     cell: CellFile
     items: ItemCatalogue
     cell_path: Path
@@ -116,29 +140,56 @@ class ResolvedTask:
         }
 
 
+def check_order(
+    task: TrayTask, cell: CellSpec, items: ItemCatalogue, where: str = "order"
+) -> None:
+    """Cross-check a task's sources and order against the cell and the items; ConfigError
+    names the first field that does not fit."""
+    names = {c.name: c for c in cell.containers}
+
+    def container(field_name: str, name: str, role: str) -> None:
+        if name not in names:
+            raise ConfigError(f"{where}: field {field_name}: unknown container {name!r} (known: {sorted(names)})")
+        if names[name].role != role:
+            raise ConfigError(f"{where}: field {field_name}: container {name!r} is a {names[name].role}, not a {role}")
+
+    for name, fill in task.sources.items():
+        container(f"sources.{name}", name, "source")
+        if fill.item not in items.items:
+            raise ConfigError(
+                f"{where}: field sources.{name}.item: unknown item {fill.item!r} (known: {sorted(items.items)})"
+            )
+    for i, line in enumerate(task.order):
+        if line.item not in items.items:
+            raise ConfigError(
+                f"{where}: field order[{i}].item: unknown item {line.item!r} (known: {sorted(items.items)})"
+            )
+        container(f"order[{i}].target", line.target, "target")
+        try:
+            task.source_of(line.item)
+        except KeyError:
+            raise ConfigError(f"{where}: field order[{i}].item: no source container holds {line.item!r}") from None
+        held = sum(f.count for f in task.sources.values() if f.item == line.item)
+        wanted = sum(o.count for o in task.order if o.item == line.item)
+        if wanted > held:
+            raise ConfigError(
+                f"{where}: field order[{i}].count: the order wants {wanted} {line.item} but the sources hold {held}"
+            )
+
+
 def load_task(path: Path, overrides: dict[str, Any] | None = None) -> ResolvedTask:
     """Load a task file, the cell and items files it names (relative to it), and check that the
-    item, source and target it names exist and fit (a source must be a source container)."""
+    items and containers it names exist and fit (a source must be a source container)."""
     data = read_yaml(path)
     if isinstance(data, dict) and overrides:
         data = {**data, **{k: v for k, v in overrides.items() if v is not None}}
-    task = validate(ScriptedPickTask, data, path)
+    task = validate(TrayTask, data, path)
     base = path.parent
     cell_path = (base / task.cell).resolve()
     items_path = (base / task.items).resolve()
     cell = load_cell(cell_path)
     items = load_items(items_path)
-    if task.item not in items.items:
-        raise ConfigError(f"{path}: field item: unknown item {task.item!r} (known: {sorted(items.items)})")
-    names = {c.name: c for c in cell.containers}
-    for fld, role in (("source", "source"), ("target", "target")):
-        name = getattr(task, fld)
-        if name not in names:
-            raise ConfigError(f"{path}: field {fld}: unknown container {name!r} (known: {sorted(names)})")
-        if names[name].role != role:
-            raise ConfigError(
-                f"{path}: field {fld}: container {name!r} is a {names[name].role}, not a {role}"
-            )
+    check_order(task, cell, items, str(path))
     return ResolvedTask(
         path=path.resolve(), task=task, cell=cell, items=items, cell_path=cell_path, items_path=items_path
     )

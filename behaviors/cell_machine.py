@@ -1,11 +1,12 @@
 """The cell-level state machine (idle, homing, running, paused, fault, estopped, done) as data,
-with the rules a supervisor relies on: pause takes effect at the next safe point, abort and
-estop are accepted from any working state, estop stops the arm at once, and a command that does
-not fit the current state is refused with the reason and changes nothing.
+with the task's machine nested in ``running`` (transitions' hierarchical machine: states like
+``running_scan``), and the rules a supervisor relies on: pause takes effect at the next safe
+point, abort and estop are accepted from any working state, estop stops the arm at once, and a
+command that does not fit the current state is refused with the reason and changes nothing.
 
 The machine is the rulebook (``CELL_MACHINE``, a transitions config); ``CellController`` is the
-model that holds the behaviour. It never blocks: the task's machine reports ``homed``,
-``safe_point``, ``finished`` and ``fault`` as its own work progresses.
+model that holds the behaviour. It never blocks: the executor of the task reports ``homed``,
+``safe_point``, ``finished``, ``fault`` and the task states' outcomes as its work progresses.
 """
 
 from __future__ import annotations
@@ -14,22 +15,38 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from transitions import Machine, MachineError
+from transitions import MachineError
+from transitions.extensions import LockedHierarchicalMachine
+
+from behaviors.tray_machine import TRAY_MACHINE
 
 EventSink = Callable[[dict[str, Any]], None]
-WORKING = ["homing", "running", "pausing", "paused"]
+WORKING = ["homing", "running", "paused", "recovering"]
 
 CELL_MACHINE: dict[str, Any] = {
-    "states": ["idle", "homing", "running", "pausing", "paused", "aborting", "fault", "estopped", "done"],
+    "states": [
+        "idle",
+        "homing",
+        {"name": "running", **TRAY_MACHINE},
+        "paused",
+        "aborting",
+        "recovering",
+        "fault",
+        "estopped",
+        "done",
+    ],
     "initial": "idle",
     "transitions": [
         {"trigger": "start", "source": "idle", "dest": "homing"},
         {"trigger": "homed", "source": "homing", "dest": "running"},
-        {"trigger": "pause", "source": "running", "dest": "pausing"},
-        {"trigger": "safe_point", "source": "pausing", "dest": "paused"},
+        # Pause is a request; it takes effect at the task's next safe point.
+        {"trigger": "pause", "source": "running", "dest": None, "after": "_request_pause"},
+        {"trigger": "safe_point", "source": "running", "dest": "paused", "conditions": "pause_requested"},
         {"trigger": "safe_point", "source": "running", "dest": None},  # nothing waits for it
-        {"trigger": "resume", "source": "paused", "dest": "running"},
-        {"trigger": "finished", "source": ["running", "pausing"], "dest": "done"},
+        {"trigger": "resume", "source": "paused", "dest": "running"},  # re-homes and re-scans
+        {"trigger": "resume", "source": "fault", "dest": "recovering"},
+        {"trigger": "recovered", "source": "recovering", "dest": "running"},
+        {"trigger": "finished", "source": "running", "dest": "done"},
         {"trigger": "abort", "source": [*WORKING, "fault"], "dest": "aborting"},
         {"trigger": "stopped", "source": "aborting", "dest": "idle"},
         {"trigger": "estop", "source": "*", "dest": "estopped"},
@@ -52,12 +69,14 @@ class CommandReply:
 
 class CellController:
     """The model of ``CELL_MACHINE``: stops the arm on estop and abort, and reports every
-    transition as an event."""
+    transition as an event. Thread-safe: commands may come from any thread."""
 
     def __init__(self, stop_arm: Callable[[], None], on_event: EventSink | None = None) -> None:
         self._stop_arm = stop_arm
         self._emit = on_event or (lambda event: None)
-        self.machine = Machine(
+        self.pause_requested = False
+        self._last_reported: str | None = None
+        self.machine = LockedHierarchicalMachine(
             model=self,
             **CELL_MACHINE,
             auto_transitions=False,
@@ -72,8 +91,30 @@ class CellController:
     def on_enter_aborting(self, *args: Any, **kwargs: Any) -> None:
         self._stop_arm()
 
+    def on_enter_paused(self, *args: Any, **kwargs: Any) -> None:
+        self.pause_requested = False
+
+    def _request_pause(self, *args: Any, **kwargs: Any) -> None:
+        self.pause_requested = True
+        self._emit({"kind": "pause_requested", "state": self.state})  # type: ignore[attr-defined]
+
     def _report(self, *args: Any, **kwargs: Any) -> None:
-        self._emit({"kind": "transition", "state": self.state})
+        state = str(self.state)  # type: ignore[attr-defined]
+        if state != self._last_reported:  # internal transitions (pause, safe_point) are not moves
+            self._last_reported = state
+            self._emit({"kind": "transition", "state": state})
+
+    # -- queries ------------------------------------------------------------------------
+    @property
+    def working(self) -> bool:
+        """True while the task's machine runs (``running`` or one of its states)."""
+        return str(self.state).startswith("running")  # type: ignore[attr-defined]
+
+    @property
+    def task_state(self) -> str | None:
+        """The nested task state (``scan`` of ``running_scan``), None outside ``running``."""
+        s = str(self.state)  # type: ignore[attr-defined]
+        return s.split("_", 1)[1] if s.startswith("running_") else None
 
     # -- the supervisor's entry point -------------------------------------------------------
     def command(self, verb: str) -> CommandReply:
@@ -84,8 +125,16 @@ class CellController:
             return CommandReply(
                 False, f"unknown command {verb!r} (known: {', '.join(SUPERVISOR_VERBS)})", before
             )
+        if verb == "pause" and self.pause_requested:
+            return CommandReply(False, "a pause is already requested", before)
         try:
-            self.trigger(verb)  # type: ignore[attr-defined]
+            ok = self.trigger(verb)  # type: ignore[attr-defined]
         except MachineError:
-            return CommandReply(False, f"cannot {verb} while {before}", before)
+            return CommandReply(False, f"cannot {verb} while {_plain(before)}", before)
+        if ok is False:
+            return CommandReply(False, f"cannot {verb} while {_plain(before)}", before)
         return CommandReply(True, None, self.state)  # type: ignore[attr-defined]
+
+
+def _plain(state: str) -> str:
+    return "running" if str(state).startswith("running") else str(state)

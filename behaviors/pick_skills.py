@@ -205,8 +205,10 @@ def grasp(
     cx, cy = plan.centre_xy_m
     if plan.strategy == "wall":
         return _wall_grasp(arm, gripper, plan, source, s)
-    arm.move_linear(T_world_tcp_down((cx, cy, z0 + s.approach_height_m), plan.yaw_rad))
+    # Narrow the scoops to the plan's opening high above, turn, then go down to the item.
     gripper.open(plan.opening_m)
+    plan = turn_in_place(arm, plan)
+    arm.move_linear(T_world_tcp_down((cx, cy, z0 + s.approach_height_m), plan.yaw_rad))
     r = arm.guarded_move_linear(
         T_world_tcp_down((cx, cy, z0 + s.floor_clearance_m), plan.yaw_rad),
         s.contact_force_n,

@@ -162,3 +162,31 @@ def spawn_pick_condition(
         raise ValueError(f"unknown pick condition {condition!r}")
     _settle(world)
     return items
+
+
+def spawn_scattered(
+    world: SimWorld,
+    container: ContainerSpec,
+    item_name: str,
+    count: int,
+    rng: np.random.Generator,
+    min_gap_m: float = 0.03,
+) -> list[SpawnedItem]:
+    """Spawn ``count`` items at seeded, separate positions on a box container's floor (each at
+    least ``min_gap_m`` from the others and 5 mm from the walls), seeded yaws; let them settle."""
+    spec = world.items.get(item_name)
+    long_m, _ = spec.footprint_m
+    sx, sy = container.inner_size_m or (0.0, 0.0)
+    lim = np.array([sx / 2 - long_m / 2 - 0.005, sy / 2 - long_m / 2 - 0.005])
+    pts: list[np.ndarray] = []
+    for _ in range(2000):
+        if len(pts) == count:
+            break
+        p = rng.uniform(-lim, lim)
+        if all(np.linalg.norm(p - q) >= long_m + min_gap_m for q in pts):
+            pts.append(p)
+    if len(pts) < count:
+        raise ValueError(f"{count} {item_name} do not fit apart in {container.name}")
+    items = [_spawn_at(world, container, item_name, p, float(rng.uniform(-math.pi, math.pi))) for p in pts]
+    _settle(world)
+    return items

@@ -1,0 +1,427 @@
+"""The tray-assembly executor: works a tray order through the cell machine's nested task states,
+calling the pick and place skills over the device interfaces.
+
+It never decides what the machine allows: each state's work ends in an outcome trigger
+(``succeeded``, ``failed``, ``timed_out``); a supervisor's pause is honoured at the safe states,
+abort and estop preempt the running state (the arm is stopped by the machine; every device call
+here is followed by a check), a device fault parks the cell in ``fault`` until ``resume`` sends
+it through ``recovering`` (home, scoops open: whatever was held is re-found by scanning).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import cv2
+import numpy as np
+
+from behaviors.cell_machine import CellController
+from behaviors.pick_skills import (
+    GraspPlan,
+    PickSettings,
+    grasp,
+    lift,
+    plan_free,
+    plan_multi,
+    plan_target,
+    plan_wall,
+)
+from behaviors.place_skills import PlaceSettings, TargetContainer, over_container, place
+from behaviors.scan import Sighting, SourceContainer, scan_source
+from behaviors.strategy_choice import PlaceStrategy, choose_pick
+from behaviors.top_down import T_world_tcp_down, tool_yaw
+from behaviors.tray_machine import SAFE_STATES
+from devices.errors import DeviceError, DeviceTimeout, MotionRejected
+from devices.interfaces import Arm, Camera, Gripper, MoveResult
+from planners.cell_spec import DoubleScoopGripperSpec, ItemCatalogue
+from vision.hsv import HsvRange
+
+EventSink = Callable[[str, dict[str, Any]], None]
+
+
+@dataclass(frozen=True)
+class OrderLine:
+    """One line of a tray order: ``count`` of ``item`` from ``source`` into ``target``, taking
+    up to ``per_grasp`` at a time."""
+
+    item: str
+    count: int
+    source: str
+    target: str
+    per_grasp: int = 1
+
+
+@dataclass
+class LineProgress:
+    """How far a line got: items placed (as the controller saw it), grasps tried, retries left,
+    and why items were not done."""
+
+    line: OrderLine
+    placed: int = 0
+    attempts: int = 0
+    failed_picks: int = 0
+    given_up: int = 0
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def remaining(self) -> int:
+        """Items still to place."""
+        return self.line.count - self.placed - self.given_up
+
+
+@dataclass(frozen=True)
+class TrayCell:
+    """What the executor needs to know of the cell (world frame, m, rad)."""
+
+    home_q_rad: tuple[float, ...]
+    gripper: DoubleScoopGripperSpec
+    T_tcp_camera: np.ndarray
+    sources: dict[str, SourceContainer]
+    targets: dict[str, TargetContainer]
+    place_strategies: dict[str, PlaceStrategy]
+    items: ItemCatalogue
+
+
+@dataclass(frozen=True)
+class TraySettings:
+    """Pick and place settings, retries per item, and the in-hand check's threshold (fraction
+    of the palm camera's pixels that must show the item's colour after the lift)."""
+
+    pick: PickSettings = PickSettings()
+    place: PlaceSettings = PlaceSettings()
+    max_retries: int = 2
+    in_hand_min_fraction: float = 0.004
+    poll_s: float = 0.02
+
+
+class Preempted(Exception):
+    """The cell left ``running`` (abort, estop, fault) while a state was working."""
+
+
+@dataclass
+class TrayReport:
+    """The outcome of a tray order as the controller saw it; the physics judge is separate."""
+
+    lines: list[LineProgress]
+    final_state: str
+    cycle_s: list[float] = field(default_factory=list)
+
+    @property
+    def done(self) -> bool:
+        """Every item of the order placed."""
+        return all(p.remaining == 0 and p.given_up == 0 for p in self.lines)
+
+
+class TrayAssembly:
+    """Runs a tray order on the cell machine (see module doc). ``run`` blocks until the
+    machine reaches ``done``, ``idle`` (aborted) or ``estopped``."""
+
+    def __init__(
+        self,
+        arm: Arm,
+        gripper: Gripper,
+        camera: Camera,
+        cell: TrayCell,
+        order: list[OrderLine],
+        controller: CellController,
+        settings: TraySettings | None = None,
+        on_event: EventSink | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.arm, self.gripper, self.camera = arm, gripper, camera
+        self.cell = cell
+        self.progress = [LineProgress(line) for line in order]
+        self.ctl = controller
+        self.s = settings or TraySettings()
+        self._emit = on_event or (lambda name, data: None)
+        self._clock = clock
+        self._sightings: list[Sighting] = []
+        self._plan: GraspPlan | None = None
+        self._target: Sighting | None = None
+        self._in_hand = 0
+        self._cycle_t0: float | None = None
+        self.cycle_s: list[float] = []
+
+    # -- the loop -------------------------------------------------------------------------
+    def run(self) -> TrayReport:
+        """Drive the machine until it rests (done, idle after an abort, estopped)."""
+        if self.ctl.state == "idle":  # type: ignore[attr-defined]
+            self.ctl.command("start")
+        while True:
+            state = str(self.ctl.state)  # type: ignore[attr-defined]
+            if state in ("done", "idle", "estopped"):
+                break
+            if state == "aborting":
+                self._safe_stop()
+                self.ctl.stopped()  # type: ignore[attr-defined]
+                continue
+            if state in ("paused", "fault"):
+                time.sleep(self.s.poll_s)
+                continue
+            try:
+                if state == "homing":
+                    self._go_home()
+                    self.ctl.homed()  # type: ignore[attr-defined]
+                elif state == "recovering":
+                    self._recover()
+                    self.ctl.recovered()  # type: ignore[attr-defined]
+                else:
+                    self._run_task_state(self.ctl.task_state or "home")
+            except Preempted:
+                continue
+            except DeviceError as e:
+                # A device lost or refusing a motion the task needs: the cell waits in fault.
+                self._emit("fault", {"state": state, "error": f"{type(e).__name__}: {e}"})
+                if self.ctl.state not in ("estopped", "aborting", "idle"):  # type: ignore[attr-defined]
+                    self.ctl.fault()  # type: ignore[attr-defined]
+        return TrayReport(self.progress, str(self.ctl.state), self.cycle_s)  # type: ignore[attr-defined]
+
+    def _run_task_state(self, name: str) -> None:
+        if name in SAFE_STATES:
+            self.ctl.safe_point()  # type: ignore[attr-defined]
+            if not self.ctl.working:
+                return  # paused here
+        handler = getattr(self, f"_do_{name}")
+        try:
+            outcome = handler()
+        except DeviceTimeout as e:
+            self._emit("timed_out", {"state": name, "error": str(e)})
+            outcome = "timed_out"
+            if name in ("pick", "lift"):
+                self._count_failed_pick(f"timed out in {name}")
+        self._check()
+        if outcome == "finished":
+            self.ctl.finished()  # type: ignore[attr-defined]
+        else:
+            self.ctl.trigger(outcome)  # type: ignore[attr-defined]
+
+    def _check(self, result: MoveResult | None = None) -> None:
+        """Raise Preempted when the cell left running (or a motion was stopped under it)."""
+        st = str(self.ctl.state)  # type: ignore[attr-defined]
+        if not (st.startswith("running") or st in ("homing", "recovering")):
+            raise Preempted(st)
+        if result is not None and result.status == "stopped":
+            raise Preempted("motion stopped")
+
+    # -- helpers ----------------------------------------------------------------------------
+    def _line(self) -> LineProgress | None:
+        return next((p for p in self.progress if p.remaining > 0), None)
+
+    def _go_home(self) -> None:
+        self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad)))
+
+    def _recover(self) -> None:
+        """Back to a safe home: lift clear where the arm is, then home; the scoops stay closed
+        (holding whatever they hold) until the arm is home, then open over nothing."""
+        here = self.arm.tcp_pose()
+        up = here.copy()
+        up[2, 3] = min(here[2, 3] + 0.05, 1.0)
+        try:
+            self.arm.move_linear(up)
+        except MotionRejected:
+            pass  # already clear, or no straight way up: the joint move below is checked itself
+        self._go_home()
+        self._in_hand = 0
+        self._emit("recovered", {})
+
+    def _safe_stop(self) -> None:
+        """On abort: the machine stopped the arm; hold the gripper where it is."""
+        try:
+            self.gripper.stop()
+        except DeviceError:
+            pass
+
+    def _count_failed_pick(self, why: str) -> None:
+        p = self._line()
+        if p is None:
+            return
+        p.failed_picks += 1
+        p.notes.append(why)
+        if p.failed_picks > self.s.max_retries:
+            n = p.remaining
+            p.given_up += n
+            p.notes.append(f"gave up on {n} after {p.failed_picks} failed picks")
+            self._emit("line_given_up", {"item": p.line.item, "target": p.line.target, "not_done": n})
+            p.failed_picks = 0
+
+    # -- the states -------------------------------------------------------------------------
+    def _do_home(self) -> str:
+        self._go_home()
+        return "succeeded"
+
+    def _do_approach(self) -> str:
+        p = self._line()
+        if p is None:
+            return "succeeded"
+        src = self.cell.sources[p.line.source]
+        if self._cycle_t0 is None:
+            self._cycle_t0 = self._clock()
+        above = T_world_tcp_down(
+            (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
+        )
+        self._check(self.arm.move_to_pose(above))
+        self.gripper.open(2.0 * self.cell.gripper.tip_half_opening_m(self.cell.gripper.max_open_rad))
+        self._check()
+        return "succeeded"
+
+    def _do_scan(self) -> str:
+        p = self._line()
+        if p is None:
+            return "failed"
+        src = self.cell.sources[p.line.source]
+        spec = self.cell.items.get(p.line.item)
+        self._sightings = scan_source(self.camera, self.arm.tcp_pose(), self.cell.T_tcp_camera, src, spec.height_m)
+        self._emit(
+            "scanned",
+            {
+                "source": src.name,
+                "seen": len(self._sightings),
+                "centres_m": [np.round(s.centre_m, 4).tolist() for s in self._sightings],
+            },
+        )
+        if not self._sightings:
+            n = p.remaining
+            p.given_up += n
+            p.notes.append(f"no {p.line.item} seen in {src.name}")
+            self._emit("line_given_up", {"item": p.line.item, "target": p.line.target, "not_done": n})
+            return "failed"
+        return "succeeded"
+
+    def _do_choose(self) -> str:
+        p = self._line()
+        assert p is not None
+        src = self.cell.sources[p.line.source]
+        g = self.cell.gripper
+        spec = self.cell.items.get(p.line.item)
+        wanted = min(p.line.per_grasp, p.remaining)
+        max_open = 2.0 * g.tip_half_opening_m(g.max_open_rad)
+        try:
+            choice = choose_pick(
+                [s.detection for s in self._sightings], wanted, 2 * src.half_size_m[0], max_open, spec.top_area_m2
+            )
+        except ValueError as e:
+            self._count_failed_pick(str(e))
+            return "failed"
+        chosen = [s for s in self._sightings if s.detection in choice.items]
+        ref = tool_yaw(self.arm.tcp_pose())
+        ps = self.s.pick
+        if choice.strategy == "free":
+            plan = plan_free(chosen[0], ref, g, ps)
+        elif choice.strategy == "wall":
+            plan = plan_wall(chosen[0], ref, g, ps)
+        elif choice.strategy == "target":
+            plan = plan_target(chosen[0], [s for s in self._sightings if s not in chosen], ref, g, ps)
+        else:
+            plan = plan_multi(chosen, ref, g, ps)
+        area = sum(s.detection.area_m2 for s in chosen)
+        self._in_hand = min(max(1, round(area / spec.top_area_m2)), wanted) if choice.strategy == "multi" else 1
+        self._plan = plan
+        self._target = chosen[0] if len(chosen) == 1 else None
+        self._emit(
+            "strategy",
+            {
+                "pick": choice.strategy,
+                "reason": choice.reason,
+                "centre_xy_m": [round(v, 4) for v in plan.centre_xy_m],
+                "yaw_rad": round(plan.yaw_rad, 4),
+                "opening_m": round(plan.opening_m, 4),
+                "expect_items": self._in_hand,
+            },
+        )
+        return "succeeded"
+
+    def _do_pick(self) -> str:
+        p = self._line()
+        assert p is not None and self._plan is not None
+        p.attempts += 1
+        src = self.cell.sources[p.line.source]
+        try:
+            try:
+                r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
+            except MotionRejected as e:
+                if self._plan.strategy == "wall" or self._target is None:
+                    raise
+                # A top grasp whose open scoops would meet a wall: the wall grasp instead.
+                self._check()
+                self._emit("strategy", {"pick": "wall", "reason": f"top grasp refused ({e})"})
+                self._plan = plan_wall(self._target, tool_yaw(self.arm.tcp_pose()), self.cell.gripper, self.s.pick)
+                r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
+        except MotionRejected as e:
+            self._check()
+            self._emit("pick_failed", {"reason": f"motion refused: {e}"})
+            self._count_failed_pick(f"motion refused: {e}")
+            return "failed"
+        self._check(r)
+        return "succeeded"
+
+    def _do_lift(self) -> str:
+        p = self._line()
+        assert p is not None and self._plan is not None
+        src = self.cell.sources[p.line.source]
+        self._check(lift(self.arm, self._plan, src, self.s.pick))
+        fraction = self._in_hand_fraction(p.line.item)
+        held = fraction >= self.s.in_hand_min_fraction
+        self._emit("in_hand", {"item": p.line.item, "held": held, "pixel_fraction": round(fraction, 4)})
+        if not held:
+            self._count_failed_pick("nothing in the scoops after the lift")
+            self.gripper.open(self.s.place.open_opening_m)
+            return "failed"
+        return "succeeded"
+
+    def _in_hand_fraction(self, item: str) -> float:
+        """Fraction of the palm camera's pixels showing the item's colour (it looks down onto
+        the closed scoops)."""
+        frame = self.camera.read()
+        spec = self.cell.items.get(item)
+        rng = HsvRange.around_rgb(tuple(spec.colour_rgb))
+        hsv = cv2.cvtColor(frame.image_bgr, cv2.COLOR_BGR2HSV)
+        mask = cv2.inRange(hsv, np.array(rng.low, np.uint8), np.array(rng.high, np.uint8))
+        return float(np.count_nonzero(mask)) / mask.size
+
+    def _do_transfer(self) -> str:
+        p = self._line()
+        assert p is not None
+        dst = self.cell.targets[p.line.target]
+        ref = tool_yaw(self.arm.tcp_pose())
+        over = over_container(dst, _yaw_toward(ref, dst), self.s.place)
+        self._check(self.arm.move_to_pose(over))
+        self._emit("over_target", {"target": dst.name, "xyz_m": np.round(over[:3, 3], 4).tolist()})
+        return "succeeded"
+
+    def _do_place(self) -> str:
+        p = self._line()
+        assert p is not None
+        dst = self.cell.targets[p.line.target]
+        strategy = self.cell.place_strategies[dst.name]
+        try:
+            place(self.arm, self.gripper, strategy, dst, self.cell.gripper, self.s.place)
+        except MotionRejected as e:
+            # Nothing moved for the refused motion: release from where the arm is, over the
+            # container, rather than carry the food back.
+            self._check()
+            self._emit("place_failed", {"target": dst.name, "reason": str(e)})
+            self.gripper.open(self.s.place.open_opening_m)
+            self._in_hand = 0
+            return "failed"
+        self._check()
+        n = min(self._in_hand, p.remaining)
+        p.placed += n
+        p.failed_picks = 0
+        if self._cycle_t0 is not None:
+            self.cycle_s.append(self._clock() - self._cycle_t0)
+            self._cycle_t0 = None
+        self._emit("placed", {"item": p.line.item, "target": dst.name, "strategy": strategy, "count": n})
+        self._in_hand = 0
+        return "succeeded"
+
+    def _do_next(self) -> str:
+        return "more" if self._line() is not None else "finished"
+
+
+def _yaw_toward(reference_yaw_rad: float, container: TargetContainer) -> float:
+    """Keep the tool's heading over the target (the wrist does not turn while carrying)."""
+    return reference_yaw_rad if math.isfinite(reference_yaw_rad) else 0.0
