@@ -4,7 +4,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
-CONFIG ?= config/tasks/scripted_pick.yaml
+CONFIG ?= config/tasks/tray_assembly.yaml
 
 .PHONY: run test lint bench clean
 

@@ -40,7 +40,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         for line in summary.order:
             print(f"  {line['placed']}/{line['wanted']} {line['item']} in the {line['target']}")
         for target, kinds in summary.placed.items():
-            extra = {k: v for k, v in kinds.items() if not any(o["item"] == k and o["target"] == target for o in summary.order)}
+            extra = {
+                k: v
+                for k, v in kinds.items()
+                if not any(o["item"] == k and o["target"] == target for o in summary.order)
+            }
             for k, v in extra.items():
                 print(f"  also {v} {k} in the {target} (not ordered there)")
         lost = [name for name, where in summary.items_final.items() if where in ("dropped", "gripper")]
@@ -53,6 +57,25 @@ def _cmd_run(args: argparse.Namespace) -> int:
             f"run folder {runs_dir / summary.run_id}"
         )
     return EXIT_OK if summary.success else EXIT_FAILED
+
+
+def _cmd_trials(args: argparse.Namespace) -> int:
+    from app import trials as tr
+
+    cfg, path = tr.load_trials(Path(args.config), args.cell, args.items)
+    specs = tr.plan_trials(cfg, path, args.trials_per_condition)
+    workers = args.workers or tr.default_workers()
+    print(f"scoopcell trials: {len(specs)} trials on {workers} worker(s)", file=sys.stderr)
+    results = tr.run_campaign(specs, workers, None if args.quiet else tr.print_progress)
+    summary = tr.summarise(results, cfg)
+    out = Path(args.out)
+    tr.write_outputs(out, summary, results, args.trials_per_condition or cfg.trials_per_condition)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print((out / "results.md").read_text())
+        print(f"results in {out}/ (results.json, results.csv, results.md, plots)")
+    return EXIT_OK
 
 
 def _cmd_sim(args: argparse.Namespace) -> int:
@@ -145,6 +168,18 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     run.add_argument("--quiet", action="store_true", help="no progress lines")
     run.set_defaults(func=_cmd_run)
+    tri = sub.add_parser("trials", help="seeded simulated competition trials (thesis Table 8.1)")
+    tri.add_argument("config", help="trials YAML file, e.g. config/trials/competition.yaml")
+    tri.add_argument("--items", default=None, help="items file to use instead of the config's")
+    tri.add_argument("--cell", default=None, help="cell file to use instead of the config's")
+    tri.add_argument(
+        "--trials-per-condition", type=int, default=None, help="shorten (or lengthen) the protocol"
+    )
+    tri.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    tri.add_argument("--out", default="runs/trials", help="output folder (default runs/trials)")
+    tri.add_argument("--json", action="store_true", help="print the Table 8.1 counts as one JSON object")
+    tri.add_argument("--quiet", action="store_true", help="no progress bar")
+    tri.set_defaults(func=_cmd_trials)
     sim = sub.add_parser(
         "sim", help="serve the simulated cell's devices as zenoh nodes (one process, one world)"
     )

@@ -140,18 +140,20 @@ class ResolvedTask:
         }
 
 
-def check_order(
-    task: TrayTask, cell: CellSpec, items: ItemCatalogue, where: str = "order"
-) -> None:
+def check_order(task: TrayTask, cell: CellSpec, items: ItemCatalogue, where: str = "order") -> None:
     """Cross-check a task's sources and order against the cell and the items; ConfigError
     names the first field that does not fit."""
     names = {c.name: c for c in cell.containers}
 
     def container(field_name: str, name: str, role: str) -> None:
         if name not in names:
-            raise ConfigError(f"{where}: field {field_name}: unknown container {name!r} (known: {sorted(names)})")
+            raise ConfigError(
+                f"{where}: field {field_name}: unknown container {name!r} (known: {sorted(names)})"
+            )
         if names[name].role != role:
-            raise ConfigError(f"{where}: field {field_name}: container {name!r} is a {names[name].role}, not a {role}")
+            raise ConfigError(
+                f"{where}: field {field_name}: container {name!r} is a {names[name].role}, not a {role}"
+            )
 
     for name, fill in task.sources.items():
         container(f"sources.{name}", name, "source")
@@ -168,7 +170,9 @@ def check_order(
         try:
             task.source_of(line.item)
         except KeyError:
-            raise ConfigError(f"{where}: field order[{i}].item: no source container holds {line.item!r}") from None
+            raise ConfigError(
+                f"{where}: field order[{i}].item: no source container holds {line.item!r}"
+            ) from None
         held = sum(f.count for f in task.sources.values() if f.item == line.item)
         wanted = sum(o.count for o in task.order if o.item == line.item)
         if wanted > held:

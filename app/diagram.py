@@ -1,8 +1,9 @@
-"""``scoopcell diagram``: the cell's state machines as mermaid, drawn by transitions' GraphMachine."""
+"""``scoopcell diagram``: the cell's state machines as mermaid, drawn by transitions'
+HierarchicalGraphMachine (the tray machine appears nested in ``running``)."""
 
 from __future__ import annotations
 
-from transitions.extensions.diagrams import GraphMachine
+from transitions.extensions import HierarchicalGraphMachine
 
 from behaviors.cell_machine import CELL_MACHINE
 
@@ -18,7 +19,7 @@ def mermaid(name: str) -> str:
     if name not in MACHINES:
         raise KeyError(f"unknown machine {name!r} (known: {sorted(MACHINES)})")
     model = _Drawing()
-    GraphMachine(
+    HierarchicalGraphMachine(
         model=model,
         **MACHINES[name],
         auto_transitions=False,

@@ -55,7 +55,9 @@ def tray_cell(cell: CellSpec, items: ItemCatalogue) -> TrayCell:
         T_tcp_camera=cell.gripper.T_tcp_camera(),
         sources=sources,
         targets=targets,
-        place_strategies={c.name: choose_place(c, cell.gripper) for c in cell.containers if c.role == "target"},
+        place_strategies={
+            c.name: choose_place(c, cell.gripper) for c in cell.containers if c.role == "target"
+        },
         items=items,
     )
 
@@ -101,6 +103,7 @@ def run_tray_task(
     printer: Printer | None = None,
     via_zenoh: bool = True,
     on_controller: Callable[[CellController], None] | None = None,
+    camera_resolution: tuple[int, int] | None = None,
 ) -> TrayRunSummary:
     """Build the sim cell, fill the sources, work the order, judge it; write the run folder.
 
@@ -108,6 +111,11 @@ def run_tray_task(
     pause, resume, abort and estop may come from any thread)."""
     say = printer or (lambda line: print(line, file=sys.stderr))
     task, cell = resolved.task, resolved.cell
+    if camera_resolution is not None:  # benchmarks: the cost of a bigger palm-camera frame
+        cam = cell.camera.model_copy(
+            update={"width_px": camera_resolution[0], "height_px": camera_resolution[1]}
+        )
+        cell = cell.model_copy(update={"camera": cam})
     rng = np.random.default_rng(task.seed)
     sim = build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
     session = zenoh.open(make_zenoh_config(loopback_settings()))
@@ -152,7 +160,7 @@ def run_tray_task(
             controller = CellController(stop_arm=arm.stop, on_event=on_cell_event)
             if on_controller is not None:
                 on_controller(controller)
-            settings = TraySettings(max_retries=task.retries)
+            settings = TraySettings(max_retries=task.retries, time_limit_s=600.0)
             executor = TrayAssembly(
                 arm,
                 gripper,
@@ -170,7 +178,9 @@ def run_tray_task(
             summary.sim_time_s = t_sim()
             summary.wall_time_s = round(time.perf_counter() - t_wall, 3)
             summary.realtime_factor = round(summary.sim_time_s / max(summary.wall_time_s, 1e-9), 2)
-            log.event("run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done)
+            log.event(
+                "run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done
+            )
             log.write_summary(asdict(summary))
         finally:
             devices.disconnect()

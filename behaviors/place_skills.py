@@ -23,7 +23,6 @@ from behaviors.top_down import T_world_tcp_down, tool_yaw
 from devices.interfaces import Arm, Gripper
 from planners.cell_spec import ContainerSpec, DoubleScoopGripperSpec
 
-
 _DOWN = np.array([0.0, 0.0, -1.0])
 
 

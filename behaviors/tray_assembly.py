@@ -10,6 +10,7 @@ it through ``recovering`` (home, scoops open: whatever was held is re-found by s
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from collections.abc import Callable
@@ -91,11 +92,13 @@ class TraySettings:
     """Pick and place settings, retries per item, and the in-hand check's threshold (fraction
     of the palm camera's pixels that must show the item's colour after the lift)."""
 
-    pick: PickSettings = PickSettings()
-    place: PlaceSettings = PlaceSettings()
+    pick: PickSettings = field(default_factory=PickSettings)
+    place: PlaceSettings = field(default_factory=PlaceSettings)
     max_retries: int = 2
     in_hand_min_fraction: float = 0.004
     poll_s: float = 0.02
+    wait_in_fault: bool = False  # True under a supervisor (it sends resume/abort); else abort
+    time_limit_s: float | None = None  # cell time for the whole order; past it the run aborts
 
 
 class Preempted(Exception):
@@ -149,6 +152,7 @@ class TrayAssembly:
     # -- the loop -------------------------------------------------------------------------
     def run(self) -> TrayReport:
         """Drive the machine until it rests (done, idle after an abort, estopped)."""
+        self._t_start = self._clock()
         if self.ctl.state == "idle":  # type: ignore[attr-defined]
             self.ctl.command("start")
         while True:
@@ -159,8 +163,16 @@ class TrayAssembly:
                 self._safe_stop()
                 self.ctl.stopped()  # type: ignore[attr-defined]
                 continue
+            if state == "fault" and not self.s.wait_in_fault:
+                self._emit("aborted", {"reason": "fault with no supervisor to resume"})
+                self.ctl.command("abort")
+                continue
             if state in ("paused", "fault"):
                 time.sleep(self.s.poll_s)
+                continue
+            if self.s.time_limit_s is not None and self._clock() - self._t_start > self.s.time_limit_s:
+                self._emit("aborted", {"reason": f"the order took longer than {self.s.time_limit_s:.0f} s"})
+                self.ctl.command("abort")
                 continue
             try:
                 if state == "homing":
@@ -220,20 +232,17 @@ class TrayAssembly:
         here = self.arm.tcp_pose()
         up = here.copy()
         up[2, 3] = min(here[2, 3] + 0.05, 1.0)
-        try:
+        # Already clear, or no straight way up: the joint move below is checked itself.
+        with contextlib.suppress(MotionRejected):
             self.arm.move_linear(up)
-        except MotionRejected:
-            pass  # already clear, or no straight way up: the joint move below is checked itself
         self._go_home()
         self._in_hand = 0
         self._emit("recovered", {})
 
     def _safe_stop(self) -> None:
         """On abort: the machine stopped the arm; hold the gripper where it is."""
-        try:
+        with contextlib.suppress(DeviceError):
             self.gripper.stop()
-        except DeviceError:
-            pass
 
     def _count_failed_pick(self, why: str) -> None:
         p = self._line()
@@ -274,7 +283,9 @@ class TrayAssembly:
             return "failed"
         src = self.cell.sources[p.line.source]
         spec = self.cell.items.get(p.line.item)
-        self._sightings = scan_source(self.camera, self.arm.tcp_pose(), self.cell.T_tcp_camera, src, spec.height_m)
+        self._sightings = scan_source(
+            self.camera, self.arm.tcp_pose(), self.cell.T_tcp_camera, src, spec.height_m
+        )
         self._emit(
             "scanned",
             {
@@ -301,7 +312,11 @@ class TrayAssembly:
         max_open = 2.0 * g.tip_half_opening_m(g.max_open_rad)
         try:
             choice = choose_pick(
-                [s.detection for s in self._sightings], wanted, 2 * src.half_size_m[0], max_open, spec.top_area_m2
+                [s.detection for s in self._sightings],
+                wanted,
+                2 * src.half_size_m[0],
+                max_open,
+                spec.top_area_m2,
             )
         except ValueError as e:
             self._count_failed_pick(str(e))
@@ -318,7 +333,9 @@ class TrayAssembly:
         else:
             plan = plan_multi(chosen, ref, g, ps)
         area = sum(s.detection.area_m2 for s in chosen)
-        self._in_hand = min(max(1, round(area / spec.top_area_m2)), wanted) if choice.strategy == "multi" else 1
+        self._in_hand = (
+            min(max(1, round(area / spec.top_area_m2)), wanted) if choice.strategy == "multi" else 1
+        )
         self._plan = plan
         self._target = chosen[0] if len(chosen) == 1 else None
         self._emit(
@@ -348,7 +365,9 @@ class TrayAssembly:
                 # A top grasp whose open scoops would meet a wall: the wall grasp instead.
                 self._check()
                 self._emit("strategy", {"pick": "wall", "reason": f"top grasp refused ({e})"})
-                self._plan = plan_wall(self._target, tool_yaw(self.arm.tcp_pose()), self.cell.gripper, self.s.pick)
+                self._plan = plan_wall(
+                    self._target, tool_yaw(self.arm.tcp_pose()), self.cell.gripper, self.s.pick
+                )
                 r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
         except MotionRejected as e:
             self._check()

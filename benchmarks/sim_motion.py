@@ -1,6 +1,6 @@
 """Benchmark of the simulated cell and the motion planners; prints one JSON object.
 
-- realtime_factor: simulated seconds per wall second of the scripted pick-and-place (the default
+- realtime_factor: simulated seconds per wall second of the single-item tray order (the
   task, palm-camera frame included) as ``scoopcell run`` runs it, through zenoh clients, median
   of several seeds; construction of the world excluded. realtime_factor_direct_backends: the
   same with the skill calling the sim backends directly (physics and planning alone).
@@ -29,11 +29,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from app.config import load_task  # noqa: E402
-from app.scripted_run import run_scripted_task  # noqa: E402
+from app.tray_run import run_tray_task  # noqa: E402
 from planners.trajectory import MotionLimits, plan_joint_move  # noqa: E402
 from sim_cell.cell import build_sim_cell  # noqa: E402
 
-TASK = ROOT / "config" / "tasks" / "scripted_pick.yaml"
+TASK = ROOT / "config" / "tasks" / "single_pick.yaml"
 
 
 def realtime(
@@ -46,7 +46,7 @@ def realtime(
     with tempfile.TemporaryDirectory() as d:
         for seed in range(1, seeds + 1):
             resolved = load_task(TASK, overrides={"seed": seed})
-            s = run_scripted_task(
+            s = run_tray_task(
                 resolved,
                 Path(d),
                 printer=lambda line: None,
@@ -152,7 +152,7 @@ def main() -> None:
         "realtime_factor_direct_backends": rtf_direct,
         "realtime_camera_px": [cam.width_px, cam.height_px],
         "realtime_factor_camera_640x512": rtf_640,
-        "scripted_success": f"{ok}/{args.seeds}",
+        "single_pick_success": f"{ok}/{args.seeds}",
         **ik_comparison(),
         "trajectory_us": trajectory_us(),
     }

@@ -19,9 +19,12 @@ def test_a_run_from_start_to_done(cell) -> None:
     c, stops, events = cell
     assert c.command("start").ok and c.state == "homing"
     c.homed()
+    assert c.state == "running_home"  # the task's machine, nested in running
+    c.succeeded()
+    assert c.state == "running_approach" and c.task_state == "approach"
     c.finished()
     assert c.state == "done" and not stops
-    assert [e["state"] for e in events] == ["homing", "running", "done"]
+    assert [e["state"] for e in events] == ["homing", "running_home", "running_approach", "done"]
     assert c.command("reset").state == "idle"
 
 
@@ -29,14 +32,22 @@ def test_pause_waits_for_a_safe_point(cell) -> None:
     c, _, _ = cell
     c.command("start")
     c.homed()
-    assert c.command("pause").state == "pausing"  # e.g. an item half-lifted against a wall
+    for outcome in ("succeeded", "succeeded", "succeeded", "succeeded"):
+        c.trigger(outcome)
+    assert c.state == "running_pick"
+    assert c.command("pause").ok and c.state == "running_pick"  # e.g. a scoop half under an item
+    assert c.pause_requested and c.command("pause").ok is False  # already requested
     assert c.command("resume").ok is False  # not paused yet
+    c.succeeded()  # pick → lift: the executor only calls safe_point in safe states
+    c.succeeded()
+    c.succeeded()
+    c.succeeded()  # placed: running_next
     c.safe_point()
-    assert c.state == "paused"
-    assert c.command("resume").state == "running"
+    assert c.state == "paused" and not c.pause_requested
+    assert c.command("resume").state == "running_home"  # re-homes and re-scans
 
 
-@pytest.mark.parametrize("where", ["idle", "homing", "running", "pausing", "paused", "fault", "done"])
+@pytest.mark.parametrize("where", ["idle", "homing", "running_pick", "paused", "fault", "done"])
 def test_estop_from_every_state_stops_the_arm(cell, where: str) -> None:
     c, stops, _ = cell
     c.machine.set_state(where)
@@ -88,5 +99,6 @@ def test_diagram_command_writes_mermaid(tmp_path) -> None:
     text = out.read_text()
     assert text.startswith("```mermaid") and "stateDiagram-v2" in text
     for state in CELL_MACHINE["states"]:
-        assert f'state "{state}"' in text
-    assert "pausing --> paused: safe_point" in text
+        assert f'state "{state if isinstance(state, str) else state["name"]}"' in text
+    assert "running --> paused: safe_point" in text
+    assert "running_pick --> running_lift: succeeded" in text  # the nested tray machine

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -11,7 +12,7 @@ from app.config import ConfigError, load_cell, load_items, load_task
 from sim_cell.world import SimWorld
 from tests.conftest import CELL_FILE, ITEMS_FILE, ROOT, run_cli
 
-TASK_FILE = ROOT / "config" / "tasks" / "scripted_pick.yaml"
+TASK_FILE = ROOT / "config" / "tasks" / "tray_assembly.yaml"
 
 
 def _write(tmp: Path, name: str, data: object) -> Path:
@@ -35,7 +36,8 @@ def test_default_configs_load() -> None:
     assert {c.role for c in cell.containers} == {"source", "target"}
     assert abs(cell.gripper.scoop_width_m * cell.gripper.scoop_depth_m - 0.006) < 1e-9  # 60 cm² per scoop
     task = load_task(TASK_FILE)
-    assert task.task.item == "meatball"
+    assert {o.target for o in task.task.order} == {"plate", "bowl", "glass"}
+    assert task.task.source_of("meatball") == "bin_table"
 
 
 @pytest.mark.parametrize(
@@ -74,13 +76,17 @@ def test_task_with_unknown_item_or_container_is_refused(tmp_path: Path) -> None:
     base = yaml.safe_load(TASK_FILE.read_text())
     base["cell"] = str(CELL_FILE)
     base["items"] = str(ITEMS_FILE)
-    for key, value, needle in [
-        ("item", "meatbal", "field item: unknown item 'meatbal'"),
-        ("source", "fridge", "field source: unknown container 'fridge'"),
-        ("target", "bin_table", "field target: container 'bin_table' is a source"),
-    ]:
-        path = _write(tmp_path, f"task_{key}.yaml", {**base, key: value})
-        with pytest.raises(ConfigError, match=needle):
+    cases = [
+        ({"order": [{"item": "meatbal", "count": 1, "target": "plate"}]}, "field order[0].item: unknown item 'meatbal'"),
+        ({"order": [{"item": "meatball", "count": 1, "target": "fridge"}]}, "field order[0].target: unknown container 'fridge'"),
+        ({"order": [{"item": "meatball", "count": 1, "target": "bin_table"}]}, "container 'bin_table' is a source"),
+        ({"order": [{"item": "carrot", "count": 1, "target": "plate"}]}, "no source container holds 'carrot'"),
+        ({"order": [{"item": "meatball", "count": 9, "target": "plate"}]}, "wants 9 meatball but the sources hold 3"),
+        ({"sources": {"plate": {"item": "meatball", "count": 3}}}, "field sources.plate: container 'plate' is a target"),
+    ]  # fmt: skip
+    for i, (change, needle) in enumerate(cases):
+        path = _write(tmp_path, f"task_{i}.yaml", {**base, **change})
+        with pytest.raises(ConfigError, match=re.escape(needle)):
             load_task(path)
 
 

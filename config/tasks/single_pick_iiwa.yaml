@@ -1,0 +1,11 @@
+# The smallest tray order on the KUKA LBR iiwa 7 cell: one meatball from the table's food pan onto the plate.
+task: tray_assembly
+cell: ../cells/dsg_iiwa.yaml
+items: ../items/food.yaml
+seed: 1
+runs_dir: runs
+retries: 2
+sources:
+  bin_table: {item: meatball, count: 1}
+order:
+  - {item: meatball, count: 1, target: plate}

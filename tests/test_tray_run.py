@@ -1,0 +1,122 @@
+"""Whole tray orders in the simulated cell, through zenoh device clients, judged by physics;
+a supervisor's pause and abort from another thread; a short trials campaign."""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from app.config import load_task
+from app.run_log import read_events
+from app.tray_run import run_tray_task
+from app.trials import PICK_CONDITIONS, load_trials, plan_trials, run_campaign, summarise, write_outputs
+from behaviors.tray_machine import SAFE_STATES
+from tests.conftest import ROOT
+
+TASKS = ROOT / "config" / "tasks"
+
+
+def _task(tmp_path: Path, sources: dict, order: list, seed: int = 1) -> Path:
+    data = yaml.safe_load((TASKS / "tray_assembly.yaml").read_text())
+    data.update(cell=str(ROOT / "config/cells/dsg_ur5.yaml"), items=str(ROOT / "config/items/food.yaml"))
+    data.update(sources=sources, order=order, seed=seed)
+    p = tmp_path / "task.yaml"
+    p.write_text(yaml.safe_dump(data))
+    return p
+
+
+@pytest.mark.integration
+def test_default_tray_order_places_what_the_physics_confirms(tmp_path: Path) -> None:
+    s = run_tray_task(load_task(TASKS / "tray_assembly.yaml"), tmp_path, printer=lambda line: None)
+    assert s.final_state == "done"
+    run = tmp_path / s.run_id
+    events = read_events(run / "events.jsonl")
+    assert events[0]["kind"] == "run_started" and events[-1]["kind"] == "run_finished"
+    # The controller's own count never claims more than the physics found, line by line.
+    physics = sum(line["placed"] for line in s.order)
+    assert physics >= 1 and s.placed.get("plate", {}).get("meatball") == 1
+    assert sum(1 for e in events if e["kind"] == "placed") >= physics
+    # Every item is accounted for: in a container, or reported lost.
+    assert set(s.items_final) == {f"meatball_{i}" for i in range(3)}
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["placed"] == s.placed and (run / "config.json").exists()
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize(
+    ("item", "target", "seed"),
+    # Fixed seeds: these tests check that each place strategy can work end to end; the rates
+    # over many seeds are what ``scoopcell trials`` measures.
+    [("meatball", "plate", 1), ("sausage", "plate", 1), ("meatball", "glass", 1), ("carrot", "bowl", 1)],
+)
+def test_one_item_order_ends_in_its_container(item: str, target: str, seed: int, tmp_path: Path) -> None:
+    path = _task(
+        tmp_path,
+        {"bin_table": {"item": item, "count": 1}},
+        [{"item": item, "count": 1, "target": target}],
+        seed,
+    )
+    s = run_tray_task(load_task(path), tmp_path, printer=lambda line: None)
+    assert s.success, (s.order, s.items_final)
+    assert s.items_final == {f"{item}_0": target}
+
+
+@pytest.mark.integration
+def test_pause_then_abort_from_another_thread_stops_at_a_safe_point(tmp_path: Path) -> None:
+    path = _task(tmp_path, {"bin_table": {"item": "meatball", "count": 2}},
+                 [{"item": "meatball", "count": 2, "target": "plate"}])  # fmt: skip
+    seen: dict = {}
+
+    def supervise(ctl) -> None:
+        def run() -> None:
+            while ctl.task_state != "pick":
+                time.sleep(0.001)
+            seen["pause"] = ctl.command("pause")
+            deadline = time.monotonic() + 120
+            while ctl.state != "paused" and time.monotonic() < deadline:
+                time.sleep(0.005)
+            seen["paused_state"] = ctl.state
+            time.sleep(0.3)  # nothing moves while paused
+            seen["still_paused"] = ctl.state
+            seen["abort"] = ctl.command("abort")
+
+        threading.Thread(target=run, daemon=True).start()
+
+    s = run_tray_task(load_task(path), tmp_path, printer=lambda line: None, on_controller=supervise)
+    assert seen["pause"].ok and seen["paused_state"] == "paused" == seen["still_paused"]
+    assert seen["abort"].ok and s.final_state == "idle"
+    states = [
+        e["state"] for e in read_events(tmp_path / s.run_id / "events.jsonl") if e["kind"] == "transition"
+    ]
+    before_pause = states[states.index("paused") - 1]
+    assert before_pause.removeprefix("running_") in SAFE_STATES  # never mid-pick
+    assert "running_lift" in states[: states.index("paused")]  # the pick in progress finished first
+    assert states[-2:] == ["aborting", "idle"]
+
+
+@pytest.mark.integration
+def test_trials_campaign_writes_table_8_1(tmp_path: Path) -> None:
+    cfg, path = load_trials(ROOT / "config/trials/competition.yaml", None, None)
+    cfg = cfg.model_copy(update={"items_under_test": ["meatball"]})
+    specs = [s for s in plan_trials(cfg, path, 1) if s.condition in ("free_n1", "plate_n1")]
+    results = run_campaign(specs, workers=1)
+    summary = summarise(results, cfg)
+    write_outputs(tmp_path, summary, results, 1)
+    assert set(summary["pick"]) == set(PICK_CONDITIONS)
+    assert summary["pick"]["free_n1"]["trials"] == 1 and summary["place"]["plate_n1"]["trials"] == 1
+    assert summary["pick"]["free_n1"]["success"] == 1  # a free meatball is the easy case
+    assert not summary["errors"]
+    for f in (
+        "results.json",
+        "results.csv",
+        "results.md",
+        "success_per_item_and_strategy.png",
+        "cycle_time.png",
+    ):
+        assert (tmp_path / f).stat().st_size > 0
+    assert "thesis" in (tmp_path / "results.md").read_text()
