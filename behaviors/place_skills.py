@@ -5,8 +5,8 @@ the transfer height and ends with the scoops open and retreated above it.
 - ``floor`` (plate): down to just above the floor, open, the scoop tips running on the floor;
 - ``both_walls`` (bowl): down until the closed plate rests on the bowl's flared wall, open: the
   two scoops slide down the wall and the food drops between them;
-- ``one_wall`` (glass): tilted over the glass so one scoop rests on its rim, open: the food
-  slides off the lower scoop into the glass.
+- ``one_wall`` (glass): the scoops cracked open into a trough and tilted along it, so the food
+  gathers at the low end; that end rests on the glass's rim over its axis, then they open.
 
 Frames: world (m, rad); the tool's x axis is the closing direction, z points down.
 """
@@ -20,6 +20,7 @@ from scipy.spatial.transform import Rotation
 
 from behaviors.strategy_choice import PlaceStrategy
 from behaviors.top_down import T_world_tcp_down, tool_yaw
+from devices.errors import MotionRejected
 from devices.interfaces import Arm, Gripper
 from planners.cell_spec import ContainerSpec, DoubleScoopGripperSpec
 
@@ -34,8 +35,11 @@ class PlaceSettings:
     release_height_m: float = 0.012
     lower_speed_m_s: float = 0.15
     rest_force_n: float = 3.0
-    glass_tilt_rad: float = 0.5
+    glass_tilt_rad: float = 0.35
+    glass_clearance_m: float = 0.015
+    trough_opening_m: float = 0.012
     open_opening_m: float = 0.14
+    gentle_open_steps: int = 6
 
 
 @dataclass(frozen=True)
@@ -65,6 +69,54 @@ class TargetContainer:
         return self.floor_diameter_m + (self.top_diameter_m - self.floor_diameter_m) * f
 
 
+def _one_wall(
+    arm: Arm, gripper: Gripper, container: TargetContainer, yaw: float, end_m: float, s: PlaceSettings
+) -> None:
+    """Release into a glass narrower than a scoop: open a crack so the two plates form a
+    trough whose bottom is the tips' line, tilt about the closing axis so the food slides down
+    the trough against the scoops' side wall, bring that low end over the glass's axis to rest
+    on its rim, and open. ``end_m`` is where the food's centre comes to rest, from the plate's
+    centre along the trough. Either end may be the low one: the one the arm can reach."""
+    x, y, z0 = container.floor_xyz_m
+    gripper.open(s.trough_opening_m)
+    rim_z = z0 + container.wall_height_m
+    last: MotionRejected | None = None
+    for sign in (1.0, -1.0):
+        R = (
+            T_world_tcp_down((0.0, 0.0, 0.0), yaw)[:3, :3]
+            @ Rotation.from_rotvec([sign * s.glass_tilt_rad, 0, 0]).as_matrix()
+        )
+        # The low end of the trough, in the tool frame: the side (±y) that the tilt lowers.
+        ends = [np.array([0.0, e * end_m, 0.0]) for e in (1.0, -1.0)]
+        low = min(ends, key=lambda p: float((R @ p)[2]))
+        T = np.eye(4)
+        T[:3, :3] = R
+        T[:3, 3] = np.array([x, y, rim_z + s.glass_clearance_m + 0.06]) - R @ low
+        try:
+            arm.move_linear(T, s.lower_speed_m_s)
+        except MotionRejected as e:
+            last = e
+            continue
+        # Down until the low end is just above the rim, not on it: pressed on the rim the
+        # compliant scoop hinges give and the food spills outside.
+        down = T.copy()
+        down[2, 3] -= 0.06
+        arm.move_linear(down, 0.05)
+        _open_gently(gripper, s)
+        arm.move_linear(T)
+        return
+    assert last is not None
+    raise last
+
+
+def _open_gently(gripper: Gripper, s: PlaceSettings) -> None:
+    """Open in steps, each waited for: the scoops tilt inward a little at a time and the food
+    slides to the tips and drops between them instead of being flung off a fast-opening scoop."""
+    start = gripper.state().opening_m
+    for k in range(1, s.gentle_open_steps + 1):
+        gripper.open(start + (s.open_opening_m - start) * k / s.gentle_open_steps)
+
+
 def over_container(container: TargetContainer, yaw_rad: float, settings: PlaceSettings) -> np.ndarray:
     """The transfer pose above a container: level, at the transfer height above its floor."""
     x, y, z = container.floor_xyz_m
@@ -78,8 +130,10 @@ def place(
     container: TargetContainer,
     gripper_spec: DoubleScoopGripperSpec,
     settings: PlaceSettings,
+    item_length_m: float = 0.03,
 ) -> None:
-    """Release what the scoops hold into ``container`` with ``strategy``, from above it."""
+    """Release what the scoops hold into ``container`` with ``strategy``, from above it.
+    ``item_length_m`` is the item's length along the scoops' width (for the glass)."""
     s = settings
     here = arm.tcp_pose()
     yaw = tool_yaw(here)
@@ -99,17 +153,9 @@ def place(
         arm.force_move_linear(
             T_world_tcp_down((x, y, z0 + rest_h - 0.01), yaw), _DOWN, 0.5, 0.08, stop_force_n=s.rest_force_n
         )
-        gripper.open(s.open_opening_m)
+        _open_gently(gripper, s)
     else:
-        # Tilt about the tool's y axis so its +x scoop goes down; the closed tips (the centre of
-        # the plate) stay over the glass's axis, the lower scoop comes to rest on the rim.
-        T = T_world_tcp_down((x, y, z0 + container.wall_height_m + 0.03), yaw)
-        T[:3, :3] = T[:3, :3] @ Rotation.from_rotvec([0.0, -s.glass_tilt_rad, 0.0]).as_matrix()
-        arm.guarded_move_linear(over, s.rest_force_n, 0.05)  # zero the wrist sensor in free air
-        arm.force_move_linear(T, _DOWN, 0.5, 0.08, stop_force_n=s.rest_force_n)
-        down = T.copy()
-        down[2, 3] = z0 + container.wall_height_m - 0.01
-        arm.force_move_linear(down, _DOWN, 0.5, 0.05, stop_force_n=s.rest_force_n)
-        gripper.open(s.open_opening_m)
+        end_m = max(gripper_spec.scoop_width_m / 2 - item_length_m / 2 - 0.003, 0.0)
+        _one_wall(arm, gripper, container, yaw, end_m, s)
     arm.move_linear(over)
     gripper.close()  # narrow again before the arm moves on

@@ -417,7 +417,8 @@ class TrayAssembly:
         dst = self.cell.targets[p.line.target]
         strategy = self.cell.place_strategies[dst.name]
         try:
-            place(self.arm, self.gripper, strategy, dst, self.cell.gripper, self.s.place)
+            spec = self.cell.items.get(p.line.item)
+            place(self.arm, self.gripper, strategy, dst, self.cell.gripper, self.s.place, spec.footprint_m[0])
         except MotionRejected as e:
             # Nothing moved for the refused motion: release from where the arm is, over the
             # container, rather than carry the food back.
