@@ -244,16 +244,17 @@ def _wall_grasp(
     level = T_world_tcp_down(
         (tcp_xy[0], tcp_xy[1], z0 + source.wall_height_m + s.approach_height_m), plan.yaw_rad
     )
-    arm.move_linear(level)
+    reach(arm, level)
     above = _tilted(level, plan.tilt_rad)
-    arm.move_linear(above)
+    reach(arm, above)
     touch = above.copy()
     touch[2, 3] = tcp_z - 0.01
     # Down to the floor as a contact move (the envelope check would refuse the wall's nearness):
-    # zero the sensor in free air first, then every force below is against that tare.
+    # zero the sensor in free air first, in this orientation, then every force below (and the
+    # weighing of what the scoops carry, before the tool is levelled) is against that tare.
     arm.guarded_move_linear(above, s.contact_force_n, s.descent_speed_m_s)
     arm.force_move_linear(
-        touch, np.array([0.0, 0.0, -1.0]), 1.0, s.descent_speed_m_s, stop_force_n=s.wall_floor_stop_n
+        touch, np.array([0.0, 0.0, -1.0]), 1.0, s.wall_slide_speed_m_s, stop_force_n=s.wall_floor_stop_n
     )
     slide = arm.tcp_pose()
     slide[:3, 3] += to_wall * (plan.item_half_across_m * 2 + s.wall_standoff_m + 0.03)
@@ -266,6 +267,15 @@ def _wall_grasp(
     )
     gripper.close(s.close_effort)
     return r
+
+
+def reach(arm: Arm, T_world_tcp: np.ndarray) -> MoveResult:
+    """A straight line to ``T_world_tcp`` where one exists (it keeps the arm on its IK branch),
+    else a checked joint move (a line may cross a wrist singularity or a joint limit)."""
+    try:
+        return arm.move_linear(T_world_tcp)
+    except MotionRejected:
+        return arm.move_to_pose(T_world_tcp)
 
 
 def turn_in_place(arm: Arm, plan: GraspPlan) -> GraspPlan:
@@ -283,10 +293,20 @@ def turn_in_place(arm: Arm, plan: GraspPlan) -> GraspPlan:
         return flipped
 
 
-def lift(arm: Arm, plan: GraspPlan, source: SourceContainer, settings: PickSettings) -> MoveResult:
-    """Raise the closed scoops straight up to the lift height above the source floor, turning
-    the tool level (about its present heading) on the way."""
+def lift(arm: Arm, source: SourceContainer, settings: PickSettings) -> MoveResult:
+    """Raise the closed scoops straight up to the lift height above the source floor, keeping
+    the grasp's orientation (the wrist sensor's tare is the one taken in that orientation just
+    before the grasp, so what it reads now is what the scoops carry)."""
+    up = arm.tcp_pose()
+    up[2, 3] = source.floor_z_m + settings.lift_height_m
+    return reach(arm, up)
+
+
+def level_tool(arm: Arm) -> MoveResult | None:
+    """Turn the tool level about its present heading, where it is (a tilted wall grasp is
+    levelled clear of the walls); nothing to do when it is level."""
     here = arm.tcp_pose()
-    return arm.move_linear(
-        T_world_tcp_down((here[0, 3], here[1, 3], source.floor_z_m + settings.lift_height_m), tool_yaw(here))
-    )
+    level = T_world_tcp_down(here[:3, 3], tool_yaw(here))
+    if np.allclose(level[:3, :3], here[:3, :3], atol=1e-3):
+        return None
+    return reach(arm, level)

@@ -25,6 +25,7 @@ from behaviors.pick_skills import (
     GraspPlan,
     PickSettings,
     grasp,
+    level_tool,
     lift,
     plan_free,
     plan_multi,
@@ -95,7 +96,7 @@ class TraySettings:
     pick: PickSettings = field(default_factory=PickSettings)
     place: PlaceSettings = field(default_factory=PlaceSettings)
     max_retries: int = 2
-    in_hand_min_fraction: float = 0.004
+    in_hand_min_fraction: float = 0.01
     poll_s: float = 0.02
     wait_in_fault: bool = False  # True under a supervisor (it sends resume/abort); else abort
     time_limit_s: float | None = None  # cell time for the whole order; past it the run aborts
@@ -381,15 +382,38 @@ class TrayAssembly:
         p = self._line()
         assert p is not None and self._plan is not None
         src = self.cell.sources[p.line.source]
-        self._check(lift(self.arm, self._plan, src, self.s.pick))
+        self._check(lift(self.arm, src, self.s.pick))
+        carried_n = self._carried_weight_n()  # before levelling: in the tare's orientation
+        levelled = level_tool(self.arm)
+        if levelled is not None:
+            self._check(levelled)
         fraction = self._in_hand_fraction(p.line.item)
-        held = fraction >= self.s.in_hand_min_fraction
-        self._emit("in_hand", {"item": p.line.item, "held": held, "pixel_fraction": round(fraction, 4)})
+        weight_n = self.cell.items.get(p.line.item).mass_kg * 9.81
+        # Held when the palm camera sees the item on the scoops, or the wrist feels at least
+        # half its weight (the camera sees only the scoops' middle; the sensor sees all).
+        held = fraction >= self.s.in_hand_min_fraction or carried_n >= 0.5 * weight_n
+        self._emit(
+            "in_hand",
+            {
+                "item": p.line.item,
+                "held": held,
+                "pixel_fraction": round(fraction, 4),
+                "carried_n": round(carried_n, 3),
+            },
+        )
         if not held:
             self._count_failed_pick("nothing in the scoops after the lift")
             self.gripper.open(self.s.place.open_opening_m)
             return "failed"
         return "succeeded"
+
+    def _carried_weight_n(self) -> float:
+        """The downward force (N, world) the wrist feels beyond the tare of the last guarded
+        move, which every grasp starts in free air with the scoops empty, in the orientation
+        it still has."""
+        w = self.arm.wrench()
+        R = self.arm.tcp_pose()[:3, :3]  # the tool frame is the flange's, shifted along z
+        return -float((R @ np.asarray(w.force_n))[2])
 
     def _in_hand_fraction(self, item: str) -> float:
         """Fraction of the palm camera's pixels showing the item's colour (it looks down onto

@@ -276,14 +276,18 @@ class SimArm:
         self.ft.streaming = True
         self.world.request_fine_steps("arm_force_move", True)
         t0 = self.world.time_s
+        resisting0: float | None = None
         try:
             while True:
                 F_world = T0[:3, :3] @ self.ft.wrench().force_n  # the tool keeps its orientation
                 pressing_n = -float(F_world @ n)  # what the surface pushes back along -normal
+                resisting = -float(F_world @ travel)  # what pushes back against the travel
+                if resisting0 is None:
+                    resisting0 = max(resisting, 0.0)  # a move may start in contact
                 if self._stop.is_set():
                     status = "stopped"
                     break
-                if stop_force_n is not None and -float(F_world @ travel) > stop_force_n:
+                if stop_force_n is not None and resisting - resisting0 > stop_force_n:
                     status = "contact"
                     break
                 if t >= duration:

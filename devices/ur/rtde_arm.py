@@ -275,6 +275,7 @@ class URRtdeArm:
         c.forceMode(task, selection, wrench, 2, limits)
         c.moveL(pose_vector(self.T_base_world @ T_world_tcp), speed, self.config.linear_acc_m_s2, True)
         status = "done"
+        resisting0: float | None = None
         try:
             while c.getAsyncOperationProgress() >= 0:
                 t_start = c.initPeriod()
@@ -282,7 +283,10 @@ class URRtdeArm:
                     status = "stopped"
                     c.stopL(self.config.stop_deceleration)
                     break
-                if stop_force_n is not None and -float(self._base_force() @ travel_base) > stop_force_n:
+                resisting = -float(self._base_force() @ travel_base)
+                if resisting0 is None:
+                    resisting0 = max(resisting, 0.0)  # a slide may start in contact
+                if stop_force_n is not None and resisting - resisting0 > stop_force_n:
                     status = "contact"
                     c.stopL(self.config.stop_deceleration)
                     break
