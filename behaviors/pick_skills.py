@@ -28,6 +28,7 @@ from behaviors.top_down import T_world_tcp_down, nearest_equivalent_yaw, tool_ya
 from devices.errors import MotionRejected
 from devices.interfaces import Arm, Gripper, MoveResult
 from planners.cell_spec import DoubleScoopGripperSpec
+from planners.collision import finger_envelope_half_m
 
 
 @dataclass(frozen=True)
@@ -41,8 +42,8 @@ class PickSettings:
     descent_speed_m_s: float = 0.08
     contact_force_n: float = 8.0
     opening_margin_m: float = 0.0175
-    target_margin_m: float = 0.008
-    close_effort: float = 1.0
+    target_margin_m: float = 0.025
+    close_effort: float = 0.4
     wall_force_n: float = 3.0
     wall_floor_stop_n: float = 4.0
     wall_slide_speed_m_s: float = 0.04
@@ -121,38 +122,90 @@ def plan_multi(
     return GraspPlan("multi", (float(centre[0]), float(centre[1])), yaw, opening)
 
 
+def _fits(
+    centre: np.ndarray,
+    yaw: float,
+    half: tuple[float, float],
+    source: SourceContainer,
+    margin_m: float = 0.008,
+) -> bool:
+    """Whether a tool-aligned box of half extents ``half`` centred at ``centre`` (world xy)
+    with heading ``yaw`` lies inside the source's inner floor."""
+    c, s_ = math.cos(yaw), math.sin(yaw)
+    cy, sy = math.cos(source.long_axis_yaw_rad), math.sin(source.long_axis_yaw_rad)
+    hx, hy = source.half_size_m
+    for ex in (-half[0], half[0]):
+        for ey in (-half[1], half[1]):
+            p = centre + np.array([c * ex - s_ * ey, s_ * ex + c * ey]) - np.asarray(source.centre_xy_m)
+            lx, ly = cy * p[0] + sy * p[1], -sy * p[0] + cy * p[1]
+            if abs(lx) > hx - margin_m or abs(ly) > hy - margin_m:
+                return False
+    return True
+
+
 def plan_target(
     target: Sighting,
     others: list[Sighting],
     reference_yaw_rad: float,
     gripper: DoubleScoopGripperSpec,
     settings: PickSettings,
-) -> GraspPlan:
-    """A narrow grasp of one item among others: the closing direction is turned so that as few
-    neighbours as possible lie in the band the scoops sweep (their 10 cm width), and the
-    opening is the item's size plus a small margin, so the tips slide between the items."""
+    source: SourceContainer,
+) -> tuple[GraspPlan, float]:
+    """A narrow grasp of one item among others, and its cost (lower is better). The opening is
+    the item's size plus a small margin, so the tips slide between the items; the closing
+    direction is the one, among those whose open fingers fit in the container, that leaves
+    the fewest neighbours in the band the closing scoops sweep (their width, the length of the
+    closed plate). Cost: neighbours in that band, plus 100 when no direction fits."""
     c = target.centre_m[:2]
-    half_width = gripper.scoop_width_m / 2 + 0.01
-    best_yaw, best_cost = reference_yaw_rad, math.inf
-    candidates = [reference_yaw_rad + k * math.pi / 12 for k in range(12)]
+    plate_half_x = gripper.scoop_depth_m + 0.001
     if target.long_axis_yaw_rad is not None:
-        candidates = [_yaw_for(target, reference_yaw_rad)]
-    for yaw in candidates:
-        y_axis = np.array([-math.sin(yaw), math.cos(yaw)])
+        # Across the item (its long axis along the scoops' width), or along it.
+        across = _yaw_for(target, reference_yaw_rad)
+        candidates = [(across, target.width_m), (across + math.pi / 2, target.length_m)]
+    else:
+        candidates = [(reference_yaw_rad + k * math.pi / 12, target.length_m) for k in range(12)]
+    best: tuple[float, float, float] | None = None
+    for yaw, size in candidates:
+        opening = min(size + 2 * settings.target_margin_m, flat_opening_m(gripper))
+        half = finger_envelope_half_m(gripper, gripper.open_angle_for_width(opening))
         x_axis = np.array([math.cos(yaw), math.sin(yaw)])
-        cost = 0.0
+        y_axis = np.array([-x_axis[1], x_axis[0]])
+        cost = 0.0 if _fits(c, yaw, half, source) else 100.0
         for o in others:
             d = o.centre_m[:2] - c
-            in_band = abs(float(d @ y_axis)) < half_width + o.length_m / 2
-            near = abs(float(d @ x_axis)) < 0.09
-            cost += 1.0 if (in_band and near) else 0.0
+            r = o.length_m / 2
+            if (
+                abs(float(d @ y_axis)) < gripper.scoop_width_m / 2 + r
+                and abs(float(d @ x_axis)) < plate_half_x + r
+            ):
+                cost += 1.0
         cost += 0.01 * abs(yaw - reference_yaw_rad)
-        if cost < best_cost:
-            best_yaw, best_cost = yaw, cost
-    opening = min(_across_m(target) + 2 * settings.target_margin_m, flat_opening_m(gripper))
-    return GraspPlan(
-        "target", (float(c[0]), float(c[1])), nearest_equivalent_yaw(best_yaw, reference_yaw_rad), opening
+        if best is None or cost < best[0]:
+            best = (cost, yaw, opening)
+    assert best is not None
+    cost, yaw, opening = best
+    plan = GraspPlan(
+        "target", (float(c[0]), float(c[1])), nearest_equivalent_yaw(yaw, reference_yaw_rad), opening
     )
+    return plan, cost
+
+
+def best_target_plan(
+    sightings: list[Sighting],
+    reference_yaw_rad: float,
+    gripper: DoubleScoopGripperSpec,
+    settings: PickSettings,
+    source: SourceContainer,
+) -> tuple[GraspPlan, Sighting]:
+    """Of every item seen, the one whose target grasp costs least (see ``plan_target``)."""
+    scored = []
+    for t in sightings:
+        plan, cost = plan_target(
+            t, [o for o in sightings if o is not t], reference_yaw_rad, gripper, settings, source
+        )
+        scored.append((cost, plan, t))
+    cost, plan, t = min(scored, key=lambda x: x[0])
+    return plan, t
 
 
 def plan_wall(

@@ -24,12 +24,12 @@ from behaviors.cell_machine import CellController
 from behaviors.pick_skills import (
     GraspPlan,
     PickSettings,
+    best_target_plan,
     grasp,
     level_tool,
     lift,
     plan_free,
     plan_multi,
-    plan_target,
     plan_wall,
 )
 from behaviors.place_skills import PlaceSettings, TargetContainer, over_container, place
@@ -330,7 +330,8 @@ class TrayAssembly:
         elif choice.strategy == "wall":
             plan = plan_wall(chosen[0], ref, g, ps)
         elif choice.strategy == "target":
-            plan = plan_target(chosen[0], [s for s in self._sightings if s not in chosen], ref, g, ps)
+            plan, target = best_target_plan(self._sightings, ref, g, ps, src)
+            chosen = [target]
         else:
             plan = plan_multi(chosen, ref, g, ps)
         area = sum(s.detection.area_m2 for s in chosen)

@@ -35,6 +35,17 @@ class Contact:
     obstacle: str
 
 
+def finger_envelope_half_m(g: DoubleScoopGripperSpec, open_rad: float) -> tuple[float, float]:
+    """Half extents (m) along the tool's x (closing) and y axes of the box that holds both
+    fingers opened by ``open_rad``: the yokes and the scoops' outer edges and walls swing out
+    with the angle (the tips stay at the floor line, below the box)."""
+    outer = g.scoop_depth_m + 0.001 - g.pivot_offset_m
+    reach = (
+        g.pivot_offset_m + outer * np.cos(open_rad) + (g.finger_drop_m + g.wall_height_m) * np.sin(open_rad)
+    )
+    return max(float(reach), g.scoop_depth_m + 0.003), g.scoop_width_m / 2 + 0.01
+
+
 class CollisionChecker:
     """Answers whether the arm, at a configuration or along a path, hits the static cell."""
 
@@ -137,16 +148,9 @@ class CollisionChecker:
 
     @staticmethod
     def _finger_envelope(g: DoubleScoopGripperSpec, open_rad: float) -> coal.Box:
-        """A box around both fingers opened by ``open_rad``: the yokes and the scoops' outer
-        edges and walls swing out with the angle (the tips stay at the floor line, below the box)."""
-        outer = g.scoop_depth_m + 0.001 - g.pivot_offset_m
-        reach = (
-            g.pivot_offset_m
-            + outer * np.cos(open_rad)
-            + (g.finger_drop_m + g.wall_height_m) * np.sin(open_rad)
-        )
-        half_x = max(reach, g.scoop_depth_m + 0.003)
-        return coal.Box(2 * half_x, g.scoop_width_m + 0.02, g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M)
+        """A box around both fingers opened by ``open_rad`` (see ``finger_envelope_half_m``)."""
+        half_x, half_y = finger_envelope_half_m(g, open_rad)
+        return coal.Box(2 * half_x, 2 * half_y, g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M)
 
     def set_finger_angle(self, open_rad: float) -> None:
         """Size the fingers' envelope for the gripper's current opening (rad)."""

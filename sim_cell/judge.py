@@ -58,17 +58,24 @@ def hold_report(world: SimWorld, item: SpawnedItem, gravity_m_s2: float = 9.81) 
 
 @dataclass
 class SqueezeMonitor:
-    """Records the largest contact force between each watched item and the robot (N), every
-    control period, so a grasp that crushed food is counted as damage."""
+    """Records, per watched item, the largest squeeze by the robot (N): the total contact force
+    between item and gripper, low-pass filtered with ``time_constant_s`` every control period.
+    Food is damaged by pressure that lasts, not by the one-step force spikes a rigid-contact
+    solver produces when a plate touches down; the filter keeps the first and drops the second."""
 
     world: SimWorld
     items: list[SpawnedItem]
+    time_constant_s: float = 0.05
     peak_force_n: dict[str, float] = field(default_factory=dict)
+    _filtered: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for it in self.items:
             self.peak_force_n.setdefault(it.name, 0.0)
-        self.world.add_step_hook(self._sample, period_s=self.world.cell.sim.control_period_s)
+            self._filtered[it.name] = 0.0
+        period = self.world.cell.sim.control_period_s
+        self._alpha = min(1.0, period / self.time_constant_s)
+        self.world.add_step_hook(self._sample, period_s=period)
 
     def _sample(self) -> None:
         bc, robot = self.world.bc, self.world.robot
@@ -76,8 +83,10 @@ class SqueezeMonitor:
             total = 0.0
             for c in bc.getContactPoints(bodyA=it.body, bodyB=robot):
                 total += float(c[9])
-            if total > self.peak_force_n[it.name]:
-                self.peak_force_n[it.name] = total
+            f = self._filtered[it.name] + self._alpha * (total - self._filtered[it.name])
+            self._filtered[it.name] = f
+            if f > self.peak_force_n[it.name]:
+                self.peak_force_n[it.name] = f
 
 
 def _held_by_chain(world: SimWorld, body: int) -> bool:

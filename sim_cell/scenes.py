@@ -105,8 +105,8 @@ def spawn_pick_condition(
     - ``free_n1``: one item where a top grasp clears the walls;
     - ``constrained_n1``: one item 2–12 mm from a seeded wall, away from the corners, an
       elongated item lying along the wall;
-    - ``target_n1``: the target in the free zone and two more of the same item 15–30 mm from
-      it, at seeded bearings;
+    - ``target_n1``: the target in the free zone and two more of the same item 25–45 mm from
+      it (closer than one scoop's width), at seeded bearings;
     - ``free_n3``: three items close together (2–8 mm apart) in the free zone.
     """
     spec = world.items.get(item_name)
@@ -144,7 +144,7 @@ def spawn_pick_condition(
         size = short_m if elongated else long_m
         base_angle = float(rng.uniform(-math.pi, math.pi))
         for k in range(2):
-            gap = float(rng.uniform(0.015, 0.03)) if target else float(rng.uniform(0.002, 0.008))
+            gap = float(rng.uniform(0.025, 0.045)) if target else float(rng.uniform(0.002, 0.008))
             if elongated:
                 # Side by side, across their long axes.
                 across = np.array([-math.sin(yaws[0]), math.cos(yaws[0])])
