@@ -245,6 +245,15 @@ class TrayAssembly:
         with contextlib.suppress(DeviceError):
             self.gripper.stop()
 
+    def _joint_move_via_home(self, T_world_tcp: np.ndarray) -> MoveResult:
+        """A checked joint move to ``T_world_tcp``; when the direct one would sweep through an
+        obstacle, by way of the home configuration (collision-free by construction)."""
+        try:
+            return self.arm.move_to_pose(T_world_tcp)
+        except MotionRejected:
+            self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad)))
+            return self.arm.move_to_pose(T_world_tcp)
+
     def _count_failed_pick(self, why: str) -> None:
         p = self._line()
         if p is None:
@@ -273,7 +282,7 @@ class TrayAssembly:
         above = T_world_tcp_down(
             (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
         )
-        self._check(self.arm.move_to_pose(above))
+        self._check(self._joint_move_via_home(above))
         self.gripper.open(2.0 * self.cell.gripper.tip_half_opening_m(self.cell.gripper.max_open_rad))
         self._check()
         return "succeeded"
@@ -432,7 +441,7 @@ class TrayAssembly:
         dst = self.cell.targets[p.line.target]
         ref = tool_yaw(self.arm.tcp_pose())
         over = over_container(dst, _yaw_toward(ref, dst), self.s.place)
-        self._check(self.arm.move_to_pose(over))
+        self._check(self._joint_move_via_home(over))
         self._emit("over_target", {"target": dst.name, "xyz_m": np.round(over[:3, 3], 4).tolist()})
         return "succeeded"
 

@@ -1,6 +1,6 @@
 # The simulated food-tray cell of thesis ch. 8 (Fig. 8.1): a UR5 on a pedestal with the
 # Double-Scoop Gripper; a pick area of three containers at three heights (on the table,
-# between two shelves, above the top shelf) and a place area with a plate, a bowl and a glass.
+# on a low shelf, on a high shelf) and a place area with a plate, a bowl and a glass.
 # World frame: table top at z = 0, the robot's pedestal centred at the origin, x to the front.
 name: dsg_ur5_sim
 cell_id: cell1
@@ -31,9 +31,13 @@ camera:
   hfov_rad: 1.15
 furniture:
   - {name: pedestal, pose: {xyz_m: [0.0, 0.0, 0.15]}, size_m: [0.20, 0.20, 0.30], rgba: [0.3, 0.3, 0.3, 1]}
-  - {name: shelf_low, pose: {xyz_m: [0.05, 0.58, 0.14]}, size_m: [0.36, 0.32, 0.02]}
-  - {name: shelf_high, pose: {xyz_m: [0.05, 0.58, 0.56]}, size_m: [0.36, 0.32, 0.02]}
-  - {name: shelf_side_l, pose: {xyz_m: [-0.14, 0.58, 0.35]}, size_m: [0.02, 0.32, 0.44]}
+  # Two shelf boards at two heights, side by side. Thesis Fig. 8.1 stacks them, with one pan
+  # between the boards; a reachability check (IK + collision over the pan) found no way for the
+  # UR5 with the 29 cm DSG to reach a pan under a board top-down, so here nothing roofs a pan.
+  - {name: shelf_low, pose: {xyz_m: [0.05, 0.50, 0.13]}, size_m: [0.36, 0.32, 0.02]}
+  - {name: shelf_low_side, pose: {xyz_m: [-0.14, 0.50, 0.07]}, size_m: [0.02, 0.32, 0.14]}
+  - {name: shelf_high, pose: {xyz_m: [-0.25, 0.40, 0.39]}, size_m: [0.36, 0.32, 0.02]}
+  - {name: shelf_high_side, pose: {xyz_m: [-0.44, 0.40, 0.20]}, size_m: [0.02, 0.32, 0.40]}
 containers:
   - name: bin_table
     kind: box
@@ -45,14 +49,14 @@ containers:
   - name: bin_mid_shelf
     kind: box
     role: source
-    pose: {xyz_m: [0.05, 0.58, 0.155]}
+    pose: {xyz_m: [0.05, 0.50, 0.145]}
     inner_size_m: [0.30, 0.24]       # a GN 1/2 food pan
     wall_height_m: 0.05
     rgba: [0.95, 0.95, 0.95, 1]
   - name: bin_top_shelf
     kind: box
     role: source
-    pose: {xyz_m: [0.05, 0.58, 0.575]}
+    pose: {xyz_m: [-0.25, 0.40, 0.405]}
     inner_size_m: [0.30, 0.24]       # a GN 1/2 food pan
     wall_height_m: 0.05
     rgba: [0.95, 0.95, 0.95, 1]

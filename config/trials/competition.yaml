@@ -6,10 +6,10 @@ items: ../items/food.yaml
 seed: 8100
 trials_per_condition: 5
 items_under_test: [meatball, cookie, carrot, sausage, zucchini]
-# The source container of each trial is drawn among these. The thesis drew among three heights;
-# in this cell only the table pan is reachable top-down by the UR5 + DSG (the shelf pans are not:
-# see the issue note), so the draw is among the reachable ones.
-sources: [bin_table]
+# The source container of each trial is drawn among these three heights: the table, a low shelf
+# and a high shelf (the thesis's middle pan sat between two boards; see the cell file for why
+# ours is not roofed).
+sources: [bin_table, bin_mid_shelf, bin_top_shelf]
 pick_target: plate                # where the pick trials carry the food
 damage_force_scale: 1.0           # an item squeezed beyond scale x its damage_force_n is damaged
 score:                            # a competition score beside the counts (rules differ per event)
