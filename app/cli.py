@@ -65,8 +65,9 @@ def _cmd_trials(args: argparse.Namespace) -> int:
     cfg, path = tr.load_trials(Path(args.config), args.cell, args.items)
     specs = tr.plan_trials(cfg, path, args.trials_per_condition)
     workers = args.workers or tr.default_workers()
-    print(f"scoopcell trials: {len(specs)} trials on {workers} worker(s)", file=sys.stderr)
-    results = tr.run_campaign(specs, workers, None if args.quiet else tr.print_progress)
+    where = f"Ray at {args.ray}" if args.ray else f"{workers} worker(s)"
+    print(f"scoopcell trials: {len(specs)} trials on {where}", file=sys.stderr)
+    results = tr.run_campaign(specs, workers, None if args.quiet else tr.print_progress, args.ray)
     summary = tr.summarise(results, cfg)
     out = Path(args.out)
     tr.write_outputs(out, summary, results, args.trials_per_condition or cfg.trials_per_condition)
@@ -176,6 +177,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--trials-per-condition", type=int, default=None, help="shorten (or lengthen) the protocol"
     )
     tri.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    tri.add_argument(
+        "--ray",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Ray cluster (local: a private one on 127.0.0.1)",
+    )
     tri.add_argument("--out", default="runs/trials", help="output folder (default runs/trials)")
     tri.add_argument("--json", action="store_true", help="print the Table 8.1 counts as one JSON object")
     tri.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -18,7 +18,7 @@ import multiprocessing
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Annotated, Any
@@ -253,9 +253,12 @@ def run_campaign(
     specs: list[TrialSpec],
     workers: int,
     progress: Callable[[int, int, int, float], None] | None = None,
+    ray_address: str | None = None,
+    ray_temp_dir: Path | None = None,
 ) -> list[TrialResult]:
-    """Run the trials on ``workers`` processes (1: in this process), calling ``progress(done,
-    total, successes, eta_s)`` after each."""
+    """Run the trials on ``workers`` processes (1: in this process), or on a Ray cluster at
+    ``ray_address`` (``local``: a private one-machine instance on 127.0.0.1), calling
+    ``progress(done, total, successes, eta_s)`` after each."""
     results: list[TrialResult] = []
     t0 = time.perf_counter()
     ok = 0
@@ -269,7 +272,10 @@ def run_campaign(
             eta = (time.perf_counter() - t0) / done * (len(specs) - done)
             progress(done, len(specs), ok, eta)
 
-    if workers <= 1:
+    if ray_address is not None:
+        for r in _ray_results(specs, ray_address, workers, ray_temp_dir):
+            tick(r)
+    elif workers <= 1:
         for s in specs:
             tick(run_trial(s))
     else:
@@ -278,6 +284,39 @@ def run_campaign(
             for r in pool.imap_unordered(run_trial, specs):
                 tick(r)
     return sorted(results, key=lambda r: r.index)
+
+
+def _ray_results(
+    specs: list[TrialSpec], address: str, workers: int, temp_dir: Path | None
+) -> Iterator[TrialResult]:
+    """Trials as Ray tasks, yielded as they finish. ``local`` starts a private instance bound to
+    127.0.0.1 with its temp files under ``temp_dir`` (default ``.cache/ray``), usage stats off,
+    and shuts it down afterwards; any other address joins that cluster."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+    import ray
+
+    local = address == "local"
+    if local:
+        tmp = (temp_dir or Path.cwd() / ".cache" / "ray").resolve()
+        tmp.mkdir(parents=True, exist_ok=True)
+        ray.init(
+            num_cpus=workers,
+            include_dashboard=False,
+            _node_ip_address="127.0.0.1",
+            _temp_dir=str(tmp),
+            log_to_driver=False,
+        )
+    else:
+        ray.init(address=address, log_to_driver=False)
+    try:
+        remote = ray.remote(num_cpus=1)(run_trial)
+        pending = [remote.remote(s) for s in specs]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(done[0])
+    finally:
+        ray.shutdown()
 
 
 def summarise(results: list[TrialResult], cfg: TrialsConfig) -> dict[str, Any]:

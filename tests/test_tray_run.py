@@ -120,3 +120,20 @@ def test_trials_campaign_writes_table_8_1(tmp_path: Path) -> None:
     ):
         assert (tmp_path / f).stat().st_size > 0
     assert "thesis" in (tmp_path / "results.md").read_text()
+
+
+@pytest.mark.integration
+def test_trials_run_on_a_local_ray_instance_bound_to_loopback(tmp_path: Path) -> None:
+    cfg, path = load_trials(ROOT / "config/trials/competition.yaml", None, None)
+    cfg = cfg.model_copy(update={"items_under_test": ["meatball"], "sources": ["bin_table"]})
+    specs = [s for s in plan_trials(cfg, path, 1) if s.condition in ("free_n1", "plate_n1")]
+    ray_tmp = Path("/tmp") / f"scoopcell-ray-{tmp_path.name[-12:]}"  # Ray's socket paths must stay short
+    results = run_campaign(specs, workers=2, ray_address="local", ray_temp_dir=ray_tmp)
+    assert [r.index for r in results] == [s.index for s in specs]
+    assert not [r.error for r in results if r.error]
+    # The same trials in this process give the same outcome: the seed decides, not the engine.
+    local = run_campaign(specs, workers=1)
+    assert [(r.picked, r.placed) for r in results] == [(r.picked, r.placed) for r in local]
+    session = ray_tmp / "session_latest" / "node_ip_address.json"
+    if session.exists():
+        assert "127.0.0.1" in session.read_text()
