@@ -132,14 +132,18 @@ def run_trial(spec: TrialSpec) -> TrialResult:
         )
         monitor = SqueezeMonitor(sim.world, spawned)
         judged: dict[str, Any] = {}
+        ctl = CellController(stop_arm=sim.arm.stop)
 
         def on_event(name: str, data: dict[str, Any]) -> None:
             if name == "over_target" and "reports" not in judged:
                 judged["reports"] = [hold_report(sim.world, it) for it in spawned]
+            if name == "placed":
+                # One grasp per trial, as the thesis counts: what a multi grasp left behind is
+                # not fetched by a second one. The supervisor's abort ends the order here.
+                ctl.command("abort")
 
         wanted = 1 if spec.condition == "target_n1" else spec.n
         line = OrderLine(spec.item, wanted, spec.source, spec.target, per_grasp=wanted)
-        ctl = CellController(stop_arm=sim.arm.stop)
         t0 = sim.world.time_s
         executor = TrayAssembly(
             sim.arm,

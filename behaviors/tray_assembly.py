@@ -415,6 +415,9 @@ class TrayAssembly:
             self._count_failed_pick("nothing in the scoops after the lift")
             self.gripper.open(self.s.place.open_opening_m)
             return "failed"
+        if self._in_hand > 1 and carried_n >= 0.5 * weight_n:
+            # A multi grasp: the weight tells how many came along; the rest stay in the order.
+            self._in_hand = min(max(round(carried_n / weight_n), 1), self._in_hand)
         return "succeeded"
 
     def _carried_weight_n(self) -> float:
