@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
 
 import yaml
-from pydantic import BaseModel, Field, ValidationError
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from app.device_config import DevicesConfig
 from devices.zenoh_config import ZenohSettings
@@ -80,11 +80,31 @@ def load_items(path: Path) -> ItemCatalogue:
     return validate(ItemCatalogue, read_yaml(path), path)
 
 
+SIM_LAYOUTS = {
+    "free": ("free_n1", 1),
+    "wall": ("constrained_n1", 1),
+    "target": ("target_n1", 3),
+    "cluster": ("free_n3", 3),
+}
+
+
 class SourceFill(StrictModel):
-    """What a source container holds at the start (in simulation: what is spawned in it)."""
+    """What a source container holds at the start. In simulation ``layout`` says how it is
+    spawned: ``scattered`` (apart, anywhere on the floor), or one of the pick conditions of
+    Table 8.1 — ``free`` (one item clear of the walls), ``wall`` (one item by a wall),
+    ``target`` (three, one to be separated), ``cluster`` (three close together)."""
 
     item: str
     count: Annotated[int, Field(ge=0, le=20)]
+    layout: Literal["scattered", "free", "wall", "target", "cluster"] = "scattered"
+
+    @model_validator(mode="after")
+    def _count_fits_layout(self) -> SourceFill:
+        if self.layout != "scattered" and self.count != SIM_LAYOUTS[self.layout][1]:
+            raise ValueError(
+                f"layout {self.layout!r} holds {SIM_LAYOUTS[self.layout][1]} items, not {self.count}"
+            )
+        return self
 
 
 class OrderLineConfig(StrictModel):

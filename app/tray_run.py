@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import zenoh
 
-from app.config import ResolvedTask
+from app.config import SIM_LAYOUTS, ResolvedTask
 from app.run_log import RunLog
 from app.sim_service import connect_cell, serve_sim_cell
 from behaviors.cell_machine import CellController
@@ -25,7 +25,7 @@ from behaviors.tray_assembly import OrderLine, TrayAssembly, TrayCell, TrayRepor
 from devices.zenoh_config import loopback_settings, make_zenoh_config
 from planners.cell_spec import CellSpec, ContainerSpec, ItemCatalogue
 from sim_cell.cell import build_sim_cell
-from sim_cell.scenes import item_in_container, item_is_resting, spawn_scattered
+from sim_cell.scenes import item_in_container, item_is_resting, spawn_pick_condition, spawn_scattered
 from sim_cell.world import SimWorld, SpawnedItem
 
 Printer = Callable[[str], None]
@@ -132,7 +132,13 @@ def run_tray_task(
         try:
             spawned: list[SpawnedItem] = []
             for name, fill in task.sources.items():
-                got = spawn_scattered(sim.world, cell.container(name), fill.item, fill.count, rng)
+                if fill.layout == "scattered":
+                    got = spawn_scattered(sim.world, cell.container(name), fill.item, fill.count, rng)
+                else:
+                    condition = SIM_LAYOUTS[fill.layout][0]
+                    got = spawn_pick_condition(
+                        sim.world, cell.container(name), fill.item, condition, rng, cell.gripper
+                    )
                 spawned += got
                 log.event(
                     "scene",
@@ -230,6 +236,11 @@ def _judge(
         )
         if got < line.count:
             not_done.append(f"{line.count - got} of {line.count} {line.item} into {line.target}")
+    for target, kinds in placed.items():
+        for kind, n in kinds.items():
+            wanted = sum(line.count for line in lines if line.item == kind and line.target == target)
+            if n > wanted:  # a tray with too much on it is as wrong as one with too little
+                not_done.append(f"{n - wanted} {kind} too many in {target}")
     return TrayRunSummary(
         run_id=run_id,
         success=not not_done and report.final_state == "done",

@@ -329,7 +329,8 @@ def summarise(results: list[TrialResult], cfg: TrialsConfig) -> dict[str, Any]:
 
     def count(rs: list[TrialResult], phase: str) -> dict[str, int]:
         if phase == "pick":
-            return {"success": sum(min(r.picked, 1 if r.condition == "target_n1" else r.n) for r in rs),
+            # A target pick counts only when the target came alone: two items is no separation.
+            return {"success": sum((r.picked == 1) if r.condition == "target_n1" else min(r.picked, r.n) for r in rs),
                     "trials": sum(1 if r.condition == "target_n1" else r.n for r in rs)}  # fmt: skip
         return {"success": sum(r.placed for r in rs), "trials": sum(r.n for r in rs)}
 

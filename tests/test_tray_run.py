@@ -66,6 +66,34 @@ def test_one_item_order_ends_in_its_container(item: str, target: str, seed: int,
     assert s.items_final == {f"{item}_0": target}
 
 
+def _strategies(run_dir: Path) -> list[str]:
+    return [e["pick"] for e in read_events(run_dir / "events.jsonl") if e["kind"] == "strategy"]
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize(
+    ("item", "layout", "target", "count", "seed", "strategy"),
+    # Fixed seeds: each checks that one pick strategy works end to end through zenoh.
+    [
+        ("meatball", "free", "plate", 1, 1, "free"),
+        ("meatball", "wall", "plate", 1, 1, "wall"),
+        ("sausage", "target", "plate", 1, 4, "target"),
+        ("carrot", "cluster", "bowl", 3, 1, "multi"),
+    ],
+)
+def test_each_pick_strategy_through_zenoh(
+    item: str, layout: str, target: str, count: int, seed: int, strategy: str, tmp_path: Path
+) -> None:
+    n = 3 if layout in ("target", "cluster") else 1
+    path = _task(tmp_path, {"bin_table": {"item": item, "count": n, "layout": layout}},
+                 [{"item": item, "count": count, "target": target, "per_grasp": count}], seed)  # fmt: skip
+    s = run_tray_task(load_task(path), tmp_path, printer=lambda line: None)
+    assert _strategies(tmp_path / s.run_id)[0] == strategy
+    assert s.success, (s.not_done, s.items_final)
+    where = sorted(s.items_final.values())
+    assert where.count(target) == count and where.count("bin_table") == n - count
+
+
 @pytest.mark.integration
 def test_pause_then_abort_from_another_thread_stops_at_a_safe_point(tmp_path: Path) -> None:
     path = _task(tmp_path, {"bin_table": {"item": "meatball", "count": 2}},
