@@ -93,32 +93,56 @@ def plan_free(
 
 
 def plan_multi(
-    group: list[Sighting], reference_yaw_rad: float, gripper: DoubleScoopGripperSpec, settings: PickSettings
+    group: list[Sighting],
+    reference_yaw_rad: float,
+    gripper: DoubleScoopGripperSpec,
+    settings: PickSettings,
+    source: SourceContainer,
 ) -> GraspPlan:
-    """One top grasp under a group: centred on the group's extent, closing across its narrower
-    side, opened to span it."""
+    """One top grasp under a group: centred on the group's extent, opened to span it, closing
+    across its narrower side — or, where the open fingers would not fit the container that way,
+    along the container's sides."""
     pts = np.array([g.centre_m[:2] for g in group])
     elongated = [g for g in group if g.long_axis_yaw_rad is not None]
     if elongated:
         # Lying side by side: keep their long axes along the scoops' width.
-        yaw = _yaw_for(elongated[0], reference_yaw_rad)
+        preferred = _yaw_for(elongated[0], reference_yaw_rad)
     elif len(group) >= 2:
-        # Close along the group's narrower direction.
         _, vecs = np.linalg.eigh(np.cov((pts - pts.mean(axis=0)).T))
         minor = vecs[:, 0]
-        yaw = nearest_equivalent_yaw(math.atan2(minor[1], minor[0]), reference_yaw_rad)
+        preferred = nearest_equivalent_yaw(math.atan2(minor[1], minor[0]), reference_yaw_rad)
     else:
-        yaw = reference_yaw_rad
+        preferred = reference_yaw_rad
+    plans = [
+        _multi_at(group, pts, yaw, gripper, settings)
+        for yaw in (preferred, reference_yaw_rad, reference_yaw_rad + math.pi / 2)
+    ]
+    for plan in plans:
+        half = finger_envelope_half_m(gripper, gripper.open_angle_for_width(plan.opening_m))
+        if _fits(np.asarray(plan.centre_xy_m), plan.yaw_rad, half, source):
+            return plan
+    return plans[0]
+
+
+def _multi_at(
+    group: list[Sighting],
+    pts: np.ndarray,
+    yaw: float,
+    gripper: DoubleScoopGripperSpec,
+    settings: PickSettings,
+) -> GraspPlan:
     x_axis = np.array([math.cos(yaw), math.sin(yaw)])
     y_axis = np.array([-x_axis[1], x_axis[0]])
-    half_across = np.array([_across_m(g) / 2 for g in group])
-    half_along = np.array([g.length_m / 2 for g in group])
-    ax = pts @ x_axis
-    ay = pts @ y_axis
-    lo_x, hi_x = float(np.min(ax - half_across)), float(np.max(ax + half_across))
+    half = np.array([_across_toward(g, yaw) / 2 for g in group])
+    half_along = np.array([_across_toward(g, yaw + math.pi / 2) / 2 for g in group])
+    ax, ay = pts @ x_axis, pts @ y_axis
+    lo_x, hi_x = float(np.min(ax - half)), float(np.max(ax + half))
     lo_y, hi_y = float(np.min(ay - half_along)), float(np.max(ay + half_along))
     centre = x_axis * (lo_x + hi_x) / 2 + y_axis * (lo_y + hi_y) / 2
-    opening = min(hi_x - lo_x + 2 * settings.opening_margin_m, flat_opening_m(gripper))
+    # A group wider than the tips' flat sweep gets a wider opening: the tips start a little
+    # above the floor and meet it as they close, pushing the outer items in.
+    max_open = 2.0 * gripper.tip_half_opening_m(gripper.max_open_rad)
+    opening = min(hi_x - lo_x + 2 * settings.opening_margin_m, max_open)
     return GraspPlan("multi", (float(centre[0]), float(centre[1])), yaw, opening)
 
 

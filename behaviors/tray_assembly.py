@@ -342,7 +342,7 @@ class TrayAssembly:
             plan, target = best_target_plan(self._sightings, ref, g, ps, src)
             chosen = [target]
         else:
-            plan = plan_multi(chosen, ref, g, ps)
+            plan = plan_multi(chosen, ref, g, ps, src)
         area = sum(s.detection.area_m2 for s in chosen)
         self._in_hand = (
             min(max(1, round(area / spec.top_area_m2)), wanted) if choice.strategy == "multi" else 1

@@ -33,13 +33,20 @@ def main() -> None:
     args = ap.parse_args()
     busy: list[float] = []
     # Count the time the devices themselves are busy: every arm motion's executed duration
-    # (ruckig / the line profile, plus settling) and every gripper actuation.
+    # (ruckig / the line profile plus settling, force-controlled moves) and every gripper actuation.
     orig_exec = backends.SimArm._execute
+    orig_force = backends.SimArm.force_move_linear
     orig_wait = backends.SimGripper._wait
 
     def timed_exec(self, traj, guard=None):  # type: ignore[no-untyped-def]
         t0 = self.world.time_s
         r = orig_exec(self, traj, guard)
+        busy.append(self.world.time_s - t0)
+        return r
+
+    def timed_force(self, *a, **k):  # type: ignore[no-untyped-def]
+        t0 = self.world.time_s
+        r = orig_force(self, *a, **k)
         busy.append(self.world.time_s - t0)
         return r
 
@@ -49,6 +56,7 @@ def main() -> None:
         busy.append(self.world.time_s - t0)
 
     backends.SimArm._execute = timed_exec  # type: ignore[method-assign]
+    backends.SimArm.force_move_linear = timed_force  # type: ignore[method-assign]
     backends.SimGripper._wait = timed_wait  # type: ignore[method-assign]
     cycles, bounds = [], []
     with tempfile.TemporaryDirectory() as d:

@@ -30,26 +30,22 @@ class HoldReport:
 
 
 def hold_report(world: SimWorld, item: SpawnedItem, gravity_m_s2: float = 9.81) -> HoldReport:
-    """Judge how ``item`` is held right now (average over a few steps to smooth contact noise)."""
+    """Judge how ``item`` is held right now, from the contact points of the last physics step
+    (the judge never steps the world: looking must not change the outcome)."""
     bc = world.bc
     mass = float(bc.getDynamicsInfo(item.body, -1)[0])
     up = side = 0.0
     touching_robot = touching_other = 0
-    samples = 4
     food = {it.body for it in world.items_in_world}
-    for _ in range(samples):
-        for c in bc.getContactPoints(bodyA=item.body):
-            other, n_on_b, f = c[2], np.asarray(c[7]), float(c[9])
-            # c[7] is the normal on B pointing toward A: the push of B on the item is along it.
-            if other == world.robot or other in food:
-                touching_robot += 1 if other == world.robot or _held_by_chain(world, other) else 0
-                up += max(float(n_on_b[2]), 0.0) * f
-                side += float(np.linalg.norm(n_on_b[:2])) * f
-            elif f > 1e-4:
-                touching_other += 1
-        world.step()
-    up /= samples
-    side /= samples
+    for c in bc.getContactPoints(bodyA=item.body):
+        other, n_on_b, f = c[2], np.asarray(c[7]), float(c[9])
+        # c[7] is the normal on B pointing toward A: the push of B on the item is along it.
+        if other == world.robot or other in food:
+            touching_robot += 1 if other == world.robot or _held_by_chain(world, other) else 0
+            up += max(float(n_on_b[2]), 0.0) * f
+            side += float(np.linalg.norm(n_on_b[:2])) * f
+        elif f > 1e-4:
+            touching_other += 1
     weight = mass * gravity_m_s2
     held = touching_robot > 0 and touching_other == 0
     on_scoops = held and up >= 0.6 * weight and side <= 2.0 * weight

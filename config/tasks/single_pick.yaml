@@ -6,6 +6,6 @@ seed: 1
 runs_dir: runs
 retries: 2
 sources:
-  bin_table: {item: meatball, count: 1}
+  bin_table: {item: meatball, count: 1, layout: free}   # clear of the walls: a free pick
 order:
   - {item: meatball, count: 1, target: plate}
