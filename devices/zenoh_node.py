@@ -159,12 +159,18 @@ class DeviceNode:
 
     # -- workers -----------------------------------------------------------------------
     def _serve(self, query: zenoh.Query, verb: str, args: dict[str, Any], motion: bool) -> None:
+        busy = motion
         try:
             call_args = {k: (np.asarray(v, dtype=float) if k in ARRAY_ARGS else v) for k, v in args.items()}
             if verb == "ping":
                 result: Any = {"name": self.name, "kind": self.kind}
             else:
                 result = getattr(self.backend, verb)(**call_args)
+            if busy:
+                # Free the motion slot before the reply: a client that sends its next motion
+                # the moment this one is answered must not find the device still busy.
+                self._motion_busy.release()
+                busy = False
             if isinstance(result, Frame):
                 jpeg, meta = encode_frame(result)
                 query.reply(query.key_expr, jpeg, encoding=zenoh.Encoding.IMAGE_JPEG, attachment=meta)
@@ -173,6 +179,9 @@ class DeviceNode:
                 query.reply(query.key_expr, payload, encoding=zenoh.Encoding.APPLICATION_JSON)
             self.stats.served += 1
         except Exception as e:  # every failure becomes an error reply, the node lives on
+            if busy:
+                self._motion_busy.release()
+                busy = False
             kind = type(e).__name__ if isinstance(e, DeviceError | ValueError) else "DeviceError"
             if not isinstance(e, DeviceError | ValueError):
                 log.exception("%s.%s failed", self.name, verb)
@@ -184,7 +193,7 @@ class DeviceNode:
                 log.debug("could not reply to %s", verb)
         finally:
             query.drop()
-            if motion:
+            if busy:
                 self._motion_busy.release()
 
     def _publish_state(self, period_s: float) -> None:

@@ -52,6 +52,17 @@ def test_arm_and_gripper_move_through_zenoh(served, cell) -> None:
     assert c.ft.wrench().force_n.shape == (3,)
 
 
+def test_back_to_back_motions_never_find_the_device_busy(served) -> None:
+    """The motion slot is freed before the reply goes out: a client that sends its next motion
+    the moment one is answered (as every skill does) is never refused as busy. (The race this
+    guards showed on a loaded machine, where tray runs failed now and then with DeviceBusy.)"""
+    _, clients, _ = served
+    clients.gripper.open(0.05)
+    for _ in range(400):
+        clients.gripper.open(0.05)  # already there: answered within microseconds of the call
+    # (raised DeviceBusy now and then when the slot was freed only after the reply)
+
+
 def test_state_is_published_with_sequence_numbers(served) -> None:
     _, c, _ = served
     got: list[dict] = []
