@@ -39,8 +39,8 @@ furniture:
   # UR5 with the 29 cm DSG to reach a pan under a board top-down, so here nothing roofs a pan.
   - {name: shelf_low, pose: {xyz_m: [0.05, 0.50, 0.13]}, size_m: [0.36, 0.32, 0.02]}
   - {name: shelf_low_side, pose: {xyz_m: [-0.14, 0.50, 0.07]}, size_m: [0.02, 0.32, 0.14]}
-  - {name: shelf_high, pose: {xyz_m: [-0.25, 0.40, 0.39]}, size_m: [0.36, 0.32, 0.02]}
-  - {name: shelf_high_side, pose: {xyz_m: [-0.44, 0.40, 0.20]}, size_m: [0.02, 0.32, 0.40]}
+  - {name: shelf_high, pose: {xyz_m: [-0.35, 0.40, 0.39]}, size_m: [0.36, 0.32, 0.02]}
+  - {name: shelf_high_side, pose: {xyz_m: [-0.54, 0.40, 0.20]}, size_m: [0.02, 0.32, 0.40]}
 containers:
   - name: bin_table
     kind: box
@@ -59,7 +59,7 @@ containers:
   - name: bin_top_shelf
     kind: box
     role: source
-    pose: {xyz_m: [-0.25, 0.40, 0.405]}
+    pose: {xyz_m: [-0.35, 0.40, 0.405]}
     inner_size_m: [0.30, 0.24]       # a GN 1/2 food pan
     wall_height_m: 0.05
     rgba: [0.95, 0.95, 0.95, 1]
