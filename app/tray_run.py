@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import zenoh
 
-from app.config import SIM_LAYOUTS, ResolvedTask
+from app.config import SIM_LAYOUTS, ResolvedTask, TrayTask
 from app.run_log import RunLog
 from app.sim_service import connect_cell, serve_sim_cell
 from behaviors.cell_machine import CellController
@@ -60,6 +60,23 @@ def tray_cell(cell: CellSpec, items: ItemCatalogue) -> TrayCell:
         },
         items=items,
     )
+
+
+def fill_sources(
+    world: SimWorld, task: TrayTask, cell: CellSpec, rng: np.random.Generator
+) -> dict[str, list[SpawnedItem]]:
+    """Spawn what each source container of the task holds, in its layout; returns the items
+    per source."""
+    out: dict[str, list[SpawnedItem]] = {}
+    for name, fill in task.sources.items():
+        if fill.layout == "scattered":
+            out[name] = spawn_scattered(world, cell.container(name), fill.item, fill.count, rng)
+        else:
+            condition = SIM_LAYOUTS[fill.layout][0]
+            out[name] = spawn_pick_condition(
+                world, cell.container(name), fill.item, condition, rng, cell.gripper
+            )
+    return out
 
 
 def where_is(world: SimWorld, item: SpawnedItem, cell: CellSpec) -> str:
@@ -131,19 +148,12 @@ def run_tray_task(
         log.event("run_started", task=task.task, seed=task.seed, order=[asdict(line) for line in lines])
         try:
             spawned: list[SpawnedItem] = []
-            for name, fill in task.sources.items():
-                if fill.layout == "scattered":
-                    got = spawn_scattered(sim.world, cell.container(name), fill.item, fill.count, rng)
-                else:
-                    condition = SIM_LAYOUTS[fill.layout][0]
-                    got = spawn_pick_condition(
-                        sim.world, cell.container(name), fill.item, condition, rng, cell.gripper
-                    )
+            for name, got in fill_sources(sim.world, task, cell, rng).items():
                 spawned += got
                 log.event(
                     "scene",
                     source=name,
-                    item=fill.item,
+                    item=task.sources[name].item,
                     xyz_m=[np.round(sim.world.item_position(i), 4).tolist() for i in got],
                 )
             sim_t0 = sim.world.time_s

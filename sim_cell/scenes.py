@@ -12,25 +12,6 @@ from sim_cell.world import SimWorld, SpawnedItem
 PickCondition = str  # "free_n1" | "constrained_n1" | "target_n1" | "free_n3"
 
 
-def place_free_item(
-    world: SimWorld,
-    container: ContainerSpec,
-    item_name: str,
-    rng: np.random.Generator,
-    free_half_extent_m: tuple[float, float],
-) -> SpawnedItem:
-    """Spawn one item at a seeded position within ``free_half_extent_m`` (x, y) of the
-    container's floor centre, with a seeded yaw, and let it settle."""
-    cx, cy, cz = container.pose.xyz_m
-    hx, hy = free_half_extent_m
-    x = cx + float(rng.uniform(-hx, hx))
-    y = cy + float(rng.uniform(-hy, hy))
-    yaw = float(rng.uniform(-math.pi, math.pi))
-    item = world.spawn(item_name, (x, y), cz, yaw)
-    world.advance(0.3)
-    return item
-
-
 def item_in_container(world: SimWorld, item: SpawnedItem, container: ContainerSpec) -> bool:
     """True when the item's centre lies inside the container's inner volume (floor to rim)."""
     p = world.item_position(item)

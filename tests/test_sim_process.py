@@ -56,3 +56,23 @@ def test_sim_process_and_client_script() -> None:
             sim.kill()
             if sim.stderr is not None:
                 sim.stderr.close()
+
+
+def test_a_task_file_fills_the_sources_it_names() -> None:
+    import numpy as np
+
+    from app.sim_process import load_sim_config
+    from app.tray_run import fill_sources
+    from sim_cell.cell import build_sim_cell
+
+    cell, items, task, seed = load_sim_config(ROOT / "config" / "tasks" / "tray_assembly.yaml")
+    assert task is not None and seed == task.seed
+    sim = build_sim_cell(cell, items, seed=seed)
+    try:
+        got = fill_sources(sim.world, task, cell, np.random.default_rng(seed))
+        assert {k: len(v) for k, v in got.items()} == {k: f.count for k, f in task.sources.items()}
+        pan = cell.container("bin_table")
+        for item in got["bin_table"]:
+            assert sim.world.item_position(item)[2] > pan.pose.xyz_m[2]  # resting in the pan
+    finally:
+        sim.close()
