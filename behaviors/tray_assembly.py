@@ -86,6 +86,7 @@ class TrayCell:
     targets: dict[str, TargetContainer]
     place_strategies: dict[str, PlaceStrategy]
     items: ItemCatalogue
+    base_xy_m: np.ndarray = field(default_factory=lambda: np.zeros(2))  # the arm's base axis
 
 
 @dataclass(frozen=True)
@@ -98,6 +99,8 @@ class TraySettings:
     max_retries: int = 2
     in_hand_min_fraction: float = 0.01
     poll_s: float = 0.02
+    carry_speed_scale: float = 0.5  # joint speeds while carrying food (it rolls off a fast swing)
+    carry_tcp_speed_m_s: float = 0.5  # straight-line carry speed before that scale
     wait_in_fault: bool = False  # True under a supervisor (it sends resume/abort); else abort
     time_limit_s: float | None = None  # cell time for the whole order; past it the run aborts
 
@@ -245,14 +248,41 @@ class TrayAssembly:
         with contextlib.suppress(DeviceError):
             self.gripper.stop()
 
-    def _joint_move_via_home(self, T_world_tcp: np.ndarray) -> MoveResult:
+    def _carry_to(self, T_world_tcp: np.ndarray) -> None:
+        """Carry food to ``T_world_tcp`` keeping the scoops level: a straight line if there is
+        one; else swing the base joint alone to the target's bearing (a top-down tool turns
+        about the vertical and stays level) and go on in a straight line. A plain joint move
+        tilts the tool on the way and the food slides off; it is the last resort."""
+        carry = self.s.carry_speed_scale
+        v = carry * self.s.carry_tcp_speed_m_s
+        try:
+            self._check(self.arm.move_linear(T_world_tcp, v))
+            return
+        except MotionRejected:
+            pass
+        q = self.arm.joint_state().q_rad
+        here = self.arm.tcp_pose()[:2, 3] - self.cell.base_xy_m
+        there = np.asarray(T_world_tcp)[:2, 3] - self.cell.base_xy_m
+        turn = math.remainder(math.atan2(there[1], there[0]) - math.atan2(here[1], here[0]), 2 * math.pi)
+        for d in (turn, turn - math.copysign(2 * math.pi, turn)):
+            swung = q.copy()
+            swung[0] += d
+            try:
+                self._check(self.arm.move_joints(swung, carry))
+                self._check(self.arm.move_linear(T_world_tcp, v))
+                return
+            except MotionRejected:
+                continue
+        self._check(self._joint_move_via_home(T_world_tcp, carry))
+
+    def _joint_move_via_home(self, T_world_tcp: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         """A checked joint move to ``T_world_tcp``; when the direct one would sweep through an
         obstacle, by way of the home configuration (collision-free by construction)."""
         try:
-            return self.arm.move_to_pose(T_world_tcp)
+            return self.arm.move_to_pose(T_world_tcp, speed_scale)
         except MotionRejected:
-            self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad)))
-            return self.arm.move_to_pose(T_world_tcp)
+            self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad), speed_scale))
+            return self.arm.move_to_pose(T_world_tcp, speed_scale)
 
     def _count_failed_pick(self, why: str) -> None:
         p = self._line()
@@ -443,8 +473,10 @@ class TrayAssembly:
         assert p is not None
         dst = self.cell.targets[p.line.target]
         ref = tool_yaw(self.arm.tcp_pose())
-        over = over_container(dst, _yaw_toward(ref, dst), self.s.place)
-        self._check(self._joint_move_via_home(over))
+        over = over_container(dst, ref, self.s.place)
+        # Carrying food: a straight line keeps the scoops level all the way; a joint move does
+        # not (food slides off a plate that tilts), so it is the fallback, then by way of home.
+        self._carry_to(over)
         self._emit("over_target", {"target": dst.name, "xyz_m": np.round(over[:3, 3], 4).tolist()})
         return "succeeded"
 
@@ -477,8 +509,3 @@ class TrayAssembly:
 
     def _do_next(self) -> str:
         return "more" if self._line() is not None else "finished"
-
-
-def _yaw_toward(reference_yaw_rad: float, container: TargetContainer) -> float:
-    """Keep the tool's heading over the target (the wrist does not turn while carrying)."""
-    return reference_yaw_rad if math.isfinite(reference_yaw_rad) else 0.0

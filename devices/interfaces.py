@@ -13,7 +13,7 @@ from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
-MoveStatus = Literal["done", "contact", "stopped"]
+MoveStatus = Literal["done", "contact", "stopped", "blocked"]  # blocked: the goal was not reached
 
 
 @dataclass(frozen=True)

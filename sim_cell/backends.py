@@ -105,6 +105,7 @@ class SimArm:
         self._stop = threading.Event()
         self._period_s = world.cell.sim.control_period_s
         self._settle_tol = settle_tolerance_rad
+        self._blocked_tol = 0.02
         world.add_step_hook(self._control, period_s=world.cell.sim.control_period_s)
 
     # -- streaming ----------------------------------------------------------------------
@@ -147,7 +148,12 @@ class SimArm:
                 break
             if t >= traj.duration_s:
                 err = float(np.max(np.abs(self.joint_state().q_rad - goal)))
-                if err < self._settle_tol or self.world.time_s >= deadline:
+                if err < self._settle_tol:
+                    break
+                if self.world.time_s >= deadline:
+                    # Still far from the goal: something the plan did not know holds the arm.
+                    if err > self._blocked_tol:
+                        status = "blocked"
                     break
         self._hold = self.joint_state().q_rad if status != "done" else goal
         self._hold_sent = False
