@@ -37,7 +37,7 @@ from behaviors.scan import Sighting, SourceContainer, scan_source
 from behaviors.strategy_choice import PlaceStrategy, choose_pick
 from behaviors.top_down import T_world_tcp_down, tool_yaw
 from behaviors.tray_machine import SAFE_STATES
-from devices.errors import DeviceError, DeviceTimeout, MotionRejected
+from devices.errors import DeviceError, DeviceTimeout, MotionBlocked, MotionRejected
 from devices.interfaces import Arm, Camera, Gripper, MoveResult
 from planners.cell_spec import DoubleScoopGripperSpec, ItemCatalogue
 from vision.hsv import HsvRange
@@ -222,6 +222,10 @@ class TrayAssembly:
             raise Preempted(st)
         if result is not None and result.status == "stopped":
             raise Preempted("motion stopped")
+        if result is not None and result.status == "blocked":
+            raise MotionBlocked(
+                f"the arm stopped {np.round(result.T_world_tcp[:3, 3], 3).tolist()} short of its goal"
+            )
 
     # -- helpers ----------------------------------------------------------------------------
     def _line(self) -> LineProgress | None:

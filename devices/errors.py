@@ -27,6 +27,10 @@ class DeviceBusy(DeviceError):
     """The device is executing a motion and refuses a second one."""
 
 
+class MotionBlocked(DeviceError):
+    """A motion ended far from its goal: something the plan did not know held the arm."""
+
+
 class DeviceTimeout(DeviceError, TimeoutError):
     """A device call got no reply within its timeout."""
 
