@@ -118,10 +118,24 @@ def plan_multi(
         for yaw in (preferred, reference_yaw_rad, reference_yaw_rad + math.pi / 2)
     ]
     for plan in plans:
-        half = finger_envelope_half_m(gripper, gripper.open_angle_for_width(plan.opening_m))
-        if _fits(np.asarray(plan.centre_xy_m), plan.yaw_rad, half, source):
+        if _fits(np.asarray(plan.centre_xy_m), plan.yaw_rad, _envelope(gripper, plan.opening_m), source):
             return plan
-    return plans[0]
+    # Nowhere fits the full opening: the widest opening that fits, in any of the directions
+    # (a narrower grasp that takes most of the group beats a refused one).
+    best = plans[0]
+    for plan in plans:
+        w = plan.opening_m
+        while w > flat_opening_m(gripper) / 2:
+            w -= 0.005
+            if _fits(np.asarray(plan.centre_xy_m), plan.yaw_rad, _envelope(gripper, w), source):
+                if w > best.opening_m or best is plans[0]:
+                    best = replace(plan, opening_m=w)
+                break
+    return best
+
+
+def _envelope(gripper: DoubleScoopGripperSpec, opening_m: float) -> tuple[float, float]:
+    return finger_envelope_half_m(gripper, gripper.open_angle_for_width(opening_m))
 
 
 def _multi_at(

@@ -405,8 +405,8 @@ class TrayAssembly:
             try:
                 r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
             except MotionRejected as e:
-                if self._plan.strategy == "wall" or self._target is None:
-                    raise
+                if self._plan.strategy in ("wall", "multi") or self._target is None:
+                    raise  # a wall grasp is for one item: a group stays a failed pick
                 # A top grasp whose open scoops would meet a wall: the wall grasp instead.
                 self._check()
                 self._emit("strategy", {"pick": "wall", "reason": f"top grasp refused ({e})"})
