@@ -19,7 +19,7 @@ import os
 import sys
 import time
 from collections.abc import Callable, Iterator
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -72,9 +72,10 @@ class TrialsConfig(StrictModel):
     score: ScoreTable = ScoreTable()
 
 
-@dataclass(frozen=True)
-class TrialSpec:
-    """One trial: which item, phase (pick or place), condition, seed and files."""
+@dataclass
+class TrialKey:
+    """Which trial: its index, phase (pick or place), condition, item, seed, source and target
+    containers, and the number of items (1 or 3)."""
 
     index: int
     phase: str
@@ -84,26 +85,28 @@ class TrialSpec:
     source: str
     target: str
     n: int
+
+
+@dataclass
+class TrialSpec(TrialKey):
+    """One trial to run: its key, the files, the damage scale and the time limits (s)."""
+
     cell_path: str
     items_path: str
     damage_force_scale: float
     time_limit_s: float
     wall_limit_s: float = 300.0
 
+    def key(self) -> TrialKey:
+        """The trial's key alone."""
+        return TrialKey(**{f.name: getattr(self, f.name) for f in fields(TrialKey)})
+
 
 @dataclass
-class TrialResult:
+class TrialResult(TrialKey):
     """What one trial got: items picked (held above the target), how many of them rested on
     the scoops vs pinched, items placed, dropped, damaged, the cycle time (s) and any error."""
 
-    index: int
-    phase: str
-    condition: str
-    item: str
-    seed: int
-    source: str
-    target: str
-    n: int
     picked: int = 0
     on_scoops: int = 0
     pinched: int = 0
@@ -117,9 +120,7 @@ class TrialResult:
 
 def run_trial(spec: TrialSpec) -> TrialResult:
     """Run one trial in a fresh simulated cell (called in a worker process)."""
-    res = TrialResult(
-        spec.index, spec.phase, spec.condition, spec.item, spec.seed, spec.source, spec.target, spec.n
-    )
+    res = TrialResult(**asdict(spec.key()))
     cell = load_cell(Path(spec.cell_path))
     items = load_items(Path(spec.items_path))
     sim = build_sim_cell(cell, items, seed=spec.seed)
