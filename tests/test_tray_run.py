@@ -165,3 +165,9 @@ def test_trials_run_on_a_local_ray_instance_bound_to_loopback(tmp_path: Path) ->
     session = ray_tmp / "session_latest" / "node_ip_address.json"
     if session.exists():
         assert "127.0.0.1" in session.read_text()
+
+
+@pytest.mark.integration
+def test_the_same_order_runs_on_the_kuka_iiwa_cell(tmp_path: Path) -> None:
+    s = run_tray_task(load_task(TASKS / "single_pick_iiwa.yaml"), tmp_path, printer=lambda line: None)
+    assert s.success and s.items_final == {"meatball_0": "plate"}
