@@ -187,7 +187,9 @@ class TrayAssembly:
                     self.ctl.recovered()  # type: ignore[attr-defined]
                 else:
                     self._run_task_state(self.ctl.task_state or "home")
-            except Preempted:
+            except Preempted as e:
+                # The state's fourth outcome: the cell left running under it (abort, estop).
+                self._emit("preempted", {"state": state, "by": str(e)})
                 continue
             except DeviceError as e:
                 # A device lost or refusing a motion the task needs: the cell waits in fault.

@@ -125,6 +125,28 @@ def test_pause_then_abort_from_another_thread_stops_at_a_safe_point(tmp_path: Pa
     assert before_pause.removeprefix("running_") in SAFE_STATES  # never mid-pick
     assert "running_lift" in states[: states.index("paused")]  # the pick in progress finished first
     assert states[-2:] == ["aborting", "idle"]
+    kinds = [e["kind"] for e in read_events(tmp_path / s.run_id / "events.jsonl")]
+    assert "pause_requested" in kinds and "preempted" not in kinds  # paused: nothing to preempt
+
+
+@pytest.mark.integration
+def test_abort_mid_motion_preempts_the_state_and_nothing_more_is_done(tmp_path: Path) -> None:
+    path = _task(tmp_path, {"bin_table": {"item": "meatball", "count": 1, "layout": "free"}},
+                 [{"item": "meatball", "count": 1, "target": "plate"}])  # fmt: skip
+
+    def supervise(ctl) -> None:
+        def run() -> None:
+            while ctl.task_state != "transfer":  # the arm is carrying: a long motion
+                time.sleep(0.001)
+            ctl.command("abort")
+
+        threading.Thread(target=run, daemon=True).start()
+
+    s = run_tray_task(load_task(path), tmp_path, printer=lambda line: None, on_controller=supervise)
+    events = read_events(tmp_path / s.run_id / "events.jsonl")
+    pre = [e for e in events if e["kind"] == "preempted"]
+    assert s.final_state == "idle" and pre and pre[0]["state"] == "running_transfer"
+    assert not [e for e in events if e["kind"] == "placed"]  # nothing went on after the abort
 
 
 @pytest.mark.integration
