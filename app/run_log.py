@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -54,14 +55,20 @@ class RunLog:
         self.dir.mkdir(parents=True, exist_ok=False)
         self._f = (self.dir / "events.jsonl").open("a", encoding="utf-8")
         self._seq = 0
+        self.listeners: list[Callable[[str], None]] = []  # called with each event's JSON line
 
-    def event(self, kind: str, **data: Any) -> None:
-        """Append one event ``{"seq", "wall_time", "kind", ...data}`` and sync it to disk."""
+    def event(self, kind: str, **data: Any) -> str:
+        """Append one event ``{"seq", "wall_time", "kind", ...data}`` and sync it to disk;
+        returns its JSON line (without the newline), e.g. to publish it as well."""
         self._seq += 1
         rec = {"seq": self._seq, "wall_time": time.time(), "kind": kind, **data}
-        self._f.write(json.dumps(rec, default=_jsonable) + "\n")
+        line = json.dumps(rec, default=_jsonable)
+        self._f.write(line + "\n")
         self._f.flush()
         os.fsync(self._f.fileno())
+        for listener in self.listeners:
+            listener(line)
+        return line
 
     def write_config(self, resolved: dict[str, Any]) -> None:
         """Store the fully resolved configuration the run used."""

@@ -22,7 +22,7 @@ from behaviors.place_skills import TargetContainer
 from behaviors.scan import SourceContainer
 from behaviors.strategy_choice import choose_place
 from behaviors.tray_assembly import OrderLine, TrayAssembly, TrayCell, TrayReport, TraySettings
-from devices.zenoh_config import loopback_settings, make_zenoh_config
+from devices.zenoh_config import ZenohSettings, loopback_settings, make_zenoh_config
 from planners.cell_spec import CellSpec, ContainerSpec, ItemCatalogue
 from sim_cell.cell import build_sim_cell
 from sim_cell.scenes import item_in_container, item_is_resting, spawn_pick_condition, spawn_scattered
@@ -121,11 +121,14 @@ def run_tray_task(
     via_zenoh: bool = True,
     on_controller: Callable[[CellController], None] | None = None,
     camera_resolution: tuple[int, int] | None = None,
+    zenoh_settings: ZenohSettings | None = None,
 ) -> TrayRunSummary:
     """Build the sim cell, fill the sources, work the order, judge it; write the run folder.
 
     ``on_controller`` gets the cell controller before the run starts (a supervisor's handle:
-    pause, resume, abort and estop may come from any thread)."""
+    pause, resume, abort and estop may come from any thread). Every event also goes out on
+    ``scoopcell/<cell_id>/events``; ``zenoh_settings`` says where this run's session meets
+    others (default: a loopback peer of its own)."""
     say = printer or (lambda line: print(line, file=sys.stderr))
     task, cell = resolved.task, resolved.cell
     if camera_resolution is not None:  # benchmarks: the cost of a bigger palm-camera frame
@@ -135,14 +138,17 @@ def run_tray_task(
         cell = cell.model_copy(update={"camera": cam})
     rng = np.random.default_rng(task.seed)
     sim = build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
-    session = zenoh.open(make_zenoh_config(loopback_settings()))
+    session = zenoh.open(make_zenoh_config(zenoh_settings or loopback_settings()))
     served = serve_sim_cell(session, cell.cell_id, sim, state_period_s=cell.zenoh.state_period_s)
     devices = connect_cell(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
     arm, gripper, camera = (
         (devices.arm, devices.gripper, devices.camera) if via_zenoh else (sim.arm, sim.gripper, sim.camera)
     )
     summary: TrayRunSummary
+    # Every event of the run also goes out on zenoh, for a supervisor watching the cell.
+    events_pub = session.declare_publisher(f"scoopcell/{cell.cell_id}/events")
     with RunLog(runs_dir) as log:
+        log.listeners.append(lambda line: events_pub.put(line.encode()))
         log.write_config(resolved.as_dict())
         lines = order_lines(resolved)
         log.event("run_started", task=task.task, seed=task.seed, order=[asdict(line) for line in lines])
@@ -199,6 +205,7 @@ def run_tray_task(
             )
             log.write_summary(asdict(summary))
         finally:
+            events_pub.undeclare()
             devices.disconnect()
             served.close()
             session.close()

@@ -150,6 +150,38 @@ def test_abort_mid_motion_preempts_the_state_and_nothing_more_is_done(tmp_path: 
 
 
 @pytest.mark.integration
+def test_every_event_of_a_run_is_published_on_zenoh(tmp_path: Path) -> None:
+    from devices.zenoh_config import loopback_settings
+    from tests.zenoh_helpers import free_port, listening_session
+
+    port = free_port()
+    watcher = listening_session(port)
+    got: list[dict] = []
+    sub = watcher.declare_subscriber(
+        "scoopcell/cell1/events", lambda s: got.append(json.loads(s.payload.to_bytes()))
+    )
+    try:
+        path = _task(tmp_path, {"bin_table": {"item": "meatball", "count": 1, "layout": "free"}},
+                     [{"item": "meatball", "count": 1, "target": "plate"}])  # fmt: skip
+        s = run_tray_task(
+            load_task(path),
+            tmp_path,
+            printer=lambda line: None,
+            zenoh_settings=loopback_settings(connect_port=port),
+        )
+        time.sleep(0.3)
+    finally:
+        sub.undeclare()
+        watcher.close()
+    logged = read_events(tmp_path / s.run_id / "events.jsonl")
+    seen = {e["seq"] for e in got}
+    # Every transition, pick and place after the watcher was matched reached it, in order.
+    for kind in ("transition", "strategy", "placed", "run_finished"):
+        assert {e["seq"] for e in logged if e["kind"] == kind} <= seen, kind
+    assert [e["seq"] for e in got] == sorted(e["seq"] for e in got)
+
+
+@pytest.mark.integration
 def test_trials_campaign_writes_table_8_1(tmp_path: Path) -> None:
     cfg, path = load_trials(ROOT / "config/trials/competition.yaml", None, None)
     cfg = cfg.model_copy(update={"items_under_test": ["meatball"]})
