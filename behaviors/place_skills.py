@@ -39,7 +39,8 @@ class PlaceSettings:
     glass_clearance_m: float = 0.015
     trough_opening_m: float = 0.012
     open_opening_m: float = 0.14
-    gentle_open_steps: int = 6
+    bowl_open_steps: int = 12  # the scoops open in this many waited steps (food slides, not flung)
+    glass_open_steps: int = 20  # more for the glass: the food must drop through one end
 
 
 @dataclass(frozen=True)
@@ -102,19 +103,19 @@ def _one_wall(
         down = T.copy()
         down[2, 3] -= 0.06
         arm.move_linear(down, 0.05)
-        _open_gently(gripper, s)
+        _open_gently(gripper, s, s.glass_open_steps)
         arm.move_linear(T)
         return
     assert last is not None
     raise last
 
 
-def _open_gently(gripper: Gripper, s: PlaceSettings) -> None:
+def _open_gently(gripper: Gripper, s: PlaceSettings, steps: int) -> None:
     """Open in steps, each waited for: the scoops tilt inward a little at a time and the food
     slides to the tips and drops between them instead of being flung off a fast-opening scoop."""
     start = gripper.state().opening_m
-    for k in range(1, s.gentle_open_steps + 1):
-        gripper.open(start + (s.open_opening_m - start) * k / s.gentle_open_steps)
+    for k in range(1, steps + 1):
+        gripper.open(start + (s.open_opening_m - start) * k / steps)
 
 
 def over_container(container: TargetContainer, yaw_rad: float, settings: PlaceSettings) -> np.ndarray:
@@ -153,7 +154,7 @@ def place(
         arm.force_move_linear(
             T_world_tcp_down((x, y, z0 + rest_h - 0.01), yaw), _DOWN, 0.5, 0.08, stop_force_n=s.rest_force_n
         )
-        _open_gently(gripper, s)
+        _open_gently(gripper, s, s.bowl_open_steps)
     else:
         end_m = max(gripper_spec.scoop_width_m / 2 - item_length_m / 2 - 0.003, 0.0)
         _one_wall(arm, gripper, container, yaw, end_m, s)
