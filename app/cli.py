@@ -25,14 +25,36 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    from app.resume import NothingToResume, read_resume_point
+    from app.sim_service import DevicesNotFound
     from app.tray_run import run_tray_task
 
-    resolved = load_task(Path(args.config), overrides={"seed": args.seed})
-    runs_dir = Path(args.runs_dir or resolved.task.runs_dir)
     say = (lambda line: print(line, file=sys.stderr)) if not args.quiet else (lambda line: None)
-    wanted = ", ".join(f"{o.count} {o.item} → {o.target}" for o in resolved.task.order)
-    say(f"scoopcell run: {wanted} (seed {resolved.task.seed})")
-    summary = run_tray_task(resolved, runs_dir, gui=args.gui, printer=say)
+    resume = None
+    if args.resume:
+        try:
+            resume = read_resume_point(Path(args.resume))
+        except NothingToResume as e:
+            print(f"scoopcell run: cannot resume: {e}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        resolved = resume.resolved
+        runs_dir = resume.run_dir.parent
+        say(
+            f"scoopcell run: resuming {resume.run_dir.name} ({resume.remaining} item(s) left; "
+            f"it stopped in {resume.interrupted_state or 'its start'})"
+        )
+    else:
+        resolved = load_task(Path(args.config), overrides={"seed": args.seed})
+        runs_dir = Path(args.runs_dir or resolved.task.runs_dir)
+        wanted = ", ".join(f"{o.count} {o.item} → {o.target}" for o in resolved.task.order)
+        say(f"scoopcell run: {wanted} (seed {resolved.task.seed})")
+    try:
+        summary = run_tray_task(
+            resolved, runs_dir, gui=args.gui, printer=say, connect=args.connect, resume=resume
+        )
+    except DevicesNotFound as e:
+        print(f"scoopcell run: {e}", file=sys.stderr)
+        return EXIT_FAILED
     if args.json:
         print(json.dumps(asdict(summary)))
     else:
@@ -77,6 +99,53 @@ def _cmd_trials(args: argparse.Namespace) -> int:
         print((out / "results.md").read_text())
         print(f"results in {out}/ (results.json, results.csv, results.md, plots)")
     return EXIT_OK
+
+
+def _cmd_serve(args: argparse.Namespace) -> int:
+    from app.serve_process import run_service_process
+
+    return run_service_process(
+        Path(args.config),
+        args.cell_id,
+        args.listen,
+        args.connect,
+        args.runs_dir,
+        say=lambda m: print(m, file=sys.stderr, flush=True),
+    )
+
+
+def _cmd_ctl(args: argparse.Namespace) -> int:
+    import zenoh
+
+    from app import ctl
+    from devices.zenoh_config import ZenohSettings, make_zenoh_config
+
+    body: dict | None = None
+    if args.verb == "start":
+        if args.resume:
+            body = {"resume": args.resume}
+        elif args.order:
+            body = ctl.order_payload(Path(args.order))
+        else:
+            print("scoopcell ctl: start needs ORDER.yaml or --resume RUN_DIR", file=sys.stderr)
+            return EXIT_BAD_INPUT
+    elif args.verb == "confirm" and args.override:
+        body = {"override": args.override}
+    z = ZenohSettings(connect=args.connect or [], listen=["tcp/127.0.0.1:0"])
+    with zenoh.open(make_zenoh_config(z)) as session:
+        reply = ctl.send(session, args.cell_id, args.verb, body, args.timeout_s)
+    if reply is None:
+        print(f"scoopcell ctl: no controller of cell {args.cell_id!r} answered", file=sys.stderr)
+        return ctl.EXIT_NO_ANSWER
+    if args.json:
+        print(json.dumps(reply))
+    else:
+        if not reply.get("ok"):
+            print(f"refused: {reply.get('error')}")
+        elif args.verb != "status":
+            print(f"ok: {args.verb}" + (f" (run {reply['run_id']})" if reply.get("run_id") else ""))
+        print("\n".join(ctl.describe(reply.get("state") or {})))
+    return ctl.EXIT_OK if reply.get("ok") else ctl.EXIT_REFUSED
 
 
 def _cmd_sim(args: argparse.Namespace) -> int:
@@ -168,7 +237,44 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--gui", action="store_true", help="open the PyBullet window to watch")
     run.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     run.add_argument("--quiet", action="store_true", help="no progress lines")
+    run.add_argument(
+        "--connect",
+        action="append",
+        default=None,
+        metavar="ENDPOINT",
+        help="the devices are served elsewhere (scoopcell sim / scoopcell device) at this zenoh endpoint",
+    )
+    run.add_argument(
+        "--resume", default=None, metavar="RUN_DIR", help="continue an unfinished run (e.g. after a crash)"
+    )
     run.set_defaults(func=_cmd_run)
+    srv = sub.add_parser("serve", help="the cell controller as a service, commanded over zenoh")
+    srv.add_argument("config", help="task YAML file: the cell, the items, what the sources hold")
+    srv.add_argument("--cell-id", default=None, help="override the cell file's cell_id")
+    srv.add_argument(
+        "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
+    )
+    srv.add_argument(
+        "--connect", action="append", default=None, help="zenoh endpoint of the devices (repeatable)"
+    )
+    srv.add_argument("--runs-dir", default=None, help="where run folders go (default: the task's runs_dir)")
+    srv.set_defaults(func=_cmd_serve)
+    ctl_p = sub.add_parser("ctl", help="command a running cell service (what a supervisor does)")
+    ctl_p.add_argument(
+        "verb", choices=["status", "start", "pause", "resume", "abort", "estop", "confirm", "reset"]
+    )
+    ctl_p.add_argument("order", nargs="?", default=None, help="start: an order (or task) YAML file")
+    ctl_p.add_argument("--resume", default=None, metavar="RUN_DIR", help="start: resume this run instead")
+    ctl_p.add_argument(
+        "--override", default=None, metavar="OUTCOME", help="confirm: take this outcome instead"
+    )
+    ctl_p.add_argument("--cell-id", default="cell1")
+    ctl_p.add_argument(
+        "--connect", action="append", default=None, help="zenoh endpoint of the service (repeatable)"
+    )
+    ctl_p.add_argument("--timeout-s", type=float, default=5.0)
+    ctl_p.add_argument("--json", action="store_true", help="print the reply as it came")
+    ctl_p.set_defaults(func=_cmd_ctl)
     tri = sub.add_parser("trials", help="seeded simulated competition trials (thesis Table 8.1)")
     tri.add_argument("config", help="trials YAML file, e.g. config/trials/competition.yaml")
     tri.add_argument("--items", default=None, help="items file to use instead of the config's")

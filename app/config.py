@@ -14,6 +14,7 @@ import yaml
 from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from app.device_config import DevicesConfig
+from behaviors.autonomy import Autonomy, AutonomyPolicy
 from devices.zenoh_config import ZenohSettings
 from planners.cell_spec import CellSpec, ItemCatalogue, StrictModel
 
@@ -117,6 +118,38 @@ class OrderLineConfig(StrictModel):
     per_grasp: Annotated[int, Field(ge=1, le=5)] = 1
 
 
+AutonomyName = Literal["off", "low", "high", "full"]
+
+
+class AutonomyConfig(StrictModel):
+    """Operator gates (FlexBE's autonomy levels): the cell runs at ``level``; a transition whose
+    required level (``require``: ``"state.outcome"`` or ``"state"`` → level; others ``off``) is
+    not below it waits for an operator's ``confirm``. The default, ``full`` with nothing
+    required, never waits."""
+
+    level: AutonomyName = "full"
+    require: dict[str, AutonomyName] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _known_transitions(self) -> AutonomyConfig:
+        from behaviors.tray_machine import TRAY_MACHINE, outcomes_from
+
+        states = TRAY_MACHINE["states"]
+        for key in self.require:
+            state, _, outcome = key.partition(".")
+            if state not in states:
+                raise ValueError(f"require: unknown state {state!r} (states: {', '.join(states)})")
+            if outcome and outcome not in outcomes_from(state):
+                raise ValueError(
+                    f"require: {state} has no outcome {outcome!r} (outcomes: {', '.join(outcomes_from(state))})"
+                )
+        return self
+
+    def policy(self) -> AutonomyPolicy:
+        """The behaviors' view of this config."""
+        return AutonomyPolicy(Autonomy[self.level], {k: Autonomy[v] for k, v in self.require.items()})
+
+
 class TrayTask(StrictModel):
     """A tray-assembly task: the cell, the items, what the sources hold and the tray order."""
 
@@ -126,6 +159,7 @@ class TrayTask(StrictModel):
     seed: Annotated[int, Field(ge=0)] = 0
     runs_dir: str = "runs"
     retries: Annotated[int, Field(ge=0, le=10)] = 2
+    autonomy: AutonomyConfig = AutonomyConfig()
     sources: dict[str, SourceFill]
     order: Annotated[list[OrderLineConfig], Field(min_length=1, max_length=50)]
 

@@ -57,6 +57,27 @@ class RunLog:
         self._seq = 0
         self.listeners: list[Callable[[str], None]] = []  # called with each event's JSON line
 
+    @classmethod
+    def reopen(cls, run_dir: Path) -> RunLog:
+        """Continue an existing run folder (``--resume``): a torn last line left by a crash is
+        cut off first, so the next event starts on a line of its own; numbering goes on."""
+        path = run_dir / "events.jsonl"
+        if not path.is_file():
+            raise FileNotFoundError(f"{run_dir}: no events.jsonl (not a run folder)")
+        data = path.read_bytes()
+        keep = data.rfind(b"\n") + 1  # everything up to the last complete line
+        if keep < len(data):
+            with path.open("r+b") as f:
+                f.truncate(keep)
+        log = cls.__new__(cls)
+        log.run_id = run_dir.name
+        log.dir = run_dir
+        events = read_events(path)
+        log._seq = int(events[-1]["seq"]) if events else 0
+        log._f = path.open("a", encoding="utf-8")
+        log.listeners = []
+        return log
+
     def event(self, kind: str, **data: Any) -> str:
         """Append one event ``{"seq", "wall_time", "kind", ...data}`` and sync it to disk;
         returns its JSON line (without the newline), e.g. to publish it as well."""

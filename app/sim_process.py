@@ -12,7 +12,7 @@ import zenoh
 
 from app.config import CellFile, TrayTask, load_cell, load_items, load_task, read_yaml
 from app.sim_service import serve_sim_cell
-from app.tray_run import fill_sources
+from app.tray_run import fill_sources, items_report
 from devices.zenoh_config import ZenohSettings, make_zenoh_config
 from planners.cell_spec import ItemCatalogue
 from sim_cell.cell import build_sim_cell
@@ -40,17 +40,21 @@ def run_sim_process(
         z = z.model_copy(update={"listen": listen})
     seed = task_seed if seed is None else seed
     sim = build_sim_cell(cell, items, seed=seed, gui=gui)
+    spawned = []
     if task is not None:
-        fill_sources(sim.world, task, cell, np.random.default_rng(seed))
+        for got in fill_sources(sim.world, task, cell, np.random.default_rng(seed)).values():
+            spawned += got
     session = zenoh.open(make_zenoh_config(z))
     served = serve_sim_cell(
         session, cid, sim, state_period_s=z.state_period_s, frame_period_s=z.frame_period_s
     )
+    served.serve_control(lambda: items_report(sim.world, spawned, cell))
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
     where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
     say(f"scoopcell sim: cell {cid!r} serving arm, gripper, camera, ft on {where}")
+    say(f"  fault injection on scoopcell/{cid}/sim/fault, item locations on scoopcell/{cid}/sim/items")
     sys.stdout.flush()
     try:
         stop.wait()

@@ -3,6 +3,8 @@ run folder and a physical judgement of where every item ended up."""
 
 from __future__ import annotations
 
+import contextlib
+import json
 import math
 import sys
 import time
@@ -15,13 +17,15 @@ import numpy as np
 import zenoh
 
 from app.config import SIM_LAYOUTS, ResolvedTask, TrayTask
+from app.resume import ResumePoint
 from app.run_log import RunLog
-from app.sim_service import connect_cell, serve_sim_cell
+from app.sim_service import CellClients, connect_cell, serve_sim_cell
 from behaviors.cell_machine import CellController
 from behaviors.place_skills import TargetContainer
 from behaviors.scan import SourceContainer
 from behaviors.strategy_choice import choose_place
-from behaviors.tray_assembly import OrderLine, TrayAssembly, TrayCell, TrayReport, TraySettings
+from behaviors.tray_assembly import LineProgress, OrderLine, TrayAssembly, TrayCell, TrayReport, TraySettings
+from devices.errors import DeviceError
 from devices.zenoh_config import ZenohSettings, loopback_settings, make_zenoh_config
 from planners.cell_spec import CellSpec, ContainerSpec, ItemCatalogue
 from sim_cell.cell import build_sim_cell
@@ -113,6 +117,78 @@ def order_lines(resolved: ResolvedTask) -> list[OrderLine]:
     return [OrderLine(o.item, o.count, t.source_of(o.item), o.target, o.per_grasp) for o in t.order]
 
 
+def _safe(call: Callable[[], None]) -> Callable[[], None]:
+    """``call`` with device errors swallowed: stopping a vanished arm must not raise."""
+
+    def run() -> None:
+        with contextlib.suppress(DeviceError):
+            call()
+
+    return run
+
+
+def execute_order(
+    resolved: ResolvedTask,
+    lines: list[OrderLine],
+    devices: CellClients,
+    log: RunLog,
+    controller: CellController,
+    settings: TraySettings,
+    clock: Callable[[], float],
+    say: Printer,
+    resume: ResumePoint | None = None,
+    on_progress: Callable[[list[LineProgress]], None] | None = None,
+) -> TrayReport:
+    """Work ``lines`` with the cell's devices under ``controller``, every event into ``log``
+    (and its listeners); ``resume`` continues a crashed run's order. Blocks until the cell
+    rests (done, idle; estopped only when the settings do not wait under a supervisor).
+    ``on_progress`` gets the executor's live progress list once, before it starts."""
+    t0 = clock()
+
+    def t_cell() -> float:
+        return round(clock() - t0, 3)
+
+    def on_event(name: str, data: dict[str, Any]) -> None:
+        log.event(name, sim_time_s=t_cell(), **data)
+        if name in _SAID:
+            detail = ", ".join(f"{k}={v}" for k, v in data.items() if k in _SHOWN)
+            say(f"[{t_cell():7.2f} s]   {name}: {detail}")
+
+    executor = TrayAssembly(
+        devices.arm,
+        devices.gripper,
+        devices.camera,
+        tray_cell(resolved.cell, resolved.items),
+        lines,
+        controller,
+        settings,
+        on_event,
+        clock=clock,
+        progress=resume.progress if resume else None,
+        resuming=resume is not None,
+        interrupted_state=resume.interrupted_state if resume else None,
+        in_hand=resume.in_hand if resume else 0,
+    )
+    if on_progress is not None:
+        on_progress(executor.progress)
+    return executor.run()
+
+
+def cell_event_logger(
+    log: RunLog, clock: Callable[[], float], say: Printer
+) -> Callable[[dict[str, Any]], None]:
+    """The cell controller's event sink: transitions into the log and on the terminal."""
+    t0 = clock()
+
+    def on_cell_event(e: dict[str, Any]) -> None:
+        t = round(clock() - t0, 3)
+        log.event(e["kind"], state=e["state"], sim_time_s=t)
+        if e["kind"] == "transition":
+            say(f"[{t:7.2f} s] {e['state']}")
+
+    return on_cell_event
+
+
 def run_tray_task(
     resolved: ResolvedTask,
     runs_dir: Path,
@@ -122,82 +198,102 @@ def run_tray_task(
     on_controller: Callable[[CellController], None] | None = None,
     camera_resolution: tuple[int, int] | None = None,
     zenoh_settings: ZenohSettings | None = None,
+    connect: list[str] | None = None,
+    resume: ResumePoint | None = None,
 ) -> TrayRunSummary:
-    """Build the sim cell, fill the sources, work the order, judge it; write the run folder.
+    """Work a tray order; write the run folder; judge where every item ended up.
+
+    By default the simulated cell is built in this process (its nodes still reached only
+    through zenoh clients). With ``connect`` the devices are already served elsewhere
+    (``scoopcell sim``, or ``scoopcell device`` drivers) and reached at those endpoints; the
+    judge then asks the sim's ``sim/items`` key, or reports the controller's own counts.
+    ``resume`` continues a crashed run in its own folder, with the devices it used.
 
     ``on_controller`` gets the cell controller before the run starts (a supervisor's handle:
     pause, resume, abort and estop may come from any thread). Every event also goes out on
     ``scoopcell/<cell_id>/events``; ``zenoh_settings`` says where this run's session meets
     others (default: a loopback peer of its own)."""
     say = printer or (lambda line: print(line, file=sys.stderr))
+    if resume is not None:
+        resolved = resume.resolved
+        connect = connect or list(resume.devices.get("connect", []))
     task, cell = resolved.task, resolved.cell
     if camera_resolution is not None:  # benchmarks: the cost of a bigger palm-camera frame
         cam = cell.camera.model_copy(
             update={"width_px": camera_resolution[0], "height_px": camera_resolution[1]}
         )
         cell = cell.model_copy(update={"camera": cam})
-    rng = np.random.default_rng(task.seed)
-    sim = build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
-    session = zenoh.open(make_zenoh_config(zenoh_settings or loopback_settings()))
-    served = serve_sim_cell(session, cell.cell_id, sim, state_period_s=cell.zenoh.state_period_s)
-    devices = connect_cell(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
-    arm, gripper, camera = (
-        (devices.arm, devices.gripper, devices.camera) if via_zenoh else (sim.arm, sim.gripper, sim.camera)
+    sim = None if connect else build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
+    z = zenoh_settings or loopback_settings()
+    if connect:
+        z = z.model_copy(update={"connect": connect})
+    session = zenoh.open(make_zenoh_config(z))
+    served = (
+        serve_sim_cell(session, cell.cell_id, sim, state_period_s=cell.zenoh.state_period_s)
+        if sim is not None
+        else None
     )
     summary: TrayRunSummary
-    # Every event of the run also goes out on zenoh, for a supervisor watching the cell.
     events_pub = session.declare_publisher(f"scoopcell/{cell.cell_id}/events")
-    with RunLog(runs_dir) as log:
+    log = RunLog.reopen(resume.run_dir) if resume is not None else RunLog(runs_dir)
+    try:
+        clients = connect_cell(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
+    except Exception:
+        log.close()
+        events_pub.undeclare()
+        session.close()
+        if sim is not None:
+            sim.close()
+        raise
+    devices = clients
+    if sim is not None and not via_zenoh:
+        devices = CellClients(sim.arm, sim.gripper, sim.camera, sim.ft)  # type: ignore[arg-type]
+    with log:
         log.listeners.append(lambda line: events_pub.put(line.encode()))
-        log.write_config(resolved.as_dict())
-        lines = order_lines(resolved)
-        log.event("run_started", task=task.task, seed=task.seed, order=[asdict(line) for line in lines])
+        lines = resume.lines if resume is not None else order_lines(resolved)
+        if resume is None:
+            log.write_config(
+                {**resolved.as_dict(), "devices": {"in_process": sim is not None, "connect": connect or []}}
+            )
+            log.event("run_started", task=task.task, seed=task.seed, order=[asdict(line) for line in lines])
+        else:
+            log.event(
+                "run_resumed",
+                interrupted_state=resume.interrupted_state,
+                placed=[p.placed for p in resume.progress],
+                remaining=resume.remaining,
+            )
         try:
             spawned: list[SpawnedItem] = []
-            for name, got in fill_sources(sim.world, task, cell, rng).items():
-                spawned += got
-                log.event(
-                    "scene",
-                    source=name,
-                    item=task.sources[name].item,
-                    xyz_m=[np.round(sim.world.item_position(i), 4).tolist() for i in got],
-                )
-            sim_t0 = sim.world.time_s
-            t_wall = time.perf_counter()
-
-            def t_sim() -> float:
-                return round(sim.world.time_s - sim_t0, 3)
-
-            def on_cell_event(e: dict[str, Any]) -> None:
-                log.event(e["kind"], state=e["state"], sim_time_s=t_sim())
-                if e["kind"] == "transition":
-                    say(f"[{t_sim():7.2f} s] {e['state']}")
-
-            def on_event(name: str, data: dict[str, Any]) -> None:
-                log.event(name, sim_time_s=t_sim(), **data)
-                if name in ("strategy", "placed", "fault", "line_given_up", "pick_failed", "in_hand"):
-                    detail = ", ".join(f"{k}={v}" for k, v in data.items() if k in _SHOWN)
-                    say(f"[{t_sim():7.2f} s]   {name}: {detail}")
-
-            controller = CellController(stop_arm=arm.stop, on_event=on_cell_event)
+            if sim is not None:
+                for name, got in fill_sources(
+                    sim.world, task, cell, np.random.default_rng(task.seed)
+                ).items():
+                    spawned += got
+                    log.event(
+                        "scene",
+                        source=name,
+                        item=task.sources[name].item,
+                        xyz_m=[np.round(sim.world.item_position(i), 4).tolist() for i in got],
+                    )
+            clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
+            t_start, t_wall = clock(), time.perf_counter()
+            controller = CellController(
+                stop_arm=_safe(devices.arm.stop), on_event=cell_event_logger(log, clock, say)
+            )
             if on_controller is not None:
                 on_controller(controller)
-            settings = TraySettings(max_retries=task.retries, time_limit_s=600.0)
-            executor = TrayAssembly(
-                arm,
-                gripper,
-                camera,
-                tray_cell(cell, resolved.items),
-                lines,
-                controller,
-                settings,
-                on_event,
-                clock=lambda: sim.world.time_s,
+            settings = TraySettings(
+                max_retries=task.retries, time_limit_s=600.0, autonomy=task.autonomy.policy()
             )
-            report = executor.run()
-            sim.world.run_until(lambda: all(item_is_resting(sim.world, i) for i in spawned), 2.0)
-            summary = _judge(log.run_id, resolved, sim.world, spawned, report, lines)
-            summary.sim_time_s = t_sim()
+            report = execute_order(resolved, lines, devices, log, controller, settings, clock, say, resume)
+            if sim is not None:
+                sim.world.run_until(lambda: all(item_is_resting(sim.world, i) for i in spawned), 2.0)
+                where = items_report(sim.world, spawned, cell)
+            else:
+                where = remote_items_report(session, cell.cell_id)
+            summary = _judge(log.run_id, resolved, where, report, lines)
+            summary.sim_time_s = round(clock() - t_start, 3)
             summary.wall_time_s = round(time.perf_counter() - t_wall, 3)
             summary.realtime_factor = round(summary.sim_time_s / max(summary.wall_time_s, 1e-9), 2)
             log.event(
@@ -206,33 +302,70 @@ def run_tray_task(
             log.write_summary(asdict(summary))
         finally:
             events_pub.undeclare()
-            devices.disconnect()
-            served.close()
+            clients.disconnect()
+            if served is not None:
+                served.close()
             session.close()
-            sim.close()
+            if sim is not None:
+                sim.close()
     return summary
 
 
+def items_report(world: SimWorld, spawned: list[SpawnedItem], cell: CellSpec) -> dict[str, Any]:
+    """Where every item is, judged by the physics: ``{"items": [{"name", "kind", "where"}]}``."""
+    return {"items": [{"name": i.name, "kind": i.kind, "where": where_is(world, i, cell)} for i in spawned]}
+
+
+def remote_items_report(
+    session: zenoh.Session, cell_id: str, timeout_s: float = 5.0
+) -> dict[str, Any] | None:
+    """A simulated cell's own ``sim/items`` answer, None when nothing answers (a real cell)."""
+    for reply in session.get(f"scoopcell/{cell_id}/sim/items", timeout=timeout_s):
+        if reply.ok is not None:
+            body = json.loads(reply.ok.payload.to_bytes())
+            if body.get("ok"):
+                return {"items": body["items"]}
+    return None
+
+
+_SAID = (
+    "strategy",
+    "placed",
+    "fault",
+    "line_given_up",
+    "pick_failed",
+    "in_hand",
+    "gate_waiting",
+    "recovered",
+)
 _SHOWN = ("pick", "reason", "item", "target", "strategy", "count", "error", "not_done", "held", "state")
 
 
 def _judge(
     run_id: str,
     resolved: ResolvedTask,
-    world: SimWorld,
-    spawned: list[SpawnedItem],
+    where: dict[str, Any] | None,
     report: TrayReport,
     lines: list[OrderLine],
 ) -> TrayRunSummary:
+    """The summary from where the items really are (``where``: an items report), or from the
+    controller's own counts when no judge answered."""
     cell = resolved.cell
-    final = {i.name: where_is(world, i, cell) for i in spawned}
+    notes: list[str] = []
     placed: dict[str, dict[str, int]] = {}
-    for i in spawned:
-        place = final[i.name]
-        c = next((c for c in cell.containers if c.name == place), None)
-        if c is not None and c.role == "target":
-            placed.setdefault(place, {}).setdefault(i.kind, 0)
-            placed[place][i.kind] += 1
+    if where is None:
+        notes.append("no physics judge answered: placed counts are the controller's")
+        final: dict[str, str] = {}
+        for line, prog in zip(lines, report.lines, strict=True):
+            placed.setdefault(line.target, {}).setdefault(line.item, 0)
+            placed[line.target][line.item] += prog.placed
+    else:
+        final = {i["name"]: i["where"] for i in where["items"]}
+        for i in where["items"]:
+            c = next((c for c in cell.containers if c.name == i["where"]), None)
+            if c is not None and c.role == "target":
+                placed.setdefault(i["where"], {}).setdefault(i["kind"], 0)
+                placed[i["where"]][i["kind"]] += 1
     order = []
     not_done = []
     used: dict[tuple[str, str], int] = {}
@@ -270,4 +403,5 @@ def _judge(
         sim_time_s=0.0,
         wall_time_s=0.0,
         realtime_factor=0.0,
+        notes=notes,
     )

@@ -18,6 +18,7 @@ from typing import Any
 from transitions import MachineError
 from transitions.extensions import LockedHierarchicalMachine
 
+from behaviors.autonomy import OperatorGate
 from behaviors.tray_machine import TRAY_MACHINE
 
 EventSink = Callable[[dict[str, Any]], None]
@@ -37,14 +38,14 @@ CELL_MACHINE: dict[str, Any] = {
     ],
     "initial": "idle",
     "transitions": [
-        {"trigger": "start", "source": "idle", "dest": "homing"},
+        {"trigger": "start", "source": ["idle", "done"], "dest": "homing"},
         {"trigger": "homed", "source": "homing", "dest": "running"},
         # Pause is a request; it takes effect at the task's next safe point.
         {"trigger": "pause", "source": "running", "dest": None, "after": "_request_pause"},
         {"trigger": "safe_point", "source": "running", "dest": "paused", "conditions": "pause_requested"},
         {"trigger": "safe_point", "source": "running", "dest": None},  # nothing waits for it
         {"trigger": "resume", "source": "paused", "dest": "running"},  # re-homes and re-scans
-        {"trigger": "resume", "source": "fault", "dest": "recovering"},
+        {"trigger": "resume", "source": ["fault", "estopped"], "dest": "recovering"},
         {"trigger": "recovered", "source": "recovering", "dest": "running"},
         {"trigger": "finished", "source": "running", "dest": "done"},
         {"trigger": "abort", "source": [*WORKING, "fault"], "dest": "aborting"},
@@ -55,7 +56,7 @@ CELL_MACHINE: dict[str, Any] = {
     ],
 }
 
-SUPERVISOR_VERBS = ("start", "pause", "resume", "abort", "estop", "reset")
+SUPERVISOR_VERBS = ("start", "pause", "resume", "abort", "estop", "reset", "confirm")
 
 
 @dataclass(frozen=True)
@@ -68,13 +69,18 @@ class CommandReply:
 
 
 class CellController:
-    """The model of ``CELL_MACHINE``: stops the arm on estop and abort, and reports every
-    transition as an event. Thread-safe: commands may come from any thread."""
+    """The model of ``CELL_MACHINE``: stops the arm on estop, abort and fault (the gripper keeps
+    holding), and reports every transition as an event. Thread-safe: commands may come from
+    any thread. ``gate`` is where a transition waits for an operator's ``confirm``;
+    ``last_task_state`` the task state the cell was last in (what a fault interrupted)."""
 
     def __init__(self, stop_arm: Callable[[], None], on_event: EventSink | None = None) -> None:
         self._stop_arm = stop_arm
         self._emit = on_event or (lambda event: None)
         self.pause_requested = False
+        self.fault_reason: str | None = None
+        self.last_task_state: str | None = None
+        self.gate = OperatorGate()
         self._last_reported: str | None = None
         self.machine = LockedHierarchicalMachine(
             model=self,
@@ -91,6 +97,12 @@ class CellController:
     def on_enter_aborting(self, *args: Any, **kwargs: Any) -> None:
         self._stop_arm()
 
+    def on_enter_fault(self, *args: Any, **kwargs: Any) -> None:
+        self._stop_arm()
+
+    def on_exit_fault(self, *args: Any, **kwargs: Any) -> None:
+        self.fault_reason = None
+
     def on_enter_paused(self, *args: Any, **kwargs: Any) -> None:
         self.pause_requested = False
 
@@ -100,6 +112,10 @@ class CellController:
 
     def _report(self, *args: Any, **kwargs: Any) -> None:
         state = str(self.state)  # type: ignore[attr-defined]
+        if state.startswith("running_"):
+            self.last_task_state = state.split("_", 1)[1]
+        elif state not in ("paused",):
+            self.gate.cancel()  # a transition waiting for an operator is preempted with its state
         if state != self._last_reported:  # internal transitions (pause, safe_point) are not moves
             self._last_reported = state
             self._emit({"kind": "transition", "state": state})
@@ -117,14 +133,33 @@ class CellController:
         return s.split("_", 1)[1] if s.startswith("running_") else None
 
     # -- the supervisor's entry point -------------------------------------------------------
-    def command(self, verb: str) -> CommandReply:
+    def raise_fault(self, reason: str) -> bool:
+        """Put the cell in fault (the arm stops) from any working state; False if it was not
+        working (a fault while idle or estopped changes nothing)."""
+        st = str(self.state)  # type: ignore[attr-defined]
+        if not (st.startswith("running") or st in ("homing", "paused", "recovering")):
+            return False
+        self.fault_reason = reason
+        try:
+            return bool(self.fault())  # type: ignore[attr-defined]
+        except MachineError:
+            return False
+
+    def command(self, verb: str, override: str | None = None) -> CommandReply:
         """Apply a supervisor verb; refused (ok False, reason, state unchanged) when it does
-        not fit the current state or is not a supervisor verb."""
+        not fit the current state or is not a supervisor verb. ``confirm`` answers the
+        transition waiting at the operator gate (``override``: take that outcome instead)."""
         before = self.state  # type: ignore[attr-defined]
         if verb not in SUPERVISOR_VERBS:
             return CommandReply(
                 False, f"unknown command {verb!r} (known: {', '.join(SUPERVISOR_VERBS)})", before
             )
+        if verb == "confirm":
+            try:
+                self.gate.confirm(override)
+            except ValueError as e:
+                return CommandReply(False, str(e), before)
+            return CommandReply(True, None, before)
         if verb == "pause" and self.pause_requested:
             return CommandReply(False, "a pause is already requested", before)
         try:

@@ -20,6 +20,7 @@ from typing import Any
 import cv2
 import numpy as np
 
+from behaviors.autonomy import AutonomyPolicy, GateRequest
 from behaviors.cell_machine import CellController
 from behaviors.pick_skills import (
     GraspPlan,
@@ -36,7 +37,7 @@ from behaviors.place_skills import PlaceSettings, TargetContainer, over_containe
 from behaviors.scan import Sighting, SourceContainer, scan_source
 from behaviors.strategy_choice import PlaceStrategy, choose_pick
 from behaviors.top_down import T_world_tcp_down, tool_yaw
-from behaviors.tray_machine import SAFE_STATES
+from behaviors.tray_machine import SAFE_STATES, outcomes_from
 from devices.errors import DeviceError, DeviceTimeout, MotionBlocked, MotionRejected
 from devices.interfaces import Arm, Camera, Gripper, MoveResult
 from planners.cell_spec import DoubleScoopGripperSpec, ItemCatalogue
@@ -103,6 +104,8 @@ class TraySettings:
     carry_tcp_speed_m_s: float = 0.5  # straight-line carry speed before that scale
     wait_in_fault: bool = False  # True under a supervisor (it sends resume/abort); else abort
     time_limit_s: float | None = None  # cell time for the whole order; past it the run aborts
+    autonomy: AutonomyPolicy = field(default_factory=AutonomyPolicy)  # operator gates
+    return_height_m: float = 0.05  # recovery: food still held is let go this far above the source floor
 
 
 class Preempted(Exception):
@@ -138,10 +141,19 @@ class TrayAssembly:
         settings: TraySettings | None = None,
         on_event: EventSink | None = None,
         clock: Callable[[], float] = time.monotonic,
+        progress: list[LineProgress] | None = None,
+        resuming: bool = False,
+        interrupted_state: str | None = None,
+        in_hand: int = 0,
     ) -> None:
+        """``progress`` continues an order (what a crashed controller's log says was done);
+        ``resuming`` makes the first homing a recovery (food left in the scoops by the crash
+        goes back into its source, to be found again by the scan); ``interrupted_state`` and
+        ``in_hand`` say what the crashed controller was doing and with how many items."""
         self.arm, self.gripper, self.camera = arm, gripper, camera
         self.cell = cell
-        self.progress = [LineProgress(line) for line in order]
+        self.progress = progress if progress is not None else [LineProgress(line) for line in order]
+        self._resuming = resuming
         self.ctl = controller
         self.s = settings or TraySettings()
         self._emit = on_event or (lambda name, data: None)
@@ -149,7 +161,8 @@ class TrayAssembly:
         self._sightings: list[Sighting] = []
         self._plan: GraspPlan | None = None
         self._target: Sighting | None = None
-        self._in_hand = 0
+        self._in_hand = in_hand
+        self._interrupted = interrupted_state
         self._cycle_t0: float | None = None
         self.cycle_s: list[float] = []
 
@@ -161,7 +174,7 @@ class TrayAssembly:
             self.ctl.command("start")
         while True:
             state = str(self.ctl.state)  # type: ignore[attr-defined]
-            if state in ("done", "idle", "estopped"):
+            if state in ("done", "idle") or (state == "estopped" and not self.s.wait_in_fault):
                 break
             if state == "aborting":
                 self._safe_stop()
@@ -171,7 +184,7 @@ class TrayAssembly:
                 self._emit("aborted", {"reason": "fault with no supervisor to resume"})
                 self.ctl.command("abort")
                 continue
-            if state in ("paused", "fault"):
+            if state in ("paused", "fault", "estopped"):
                 time.sleep(self.s.poll_s)
                 continue
             if self.s.time_limit_s is not None and self._clock() - self._t_start > self.s.time_limit_s:
@@ -180,7 +193,11 @@ class TrayAssembly:
                 continue
             try:
                 if state == "homing":
-                    self._go_home()
+                    if self._resuming:
+                        self._recover()
+                        self._resuming = False
+                    else:
+                        self._go_home()
                     self.ctl.homed()  # type: ignore[attr-defined]
                 elif state == "recovering":
                     self._recover()
@@ -212,10 +229,27 @@ class TrayAssembly:
             if name in ("pick", "lift"):
                 self._count_failed_pick(f"timed out in {name}")
         self._check()
+        outcome = self._gate(name, outcome)
         if outcome == "finished":
             self.ctl.finished()  # type: ignore[attr-defined]
         else:
             self.ctl.trigger(outcome)  # type: ignore[attr-defined]
+
+    def _gate(self, state: str, outcome: str) -> str:
+        """The outcome to take: ``outcome`` itself, unless the autonomy policy wants an
+        operator to confirm it — then wait for ``confirm`` (which may name another outcome)."""
+        if not self.s.autonomy.needs_confirmation(state, outcome):
+            return outcome
+        allowed = (outcome,) if state == "next" else outcomes_from(state)
+        request = GateRequest(state, outcome, allowed)
+        self.ctl.gate.open(request)
+        self._emit("gate_waiting", request.as_dict())
+        chosen = self.ctl.gate.wait()
+        self._check()
+        if chosen is None:
+            raise Preempted(str(self.ctl.state))  # type: ignore[attr-defined]
+        self._emit("gate_confirmed", {"state": state, "outcome": chosen, "override": chosen != outcome})
+        return chosen
 
     def _check(self, result: MoveResult | None = None) -> None:
         """Raise Preempted when the cell left running (or a motion was stopped under it)."""
@@ -237,17 +271,50 @@ class TrayAssembly:
         self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad)))
 
     def _recover(self) -> None:
-        """Back to a safe home: lift clear where the arm is, then home; the scoops stay closed
-        (holding whatever they hold) until the arm is home, then open over nothing."""
+        """Back to a safe home before anything else moves (after a fault, an estop, a crash):
+        clear whatever motion is left, lift clear where the arm is; food the scoops still
+        hold is carried level back over its source container and let go there, so the next
+        scan finds it; then home. If the cell stopped while placing and the scoops are empty,
+        the food went where it was being placed, and is counted so."""
+        with contextlib.suppress(DeviceError):
+            self.arm.stop()  # a motion a dead controller left running
+        interrupted = self._interrupted or self.ctl.last_task_state
+        self._interrupted = None
         here = self.arm.tcp_pose()
         up = here.copy()
         up[2, 3] = min(here[2, 3] + 0.05, 1.0)
         # Already clear, or no straight way up: the joint move below is checked itself.
         with contextlib.suppress(MotionRejected):
-            self.arm.move_linear(up)
+            self._check(self.arm.move_linear(up))
+        p = self._line()
+        held = p is not None and self._food_in_scoops(p.line.item)
+        if p is not None and interrupted == "place" and not held:
+            self._count_placed(p, max(self._in_hand, 1), "released before the interruption")
+        elif p is not None and held:
+            self._return_to_source(p)
         self._go_home()
         self._in_hand = 0
-        self._emit("recovered", {})
+        self._emit("recovered", {"interrupted": interrupted, "held": held})
+
+    def _food_in_scoops(self, item: str) -> bool:
+        """Whether the palm camera sees the item on closed scoops (open scoops hold nothing)."""
+        g = self.cell.gripper
+        if self.gripper.state().opening_m > 0.5 * 2.0 * g.tip_half_opening_m(g.max_open_rad):
+            return False
+        return self._in_hand_fraction(item) >= self.s.in_hand_min_fraction
+
+    def _return_to_source(self, p: LineProgress) -> None:
+        """Carry held food level over its source container and let it go just above the floor."""
+        src = self.cell.sources[p.line.source]
+        yaw = tool_yaw(self.arm.tcp_pose())
+        over = T_world_tcp_down((*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), yaw)
+        self._carry_to(over)
+        low = T_world_tcp_down((*src.centre_xy_m, src.floor_z_m + self.s.return_height_m), yaw)
+        with contextlib.suppress(MotionRejected):  # too low to reach: let go from above
+            self._check(self.arm.move_linear(low, self.s.carry_speed_scale * self.s.carry_tcp_speed_m_s))
+        self.gripper.open(self.s.place.open_opening_m)
+        self._check(self.arm.move_linear(over))
+        self._emit("returned_to_source", {"item": p.line.item, "source": src.name})
 
     def _safe_stop(self) -> None:
         """On abort: the machine stopped the arm; hold the gripper where it is."""
@@ -300,7 +367,10 @@ class TrayAssembly:
             n = p.remaining
             p.given_up += n
             p.notes.append(f"gave up on {n} after {p.failed_picks} failed picks")
-            self._emit("line_given_up", {"item": p.line.item, "target": p.line.target, "not_done": n})
+            self._emit(
+                "line_given_up",
+                {"line": self.progress.index(p), "item": p.line.item, "target": p.line.target, "not_done": n},
+            )
             p.failed_picks = 0
 
     # -- the states -------------------------------------------------------------------------
@@ -344,7 +414,10 @@ class TrayAssembly:
             n = p.remaining
             p.given_up += n
             p.notes.append(f"no {p.line.item} seen in {src.name}")
-            self._emit("line_given_up", {"item": p.line.item, "target": p.line.target, "not_done": n})
+            self._emit(
+                "line_given_up",
+                {"line": self.progress.index(p), "item": p.line.item, "target": p.line.target, "not_done": n},
+            )
             return "failed"
         return "succeeded"
 
@@ -491,6 +564,7 @@ class TrayAssembly:
         assert p is not None
         dst = self.cell.targets[p.line.target]
         strategy = self.cell.place_strategies[dst.name]
+        self._emit("placing", {"line": self.progress.index(p), "target": dst.name, "count": self._in_hand})
         try:
             spec = self.cell.items.get(p.line.item)
             place(self.arm, self.gripper, strategy, dst, self.cell.gripper, self.s.place, spec.footprint_m[0])
@@ -503,15 +577,28 @@ class TrayAssembly:
             self._in_hand = 0
             return "failed"
         self._check()
-        n = min(self._in_hand, p.remaining)
+        self._count_placed(p, self._in_hand, strategy)
+        return "succeeded"
+
+    def _count_placed(self, p: LineProgress, count: int, strategy: str) -> None:
+        """Record ``count`` items of line ``p`` placed (the event a resumed run counts)."""
+        n = min(count, p.remaining)
         p.placed += n
         p.failed_picks = 0
         if self._cycle_t0 is not None:
             self.cycle_s.append(self._clock() - self._cycle_t0)
             self._cycle_t0 = None
-        self._emit("placed", {"item": p.line.item, "target": dst.name, "strategy": strategy, "count": n})
+        self._emit(
+            "placed",
+            {
+                "line": self.progress.index(p),
+                "item": p.line.item,
+                "target": p.line.target,
+                "strategy": strategy,
+                "count": n,
+            },
+        )
         self._in_hand = 0
-        return "succeeded"
 
     def _do_next(self) -> str:
         return "more" if self._line() is not None else "finished"

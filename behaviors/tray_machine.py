@@ -38,3 +38,15 @@ TRAY_MACHINE: dict[str, Any] = {
         {"trigger": "more", "source": "next", "dest": "home"},
     ],
 }
+
+
+def outcomes_from(state: str) -> tuple[str, ...]:
+    """The outcome triggers the task machine accepts in ``state`` (``next``: more, finished)."""
+    if state == "next":
+        return ("more", "finished")
+    found = []
+    for t in TRAY_MACHINE["transitions"]:
+        sources = t["source"] if isinstance(t["source"], list) else [t["source"]]
+        if state in sources and t["trigger"] not in found:
+            found.append(t["trigger"])
+    return tuple(found)

@@ -106,6 +106,15 @@ class Esp32Camera:
         with self._lock:
             return None if self._latest is None else self._clock() - self._latest[1]
 
+    def health(self) -> str | None:
+        """None while frames arrive fresh; otherwise why the stream is not usable."""
+        age = self.frame_age_s()
+        if age is None:
+            return f"no frame yet from {self.config.url}"
+        if age > self.config.stale_after_s:
+            return f"no fresh frame from {self.config.url} for {age:.1f} s"
+        return None
+
     def intrinsics(self) -> CameraIntrinsics:
         """From the calibration file, or a nominal pinhole from the newest frame's size."""
         c = self._calibration

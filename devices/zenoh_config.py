@@ -42,6 +42,8 @@ def make_zenoh_config(s: ZenohSettings) -> zenoh.Config:
         c.insert_json5("connect/endpoints", json.dumps(s.connect))
     c.insert_json5("transport/link/tx/lease", json.dumps(s.lease_ms))
     c.insert_json5("transport/link/tx/keep_alive", json.dumps(4))
+    # Timestamps on every sample: the controller's cached state publication needs them.
+    c.insert_json5("timestamping/enabled", json.dumps({"router": True, "peer": True, "client": True}))
     return c
 
 

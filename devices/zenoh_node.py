@@ -3,7 +3,10 @@ presence (liveliness) token, all under ``scoopcell/<cell_id>/dev/<name>/``.
 
 Keys: ``rpc/<verb>`` (JSON in, JSON out; a camera ``read`` replies with a JPEG payload and its
 metadata as attachment), ``state`` (JSON, with ``stamp_s`` and ``seq``, at ``state_period_s``),
-``frame`` (JPEG stream at ``frame_period_s``, cameras only), ``alive`` (liveliness token).
+``frame`` (JPEG stream at ``frame_period_s``, cameras only), ``alive`` (liveliness token),
+``health`` (JSON ``{"seq", "ok", "error"}`` at ``health_period_s``: the backend's own ``health()``
+when it has one — a camera without fresh frames, a motor reporting a hardware error — so a
+controller can fault on a device that is present but unwell).
 
 Zenoh runs callbacks on its own threads, so the node never blocks in them: each query is
 validated there; quick reads and ``stop`` are answered at once, long motions run one at a time
@@ -76,6 +79,7 @@ class DeviceNode:
         backend: Any,
         state_period_s: float | None = 0.05,
         frame_period_s: float | None = None,
+        health_period_s: float | None = 0.2,
     ) -> None:
         self.session, self.name, self.kind, self.backend = session, name, kind, backend
         self.prefix = device_prefix(cell_id, name)
@@ -94,6 +98,10 @@ class DeviceNode:
             if kind == "camera"
             else None
         )
+        self._health_pub = session.declare_publisher(
+            f"{self.prefix}/health", encoding=zenoh.Encoding.APPLICATION_JSON
+        )
+        self._health_seq = 0
         self._queryable = session.declare_queryable(f"{self.prefix}/rpc/*", self._on_query)
         self._token = session.liveliness().declare_token(f"{self.prefix}/alive")
         self._threads = []
@@ -104,6 +112,10 @@ class DeviceNode:
         if frame_period_s and kind == "camera":
             self._threads.append(
                 threading.Thread(target=self._publish_frames, args=(frame_period_s,), daemon=True)
+            )
+        if health_period_s:
+            self._threads.append(
+                threading.Thread(target=self._publish_health, args=(health_period_s,), daemon=True)
             )
         for t in self._threads:
             t.start()
@@ -214,6 +226,29 @@ class DeviceNode:
             except Exception:  # a publishing hiccup must not kill the node
                 log.exception("%s: state publication failed", self.name)
 
+    def health(self) -> str | None:
+        """What is wrong with the device (None when it is well): the backend's ``health()``,
+        or the reason that call itself failed."""
+        check = getattr(self.backend, "health", None)
+        if check is None:
+            return None
+        try:
+            return check()
+        except Exception as e:  # a device that cannot even say how it is, is not well
+            return f"health check failed: {type(e).__name__}: {e}"
+
+    def _publish_health(self, period_s: float) -> None:
+        while not self._closing.wait(period_s):
+            try:
+                if not self._health_pub.matching_status.matching:
+                    continue
+                problem = self.health()
+                self._health_seq += 1
+                msg = {"seq": self._health_seq, "ok": problem is None, "error": problem}
+                self._health_pub.put(json.dumps(msg).encode())
+            except Exception:
+                log.exception("%s: health publication failed", self.name)
+
     def _publish_frames(self, period_s: float) -> None:
         assert self._frame_pub is not None
         while not self._closing.wait(period_s):
@@ -233,8 +268,9 @@ class DeviceNode:
                 undeclare()
         for t in self._threads:  # the publishers' threads use their publishers until they stop
             t.join(timeout=2.0)
-        with contextlib.suppress(Exception):
-            self._state_pub.undeclare()
+        for pub in (self._state_pub, self._health_pub):
+            with contextlib.suppress(Exception):
+                pub.undeclare()
         if self._frame_pub is not None:
             with contextlib.suppress(Exception):
                 self._frame_pub.undeclare()

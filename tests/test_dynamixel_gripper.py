@@ -101,6 +101,13 @@ def test_overload_error_is_named_and_the_motor_rebooted(bus: DynamixelBusEmulato
         assert g.close(1.0).opening_m < 0.01
 
 
+def test_health_names_a_motor_reporting_a_hardware_error(bus: DynamixelBusEmulator, cell: CellSpec) -> None:
+    with _gripper(bus, cell, reboot_on_error=False) as g:
+        assert g.health() is None
+        bus.motors[2].put("hw_error", 1, 1 << 5)  # the motor reports an overload while idle
+        assert g.health() == "motor 2 reports hardware error overload"
+
+
 def test_register_addresses_come_from_config(bus: DynamixelBusEmulator, cell: CellSpec) -> None:
     g = _gripper(bus, cell, registers={"PROFILE_VELOCITY": (112, 4)})
     assert g.bus._addr[Register.PROFILE_VELOCITY] == (112, 4)

@@ -41,10 +41,12 @@ def test_reads_newest_frames_and_survives_a_dropped_stream() -> None:
         f2 = cam.read()
         assert f2.seq > f1.seq and f2.stamp_s > f1.stamp_s  # only the newest is kept
         assert cam.frame_age_s() < 0.2
+        assert cam.health() is None
         server.stop()  # the stream drops
         assert _wait(lambda: (cam.frame_age_s() or 0) > 0.6)
         with pytest.raises(StaleFrame, match="old"):
             cam.read()
+        assert "no fresh frame" in (cam.health() or "")  # what the node's health topic says
         server = MjpegServer(port=port, fps=40)  # and comes back
         assert _wait(lambda: (cam.frame_age_s() or 9) < 0.2, 15.0)
         assert cam.read().seq > f2.seq

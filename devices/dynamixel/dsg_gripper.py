@@ -17,7 +17,14 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from devices.command_checks import check_effort, check_opening
 from devices.dynamixel.bus import BusConfig, DynamixelBus, MotorHardwareError
-from devices.dynamixel.control_table import LOAD_UNIT, MX28_MODEL_NUMBER, PWM_LIMIT, TICKS_PER_REV, Register
+from devices.dynamixel.control_table import (
+    LOAD_UNIT,
+    MX28_MODEL_NUMBER,
+    PWM_LIMIT,
+    TICKS_PER_REV,
+    Register,
+    describe_hardware_error,
+)
 from devices.errors import DeviceError
 from devices.interfaces import GripperState
 from planners.cell_spec import DoubleScoopGripperSpec
@@ -177,6 +184,16 @@ class DynamixelScoopGripper:
             }
             for m in self.config.motors
         ]
+
+    def health(self) -> str | None:
+        """None when every motor answers with a clear hardware error status; otherwise which
+        motor reports what (overload, overheating, ...), or which one is silent."""
+        bad = [
+            f"motor {m['id']} reports hardware error {describe_hardware_error(m['hardware_error'])}"
+            for m in self.motor_status()
+            if m["hardware_error"]
+        ]
+        return "; ".join(bad) or None
 
     def stop(self) -> None:
         """Hold every motor where it is."""
