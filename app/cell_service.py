@@ -87,6 +87,7 @@ class CellService:
         self._runner: threading.Thread | None = None
         self._progress: list[Any] = []
         self._last_summary: dict[str, Any] | None = None
+        self._closed = False
         # What the sources hold, as far as this service knows (the config, less what it placed).
         self._sources: dict[str, SourceFill] = dict(resolved.task.sources)
         call_timeout_s = resolved.cell.zenoh.call_timeout_s
@@ -146,13 +147,18 @@ class CellService:
             }
 
     def publish_state(self) -> None:
-        """Publish the current state (every change calls this)."""
+        """Publish the current state (every change calls this; a no-op once closed)."""
         with self._lock:
+            if self._closed:
+                return
             self._seq += 1
             self._state_pub.put(json.dumps(self.snapshot()).encode())
 
     def _on_state_query(self, query: zenoh.Query) -> None:
-        query.reply(query.key_expr, json.dumps(self.snapshot()).encode())
+        try:
+            query.reply(query.key_expr, json.dumps(self.snapshot()).encode())
+        finally:
+            query.drop()  # the final reply: the asker need not wait for its timeout
 
     def _event(self, kind: str, **data: Any) -> None:
         """An event outside any order (a device change while idle): on zenoh only."""
@@ -188,8 +194,11 @@ class CellService:
     def _on_command(self, query: zenoh.Query) -> None:
         verb = str(query.key_expr).rsplit("/", 1)[-1]
         raw = query.payload.to_bytes() if query.payload is not None else b""
-        reply = self.handle(verb, raw)
-        query.reply(query.key_expr, json.dumps(reply).encode())
+        try:
+            reply = self.handle(verb, raw)
+            query.reply(query.key_expr, json.dumps(reply).encode())
+        finally:
+            query.drop()  # the final reply: the asker need not wait for its timeout
 
     def handle(self, verb: str, raw: bytes) -> dict[str, Any]:
         """One supervisor command: the JSON reply (``ok``, ``error``, ``state``)."""
@@ -427,6 +436,9 @@ class CellService:
         """Estop a working cell, then withdraw every key."""
         if self.controller.working or str(self.controller.state) in ("homing", "recovering"):  # type: ignore[attr-defined]
             self.controller.command("estop")
+        with self._lock:
+            self._closed = True
+        self.watch.close()
         for undeclare in (
             self._cmd_q.undeclare,
             self._state_q.undeclare,
@@ -435,7 +447,6 @@ class CellService:
         ):
             with contextlib.suppress(Exception):
                 undeclare()
-        self.watch.close()
         self.devices.disconnect()
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -58,7 +59,12 @@ class ServedSimCell:
                 return
             if name == "arm":
                 self.sim.arm.stop()
-            node.close()
+            node.close()  # no new motion gets in; one that slipped in meanwhile is stopped too
+            if name == "arm":
+                deadline = time.monotonic() + 5.0
+                while self.sim.arm.moving and time.monotonic() < deadline:
+                    self.sim.arm.stop()
+                    time.sleep(0.002)
 
     def restore(self, name: str) -> None:
         """Bring a withdrawn device back and clear any fault it had."""
@@ -91,9 +97,12 @@ class ServedSimCell:
         if items_report is not None:
 
             def on_items(query: zenoh.Query) -> None:
-                with self.sim.world.lock:
-                    body = {"ok": True, "error": None, **items_report()}
-                query.reply(query.key_expr, json.dumps(body).encode())
+                try:
+                    with self.sim.world.lock:
+                        body = {"ok": True, "error": None, **items_report()}
+                    query.reply(query.key_expr, json.dumps(body).encode())
+                finally:
+                    query.drop()
 
             self._control.append(self.session.declare_queryable(f"{prefix}/items", on_items))
 
@@ -118,7 +127,10 @@ class ServedSimCell:
             reply = {"ok": not errors, "error": errors[0] if errors else None}
         except (ValueError, UnicodeDecodeError) as e:
             reply = {"ok": False, "error": f"bad sim/fault request: {e}"}
-        query.reply(query.key_expr, json.dumps(reply).encode())
+        try:
+            query.reply(query.key_expr, json.dumps(reply).encode())
+        finally:
+            query.drop()
 
     def close(self) -> None:
         """Withdraw every node (their presence tokens first) and the control keys."""

@@ -112,6 +112,32 @@ class Preempted(Exception):
     """The cell left ``running`` (abort, estop, fault) while a state was working."""
 
 
+ARM_MOTIONS = frozenset(
+    {"move_joints", "move_to_pose", "move_linear", "guarded_move_linear", "force_move_linear"}
+)
+GRIPPER_MOTIONS = frozenset({"open", "close"})
+
+
+class CheckedDevice:
+    """A device as the skills get it: before every motion ``check`` runs (it raises Preempted
+    when the cell has left its working states), so a skill halfway through its sequence sends
+    nothing more once the cell is in fault, aborting or estopped."""
+
+    def __init__(self, device: Any, motions: frozenset[str], check: Callable[[], None]) -> None:
+        self._device, self._motions, self._check = device, motions, check
+
+    def __getattr__(self, name: str) -> Any:
+        attr = getattr(self._device, name)
+        if name not in self._motions:
+            return attr
+
+        def checked(*args: Any, **kwargs: Any) -> Any:
+            self._check()
+            return attr(*args, **kwargs)
+
+        return checked
+
+
 @dataclass
 class TrayReport:
     """The outcome of a tray order as the controller saw it; the physics judge is separate."""
@@ -150,7 +176,9 @@ class TrayAssembly:
         ``resuming`` makes the first homing a recovery (food left in the scoops by the crash
         goes back into its source, to be found again by the scan); ``interrupted_state`` and
         ``in_hand`` say what the crashed controller was doing and with how many items."""
-        self.arm, self.gripper, self.camera = arm, gripper, camera
+        self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._check)  # type: ignore[assignment]
+        self.gripper: Gripper = CheckedDevice(gripper, GRIPPER_MOTIONS, self._check)  # type: ignore[assignment]
+        self.camera = camera
         self.cell = cell
         self.progress = progress if progress is not None else [LineProgress(line) for line in order]
         self._resuming = resuming
@@ -211,8 +239,7 @@ class TrayAssembly:
             except DeviceError as e:
                 # A device lost or refusing a motion the task needs: the cell waits in fault.
                 self._emit("fault", {"state": state, "error": f"{type(e).__name__}: {e}"})
-                if self.ctl.state not in ("estopped", "aborting", "idle"):  # type: ignore[attr-defined]
-                    self.ctl.fault()  # type: ignore[attr-defined]
+                self.ctl.raise_fault(f"{type(e).__name__}: {e}")  # unless already there (or stopped)
         return TrayReport(self.progress, str(self.ctl.state), self.cycle_s)  # type: ignore[attr-defined]
 
     def _run_task_state(self, name: str) -> None:
@@ -510,7 +537,10 @@ class TrayAssembly:
         weight_n = self.cell.items.get(p.line.item).mass_kg * 9.81
         # Held when the palm camera sees the item on the scoops, or the wrist feels at least
         # half its weight (the camera sees only the scoops' middle; the sensor sees all).
-        held = fraction >= self.s.in_hand_min_fraction or carried_n >= 0.5 * weight_n
+        # A reading far above what the grasp can weigh is not food but a residual push (a
+        # scoop dragging on a wall after a wall grasp): it does not count as held.
+        weighed = 0.5 * weight_n <= carried_n <= 2.5 * weight_n * max(self._in_hand, 1)
+        held = fraction >= self.s.in_hand_min_fraction or weighed
         self._emit(
             "in_hand",
             {
@@ -524,7 +554,7 @@ class TrayAssembly:
             self._count_failed_pick("nothing in the scoops after the lift")
             self.gripper.open(self.s.place.open_opening_m)
             return "failed"
-        if self._in_hand > 1 and carried_n >= 0.5 * weight_n:
+        if self._in_hand > 1 and weighed:
             # A multi grasp: the weight tells how many came along; the rest stay in the order.
             self._in_hand = min(max(round(carried_n / weight_n), 1), self._in_hand)
         return "succeeded"

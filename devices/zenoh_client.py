@@ -87,27 +87,12 @@ class DeviceClient:
         with self._in_flight_lock:
             self._in_flight.add(token)
         try:
-            payload = json.dumps({"args": to_jsonable(args)}).encode() if args else NO_ARGS
-            key = f"{self.prefix}/rpc/{verb}"
-            if long_call:
-                # A motion: wait on an Event, which leaves the GIL to the threads doing the work
-                # (in-process sim nodes step physics meanwhile). Ends on the reply, zenoh's
-                # timeout, or a cancel by the presence watcher.
-                replies: list[zenoh.Reply] = []
-                done = threading.Event()
-                self.session.get(
-                    key,
-                    zenoh.handlers.Callback(replies.append, drop=done.set),
-                    payload=payload,
-                    timeout=timeout_s,
-                    cancellation_token=token,
-                )
-                done.wait(timeout_s + 1.0)
-            else:
-                # A quick call: block in zenoh's own channel, the cheapest round trip.
-                replies = list(
-                    self.session.get(key, payload=payload, timeout=timeout_s, cancellation_token=token)
-                )
+            replies = self._get(verb, args, timeout_s, long_call, token)
+        except zenoh.ZError as e:
+            # The presence watcher cancelled this call before it went out: the device is gone.
+            if self._lost.is_set() or not self._alive.is_set():
+                raise DeviceLost(f"{self.name} vanished during {verb}") from None
+            raise DeviceError(f"{self.name}.{verb}: zenoh refused the query: {e}") from None
         finally:
             with self._in_flight_lock:
                 self._in_flight.discard(token)
@@ -124,6 +109,37 @@ class DeviceClient:
             )
         att = r.ok.attachment.to_bytes() if r.ok.attachment is not None else None
         return r.ok.payload.to_bytes(), att
+
+    def _get(
+        self,
+        verb: str,
+        args: dict[str, Any] | None,
+        timeout_s: float,
+        long_call: bool,
+        token: zenoh.CancellationToken,
+    ) -> list[zenoh.Reply]:
+        payload = json.dumps({"args": to_jsonable(args)}).encode() if args else NO_ARGS
+        key = f"{self.prefix}/rpc/{verb}"
+        if long_call:
+            # A motion: wait on an Event, which leaves the GIL to the threads doing the work
+            # (in-process sim nodes step physics meanwhile). Ends on the reply, zenoh's
+            # timeout, or a cancel by the presence watcher.
+            replies: list[zenoh.Reply] = []
+            done = threading.Event()
+            self.session.get(
+                key,
+                zenoh.handlers.Callback(replies.append, drop=done.set),
+                payload=payload,
+                timeout=timeout_s,
+                cancellation_token=token,
+            )
+            done.wait(timeout_s + 1.0)
+        else:
+            # A quick call: block in zenoh's own channel, the cheapest round trip.
+            replies = list(
+                self.session.get(key, payload=payload, timeout=timeout_s, cancellation_token=token)
+            )
+        return replies
 
     def call(self, verb: str, args: dict[str, Any] | None = None, motion: bool = False) -> Any:
         """Call ``verb`` with JSON ``args``; returns the result or raises the typed error."""

@@ -103,6 +103,7 @@ class SimArm:
         self._hold = self.joint_state().q_rad
         self._hold_sent = False
         self._stop = threading.Event()
+        self._force_moving = False
         self._period_s = world.cell.sim.control_period_s
         self._settle_tol = settle_tolerance_rad
         self._blocked_tol = 0.02
@@ -283,6 +284,7 @@ class SimArm:
         self.world.request_fine_steps("arm_force_move", True)
         t0 = self.world.time_s
         resisting0: float | None = None
+        self._force_moving = True
         try:
             while True:
                 F_world = T0[:3, :3] @ self.ft.wrench().force_n  # the tool keeps its orientation
@@ -315,6 +317,7 @@ class SimArm:
                 self._hold, self._hold_sent = q, False
                 self.world.advance(self._period_s)
         finally:
+            self._force_moving = False
             self.ft.streaming = False
             self.world.request_fine_steps("arm_force_move", False)
             self._hold, self._hold_sent = self.joint_state().q_rad, False
@@ -325,6 +328,11 @@ class SimArm:
     def stop(self) -> None:
         """Stop the running motion at the next physics step (thread-safe)."""
         self._stop.set()
+
+    @property
+    def moving(self) -> bool:
+        """Whether a motion is being streamed to the joints now."""
+        return self._traj is not None or self._force_moving
 
     def wrench(self) -> Wrench:
         """The wrist wrench from the F/T sensor."""
