@@ -287,7 +287,7 @@ class CellService:
             cell_path=self.resolved.cell_path,
             items_path=self.resolved.items_path,
         )
-        log = RunLog(self.runs_dir)
+        log = self._attach(RunLog(self.runs_dir))
         log.write_config({**resolved.as_dict(), "devices": {"in_process": False, "connect": self._connect}})
         lines = order_lines(resolved)
         log.event("run_started", task=task.task, seed=task.seed, order=[asdict(line) for line in lines])
@@ -329,7 +329,7 @@ class CellService:
             raise Refused(f"cannot resume: {e}") from None
         if point.resolved.cell.cell_id != self.cell_id:
             raise Refused(f"cannot resume: {path} ran on cell {point.resolved.cell.cell_id!r}")
-        log = RunLog.reopen(point.run_dir)
+        log = self._attach(RunLog.reopen(point.run_dir))
         log.event(
             "run_resumed",
             interrupted_state=point.interrupted_state,
@@ -339,11 +339,15 @@ class CellService:
         self._launch(point.resolved, point.lines, log, point)
         return {"run_id": log.run_id}
 
+    def _attach(self, log: RunLog) -> RunLog:
+        """Every event of the run also goes out on ``events`` and refreshes ``state``."""
+        log.listeners.append(lambda line: self._events_pub.put(line.encode()))
+        log.listeners.append(lambda line: self.publish_state())
+        return log
+
     def _launch(
         self, resolved: ResolvedTask, lines: list[Any], log: RunLog, resume: ResumePoint | None
     ) -> None:
-        log.listeners.append(lambda line: self._events_pub.put(line.encode()))
-        log.listeners.append(lambda line: self.publish_state())
         self._log = log
         clock = time.monotonic
         self.controller._emit = _chain(cell_event_logger(log, clock, self.say), self._on_cell_event)

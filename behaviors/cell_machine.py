@@ -41,7 +41,7 @@ CELL_MACHINE: dict[str, Any] = {
         {"trigger": "start", "source": ["idle", "done"], "dest": "homing"},
         {"trigger": "homed", "source": "homing", "dest": "running"},
         # Pause is a request; it takes effect at the task's next safe point.
-        {"trigger": "pause", "source": "running", "dest": None, "after": "_request_pause"},
+        {"trigger": "pause", "source": ["homing", "running"], "dest": None, "after": "_request_pause"},
         {"trigger": "safe_point", "source": "running", "dest": "paused", "conditions": "pause_requested"},
         {"trigger": "safe_point", "source": "running", "dest": None},  # nothing waits for it
         {"trigger": "resume", "source": "paused", "dest": "running"},  # re-homes and re-scans

@@ -176,10 +176,10 @@ def in_process_cell(task_path: Path, **task_overrides: Any) -> Iterator[InProces
 
 def scoopcell(*args: str, log: Path) -> subprocess.Popen[bytes]:
     """Start ``scoopcell ARGS`` from the project root, its output into ``log``."""
-    f = log.open("wb")
-    return subprocess.Popen(
-        [sys.executable, "-m", "app.cli", *args], cwd=ROOT, stdout=f, stderr=subprocess.STDOUT
-    )
+    with log.open("wb") as f:  # the child keeps its own descriptor
+        return subprocess.Popen(
+            [sys.executable, "-m", "app.cli", *args], cwd=ROOT, stdout=f, stderr=subprocess.STDOUT
+        )
 
 
 def wait_for_text(log: Path, text: str, timeout_s: float = 60.0) -> None:
