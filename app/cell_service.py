@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import queue
 import threading
 import time
 from collections.abc import Callable
@@ -81,13 +82,17 @@ class CellService:
         self.session = session
         self.runs_dir = runs_dir
         self.say = say or (lambda line: None)
-        self._lock = threading.RLock()
+        self._lock = threading.RLock()  # the service's own fields; never held across a zenoh call
+        self._command_lock = threading.Lock()  # one supervisor command at a time
+        # Everything this service puts on zenoh goes through one publisher thread: no zenoh
+        # call is ever made from inside a state-machine callback or a zenoh callback.
+        self._outbox: queue.Queue[tuple[str, bytes] | None] = queue.Queue()
+        self._state_dirty = threading.Event()
         self._seq = 0
         self._log: RunLog | None = None
         self._runner: threading.Thread | None = None
         self._progress: list[Any] = []
         self._last_summary: dict[str, Any] | None = None
-        self._closed = False
         # What the sources hold, as far as this service knows (the config, less what it placed).
         self._sources: dict[str, SourceFill] = dict(resolved.task.sources)
         call_timeout_s = resolved.cell.zenoh.call_timeout_s
@@ -112,6 +117,8 @@ class CellService:
         )
         self._state_q = session.declare_queryable(f"{prefix}/state", self._on_state_query)
         self._cmd_q = session.declare_queryable(f"{prefix}/cmd/*", self._on_command)
+        self._publisher_thread = threading.Thread(target=self._publisher, name="publisher", daemon=True)
+        self._publisher_thread.start()
         self.watch = DeviceWatch(session, cid, DEVICE_NAMES, self._on_device)
         self.publish_state()
 
@@ -147,12 +154,28 @@ class CellService:
             }
 
     def publish_state(self) -> None:
-        """Publish the current state (every change calls this; a no-op once closed)."""
-        with self._lock:
-            if self._closed:
+        """Have the current state published (every change calls this; quick, never blocks:
+        the publisher thread takes a fresh snapshot and puts it)."""
+        self._state_dirty.set()
+        self._outbox.put(("state", b""))
+
+    def _publisher(self) -> None:
+        while True:
+            item = self._outbox.get()
+            if item is None:
                 return
-            self._seq += 1
-            self._state_pub.put(json.dumps(self.snapshot()).encode())
+            key, payload = item
+            try:
+                if key == "events":
+                    self._events_pub.put(payload)
+                elif self._state_dirty.is_set():  # a burst of changes: one snapshot
+                    self._state_dirty.clear()
+                    with self._lock:
+                        self._seq += 1
+                        body = json.dumps(self.snapshot()).encode()
+                    self._state_pub.put(body)
+            except Exception as e:  # a closing session must not kill the thread
+                self.say(f"publication failed: {e}")
 
     def _on_state_query(self, query: zenoh.Query) -> None:
         try:
@@ -162,7 +185,7 @@ class CellService:
 
     def _event(self, kind: str, **data: Any) -> None:
         """An event outside any order (a device change while idle): on zenoh only."""
-        self._events_pub.put(json.dumps({"kind": kind, **data}).encode())
+        self._outbox.put(("events", json.dumps({"kind": kind, **data}).encode()))
 
     def _on_cell_event(self, e: dict[str, Any]) -> None:
         self.publish_state()  # the run's own logger writes the event; the state changed
@@ -204,7 +227,7 @@ class CellService:
         """One supervisor command: the JSON reply (``ok``, ``error``, ``state``)."""
         try:
             body = self._parse(verb, raw)
-            with self._lock:
+            with self._command_lock:
                 extra = self._apply(verb, body)
             ok, error = True, None
         except Refused as e:
@@ -341,7 +364,7 @@ class CellService:
 
     def _attach(self, log: RunLog) -> RunLog:
         """Every event of the run also goes out on ``events`` and refreshes ``state``."""
-        log.listeners.append(lambda line: self._events_pub.put(line.encode()))
+        log.listeners.append(lambda line: self._outbox.put(("events", line.encode())))
         log.listeners.append(lambda line: self.publish_state())
         return log
 
@@ -440,9 +463,9 @@ class CellService:
         """Estop a working cell, then withdraw every key."""
         if self.controller.working or str(self.controller.state) in ("homing", "recovering"):  # type: ignore[attr-defined]
             self.controller.command("estop")
-        with self._lock:
-            self._closed = True
         self.watch.close()
+        self._outbox.put(None)  # the publisher drains what is queued, then ends
+        self._publisher_thread.join(5.0)
         for undeclare in (
             self._cmd_q.undeclare,
             self._state_q.undeclare,
