@@ -20,6 +20,7 @@ import statistics
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -47,7 +48,9 @@ def free_port() -> int:
 
 def peer(listen: int | None, connect: list[int]) -> zenoh.Session:
     """A loopback zenoh peer."""
-    z = ZenohSettings(listen=[f"tcp/127.0.0.1:{listen or 0}"], connect=[f"tcp/127.0.0.1:{p}" for p in connect])
+    z = ZenohSettings(
+        listen=[f"tcp/127.0.0.1:{listen or 0}"], connect=[f"tcp/127.0.0.1:{p}" for p in connect]
+    )
     return zenoh.open(make_zenoh_config(z))
 
 
@@ -59,7 +62,7 @@ def ask(session: zenoh.Session, key: str, payload: bytes = b"") -> dict:
     raise RuntimeError(f"no reply on {key}")
 
 
-def wait(session: zenoh.Session, pred, timeout_s: float = 60.0) -> dict:  # noqa: ANN001
+def wait(session: zenoh.Session, pred: Callable[[dict], bool], timeout_s: float = 60.0) -> dict:
     """Poll ``state`` until ``pred`` holds."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
@@ -85,7 +88,9 @@ def main() -> None:
         t = task.model_copy(update={"sources": sources, "order": task.order[:1]})
         r = type(resolved)(resolved.path, t, cell, resolved.items, resolved.cell_path, resolved.items_path)
         sim = build_sim_cell(cell, resolved.items, seed=t.seed)
-        spawned = [i for got in fill_sources(sim.world, t, cell, np.random.default_rng(t.seed)).values() for i in got]
+        spawned = [
+            i for got in fill_sources(sim.world, t, cell, np.random.default_rng(t.seed)).values() for i in got
+        ]
         p_sim, p_ctl = free_port(), free_port()
         s_sim = peer(p_sim, [])
         served = serve_sim_cell(s_sim, cell.cell_id, sim)
@@ -108,7 +113,9 @@ def main() -> None:
             ask(s_sup, "scoopcell/cell1/cmd/start", json.dumps({"order": ORDER}).encode())
             wait(s_sup, lambda s: s["state"] in ("running_pick", "running_lift"))
             t0 = time.perf_counter()
-            ask(s_lab, "scoopcell/cell1/sim/fault", json.dumps({"device": device, "fault": "vanish"}).encode())
+            ask(
+                s_lab, "scoopcell/cell1/sim/fault", json.dumps({"device": device, "fault": "vanish"}).encode()
+            )
             wait(s_sup, lambda s: s["state"] == "fault")
             t1 = time.perf_counter()
             while sim.arm.moving:
