@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from dataclasses import asdict
 from pathlib import Path
@@ -146,6 +147,33 @@ def _cmd_ctl(args: argparse.Namespace) -> int:
             print(f"ok: {args.verb}" + (f" (run {reply['run_id']})" if reply.get("run_id") else ""))
         print("\n".join(ctl.describe(reply.get("state") or {})))
     return ctl.EXIT_OK if reply.get("ok") else ctl.EXIT_REFUSED
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from planners.scoop_grasp import plan_scoop_grasp
+    from planners.ssg_objects import grasp_objects
+
+    objects = grasp_objects()
+    if args.object not in objects:
+        print(
+            f"scoopcell plan: unknown object {args.object!r} (known: {', '.join(objects)})", file=sys.stderr
+        )
+        return EXIT_BAD_INPUT
+    plan = plan_scoop_grasp(objects[args.object], args.objective, args.plane, seed=args.seed)
+    if args.json:
+        print(json.dumps(asdict(plan)))
+    else:
+        x = plan.x
+        print(
+            f"{plan.object} on the {plan.plane} ({plan.objective}): θR {math.degrees(x['theta_r_rad']):.1f}°, "
+            f"θL {math.degrees(x['theta_l_rad']):.1f}°, d {1e3 * x['d_m']:.1f} mm, "
+            f"γ {math.degrees(x['gamma_rad']):.1f}°, α {math.degrees(x['alpha_rad']):.1f}°"
+        )
+        print(
+            f"  fitness {plan.fitness:.3f} (GII {plan.gii:.3f}, A_scoop/A_tot {plan.area_ratio:.3f}); "
+            f"{plan.generations} generations, {plan.evaluations} evaluations in {plan.time_s:.2f} s"
+        )
+    return EXIT_OK
 
 
 def _cmd_sim(args: argparse.Namespace) -> int:
@@ -293,6 +321,16 @@ def build_parser() -> argparse.ArgumentParser:
     tri.add_argument("--json", action="store_true", help="print the Table 8.1 counts as one JSON object")
     tri.add_argument("--quiet", action="store_true", help="no progress bar")
     tri.set_defaults(func=_cmd_trials)
+    plan = sub.add_parser("plan", help="run a planner and print its plan")
+    plan.add_argument("what", choices=["scoop-grasp"])
+    plan.add_argument("--object", required=True, help="a Table 3.3 object, e.g. apple, chips_can")
+    plan.add_argument(
+        "--plane", choices=["table", "wall"], default="table", help="the plane the scoop slides on"
+    )
+    plan.add_argument("--objective", choices=["f_o1", "f_o2"], default="f_o2")
+    plan.add_argument("--seed", type=int, default=0)
+    plan.add_argument("--json", action="store_true")
+    plan.set_defaults(func=_cmd_plan)
     sim = sub.add_parser(
         "sim", help="serve the simulated cell's devices as zenoh nodes (one process, one world)"
     )

@@ -1,0 +1,269 @@
+"""The Soft ScoopGripper's pre-grasp optimisation of thesis ch. 3.2 (Eq. 3.2): over
+x = [θR, θL, d, γ, α], maximise f_o1 = GII or f_o2 = GII + A_scoop/A_tot.
+
+The model (frame S of the scoop, m and rad): the sliding plane is z = 0 and the scoop a flat
+rectangle on it, x ∈ [−L/2, L/2] (palm at −L/2, tip at +L/2), y ∈ [−W/2, W/2]. The object
+rests on the plane, its centre at (d, 0), turned by γ about z. Two fingers leave the palm at
+height h above the scoop, at y = ±b, pointing along +x; each is a chain of rigid phalanges
+whose joints all flex by the same angle q (the synergy of the underactuated tendon finger).
+The dovetail angle θ turns a finger's flexion plane about its own axis: at θ = 0 it closes
+down onto the scoop, at ±90° sideways toward the other finger (θR < 0 and θL > 0 inward). α
+rolls both fingers about the scoop's x axis (the hand's inclination).
+
+Closure (quasi-static, as SynGrasp's): q grows from 0 until a point of a phalanx enters the
+object's convex hull; that point is the finger's contact and the hull facet it crossed gives
+its normal. The scoop is one contact under the object's centre (normal +z). G is built with
+hard-finger contacts (``planners.grasp_quality``) about the object's centroid; A_scoop/A_tot
+is the fraction of a grid on the scoop covered by the object's shadow. A pose whose object
+would cut into the palm, or with fewer than two contacts, scores 0. Everything is evaluated
+for the whole GA population at once.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+from planners.genetic import GAResult, GASettings, maximise
+from planners.grasp_quality import gii_batch, grasp_matrix_batch
+from planners.ssg_objects import GraspObject
+
+Objective = Literal["f_o1", "f_o2"]
+VARIABLES = ("theta_r_rad", "theta_l_rad", "d_m", "gamma_rad", "alpha_rad")
+
+
+@dataclass(frozen=True)
+class SoftScoopGripperGeometry:
+    """The SSG's dimensions (m, rad). Scoop as the thesis's original one (101 × 70 mm)."""
+
+    scoop_length_m: float = 0.101
+    scoop_width_m: float = 0.070
+    palm_height_m: float = 0.085
+    finger_offset_m: float = 0.028  # |y| of each finger's base
+    phalanx_lengths_m: tuple[float, ...] = (0.045, 0.035, 0.030)
+    max_flex_rad: float = math.radians(100.0)
+    flex_steps: int = 48
+    points_per_phalanx: int = 5
+    scoop_grid: tuple[int, int] = (24, 16)
+
+    @property
+    def finger_length_m(self) -> float:
+        """The length of one finger."""
+        return float(sum(self.phalanx_lengths_m))
+
+
+@dataclass(frozen=True)
+class ScoopGraspBounds:
+    """Box bounds of x. d from the finger's reach; γ from the arm's workspace (the thesis's
+    trials used −60°…150°); the dovetails turn up to 120° each way; α ±20°."""
+
+    theta_rad: tuple[float, float] = (math.radians(-120), math.radians(120))
+    d_m: tuple[float, float] = (0.0, 0.06)
+    gamma_rad: tuple[float, float] = (math.radians(-60), math.radians(150))
+    alpha_rad: tuple[float, float] = (math.radians(-20), math.radians(20))
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) in the order of VARIABLES."""
+        lo = [self.theta_rad[0], self.theta_rad[0], self.d_m[0], self.gamma_rad[0], self.alpha_rad[0]]
+        hi = [self.theta_rad[1], self.theta_rad[1], self.d_m[1], self.gamma_rad[1], self.alpha_rad[1]]
+        return np.asarray(lo), np.asarray(hi)
+
+
+def _rot_x(a: np.ndarray) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1), np.stack([z, s, c], -1)], -2)
+
+
+def _rot_z(a: np.ndarray) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
+
+
+def _rodrigues(axis: np.ndarray, angle: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rotate v about unit ``axis`` by ``angle`` (broadcast over leading dims)."""
+    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
+    return v * c + np.cross(axis, v) * s + axis * (axis * v).sum(-1, keepdims=True) * (1 - c)
+
+
+@dataclass
+class ScoopGraspModel:
+    """The vectorised grasp evaluation of one object (see the module doc)."""
+
+    obj: GraspObject
+    geometry: SoftScoopGripperGeometry = field(default_factory=SoftScoopGripperGeometry)
+
+    def __post_init__(self) -> None:
+        hull = self.obj.mesh.convex_hull
+        planes = np.c_[
+            hull.face_normals, np.einsum("ij,ij->i", hull.face_normals, hull.vertices[hull.faces[:, 0]])
+        ]
+        planes = np.unique(np.round(planes, 6), axis=0)  # coplanar triangles: one plane
+        self._A, self._b = planes[:, :3], planes[:, 3]  # outward normals, offsets
+        self._centroid = np.asarray(hull.centroid)
+        self._radius_m = float(np.max(np.linalg.norm(hull.vertices - self._centroid, axis=1)))
+        shadow = ConvexHull(hull.vertices[:, :2])
+        self._shadow = shadow.equations  # a x + b y + c ≤ 0 inside
+        g = self.geometry
+        nx, ny = g.scoop_grid
+        xs = (np.arange(nx) + 0.5) / nx * g.scoop_length_m - g.scoop_length_m / 2
+        ys = (np.arange(ny) + 0.5) / ny * g.scoop_width_m - g.scoop_width_m / 2
+        self._grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), -1).reshape(-1, 2)
+        self.evaluations = 0
+
+    # -- pieces ---------------------------------------------------------------------------
+    def finger_points(self, X: np.ndarray) -> np.ndarray:
+        """Phalanx sample points (P, 2 fingers, Q flex steps, K points, 3) in S."""
+        g = self.geometry
+        P = len(X)
+        q = np.linspace(0.0, g.max_flex_rad, g.flex_steps)
+        theta = np.stack([X[:, 0], X[:, 1]], 1)  # right (+y), left (−y)
+        side = np.array([1.0, -1.0])
+        axis0 = np.array([0.0, 1.0, 0.0])
+        # Flexion axis: ŷ turned by θ about the finger's own axis x̂, then the hand's roll α.
+        R_theta = _rot_x(theta)  # (P, 2, 3, 3)
+        R_alpha = _rot_x(X[:, 4])[:, None]  # (P, 1, 3, 3)
+        axis = np.einsum("pfij,j->pfi", R_alpha @ R_theta, axis0)
+        base = np.stack(
+            [np.full(2, -g.scoop_length_m / 2), side * g.finger_offset_m, np.full(2, g.palm_height_m)], 1
+        )
+        base = np.einsum("pfij,fj->pfi", np.broadcast_to(R_alpha, (P, 2, 3, 3)), base)
+        x_hat = np.einsum("pfij,j->pfi", np.broadcast_to(R_alpha, (P, 2, 3, 3)), np.array([1.0, 0.0, 0.0]))
+        t = np.linspace(0.0, 1.0, g.points_per_phalanx + 1)[1:]
+        pts = []
+        joint = np.broadcast_to(base[:, :, None], (P, 2, g.flex_steps, 3))
+        for k, length in enumerate(g.phalanx_lengths_m, start=1):
+            angle = np.broadcast_to(k * q, (P, 2, g.flex_steps))
+            d = _rodrigues(axis[:, :, None], angle, x_hat[:, :, None])
+            nxt = joint + length * d
+            pts.append(joint[..., None, :] + t[:, None] * (nxt - joint)[..., None, :])
+            joint = nxt
+        return np.concatenate(pts, axis=-2)
+
+    def to_object(self, X: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """Points of S (P, …, 3) in the object frame of each individual."""
+        R = _rot_z(X[:, 3])  # object turned by γ about z
+        shape = p.shape
+        flat = p.reshape(len(X), -1, 3) - np.stack([X[:, 2], np.zeros(len(X)), np.zeros(len(X))], 1)[:, None]
+        return np.einsum("pji,pkj->pki", R, flat).reshape(shape)  # Rᵀ (p − c)
+
+    def evaluate(self, X: np.ndarray) -> dict[str, np.ndarray]:
+        """GII, A_scoop/A_tot and feasibility of every row of X (P, 5)."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        P = len(X)
+        self.evaluations += P
+        g = self.geometry
+        pts_S = self.finger_points(X)
+        pts_O = self.to_object(X, pts_S)
+        depth = pts_O @ self._A.T - self._b  # (P, 2, Q, K, F): ≤ 0 on every facet = inside
+        inside = np.all(depth <= 0.0, axis=-1)  # (P, 2, Q, K)
+        below = pts_S[..., 2] < 0.0  # a phalanx that reaches the scoop first stops there
+        hit_q = inside.any(-1)  # (P, 2, Q)
+        blocked = below.any(-1)
+        first_hit = np.where(hit_q.any(-1), hit_q.argmax(-1), g.flex_steps)
+        first_block = np.where(blocked.any(-1), blocked.argmax(-1), g.flex_steps)
+        touches = first_hit < np.minimum(first_block, g.flex_steps)  # (P, 2)
+        qi = np.minimum(first_hit, g.flex_steps - 1)
+        pi, fi = np.meshgrid(np.arange(P), np.arange(2), indexing="ij")
+        ins_at = inside[pi, fi, qi]  # (P, 2, K)
+        ki = ins_at.argmax(-1)
+        contact_O = pts_O[pi, fi, qi, ki]  # (P, 2, 3)
+        crossed = depth[pi, fi, qi, ki].argmax(-1)  # the facet closest to the surface
+        normal_O = -self._A[crossed]  # inward
+        # The scoop: one contact under the centre, normal +z (into the object).
+        scoop_c = np.broadcast_to(np.array([0.0, 0.0, 0.0]), (P, 1, 3))
+        scoop_n = np.broadcast_to(np.array([0.0, 0.0, 1.0]), (P, 1, 3))
+        contacts = np.concatenate([scoop_c, contact_O], 1)
+        normals = np.concatenate([scoop_n, normal_O], 1)
+        valid = np.concatenate([np.ones((P, 1), bool), touches], 1)
+        Gs = grasp_matrix_batch(contacts, self._centroid, self._radius_m, valid)
+        g_ii = gii_batch(Gs)
+        # The object's shadow on the scoop grid.
+        grid_O = self.to_object(
+            X, np.broadcast_to(np.c_[self._grid, np.zeros(len(self._grid))], (P, len(self._grid), 3))
+        )
+        a, b, c = self._shadow[:, 0], self._shadow[:, 1], self._shadow[:, 2]
+        covered = np.all(grid_O[..., :1] * a + grid_O[..., 1:2] * b + c <= 0.0, axis=-1)
+        area_ratio = covered.mean(-1)
+        # The object must not cut into the palm (x = −L/2, up to the palm's height).
+        verts = self.obj.mesh.convex_hull.vertices
+        verts_S = (
+            np.einsum("pij,kj->pki", _rot_z(X[:, 3]), verts)
+            + np.stack([X[:, 2], np.zeros(P), np.zeros(P)], 1)[:, None]
+        )
+        feasible = verts_S[..., 0].min(-1) >= -g.scoop_length_m / 2
+        n_contacts = valid.sum(1)
+        ok = feasible & (n_contacts >= 2)
+        return {
+            "gii": np.where(ok, g_ii, 0.0),
+            "area_ratio": np.where(feasible, area_ratio, 0.0),
+            "feasible": feasible,
+            "contacts": n_contacts,
+            "contact_points_m": contacts,  # object frame; row 0 the scoop
+            "contact_normals": normals,  # inward (a hard-finger G uses the points only)
+            "contact_valid": valid,
+        }
+
+    def fitness(self, objective: Objective) -> Callable[[np.ndarray], np.ndarray]:
+        """The GA's fitness for ``objective``."""
+
+        def f(X: np.ndarray) -> np.ndarray:
+            e = self.evaluate(X)
+            return (
+                e["gii"] if objective == "f_o1" else np.where(e["feasible"], e["gii"] + e["area_ratio"], 0.0)
+            )
+
+        return f
+
+
+@dataclass(frozen=True)
+class ScoopGraspPlan:
+    """x* of one optimisation, with what it scores and what it cost."""
+
+    object: str
+    plane: str
+    objective: str
+    x: dict[str, float]
+    fitness: float
+    gii: float
+    area_ratio: float
+    generations: int
+    evaluations: int
+    time_s: float
+
+
+def plan_scoop_grasp(
+    obj: GraspObject,
+    objective: Objective = "f_o2",
+    plane: str = "table",
+    seed: int = 0,
+    geometry: SoftScoopGripperGeometry | None = None,
+    bounds: ScoopGraspBounds | None = None,
+    settings: GASettings | None = None,
+) -> ScoopGraspPlan:
+    """Run the GA for one object on one sliding plane (the model is in the plane's frame, so
+    the table and a wall differ only in how the plan is executed)."""
+    t0 = time.perf_counter()
+    model = ScoopGraspModel(obj, geometry or SoftScoopGripperGeometry())
+    lo, hi = (bounds or ScoopGraspBounds()).arrays()
+    result: GAResult = maximise(model.fitness(objective), lo, hi, seed=seed, settings=settings)
+    e = model.evaluate(result.x[None])
+    return ScoopGraspPlan(
+        object=obj.name,
+        plane=plane,
+        objective=objective,
+        x={k: round(float(v), 6) for k, v in zip(VARIABLES, result.x, strict=True)},
+        fitness=round(result.fitness, 6),
+        gii=round(float(e["gii"][0]), 6),
+        area_ratio=round(float(e["area_ratio"][0]), 6),
+        generations=result.generations,
+        evaluations=model.evaluations,
+        time_s=round(time.perf_counter() - t0, 4),
+    )

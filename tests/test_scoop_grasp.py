@@ -1,0 +1,89 @@
+"""The SSG grasp analysis (grasp matrix, GII) on cases with known answers, the GA's
+reproducibility, and the thesis's Table 3.2 effect: f_o2 gives smaller, more repeatable d."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from planners.genetic import maximise
+from planners.grasp_quality import gii, gii_batch, grasp_matrix, grasp_matrix_batch
+from planners.scoop_grasp import ScoopGraspModel, plan_scoop_grasp
+from planners.ssg_objects import grasp_objects
+from tests.conftest import run_cli
+
+
+def test_gii_of_symmetric_sphere_grasps_is_the_analytic_value() -> None:
+    # Any contact set on a sphere with Σ r rᵀ ∝ I (six axis points, a tetrahedron) gives
+    # G Gᵀ = diag(k, 2k/3) with the moments scaled by the radius: GII = √(2/3).
+    axes = np.vstack([np.eye(3), -np.eye(3)]) * 0.04
+    tetra = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]) / math.sqrt(3) * 0.04
+    for c in (axes, tetra):
+        assert gii(grasp_matrix(c, -c, np.zeros(3))) == pytest.approx(math.sqrt(2 / 3), abs=1e-9)
+    # Three contacts 120° apart on the equator: hard finger √(1/2); with torsion (soft finger) 1.
+    a = np.radians([0, 120, 240])
+    eq = np.stack([np.cos(a), np.sin(a), np.zeros(3)], 1)
+    assert gii(grasp_matrix(eq, -eq, np.zeros(3))) == pytest.approx(math.sqrt(0.5), abs=1e-9)
+    assert gii(grasp_matrix(eq, -eq, np.zeros(3), "soft_finger")) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_degenerate_contact_sets_give_gii_zero() -> None:
+    c = np.array([[0.05, 0, 0], [-0.05, 0, 0]])
+    assert gii(grasp_matrix(c[:1], -c[:1], np.zeros(3))) == pytest.approx(0.0, abs=1e-9)
+    assert gii(grasp_matrix(c, -c, np.zeros(3))) == pytest.approx(
+        0.0, abs=1e-9
+    )  # collinear: no torque about x
+    line = np.stack([np.linspace(-0.05, 0.05, 5), np.zeros(5), np.zeros(5)], 1)
+    assert gii(grasp_matrix(line, np.tile([0, 0, 1.0], (5, 1)), np.zeros(3))) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_batch_matches_single() -> None:
+    rng = np.random.default_rng(3)
+    C = rng.normal(size=(7, 3, 3)) * 0.03
+    single = [gii(grasp_matrix(c, -c, np.zeros(3), scale_m=0.05)) for c in C]
+    assert gii_batch(grasp_matrix_batch(C, np.zeros(3), 0.05)) == pytest.approx(single, abs=1e-9)
+
+
+def test_ga_is_reproducible_and_finds_a_known_maximum() -> None:
+    def f(X: np.ndarray) -> np.ndarray:
+        return -np.sum((X - 0.3) ** 2, axis=1)
+
+    a = maximise(f, np.full(3, -1.0), np.ones(3), seed=5)
+    b = maximise(f, np.full(3, -1.0), np.ones(3), seed=5)
+    assert np.array_equal(a.x, b.x) and a.fitness == b.fitness and a.generations == b.generations
+    assert np.allclose(a.x, 0.3, atol=0.15)
+    c = maximise(f, np.full(3, -1.0), np.ones(3), seed=6)
+    assert not np.array_equal(a.x, c.x)
+
+
+def test_closure_touches_the_object_and_scores_a_centred_box() -> None:
+    model = ScoopGraspModel(grasp_objects()["gelatin_box"])
+    x = np.array([[0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0]])
+    x[1, 2] = 0.06  # the same box pushed toward the tip
+    e = model.evaluate(x)
+    assert (e["contacts"] == 3).all()  # the scoop and both fingers
+    assert e["gii"][0] > 0.1
+    assert e["area_ratio"][0] > e["area_ratio"][1] > 0.0  # less of it on the scoop
+
+
+@pytest.mark.parametrize("name", ["apple", "chips_can", "gelatin_box"])
+def test_f_o2_gives_smaller_and_more_repeatable_d_than_f_o1(name: str) -> None:
+    obj = grasp_objects()[name]
+    d = {o: [plan_scoop_grasp(obj, o, seed=s).x["d_m"] for s in range(5)] for o in ("f_o1", "f_o2")}
+    assert np.mean(d["f_o2"]) < np.mean(d["f_o1"]), d
+    assert np.std(d["f_o2"]) < np.std(d["f_o1"]), d
+
+
+def test_plan_command_prints_the_plan_as_json() -> None:
+    r = run_cli(
+        "plan", "scoop-grasp", "--object", "apple", "--plane", "table", "--objective", "f_o2", "--json"
+    )
+    assert r.returncode == 0, r.stderr
+    plan = json.loads(r.stdout)
+    assert set(plan["x"]) == {"theta_r_rad", "theta_l_rad", "d_m", "gamma_rad", "alpha_rad"}
+    assert plan["fitness"] == pytest.approx(plan["gii"] + plan["area_ratio"], abs=1e-5)
+    r = run_cli("plan", "scoop-grasp", "--object", "unicorn")
+    assert r.returncode == 2 and "unknown object 'unicorn'" in r.stderr
