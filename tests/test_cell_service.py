@@ -156,9 +156,18 @@ def test_each_device_lost_mid_order_faults_and_resume_completes(tmp_path: Path) 
     """The arm vanishes while carrying, the gripper while picking, the camera while scanning;
     each time the cell faults with the arm stopped, refuses resume until the device is back,
     then recovers (what the scoops hold goes back to its source) and finishes the order."""
-    sources = {"bin_table": {"item": "meatball", "count": 3}}
-    order = [{"item": "meatball", "count": 1, "target": t} for t in ("plate", "bowl", "glass")]
-    # Retries to spare: this checks the fault handling, not the pick success rate.
+    # One item per source, clear of the walls (free picks): this checks the fault handling,
+    # not the pick success rate (target picks among neighbours sometimes take two).
+    sources = {
+        "bin_table": {"item": "meatball", "count": 1, "layout": "free"},
+        "bin_mid_shelf": {"item": "sausage", "count": 1, "layout": "free"},
+        "bin_top_shelf": {"item": "carrot", "count": 1, "layout": "free"},
+    }
+    order = [
+        {"item": "meatball", "count": 1, "target": "glass"},
+        {"item": "sausage", "count": 1, "target": "plate"},
+        {"item": "carrot", "count": 1, "target": "bowl"},
+    ]
     with in_process_cell(task_file(tmp_path, sources, order, retries=5)) as c:
         assert c.sup.cmd("start", {"order": order})["ok"]
         for n, (device, when) in enumerate(
@@ -179,8 +188,8 @@ def test_each_device_lost_mid_order_faults_and_resume_completes(tmp_path: Path) 
             assert c.sup.cmd("resume")["ok"]
         done = c.sup.wait_state("done", 240)
         assert [line["placed"] for line in done["order"]] == [1, 1, 1], done["last_summary"]
-        where = c.placed()
-        assert (where.get("plate"), where.get("bowl"), where.get("glass")) == (1, 1, 1), where
+        where = {i["kind"]: i["where"] for i in c.sup.sim_items()}
+        assert where == {"meatball": "glass", "sausage": "plate", "carrot": "bowl"}, where
 
 
 @pytest.mark.integration
@@ -192,7 +201,10 @@ def test_a_stale_camera_and_a_motor_error_fault_the_cell_until_cleared(tmp_path:
         assert c.sup.sim_fault("camera", "stale_frames")["ok"]
         st = c.sup.wait_state("fault", 30)
         assert "no fresh frame" in st["fault"] and c.arm_still()
-        assert not c.sup.cmd("resume")["ok"]
+        # The fault may come first from a failed frame read; resume waits for the health report.
+        c.sup.wait_for(lambda s: s["devices"]["camera"]["error"] is not None, 10, "the health report")
+        r = c.sup.cmd("resume")
+        assert not r["ok"] and "no fresh frame" in r["error"]
         assert c.sup.sim_fault("camera", "clear")["ok"]
         c.sup.wait_for(lambda s: s["devices"]["camera"]["error"] is None, 10, "camera well")
         assert c.sup.cmd("resume")["ok"]
