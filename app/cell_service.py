@@ -47,6 +47,7 @@ from app.tray_run import (
 )
 from behaviors.cell_machine import CellController
 from behaviors.tray_assembly import TrayReport, TraySettings
+from devices.errors import DeviceError
 from devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
 
 Printer = Callable[[str], None]
@@ -275,7 +276,7 @@ class CellService:
             if state in ("fault", "estopped"):
                 if not self._order_running():
                     raise Refused(f"no order to resume while {state}; send reset")
-                problems = self.watch.problems()
+                problems = self.watch.problems() or self._ask_health()
                 if problems:
                     raise Refused(f"cannot resume: {'; '.join(problems)}")
             reply = ctl.command("resume")
@@ -284,6 +285,18 @@ class CellService:
         if not reply.ok:
             raise Refused(reply.error or f"cannot {verb}")
         return {}
+
+    def _ask_health(self) -> list[str]:
+        """Ask every device now (the health topic may not have caught up with a fault)."""
+        out = []
+        for name in DEVICE_NAMES:
+            try:
+                problem = getattr(self.devices, name).health()
+            except DeviceError as e:
+                problem = f"does not answer ({e})"
+            if problem:
+                out.append(f"the {name}: {problem}")
+        return out
 
     def _order_running(self) -> bool:
         return self._runner is not None and self._runner.is_alive()

@@ -115,6 +115,7 @@ VERBS: dict[DeviceKind, dict[str, Verb]] = {
         "force_move_linear": Verb(ForceMoveArgs, motion=True),
         "stop": Verb(NoArgs),
         "ping": Verb(NoArgs),
+        "health": Verb(NoArgs, slow=True),
     },
     "gripper": {
         "state": Verb(NoArgs),
@@ -122,16 +123,19 @@ VERBS: dict[DeviceKind, dict[str, Verb]] = {
         "close": Verb(CloseArgs, motion=True),
         "stop": Verb(NoArgs),
         "ping": Verb(NoArgs),
+        "health": Verb(NoArgs, slow=True),
     },
     "camera": {
         "intrinsics": Verb(NoArgs),
         "read": Verb(NoArgs, slow=True),
         "ping": Verb(NoArgs),
+        "health": Verb(NoArgs, slow=True),
     },
     "ft": {
         "wrench": Verb(NoArgs),
         "zero": Verb(NoArgs),
         "ping": Verb(NoArgs),
+        "health": Verb(NoArgs, slow=True),
     },
 }
 

@@ -152,6 +152,11 @@ class DeviceClient:
             raise error_from_reply(str(err.get("kind", "DeviceError")), str(err.get("message", "")))
         return msg.get("result")
 
+    def health(self) -> str | None:
+        """Ask the node now what is wrong with its device (None when it is well)."""
+        reply = self.call("health")
+        return None if reply.get("ok") else str(reply.get("error") or "unwell")
+
     def subscribe_state(self, callback: Callable[[dict[str, Any]], None]) -> zenoh.Subscriber:
         """Receive the node's periodic state messages (``{"seq", "stamp_s", "state"}``)."""
         return self.session.declare_subscriber(

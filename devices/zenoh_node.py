@@ -176,6 +176,8 @@ class DeviceNode:
             call_args = {k: (np.asarray(v, dtype=float) if k in ARRAY_ARGS else v) for k, v in args.items()}
             if verb == "ping":
                 result: Any = {"name": self.name, "kind": self.kind}
+            elif verb == "health":
+                result = {"ok": (problem := self.health()) is None, "error": problem}
             else:
                 result = getattr(self.backend, verb)(**call_args)
             if busy:

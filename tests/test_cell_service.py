@@ -201,8 +201,8 @@ def test_a_stale_camera_and_a_motor_error_fault_the_cell_until_cleared(tmp_path:
         assert c.sup.sim_fault("camera", "stale_frames")["ok"]
         st = c.sup.wait_state("fault", 30)
         assert "no fresh frame" in st["fault"] and c.arm_still()
-        # The fault may come first from a failed frame read; resume waits for the health report.
-        c.sup.wait_for(lambda s: s["devices"]["camera"]["error"] is not None, 10, "the health report")
+        # The fault may come first from a failed frame read, before the health topic says so:
+        # resume asks every device itself.
         r = c.sup.cmd("resume")
         assert not r["ok"] and "no fresh frame" in r["error"]
         assert c.sup.sim_fault("camera", "clear")["ok"]
@@ -212,7 +212,6 @@ def test_a_stale_camera_and_a_motor_error_fault_the_cell_until_cleared(tmp_path:
         assert c.sup.sim_fault("gripper", "motor_error")["ok"]
         st = c.sup.wait_state("fault", 30)
         assert "hardware error overload" in st["fault"]
-        c.sup.wait_for(lambda s: s["devices"]["gripper"]["error"] is not None, 10, "the health report")
         r = c.sup.cmd("resume")
         assert not r["ok"] and "overload" in r["error"]
         assert c.sup.sim_fault("gripper", "clear")["ok"]
