@@ -118,9 +118,9 @@ class CellService:
         )
         self._state_q = session.declare_queryable(f"{prefix}/state", self._on_state_query)
         self._cmd_q = session.declare_queryable(f"{prefix}/cmd/*", self._on_command)
+        self.watch = DeviceWatch(session, cid, DEVICE_NAMES, self._on_device)
         self._publisher_thread = threading.Thread(target=self._publisher, name="publisher", daemon=True)
         self._publisher_thread.start()
-        self.watch = DeviceWatch(session, cid, DEVICE_NAMES, self._on_device)
         self.publish_state()
 
     # -- state --------------------------------------------------------------------------
@@ -147,9 +147,7 @@ class CellService:
                     }
                     for p in self._progress
                 ],
-                "devices": {n: s.as_dict() for n, s in self.watch.status().items()}
-                if hasattr(self, "watch")
-                else {},
+                "devices": {n: s.as_dict() for n, s in self.watch.status().items()},
                 "autonomy": self.resolved.task.autonomy.level,
                 "last_summary": self._last_summary,
             }
@@ -386,7 +384,7 @@ class CellService:
     ) -> None:
         self._log = log
         clock = time.monotonic
-        self.controller._emit = _chain(cell_event_logger(log, clock, self.say), self._on_cell_event)
+        self.controller.on_event = _chain(cell_event_logger(log, clock, self.say), self._on_cell_event)
         settings = TraySettings(
             max_retries=resolved.task.retries, wait_in_fault=True, autonomy=resolved.task.autonomy.policy()
         )

@@ -76,7 +76,7 @@ class CellController:
 
     def __init__(self, stop_arm: Callable[[], None], on_event: EventSink | None = None) -> None:
         self._stop_arm = stop_arm
-        self._emit = on_event or (lambda event: None)
+        self.on_event: EventSink = on_event or (lambda event: None)  # replaceable, e.g. per run
         self.pause_requested = False
         self.fault_reason: str | None = None
         self.last_task_state: str | None = None
@@ -108,7 +108,7 @@ class CellController:
 
     def _request_pause(self, *args: Any, **kwargs: Any) -> None:
         self.pause_requested = True
-        self._emit({"kind": "pause_requested", "state": self.state})  # type: ignore[attr-defined]
+        self.on_event({"kind": "pause_requested", "state": self.state})  # type: ignore[attr-defined]
 
     def _report(self, *args: Any, **kwargs: Any) -> None:
         state = str(self.state)  # type: ignore[attr-defined]
@@ -118,7 +118,7 @@ class CellController:
             self.gate.cancel()  # a transition waiting for an operator is preempted with its state
         if state != self._last_reported:  # internal transitions (pause, safe_point) are not moves
             self._last_reported = state
-            self._emit({"kind": "transition", "state": state})
+            self.on_event({"kind": "transition", "state": state})
 
     # -- queries ------------------------------------------------------------------------
     @property

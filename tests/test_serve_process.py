@@ -26,6 +26,20 @@ from tests.zenoh_helpers import free_port
 THREE = [{"item": "meatball", "count": 1, "target": t} for t in ("plate", "bowl", "glass")]
 
 
+def _serve(task: Path, port: int, sim_port: int, log: Path, *extra: str) -> subprocess.Popen[bytes]:
+    """``scoopcell serve`` listening on ``port``, its devices at ``sim_port``."""
+    return scoopcell(
+        "serve",
+        str(task),
+        "--listen",
+        f"tcp/127.0.0.1:{port}",
+        "--connect",
+        f"tcp/127.0.0.1:{sim_port}",
+        *extra,
+        log=log,
+    )
+
+
 def _still(arm: ArmClient, wall_s: float = 0.3) -> bool:
     time.sleep(0.2)
     q0 = arm.joint_state().q_rad
@@ -41,15 +55,7 @@ def test_serve_driven_by_a_supervisor_over_zenoh(tmp_path: Path) -> None:
     srv = None
     try:
         wait_for_text(tmp_path / "sim.log", "serving arm")
-        srv = scoopcell(
-            "serve",
-            str(task),
-            "--listen",
-            f"tcp/127.0.0.1:{p_srv}",
-            "--connect",
-            f"tcp/127.0.0.1:{p_sim}",
-            log=tmp_path / "serve.log",
-        )
+        srv = _serve(task, p_srv, p_sim, tmp_path / "serve.log")
         wait_for_text(tmp_path / "serve.log", "commands on scoopcell/cell1/cmd/*")
         s_sup, s_lab = peer(None, [p_srv]), peer(None, [p_sim])
         sup = Supervisor(s_sup, "cell1", s_lab)
@@ -186,17 +192,7 @@ def test_controller_killed_mid_pick_resumes_and_places_each_item_once(tmp_path: 
         procs.append(again)
         _kill_in(again, folder / "events.jsonl", "running_transfer", 1)
         # 3. The service resumes what is left.
-        srv = scoopcell(
-            "serve",
-            str(task),
-            "--listen",
-            f"tcp/127.0.0.1:{p_srv}",
-            "--connect",
-            f"tcp/127.0.0.1:{p_sim}",
-            "--runs-dir",
-            str(runs),
-            log=tmp_path / "serve.log",
-        )
+        srv = _serve(task, p_srv, p_sim, tmp_path / "serve.log", "--runs-dir", str(runs))
         procs.append(srv)
         wait_for_text(tmp_path / "serve.log", "commands on scoopcell/cell1/cmd/*")
         s_sup, s_lab = peer(None, [p_srv]), peer(None, [p_sim])
