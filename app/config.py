@@ -17,6 +17,7 @@ from app.device_config import DevicesConfig
 from behaviors.autonomy import Autonomy, AutonomyPolicy
 from devices.zenoh_config import ZenohSettings
 from planners.cell_spec import CellSpec, ItemCatalogue, StrictModel
+from planners.ssg_cell_spec import SsgCellSpec
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -74,6 +75,18 @@ class CellFile(CellSpec):
 def load_cell(path: Path) -> CellFile:
     """Load and validate a cell file."""
     return validate(CellFile, read_yaml(path), path)
+
+
+class SsgCellFile(SsgCellSpec):
+    """An SSG bench file: the bench's physical description plus its zenoh settings."""
+
+    cell_id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = "ssg1"
+    zenoh: ZenohSettings = ZenohSettings()
+
+
+def load_ssg_cell(path: Path) -> SsgCellFile:
+    """Load and validate a Soft ScoopGripper bench file."""
+    return validate(SsgCellFile, read_yaml(path), path)
 
 
 def load_items(path: Path) -> ItemCatalogue:

@@ -173,3 +173,63 @@ class ForceTorqueSensor(Protocol):
     def zero(self) -> None:
         """Take the current reading as the new zero (tare)."""
         ...
+
+
+@dataclass(frozen=True)
+class ScoopHandState:
+    """The Soft ScoopGripper's four motors as joint angles (rad): the two dovetails (right,
+    left), each finger's mean flexion (the tendon's synergy angle; right, left) and the scoop
+    hinge; each motor's load (fraction of its torque limit, signed); whether any still moves."""
+
+    dovetail_rad: tuple[float, float]
+    flex_rad: tuple[float, float]
+    scoop_rad: float
+    load: tuple[float, float, float, float]  # dovetail r, dovetail l, fingers, scoop
+    moving: bool
+    stamp_s: float
+
+
+@runtime_checkable
+class ScoopHand(Protocol):
+    """The Soft ScoopGripper: dovetails turn each finger's flexion plane (θ = 0: toward the
+    scoop, θR < 0 and θL > 0 inward), one tendon flexes both fingers together until they stop
+    on what they touch, a second tendon closes the scoop toward the fingers."""
+
+    def set_dovetails(self, theta_r_rad: float, theta_l_rad: float, wait: bool = True) -> ScoopHandState: ...
+
+    def flex_fingers(self, effort: float = 1.0, wait: bool = True) -> ScoopHandState:
+        """Pull the finger tendon with at most ``effort`` × its torque (0 < effort ≤ 1)."""
+        ...
+
+    def extend_fingers(self, wait: bool = True) -> ScoopHandState: ...
+
+    def close_scoop(self, effort: float = 1.0, wait: bool = True) -> ScoopHandState: ...
+
+    def open_scoop(self, wait: bool = True) -> ScoopHandState: ...
+
+    def state(self) -> ScoopHandState: ...
+
+    def stop(self) -> None: ...
+
+
+@dataclass(frozen=True)
+class RgbdFrame:
+    """One colour image (BGR uint8 H×W×3) and its registered depth (m along the optical axis,
+    float32 H×W; 0 where nothing was measured), the camera's pose T_world_camera (OpenCV axes:
+    z forward, x right, y down) and its intrinsics."""
+
+    image_bgr: np.ndarray
+    depth_m: np.ndarray
+    T_world_camera: np.ndarray
+    intrinsics: CameraIntrinsics
+    stamp_s: float
+    seq: int
+
+
+@runtime_checkable
+class DepthCamera(Protocol):
+    """A fixed RGB-D camera; ``read_rgbd`` returns the newest registered frame."""
+
+    def intrinsics(self) -> CameraIntrinsics: ...
+
+    def read_rgbd(self) -> RgbdFrame: ...

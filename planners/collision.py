@@ -9,6 +9,7 @@ cell config and the box walls and floors of every container.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import coal
@@ -60,26 +61,14 @@ class CollisionChecker:
         parent_frame = model.frames[model.getFrameId(arm.flange_parent_link)]
         joint = parent_frame.parentJoint
         T_joint_flange = parent_frame.placement.homogeneous @ arm.T_link_flange
-        g = cell.gripper
 
-        def attach(name: str, shape: coal.CollisionGeometry, T_flange_part: np.ndarray) -> None:
+        def attach(name: str, shape: coal.CollisionGeometry, T_flange_part: np.ndarray) -> int:
             placement = se3_from_matrix(T_joint_flange @ T_flange_part)
-            robot_ids.append(self.geom.addGeometryObject(pin.GeometryObject(name, joint, placement, shape)))
+            gid = self.geom.addGeometryObject(pin.GeometryObject(name, joint, placement, shape))
+            robot_ids.append(gid)
+            return gid
 
-        T = np.eye(4)
-        T[2, 3] = g.pipe_length_m / 2
-        attach("dsg_pipe", coal.Cylinder(g.pipe_radius_m, g.pipe_length_m), T.copy())
-        T[2, 3] = g.pipe_length_m + g.palm_thickness_m / 2
-        attach(
-            "dsg_palm",
-            coal.Box(2 * g.pivot_offset_m + 0.03, g.scoop_width_m + 0.02, g.palm_thickness_m),
-            T.copy(),
-        )
-        finger_len = g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M
-        T[2, 3] = g.pipe_length_m + g.palm_thickness_m + finger_len / 2
-        self._fingers_id = self.geom.ngeoms  # the id the next geometry object gets
-        attach("dsg_fingers", self._finger_envelope(g, 0.0), T.copy())
-        self._gripper = g
+        self._attach_gripper(attach, cell.gripper)
 
         T_base_world = np.linalg.inv(kin.T_world_base)
         self._obstacle_names: dict[int, str] = {}
@@ -146,6 +135,26 @@ class CollisionChecker:
             [m.rotation @ c + m.translation for m, c in zip(self.gdata.oMg, self._centre_local, strict=True)]
         )
 
+    gripper_prefix = "dsg_"  # the names of the gripper's geometries start with this
+
+    def _attach_gripper(
+        self, attach: Callable[[str, coal.CollisionGeometry, np.ndarray], int], g: DoubleScoopGripperSpec
+    ) -> None:
+        """Add the Double-Scoop Gripper's pipe, palm and finger envelope (flange frame)."""
+        T = np.eye(4)
+        T[2, 3] = g.pipe_length_m / 2
+        attach("dsg_pipe", coal.Cylinder(g.pipe_radius_m, g.pipe_length_m), T.copy())
+        T[2, 3] = g.pipe_length_m + g.palm_thickness_m / 2
+        attach(
+            "dsg_palm",
+            coal.Box(2 * g.pivot_offset_m + 0.03, g.scoop_width_m + 0.02, g.palm_thickness_m),
+            T.copy(),
+        )
+        finger_len = g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M
+        T[2, 3] = g.pipe_length_m + g.palm_thickness_m + finger_len / 2
+        self._fingers_id = attach("dsg_fingers", self._finger_envelope(g, 0.0), T.copy())
+        self._gripper = g
+
     @staticmethod
     def _finger_envelope(g: DoubleScoopGripperSpec, open_rad: float) -> coal.Box:
         """A box around both fingers opened by ``open_rad`` (see ``finger_envelope_half_m``)."""
@@ -197,7 +206,9 @@ class CollisionChecker:
         at the start (scoops resting in a plate, fingers opened inside a bin) are allowed for
         this path, so the arm can always move away from where it is."""
         q_prev = traj.sample(0.0).q_rad
-        allow = allow | {c.obstacle for c in self.contacts(q_prev, allow) if c.robot_part.startswith("dsg_")}
+        allow = allow | {
+            c.obstacle for c in self.contacts(q_prev, allow) if c.robot_part.startswith(self.gripper_prefix)
+        }
         q_end = traj.sample(traj.duration_s).q_rad
         span = float(np.max(np.abs(q_end - q_prev))) if q_prev.size else 0.0
         n = max(int(np.ceil(span / max_step_rad)) * 2, 2)

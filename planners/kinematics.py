@@ -60,6 +60,7 @@ class ArmKinematics:
         settings: IkSettings | None = None,
     ) -> None:
         self.arm = arm
+        self.T_flange_tcp = np.asarray(T_flange_tcp, dtype=float)
         self.model = pin.buildModelFromUrdf(str(arm.urdf_path))
         self.data = self.model.createData()
         if self.model.nq != arm.dof:

@@ -29,6 +29,7 @@ from planners.trajectory import (
     plan_joint_move,
     plan_linear_move,
 )
+from sim_cell.physics_world import PhysicsWorld
 from sim_cell.world import SimWorld
 
 
@@ -39,12 +40,12 @@ class SimForceTorque:
     filtered with a first-order filter of ``filter_time_constant_s`` (like a sensor's own filter).
     """
 
-    def __init__(self, world: SimWorld, filter_time_constant_s: float = 0.004) -> None:
+    def __init__(self, world: PhysicsWorld, filter_time_constant_s: float = 0.004) -> None:
         self.world = world
         self._tare = np.zeros(6)
         self._filtered = np.zeros(6)
         self.streaming = False  # sampled every control period while True (a guarded move)
-        period = world.cell.sim.control_period_s
+        period = world.control_period_s
         self._alpha = min(1.0, period / filter_time_constant_s)
         world.add_step_hook(self._sample, period_s=period)
 
@@ -81,14 +82,18 @@ class SimArm:
 
     def __init__(
         self,
-        world: SimWorld,
+        world: PhysicsWorld,
         kinematics: ArmKinematics,
         collision: CollisionChecker,
         safety: SafetyLimits,
         ft: SimForceTorque,
         settle_tolerance_rad: float = 2e-3,
+        before_planning: Callable[[], None] | None = None,
     ) -> None:
+        """``before_planning`` runs before each motion is planned: it updates the collision
+        checker's gripper envelope for the gripper's present opening."""
         self.world = world
+        self._before_planning = before_planning or (lambda: None)
         self.kin = kinematics
         self.collision = collision
         self.safety = safety
@@ -104,10 +109,10 @@ class SimArm:
         self._hold_sent = False
         self._stop = threading.Event()
         self._force_moving = False
-        self._period_s = world.cell.sim.control_period_s
+        self._period_s = world.control_period_s
         self._settle_tol = settle_tolerance_rad
         self._blocked_tol = 0.02
-        world.add_step_hook(self._control, period_s=world.cell.sim.control_period_s)
+        world.add_step_hook(self._control, period_s=world.control_period_s)
 
     # -- streaming ----------------------------------------------------------------------
     def _control(self) -> None:
@@ -188,16 +193,10 @@ class SimArm:
         """T_world_tcp of the measured configuration."""
         return self.kin.fk(self.joint_state().q_rad)
 
-    def _sync_finger_envelope(self) -> None:
-        """Size the collision checker's finger envelope for the fingers' present opening."""
-        with self.world.lock:
-            states = self._get_states(self.world.robot, list(self.world.idx.finger_joints))
-        self.collision.set_finger_angle(max(s[0] for s in states))
-
     def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         """Jerk-limited time-optimal move to ``q_rad``; refused if beyond limits or colliding."""
         q_goal = np.asarray(q_rad, dtype=float)
-        self._sync_finger_envelope()
+        self._before_planning()
         try:
             limits = MotionLimits.from_safety(self.safety, speed_scale)
             traj = plan_joint_move(self.joint_state().q_rad, q_goal, limits)
@@ -218,7 +217,7 @@ class SimArm:
     def plan_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> JointTrajectory:
         """The checked joint trajectory of a straight-line move (MotionRejected if impossible)."""
         self._check_target(T_world_tcp)
-        self._sync_finger_envelope()
+        self._before_planning()
         try:
             traj = plan_linear_move(self.kin, self.joint_state().q_rad, T_world_tcp, self.limits, speed_m_s)
             self.collision.check_path(traj)
@@ -270,6 +269,7 @@ class SimArm:
         except UnreachableError as e:
             raise MotionRejected(str(e)) from e
         T0 = self.tcp_pose()
+        R_world_flange = T0[:3, :3] @ self.kin.T_flange_tcp[:3, :3].T  # the sensor's frame
         p0, p1 = T0[:3, 3], np.asarray(T_world_tcp, dtype=float)[:3, 3]
         R0, R1 = Rotation.from_matrix(T0[:3, :3]), Rotation.from_matrix(np.asarray(T_world_tcp)[:3, :3])
         rotvec = (R0.inv() * R1).as_rotvec()
@@ -287,7 +287,7 @@ class SimArm:
         self._force_moving = True
         try:
             while True:
-                F_world = T0[:3, :3] @ self.ft.wrench().force_n  # the tool keeps its orientation
+                F_world = R_world_flange @ self.ft.wrench().force_n  # the tool keeps its orientation
                 pressing_n = -float(F_world @ n)  # what the surface pushes back along -normal
                 resisting = -float(F_world @ travel)  # what pushes back against the travel
                 if resisting0 is None:
@@ -355,8 +355,8 @@ class SimGripper:
         self._last_hinge_torques: list[float] = []
         self._get_states = world.bc.getJointStates
         self._command(0.0, 1.0)
-        world.add_step_hook(self._hinge_springs, period_s=world.cell.sim.control_period_s)
-        world.add_step_hook(self._watch_motion, period_s=world.cell.sim.control_period_s)
+        world.add_step_hook(self._hinge_springs, period_s=world.control_period_s)
+        world.add_step_hook(self._watch_motion, period_s=world.control_period_s)
 
     def _hinge_springs(self) -> None:
         states = self._get_states(self.world.robot, self._hinges)

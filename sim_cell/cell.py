@@ -52,7 +52,14 @@ def build_sim_cell(
     kin = make_kinematics(cell, world.arm_model)
     collision = CollisionChecker(kin, cell)
     ft = SimForceTorque(world)
-    arm = SimArm(world, kin, collision, cell.safety, ft)
+    fingers = list(world.idx.finger_joints)
+
+    def size_finger_envelope() -> None:
+        with world.lock:
+            states = world.bc.getJointStates(world.robot, fingers)
+        collision.set_finger_angle(max(s[0] for s in states))
+
+    arm = SimArm(world, kin, collision, cell.safety, ft, before_planning=size_finger_envelope)
     gripper = SimGripper(world, cell.gripper)
     camera = SimCamera(world, cell.camera)
     return SimCell(world=world, arm=arm, gripper=gripper, camera=camera, ft=ft, kinematics=kin)

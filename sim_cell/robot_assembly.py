@@ -1,4 +1,4 @@
-"""Builds one URDF of arm + Double-Scoop Gripper for the physics engine.
+"""Builds one URDF of arm + gripper (Double-Scoop or Soft ScoopGripper) for the physics engine.
 
 The arm's packaged URDF is read, its mesh paths made absolute (so the file can live in a cache
 folder), and the gripper's links are attached to the flange with a fixed joint. One multibody
@@ -10,11 +10,11 @@ from __future__ import annotations
 import hashlib
 import os
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 
-from planners.cell_spec import DoubleScoopGripperSpec
 from planners.robot_models import ArmModel
-from sim_cell.dsg_model import gripper_urdf_parts
+from sim_cell.dsg_model import GripperUrdfParts
 
 FLANGE_JOINT = "flange_to_gripper"
 
@@ -54,12 +54,18 @@ def _rpy_from_matrix(R) -> tuple[float, float, float]:
     return (float(r[0]), float(r[1]), float(r[2]))
 
 
-def build_arm_with_gripper_urdf(model: ArmModel, gripper: DoubleScoopGripperSpec, cache_dir: Path) -> Path:
-    """Write (once per distinct gripper spec) and return the combined URDF file's path."""
-    key = hashlib.sha1((model.name + gripper.model_dump_json() + "collision-visuals").encode()).hexdigest()[
-        :12
-    ]
-    out_dir = cache_dir / f"{model.name}_dsg_{key}"
+def build_arm_with_gripper_urdf(
+    model: ArmModel,
+    gripper_name: str,
+    gripper_key: str,
+    gripper_parts: Callable[[Path], GripperUrdfParts],
+    cache_dir: Path,
+) -> Path:
+    """Write (once per distinct ``gripper_key``, e.g. the gripper spec's JSON) and return the
+    combined URDF file's path; ``gripper_parts(mesh_dir)`` writes the gripper's meshes and
+    gives its links, rooted at the flange frame."""
+    key = hashlib.sha1((model.name + gripper_key + "collision-visuals").encode()).hexdigest()[:12]
+    out_dir = cache_dir / f"{model.name}_{gripper_name}_{key}"
     out = out_dir / "robot.urdf"
     if out.is_file():
         return out
@@ -70,7 +76,7 @@ def build_arm_with_gripper_urdf(model: ArmModel, gripper: DoubleScoopGripperSpec
         root.remove(tr)
     _absolute_mesh_paths(root, model)
     _render_with_collision_meshes(root)
-    parts = gripper_urdf_parts(gripper, out_dir)
+    parts = gripper_parts(out_dir)
     T = model.T_link_flange
     x, y, z = (float(v) for v in T[:3, 3])
     r, p, yw = _rpy_from_matrix(T[:3, :3])

@@ -1,44 +1,75 @@
-"""Generates the Soft ScoopGripper (thesis ch. 3) as a URDF of boxes, with the dimensions of
-``planners.scoop_grasp.SoftScoopGripperGeometry``.
+"""Generates the Soft ScoopGripper (thesis ch. 3) as URDF links, from a ``SoftScoopGripperSpec``.
 
-Frame ``H`` of the hand: x from the palm toward the scoop tip, z up from the scoop. Links: the
-palm (a block at x < −L/2); the scoop — a flat plate on a hinge at the palm's foot (about y;
-positive lifts the tip toward the fingers, the second tendon motor's closing); two fingers,
-each on a dovetail joint about x at the palm, 85 mm above the scoop at y = ±28 mm, carrying
-three rigid phalanges on flexion joints (about the dovetail-turned y axis). The tendon is not
-a cable here: one position-controlled motor per finger drives all three flexion joints to the
-same angle (the synergy), each joint with a force limit, so a phalanx that meets the object
-stops while the others go on — the underactuated closure. Four actuated groups, as the four
-Dynamixel motors: two dovetails, the fingers' flexion, the scoop.
-
-Only the hand is generated here; mounting it on the iiwa/UR5 of the cell, its motors' device
-backend and the grasp behavior are not built yet.
+Frame ``H`` of the hand (see ``planners.ssg_cell_spec``): x from the palm toward the scoop
+tip, z up from the scoop. Links: the palm (a block at x < −L/2); the scoop — a flat plate,
+its tip ground to a wedge (a mesh), on a hinge at the palm's foot (about −y: positive lifts
+the tip toward the fingers, the scoop tendon's closing); two fingers, each on a dovetail
+joint about x at the palm's top at y = ±b, carrying three rigid phalanges on flexion joints
+about the dovetail-turned y axis. The tendon is not a cable: one motor drives every flexion
+joint of both fingers to the same angle (the synergy), each joint with its own torque limit
+(the compliant joint), so a phalanx that meets the object stops while the others go on —
+the underactuated closure. Four actuated groups, as the four Dynamixel motors: two
+dovetails, the fingers' flexion, the scoop.
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
-from planners.scoop_grasp import SoftScoopGripperGeometry
+import numpy as np
+import trimesh
+from scipy.spatial.transform import Rotation
+
+from planners.ssg_cell_spec import PALM_DEPTH_M, SoftScoopGripperSpec
+from sim_cell.dsg_model import GripperUrdfParts
 
 DOVETAIL_JOINTS = ("ssg_dovetail_r", "ssg_dovetail_l")
 SCOOP_JOINT = "ssg_scoop_hinge"
+SCOOP_LINK = "ssg_scoop"
+PALM_LINK = "ssg_palm"
+TCP_LINK = "ssg_tcp"
+FINGER_SIDES = ("r", "l")
 
 
-def flexion_joints(side: str, geometry: SoftScoopGripperGeometry) -> list[str]:
+def flexion_joints(side: str, spec: SoftScoopGripperSpec) -> list[str]:
     """The flexion joints of the ``r`` or ``l`` finger, base first."""
-    return [f"ssg_flex_{side}{k}" for k in range(1, len(geometry.phalanx_lengths_m) + 1)]
+    return [f"ssg_flex_{side}{k}" for k in range(1, len(spec.phalanx_lengths_m) + 1)]
+
+
+def phalanx_links(side: str, spec: SoftScoopGripperSpec) -> list[str]:
+    """The phalanx links of the ``r`` or ``l`` finger, base first."""
+    return [f"ssg_phalanx_{side}{k}" for k in range(1, len(spec.phalanx_lengths_m) + 1)]
+
+
+def _inertia(mass_kg: float, size: tuple[float, float, float], floor: float = 1e-5) -> str:
+    """A box's inertia (kg·m²), each moment at least ``floor``: the light phalanges of true
+    inertia (~1e-6) make PyBullet's position servos ring."""
+    x, y, z = size
+    ixx, iyy, izz = (max(mass_kg * (a * a + b * b) / 12, floor) for a, b in ((y, z), (x, z), (x, y)))
+    return f'<inertia ixx="{ixx:.3e}" ixy="0" ixz="0" iyy="{iyy:.3e}" iyz="0" izz="{izz:.3e}"/>'
 
 
 def _link(
-    name: str, size: tuple[float, float, float], xyz: tuple[float, float, float], mass_kg: float, rgba: str
+    name: str,
+    size: tuple[float, float, float],
+    xyz: tuple[float, float, float],
+    mass_kg: float,
+    rgba: str,
+    mesh: Path | None = None,
 ) -> str:
-    box = f'<geometry><box size="{size[0]} {size[1]} {size[2]}"/></geometry>'
-    origin = f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}"/>'
+    geom = (
+        f'<geometry><mesh filename="{mesh}"/></geometry>'
+        if mesh is not None
+        else f'<geometry><box size="{size[0]} {size[1]} {size[2]}"/></geometry>'
+    )
+    shape_origin = (
+        '<origin xyz="0 0 0"/>' if mesh is not None else f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}"/>'
+    )
     return (
-        f'<link name="{name}"><visual>{origin}{box}<material name="{name}_m"><color rgba="{rgba}"/></material></visual>'
-        f"<collision>{origin}{box}</collision>"
-        f'<inertial><mass value="{mass_kg}"/>{origin}<inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial></link>'
+        f'<link name="{name}"><visual>{shape_origin}{geom}<material name="{name}_m"><color rgba="{rgba}"/></material></visual>'
+        f"<collision>{shape_origin}{geom}</collision>"
+        f'<inertial><mass value="{mass_kg}"/><origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}"/>{_inertia(mass_kg, size)}</inertial></link>'
     )
 
 
@@ -51,55 +82,134 @@ def _joint(
     lo: float,
     hi: float,
     effort: float,
+    velocity: float,
 ) -> str:
     return (
         f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
         f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}"/><axis xyz="{axis}"/>'
-        f'<limit lower="{lo}" upper="{hi}" effort="{effort}" velocity="6"/></joint>'
+        f'<limit lower="{lo}" upper="{hi}" effort="{effort}" velocity="{velocity}"/>'
+        "</joint>"
     )
 
 
-def ssg_urdf(geometry: SoftScoopGripperGeometry | None = None) -> str:
-    """The hand's URDF text (root link ``ssg_palm``, frame H at the scoop's centre)."""
-    g = geometry or SoftScoopGripperGeometry()
-    L, W, h = g.scoop_length_m, g.scoop_width_m, g.palm_height_m
-    t = 0.004  # plate thickness
-    parts = ['<robot name="soft_scoop_gripper">']
-    parts.append(
+def scoop_plate_mesh(spec: SoftScoopGripperSpec) -> trimesh.Trimesh:
+    """The scoop plate in its hinge frame (hinge at x = 0): flat top face z = 0 up to the
+    wedge, bottom z = −t; over the last ``scoop_wedge_length_m`` the top slopes down to the
+    tip's thickness, like a spatula, so the tip slides under what it meets."""
+    L, W, t = spec.scoop_length_m, spec.scoop_width_m, spec.scoop_thickness_m
+    w0 = L - spec.scoop_wedge_length_m
+    tip = -t + spec.scoop_tip_thickness_m
+    pts = []
+    for y in (-W / 2, W / 2):
+        pts += [(0.0, y, 0.0), (0.0, y, -t), (w0, y, 0.0), (w0, y, -t), (L, y, tip), (L, y, -t)]
+    return trimesh.convex.convex_hull(np.asarray(pts))
+
+
+def hand_links_xml(spec: SoftScoopGripperSpec, scoop_mesh: Path | None) -> str:
+    """The hand's links and joints, rooted at ``ssg_palm`` whose frame is H. Without a mesh
+    the scoop is a plain box plate."""
+    L, W, t = spec.scoop_length_m, spec.scoop_width_m, spec.scoop_thickness_m
+    hb = spec.palm_block_height_m
+    servo = spec.servo
+    parts = [
         _link(
-            "ssg_palm",
-            (0.03, W + 0.02, h + 0.03),
-            (-L / 2 - 0.015, 0.0, (h + 0.03) / 2),
-            0.3,
+            PALM_LINK,
+            (PALM_DEPTH_M, W + 0.02, hb),
+            (-L / 2 - PALM_DEPTH_M / 2, 0.0, hb / 2),
+            spec.palm_mass_kg,
             "0.3 0.3 0.35 1",
-        )
-    )
-    # The scoop hinges at the palm's foot; its plate's top face is z = 0 of H when flat.
-    parts.append(_link("ssg_scoop", (L, W, t), (L / 2, 0.0, -t / 2), 0.05, "0.9 0.6 0.1 1"))
-    parts.append(_joint(SCOOP_JOINT, "ssg_palm", "ssg_scoop", (-L / 2, 0.0, 0.0), "0 -1 0", 0.0, 0.9, 2.0))
-    w = 0.016  # phalanx width and thickness
+        ),
+        _link(SCOOP_LINK, (L, W, t), (L / 2, 0.0, -t / 2), 0.05, "0.9 0.6 0.1 1", scoop_mesh),
+        _joint(
+            SCOOP_JOINT,
+            PALM_LINK,
+            SCOOP_LINK,
+            (-L / 2, 0.0, 0.0),
+            "0 -1 0",
+            0.0,
+            spec.scoop_max_close_rad,
+            spec.scoop_effort_nm,
+            servo.max_speed_rad_s,
+        ),
+    ]
+    w = spec.finger_width_m
     for side, y, joint in (
-        ("r", g.finger_offset_m, DOVETAIL_JOINTS[0]),
-        ("l", -g.finger_offset_m, DOVETAIL_JOINTS[1]),
+        ("r", spec.finger_offset_m, DOVETAIL_JOINTS[0]),
+        ("l", -spec.finger_offset_m, DOVETAIL_JOINTS[1]),
     ):
         mount = f"ssg_mount_{side}"
-        parts.append(_link(mount, (0.004, 0.004, 0.004), (0.0, 0.0, 0.0), 0.01, "0.2 0.2 0.2 1"))
-        parts.append(_joint(joint, "ssg_palm", mount, (-L / 2, y, h), "1 0 0", -2.1, 2.1, 1.5))
+        parts.append(_link(mount, (0.01, 0.01, 0.01), (0.0, 0.0, 0.0), 0.01, "0.2 0.2 0.2 1"))
+        parts.append(
+            _joint(
+                joint,
+                PALM_LINK,
+                mount,
+                (-L / 2, y, spec.palm_height_m),
+                "1 0 0",
+                -spec.max_dovetail_rad,
+                spec.max_dovetail_rad,
+                servo.stall_torque_nm,
+                servo.max_speed_rad_s,
+            )
+        )
         parent = mount
-        for k, (name, length) in enumerate(zip(flexion_joints(side, g), g.phalanx_lengths_m, strict=True)):
-            link = f"ssg_phalanx_{side}{k + 1}"
+        lengths = spec.phalanx_lengths_m
+        for k, (name, link, length) in enumerate(
+            zip(flexion_joints(side, spec), phalanx_links(side, spec), lengths, strict=True)
+        ):
             parts.append(_link(link, (length, w, w), (length / 2, 0.0, 0.0), 0.02, "0.95 0.95 0.95 1"))
-            offset = 0.0 if k == 0 else g.phalanx_lengths_m[k - 1]
-            parts.append(_joint(name, parent, link, (offset, 0.0, 0.0), "0 1 0", 0.0, g.max_flex_rad, 0.6))
+            offset = 0.0 if k == 0 else lengths[k - 1]
+            parts.append(
+                _joint(
+                    name,
+                    parent,
+                    link,
+                    (offset, 0.0, 0.0),
+                    "0 1 0",
+                    0.0,
+                    spec.max_flex_rad,
+                    spec.flex_effort_per_joint_nm,
+                    servo.max_speed_rad_s,
+                )
+            )
             parent = link
-    parts.append("</robot>")
     return "\n".join(parts)
 
 
-def write_ssg_urdf(path: Path, geometry: SoftScoopGripperGeometry | None = None) -> Path:
-    """Write the URDF (atomically) and return its path."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(ssg_urdf(geometry), encoding="utf-8")
+def _write_scoop_mesh(spec: SoftScoopGripperSpec, mesh_dir: Path) -> Path:
+    mesh_dir.mkdir(parents=True, exist_ok=True)
+    path = mesh_dir / "ssg_scoop_plate.obj"
+    tmp = mesh_dir / f".ssg_scoop_plate.{os.getpid()}.obj"  # another process may be loading it
+    scoop_plate_mesh(spec).export(tmp)
+    tmp.replace(path)
+    return path
+
+
+def ssg_urdf_parts(spec: SoftScoopGripperSpec, mesh_dir: Path) -> GripperUrdfParts:
+    """The SSG to bolt on an arm's flange: root ``ssg_base`` at the flange frame, the hand at
+    ``T_flange_hand``, and the TCP link (= H)."""
+    mesh = _write_scoop_mesh(spec, mesh_dir)
+    T = spec.T_flange_hand()
+    x, y, z = (float(v) for v in T[:3, 3])
+    r, p, yw = (float(v) for v in Rotation.from_matrix(T[:3, :3]).as_euler("xyz"))
+    tiny = '<inertial><mass value="0.001"/><inertia ixx="1e-8" ixy="0" ixz="0" iyy="1e-8" iyz="0" izz="1e-8"/></inertial>'
+    xml = (
+        f'<link name="ssg_base">{tiny}</link>'
+        f'<joint name="ssg_base_to_palm" type="fixed"><parent link="ssg_base"/><child link="{PALM_LINK}"/>'
+        f'<origin xyz="{x:.6f} {y:.6f} {z:.6f}" rpy="{r:.6f} {p:.6f} {yw:.6f}"/></joint>'
+        f"{hand_links_xml(spec, mesh)}"
+        f'<joint name="ssg_tcp_joint" type="fixed"><parent link="{PALM_LINK}"/><child link="{TCP_LINK}"/>'
+        f'<origin xyz="0 0 0"/></joint><link name="{TCP_LINK}">{tiny}</link>'
+    )
+    return GripperUrdfParts(root_link="ssg_base", xml=xml)
+
+
+def write_ssg_urdf(path: Path, spec: SoftScoopGripperSpec | None = None) -> Path:
+    """The hand alone as a robot (root ``ssg_palm``), written atomically; returns its path."""
+    spec = spec or SoftScoopGripperSpec()
+    mesh = _write_scoop_mesh(spec, path.parent)
+    text = f'<robot name="soft_scoop_gripper">{hand_links_xml(spec, mesh)}</robot>'
+    tmp = path.with_suffix(f".{os.getpid()}.tmp")
+    tmp.write_text(text, encoding="utf-8")
     tmp.replace(path)
     return path

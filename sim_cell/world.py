@@ -1,33 +1,21 @@
-"""The simulated cell: one PyBullet world with the arm, the gripper, furniture and food.
-
-The world owns its physics client (no module-level pybullet state) and its clock. It advances
-only when asked: device backends step it while a motion runs, so a run goes as fast as the CPU
-allows and never waits on the wall clock. Controllers (the arm's trajectory streamer, the
-scoop hinges' springs) run before every physics step.
-"""
+"""The simulated tray cell: one PyBullet world with the arm, the Double-Scoop Gripper,
+furniture, containers and food (clock and stepping: ``sim_cell.physics_world``)."""
 
 from __future__ import annotations
 
-import contextlib
-import math
-import threading
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pybullet
-from pybullet_utils.bullet_client import BulletClient
 
 from planners.cell_spec import CellSpec, ItemCatalogue
 from planners.robot_models import load_arm_model
 from sim_cell import dsg_model
 from sim_cell.food import spawn_item
 from sim_cell.furniture import add_box_obstacle, add_container, add_table
-from sim_cell.quiet_stdout import c_stdout_to_stderr
+from sim_cell.physics_world import PhysicsWorld
 from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
-
-StepHook = Callable[[], None]
 
 
 @dataclass(frozen=True)
@@ -46,13 +34,6 @@ class RobotIndices:
 
 
 @dataclass
-class _Hook:
-    fn: StepHook
-    period_s: float
-    next_due_s: float = 0.0
-
-
-@dataclass
 class SpawnedItem:
     """A food item in the world: its body id, item name and kind."""
 
@@ -66,7 +47,7 @@ def default_cache_dir() -> Path:
     return Path.cwd() / ".cache" / "models"
 
 
-class SimWorld:
+class SimWorld(PhysicsWorld):
     """A seeded PyBullet cell built from a cell spec and an item catalogue."""
 
     def __init__(
@@ -77,35 +58,21 @@ class SimWorld:
         gui: bool = False,
         cache_dir: Path | None = None,
     ) -> None:
+        super().__init__(cell.sim, seed=seed, gui=gui)
         self.cell = cell
         self.items = items
-        self.rng = np.random.default_rng(seed)
-        with c_stdout_to_stderr():
-            self.bc = BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
         bc = self.bc
-        bc.resetSimulation()
-        bc.setPhysicsEngineParameter(
-            fixedTimeStep=cell.sim.time_step_s,
-            numSolverIterations=cell.sim.solver_iterations,
-            numSubSteps=0,
-            deterministicOverlappingPairs=1,
-        )
-        bc.setGravity(0.0, 0.0, cell.sim.gravity_m_s2)
-        self.coarse_dt_s = cell.sim.time_step_s
-        self.fine_dt_s = min(cell.sim.contact_time_step_s, cell.sim.time_step_s)
-        self.dt_s = self.coarse_dt_s
-        self.time_s = 0.0
-        self._hooks: list[_Hook] = []
-        self._fine_requests: set[str] = set()
-        # Served over zenoh, a motion steps the world on one thread while state is read on
-        # others: each step and each read holds this lock.
-        self.lock = threading.RLock()
-        self._step_physics = bc.stepSimulation  # bound once: BulletClient builds a partial per lookup
         self.table = add_table(bc)
         self.furniture = {f.name: add_box_obstacle(bc, f) for f in cell.furniture}
         self.containers = {c.name: add_container(bc, c) for c in cell.containers}
         self.arm_model = load_arm_model(cell.arm.model)
-        urdf = build_arm_with_gripper_urdf(self.arm_model, cell.gripper, cache_dir or default_cache_dir())
+        urdf = build_arm_with_gripper_urdf(
+            self.arm_model,
+            "dsg",
+            cell.gripper.model_dump_json(),
+            lambda mesh_dir: dsg_model.gripper_urdf_parts(cell.gripper, mesh_dir),
+            cache_dir or default_cache_dir(),
+        )
         base = cell.arm.base_pose
         self.robot = bc.loadURDF(
             str(urdf),
@@ -162,49 +129,6 @@ class SimWorld:
         for link in (*self.idx.scoop_links, *self.idx.finger_links):
             self.bc.changeDynamics(self.robot, link, lateralFriction=0.35)
 
-    # -- clock and stepping -------------------------------------------------------------
-    def add_step_hook(self, hook: StepHook, period_s: float | None = None) -> None:
-        """Run ``hook`` before every physics step, or at most once per ``period_s`` of simulated
-        time (a controller's rate)."""
-        self._hooks.append(_Hook(hook, period_s or 0.0))
-
-    def request_fine_steps(self, owner: str, fine: bool) -> None:
-        """Ask for (or release) the fine contact time step; fine while anyone asks."""
-        if fine:
-            self._fine_requests.add(owner)
-        else:
-            self._fine_requests.discard(owner)
-        dt = self.fine_dt_s if self._fine_requests else self.coarse_dt_s
-        if dt != self.dt_s:
-            self.dt_s = dt
-            self.bc.setPhysicsEngineParameter(fixedTimeStep=dt)
-
-    def step(self, n: int = 1) -> None:
-        """Advance the physics by ``n`` steps of the current ``dt_s``."""
-        eps = 1e-9
-        for _ in range(n):
-            with self.lock:
-                t = self.time_s
-                for h in self._hooks:
-                    if t + eps >= h.next_due_s:
-                        h.fn()
-                        h.next_due_s = t + h.period_s if h.period_s > 0 else 0.0
-                self._step_physics()
-                self.time_s = t + self.dt_s
-
-    def advance(self, duration_s: float) -> None:
-        """Advance the physics by ``duration_s`` simulated seconds (nothing commanded changes)."""
-        self.step(max(math.ceil(duration_s / self.dt_s), 0))
-
-    def run_until(self, done: Callable[[], bool], timeout_s: float) -> bool:
-        """Step until ``done()`` is true (True) or ``timeout_s`` simulated seconds pass (False)."""
-        t_end = self.time_s + timeout_s
-        while self.time_s < t_end:
-            if done():
-                return True
-            self.step()
-        return done()
-
     # -- food ---------------------------------------------------------------------------
     def spawn(
         self, item_name: str, xy_m: tuple[float, float], floor_z_m: float, yaw_rad: float
@@ -219,8 +143,3 @@ class SimWorld:
     def item_position(self, item: SpawnedItem) -> np.ndarray:
         """Centre of an item's body in the world, metres."""
         return np.asarray(self.bc.getBasePositionAndOrientation(item.body)[0])
-
-    def close(self) -> None:
-        """Disconnect the physics client."""
-        with contextlib.suppress(pybullet.error):
-            self.bc.disconnect()

@@ -40,7 +40,13 @@ def test_tip_runs_flat_over_the_sweep_and_width_inverts(cell: CellSpec) -> None:
 
 @pytest.mark.parametrize("arm", ["ur5", "iiwa7"])
 def test_arm_with_gripper_loads_in_pybullet(arm: str, cell: CellSpec, tmp_path: Path) -> None:
-    urdf = build_arm_with_gripper_urdf(load_arm_model(arm), cell.gripper, tmp_path)
+    urdf = build_arm_with_gripper_urdf(
+        load_arm_model(arm),
+        "dsg",
+        cell.gripper.model_dump_json(),
+        lambda d: dsg_model.gripper_urdf_parts(cell.gripper, d),
+        tmp_path,
+    )
     bc = BulletClient(connection_mode=pybullet.DIRECT)
     try:
         body = bc.loadURDF(str(urdf), useFixedBase=True)

@@ -1,0 +1,210 @@
+"""Sim backends of the SSG bench: the Soft ScoopGripper's four motors and the fixed RGB-D
+camera (the arm and the wrist F/T sensor are ``sim_cell.backends``' SimArm/SimForceTorque)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet
+
+from devices.command_checks import check_effort
+from devices.errors import MotionRejected
+from devices.interfaces import CameraIntrinsics, RgbdFrame, ScoopHandState
+from planners.ssg_cell_spec import DepthCameraSpec, SoftScoopGripperSpec
+from sim_cell.ssg_world import SsgWorld
+
+
+class SimScoopHand:
+    """The SSG's four Dynamixel motors on the simulated hand: the two dovetails are position
+    servos; the finger tendon drives every flexion joint of both fingers toward full flexion
+    with a per-joint torque limit (so each phalanx stops where it touches); the scoop tendon
+    drives the hinge with a torque limit. ``wait`` steps the world until nothing moves."""
+
+    def __init__(self, world: SsgWorld, spec: SoftScoopGripperSpec, wait_timeout_s: float = 2.0) -> None:
+        self.world = world
+        self.spec = spec
+        self.wait_timeout_s = wait_timeout_s
+        idx = world.idx
+        self._dovetails = list(idx.dovetail_joints)
+        self._flex = [*idx.flex_joints_r, *idx.flex_joints_l]
+        self._scoop = idx.scoop_joint
+        self._flex_force = 0.0
+        self._scoop_force = spec.scoop_effort_nm
+        self._all = [*self._dovetails, *self._flex, self._scoop]
+        with world.lock:
+            self._position(self._dovetails, [0.0, 0.0], spec.servo.stall_torque_nm)
+            self._position(self._flex, [0.0] * len(self._flex), spec.flex_effort_per_joint_nm)
+            self._position([self._scoop], [0.0], spec.scoop_effort_nm)
+
+    def _position(self, joints: list[int], targets: list[float], force_nm: float) -> None:
+        self.world.bc.setJointMotorControlArray(
+            self.world.robot,
+            joints,
+            pybullet.POSITION_CONTROL,
+            targetPositions=targets,
+            forces=[force_nm] * len(joints),
+            positionGains=[0.3] * len(joints),
+        )
+
+    def _still(self) -> bool:
+        states = self.world.bc.getJointStates(self.world.robot, self._all)
+        return all(abs(s[1]) < 0.02 for s in states)
+
+    def _wait(self) -> None:
+        self.world.request_fine_steps("ssg_hand", True)
+        try:
+            self.world.step(12)
+            self.world.run_until(self._still, self.wait_timeout_s)
+        finally:
+            self.world.request_fine_steps("ssg_hand", False)
+
+    def _done(self, wait: bool) -> ScoopHandState:
+        if wait:
+            self._wait()
+        return self.state()
+
+    def set_dovetails(self, theta_r_rad: float, theta_l_rad: float, wait: bool = True) -> ScoopHandState:
+        """Turn the fingers' flexion planes to θR, θL (rad, within ±max_dovetail_rad)."""
+        lim = self.spec.max_dovetail_rad
+        for name, v in (("theta_r_rad", theta_r_rad), ("theta_l_rad", theta_l_rad)):
+            if not math.isfinite(v) or abs(v) > lim + 1e-9:
+                raise MotionRejected(f"{name} = {v} is outside ±{lim:.3f} rad")
+        with self.world.lock:
+            self._position(self._dovetails, [theta_r_rad, theta_l_rad], self.spec.servo.stall_torque_nm)
+        return self._done(wait)
+
+    def flex_fingers(self, effort: float = 1.0, wait: bool = True) -> ScoopHandState:
+        """Pull the finger tendon: every flexion joint toward full flexion, at most ``effort`` ×
+        the joint torque."""
+        check_effort(effort)
+        self._flex_force = effort * self.spec.flex_effort_per_joint_nm
+        with self.world.lock:
+            self._position(self._flex, [self.spec.max_flex_rad] * len(self._flex), self._flex_force)
+        return self._done(wait)
+
+    def extend_fingers(self, wait: bool = True) -> ScoopHandState:
+        """Release the tendon: the fingers straighten."""
+        self._flex_force = self.spec.flex_effort_per_joint_nm
+        with self.world.lock:
+            self._position(self._flex, [0.0] * len(self._flex), self._flex_force)
+        return self._done(wait)
+
+    def close_scoop(self, effort: float = 1.0, wait: bool = True) -> ScoopHandState:
+        """Pull the scoop tendon: the scoop turns toward the fingers with at most ``effort`` ×
+        its torque."""
+        check_effort(effort)
+        self._scoop_force = effort * self.spec.scoop_effort_nm
+        with self.world.lock:
+            self._position([self._scoop], [self.spec.scoop_max_close_rad], self._scoop_force)
+        return self._done(wait)
+
+    def open_scoop(self, wait: bool = True) -> ScoopHandState:
+        """Lay the scoop flat again."""
+        self._scoop_force = self.spec.scoop_effort_nm
+        with self.world.lock:
+            self._position([self._scoop], [0.0], self._scoop_force)
+        return self._done(wait)
+
+    def state(self) -> ScoopHandState:
+        """The four motors' angles and loads."""
+        with self.world.lock:
+            st = self.world.bc.getJointStates(self.world.robot, self._all)
+        q = [s[0] for s in st]
+        tau = [s[3] for s in st]
+        n = len(self.world.idx.flex_joints_r)
+        flex_r, flex_l = q[2 : 2 + n], q[2 + n : 2 + 2 * n]
+        servo = self.spec.servo.stall_torque_nm
+        flex_tau = float(np.mean(np.abs(tau[2 : 2 + 2 * n])))
+        return ScoopHandState(
+            dovetail_rad=(q[0], q[1]),
+            flex_rad=(float(np.mean(flex_r)), float(np.mean(flex_l))),
+            scoop_rad=q[-1],
+            load=(
+                tau[0] / servo,
+                tau[1] / servo,
+                flex_tau / max(self.spec.flex_effort_per_joint_nm, 1e-9),
+                tau[-1] / max(self.spec.scoop_effort_nm, 1e-9),
+            ),
+            moving=any(abs(s[1]) > 0.02 for s in st),
+            stamp_s=self.world.time_s,
+        )
+
+    def stop(self) -> None:
+        """Hold every motor where it is."""
+        with self.world.lock:
+            st = self.world.bc.getJointStates(self.world.robot, self._all)
+            q = [s[0] for s in st]
+            self._position(self._dovetails, q[:2], self.spec.servo.stall_torque_nm)
+            self._position(self._flex, q[2:-1], self._flex_force or self.spec.flex_effort_per_joint_nm)
+            self._position([self._scoop], [q[-1]], self._scoop_force)
+
+    def health(self) -> str | None:
+        """Simulated motors never fault by themselves."""
+        return None
+
+
+class SimDepthCamera:
+    """The fixed RGB-D camera over the table: renders colour and depth (PyBullet's CPU
+    renderer), depth linearised from the z-buffer plus seeded Gaussian noise."""
+
+    def __init__(self, world: SsgWorld, spec: DepthCameraSpec, seed: int = 0) -> None:
+        self.world = world
+        self.spec = spec
+        self._rng = np.random.default_rng(seed)
+        self._seq = 0
+        w, h = spec.width_px, spec.height_px
+        f = (w / 2.0) / math.tan(spec.hfov_rad / 2.0)
+        self._intr = CameraIntrinsics(w, h, f, f, w / 2.0, h / 2.0)
+        vfov_deg = math.degrees(2.0 * math.atan((h / 2.0) / f))
+        self._proj = world.bc.computeProjectionMatrixFOV(vfov_deg, w / h, spec.near_m, spec.far_m)
+        self._view = world.bc.computeViewMatrix(list(spec.eye_m), list(spec.target_m), list(spec.up))
+        self._T = self._pose()
+
+    def _pose(self) -> np.ndarray:
+        eye, target, up = (
+            np.asarray(v, dtype=float) for v in (self.spec.eye_m, self.spec.target_m, self.spec.up)
+        )
+        z = target - eye
+        z /= np.linalg.norm(z)
+        x = np.cross(z, up)
+        if np.linalg.norm(x) < 1e-9:
+            raise ValueError("depth camera: up is parallel to the viewing direction")
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        T = np.eye(4)
+        T[:3, :3] = np.stack([x, y, z], 1)
+        T[:3, 3] = eye
+        return T
+
+    def intrinsics(self) -> CameraIntrinsics:
+        """Pinhole intrinsics of the rendered images."""
+        return self._intr
+
+    def read_rgbd(self) -> RgbdFrame:
+        """Render and return a new colour + depth frame."""
+        w, h = self.spec.width_px, self.spec.height_px
+        with self.world.lock:
+            _, _, rgba, zbuf, _ = self.world.bc.getCameraImage(
+                w,
+                h,
+                self._view,
+                self._proj,
+                renderer=pybullet.ER_TINY_RENDERER,
+                flags=pybullet.ER_NO_SEGMENTATION_MASK,
+            )
+            stamp = self.world.time_s
+        img = np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)
+        bgr = np.ascontiguousarray(img[:, :, [2, 1, 0]])
+        zb = np.asarray(zbuf, dtype=float).reshape(h, w)
+        n, f = self.spec.near_m, self.spec.far_m
+        depth = f * n / (f - (f - n) * zb)
+        if self.spec.depth_noise_m > 0:
+            depth = depth + self._rng.normal(0.0, self.spec.depth_noise_m, depth.shape)
+        depth = np.where(zb >= 1.0, 0.0, depth).astype(np.float32)
+        self._seq += 1
+        return RgbdFrame(bgr, depth, self._T.copy(), self._intr, stamp, self._seq)
+
+    def health(self) -> str | None:
+        """A rendered camera never goes stale."""
+        return None
