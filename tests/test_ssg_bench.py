@@ -12,7 +12,7 @@ import pytest
 from app.config import load_ssg_cell
 from planners.ssg_objects import grasp_objects
 from sim_cell.ssg_cell import SsgSimCell, build_ssg_sim_cell
-from vision.point_cloud import crop_box, frame_points_world
+from vision.point_cloud import crop_box, depth_to_points
 from vision.scene_segmentation import choose_plane, segment_scene
 
 CELL = Path(__file__).resolve().parents[1] / "config" / "cells" / "ssg_iiwa.yaml"
@@ -82,7 +82,11 @@ def test_rendered_depth_gives_the_table_and_the_object_hull(bench: SsgSimCell) -
     bench.world.advance(0.3)
     frame = bench.camera.read_rgbd()
     assert frame.depth_m.shape == (240, 320) and frame.depth_m.max() > 0.3
-    pts = crop_box(frame_points_world(frame), np.array([0.35, -0.3, -0.02]), np.array([0.86, 0.3, 0.2]))
+    pts = crop_box(
+        depth_to_points(frame.depth_m, frame.intrinsics.matrix(), frame.T_world_camera),
+        np.array([0.35, -0.3, -0.02]),
+        np.array([0.86, 0.3, 0.2]),
+    )
     scene = segment_scene(pts, seed=0, touch_m=0.012)  # the table's inliers take the lowest 4 mm
     table = scene.planes[choose_plane(scene, "table")[0]]
     assert abs(table.normal[2]) > 0.999 and abs(table.offset_m) < 0.003

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from devices.interfaces import RgbdFrame
-
 
 def depth_to_points(
     depth_m: np.ndarray, K: np.ndarray, T_world_camera: np.ndarray | None = None, max_depth_m: float = 2.5
@@ -23,11 +21,6 @@ def depth_to_points(
     if T_world_camera is not None:
         pts = pts @ T_world_camera[:3, :3].T + T_world_camera[:3, 3]
     return pts
-
-
-def frame_points_world(frame: RgbdFrame, max_depth_m: float = 2.5) -> np.ndarray:
-    """The frame's point cloud in the world frame (m)."""
-    return depth_to_points(frame.depth_m, frame.intrinsics.matrix(), frame.T_world_camera, max_depth_m)
 
 
 def crop_box(points: np.ndarray, lo_m: np.ndarray, hi_m: np.ndarray) -> np.ndarray:
