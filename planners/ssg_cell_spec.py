@@ -54,6 +54,8 @@ class SoftScoopGripperSpec(StrictModel):
     max_flex_rad: Annotated[float, Field(gt=0.0, lt=2.0)] = math.radians(100.0)
     max_dovetail_rad: Annotated[float, Field(gt=0.0, le=math.pi)] = math.radians(120.0)
     flex_effort_per_joint_nm: PositiveFloat = 0.5  # each compliant joint's torque at full effort
+    flex_speed_rad_s: PositiveFloat = 1.5  # the tendons reel in slowly (a winch on a horn)
+    scoop_speed_rad_s: PositiveFloat = 0.6
     scoop_effort_nm: PositiveFloat = 1.0  # the scoop tendon's hinge torque at full effort
     servo: ServoSpec = ServoSpec(max_speed_rad_s=4.8, stall_torque_nm=4.1)  # XM430-W350 at 12 V
     mount_pitch_rad: Annotated[float, Field(ge=0.0, le=math.pi / 2)] = math.radians(45.0)
@@ -127,8 +129,8 @@ class SsgCellSpec(StrictModel):
     wall: str = "wall"
     object_area_xy_m: tuple[float, float] = (0.55, 0.0)
     table_friction: NonNegFloat = 0.5
-    surface_stiffness_n_m: PositiveFloat = 2.0e4  # table and wall contacts
-    surface_damping_n_s_m: PositiveFloat = 400.0
+    surface_stiffness_n_m: PositiveFloat = 2000.0  # table and wall contacts
+    surface_damping_n_s_m: PositiveFloat = 100.0
     safety: SafetyLimits
     sim: SimSpec = SimSpec()
 

@@ -19,9 +19,10 @@ def _quat(rpy: tuple[float, float, float]) -> list[float]:
     return list(Rotation.from_euler("xyz", rpy).as_quat())
 
 
-def add_table(bc: BulletClient, lateral_friction: float = 0.5) -> int:
-    """A table whose top is the plane z = 0 of the world frame."""
-    half = [s / 2 for s in TABLE_SIZE_M]
+def add_table(bc: BulletClient, lateral_friction: float = 0.5, thickness_m: float = TABLE_SIZE_M[2]) -> int:
+    """A table whose top is the plane z = 0 of the world frame (a thick slab under a soft
+    top keeps what is pressed into it from tunnelling through)."""
+    half = [TABLE_SIZE_M[0] / 2, TABLE_SIZE_M[1] / 2, thickness_m / 2]
     col = bc.createCollisionShape(bc.GEOM_BOX, halfExtents=half)
     vis = bc.createVisualShape(bc.GEOM_BOX, halfExtents=half, rgbaColor=[0.75, 0.7, 0.6, 1])
     body = bc.createMultiBody(0, col, vis, basePosition=[0.2, 0.0, -half[2]])

@@ -33,19 +33,25 @@ class SimScoopHand:
         self._scoop_force = spec.scoop_effort_nm
         self._all = [*self._dovetails, *self._flex, self._scoop]
         with world.lock:
-            self._position(self._dovetails, [0.0, 0.0], spec.servo.stall_torque_nm)
-            self._position(self._flex, [0.0] * len(self._flex), spec.flex_effort_per_joint_nm)
-            self._position([self._scoop], [0.0], spec.scoop_effort_nm)
+            self._position(
+                self._dovetails, [0.0, 0.0], spec.servo.stall_torque_nm, spec.servo.max_speed_rad_s
+            )
+            self._position(
+                self._flex, [0.0] * len(self._flex), spec.flex_effort_per_joint_nm, spec.flex_speed_rad_s
+            )
+            self._position([self._scoop], [0.0], spec.scoop_effort_nm, spec.scoop_speed_rad_s)
 
-    def _position(self, joints: list[int], targets: list[float], force_nm: float) -> None:
-        self.world.bc.setJointMotorControlArray(
-            self.world.robot,
-            joints,
-            pybullet.POSITION_CONTROL,
-            targetPositions=targets,
-            forces=[force_nm] * len(joints),
-            positionGains=[0.3] * len(joints),
-        )
+    def _position(self, joints: list[int], targets: list[float], force_nm: float, speed_rad_s: float) -> None:
+        for j, q in zip(joints, targets, strict=True):
+            self.world.bc.setJointMotorControl2(
+                self.world.robot,
+                j,
+                pybullet.POSITION_CONTROL,
+                targetPosition=q,
+                force=force_nm,
+                maxVelocity=speed_rad_s,
+                positionGain=0.3,
+            )
 
     def _still(self) -> bool:
         states = self.world.bc.getJointStates(self.world.robot, self._all)
@@ -71,7 +77,12 @@ class SimScoopHand:
             if not math.isfinite(v) or abs(v) > lim + 1e-9:
                 raise MotionRejected(f"{name} = {v} is outside ±{lim:.3f} rad")
         with self.world.lock:
-            self._position(self._dovetails, [theta_r_rad, theta_l_rad], self.spec.servo.stall_torque_nm)
+            self._position(
+                self._dovetails,
+                [theta_r_rad, theta_l_rad],
+                self.spec.servo.stall_torque_nm,
+                self.spec.servo.max_speed_rad_s,
+            )
         return self._done(wait)
 
     def flex_fingers(self, effort: float = 1.0, wait: bool = True) -> ScoopHandState:
@@ -80,14 +91,19 @@ class SimScoopHand:
         check_effort(effort)
         self._flex_force = effort * self.spec.flex_effort_per_joint_nm
         with self.world.lock:
-            self._position(self._flex, [self.spec.max_flex_rad] * len(self._flex), self._flex_force)
+            self._position(
+                self._flex,
+                [self.spec.max_flex_rad] * len(self._flex),
+                self._flex_force,
+                self.spec.flex_speed_rad_s,
+            )
         return self._done(wait)
 
     def extend_fingers(self, wait: bool = True) -> ScoopHandState:
         """Release the tendon: the fingers straighten."""
         self._flex_force = self.spec.flex_effort_per_joint_nm
         with self.world.lock:
-            self._position(self._flex, [0.0] * len(self._flex), self._flex_force)
+            self._position(self._flex, [0.0] * len(self._flex), self._flex_force, self.spec.flex_speed_rad_s)
         return self._done(wait)
 
     def close_scoop(self, effort: float = 1.0, wait: bool = True) -> ScoopHandState:
@@ -96,14 +112,16 @@ class SimScoopHand:
         check_effort(effort)
         self._scoop_force = effort * self.spec.scoop_effort_nm
         with self.world.lock:
-            self._position([self._scoop], [self.spec.scoop_max_close_rad], self._scoop_force)
+            self._position(
+                [self._scoop], [self.spec.scoop_max_close_rad], self._scoop_force, self.spec.scoop_speed_rad_s
+            )
         return self._done(wait)
 
     def open_scoop(self, wait: bool = True) -> ScoopHandState:
         """Lay the scoop flat again."""
         self._scoop_force = self.spec.scoop_effort_nm
         with self.world.lock:
-            self._position([self._scoop], [0.0], self._scoop_force)
+            self._position([self._scoop], [0.0], self._scoop_force, self.spec.scoop_speed_rad_s)
         return self._done(wait)
 
     def state(self) -> ScoopHandState:
@@ -135,9 +153,12 @@ class SimScoopHand:
         with self.world.lock:
             st = self.world.bc.getJointStates(self.world.robot, self._all)
             q = [s[0] for s in st]
-            self._position(self._dovetails, q[:2], self.spec.servo.stall_torque_nm)
-            self._position(self._flex, q[2:-1], self._flex_force or self.spec.flex_effort_per_joint_nm)
-            self._position([self._scoop], [q[-1]], self._scoop_force)
+            spec = self.spec
+            self._position(self._dovetails, q[:2], spec.servo.stall_torque_nm, spec.servo.max_speed_rad_s)
+            self._position(
+                self._flex, q[2:-1], self._flex_force or spec.flex_effort_per_joint_nm, spec.flex_speed_rad_s
+            )
+            self._position([self._scoop], [q[-1]], self._scoop_force, spec.scoop_speed_rad_s)
 
     def health(self) -> str | None:
         """Simulated motors never fault by themselves."""

@@ -20,6 +20,8 @@ from sim_cell.furniture import add_box_obstacle, add_container, add_table
 from sim_cell.physics_world import PhysicsWorld
 from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
 
+MESH_MARGIN_M = 1e-4
+
 
 @dataclass(frozen=True)
 class SsgRobotIndices:
@@ -56,7 +58,7 @@ class SsgWorld(PhysicsWorld):
         self.cell = cell
         self.cache_dir = cache_dir or Path.cwd() / ".cache" / "models"
         bc = self.bc
-        self.table = add_table(bc, lateral_friction=cell.table_friction)
+        self.table = add_table(bc, lateral_friction=cell.table_friction, thickness_m=0.3)
         self.furniture = {f.name: add_box_obstacle(bc, f) for f in cell.furniture}
         # The table and the wall are damped springs (a laminate top, a painted board): a rigid
         # plate pressed on a rigid surface by a stiff position-controlled arm chatters, and the
@@ -130,7 +132,11 @@ class SsgWorld(PhysicsWorld):
         )
         bc.enableJointForceTorqueSensor(self.robot, idx.flange_joint, True)
         g = self.cell.gripper
-        bc.changeDynamics(self.robot, idx.scoop_link, lateralFriction=g.scoop_friction)
+        # Bullet pads convex meshes with a 1 mm collision margin, which would round the
+        # scoop's 0.2 mm wedge tip into a 2 mm bumper; the scoop and the objects get 0.1 mm.
+        bc.changeDynamics(
+            self.robot, idx.scoop_link, lateralFriction=g.scoop_friction, collisionMargin=MESH_MARGIN_M
+        )
         for link in idx.finger_links:
             bc.changeDynamics(self.robot, link, lateralFriction=g.finger_friction)
 
@@ -178,6 +184,7 @@ class SsgWorld(PhysicsWorld):
             spinningFriction=0.001,
             linearDamping=0.04,
             angularDamping=0.04,
+            collisionMargin=MESH_MARGIN_M,
         )
         placed = PlacedObject(body, obj)
         self.objects.append(placed)
