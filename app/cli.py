@@ -84,7 +84,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 def _cmd_trials(args: argparse.Namespace) -> int:
     from app import trials as tr
+    from app.config import read_yaml
 
+    raw = read_yaml(Path(args.config))
+    if isinstance(raw, dict) and raw.get("kind") == "ssg_scoop_grasp":
+        return _cmd_ssg_trials(args)
     cfg, path = tr.load_trials(Path(args.config), args.cell, args.items)
     specs = tr.plan_trials(cfg, path, args.trials_per_condition)
     workers = args.workers or tr.default_workers()
@@ -99,6 +103,38 @@ def _cmd_trials(args: argparse.Namespace) -> int:
     else:
         print((out / "results.md").read_text())
         print(f"results in {out}/ (results.json, results.csv, results.md, plots)")
+    return EXIT_OK
+
+
+def _cmd_ssg_trials(args: argparse.Namespace) -> int:
+    from app import ssg_trials as st
+    from app import trials as tr
+
+    path = Path(args.config)
+    cfg = st.load_ssg_trials(path, args.cell)
+    specs = st.plan_ssg_trials(cfg, path, args.trials_per_condition)
+    workers = args.workers or tr.default_workers()
+    where = f"Ray at {args.ray}" if args.ray else f"{workers} worker(s)"
+    print(
+        f"scoopcell trials: {len(specs)} scoop-grasp trials (Experiment {cfg.experiment}) on {where}",
+        file=sys.stderr,
+    )
+    results = tr.run_campaign(
+        specs,
+        workers,
+        None if args.quiet else tr.print_progress,
+        args.ray,
+        runner=st.run_ssg_trial,
+        successes=lambda r: int(r.success),
+    )
+    summary = st.summarise_ssg(results, cfg)
+    out = Path(args.out)
+    st.write_ssg_outputs(out, summary, results, cfg)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print((out / "results.md").read_text())
+        print(f"results in {out}/ (results.json, results.csv, results.md)")
     return EXIT_OK
 
 

@@ -254,46 +254,53 @@ def _spec(i, phase, cond, item, cfg, rng, src, target, n, cell_path, items_path)
     )  # fmt: skip
 
 
+def _tray_successes(r: TrialResult) -> int:
+    return r.placed if r.phase == "place" else r.picked
+
+
 def run_campaign(
-    specs: list[TrialSpec],
+    specs: list[Any],
     workers: int,
     progress: Callable[[int, int, int, float], None] | None = None,
     ray_address: str | None = None,
     ray_temp_dir: Path | None = None,
-) -> list[TrialResult]:
-    """Run the trials on ``workers`` processes (1: in this process), or on a Ray cluster at
-    ``ray_address`` (``local``: a private one-machine instance on 127.0.0.1), calling
-    ``progress(done, total, successes, eta_s)`` after each."""
-    results: list[TrialResult] = []
+    runner: Callable[[Any], Any] = run_trial,
+    successes: Callable[[Any], int] = _tray_successes,
+) -> list[Any]:
+    """Run the trials (``runner(spec)``, a module-level function) on ``workers`` processes (1:
+    in this process), or on a Ray cluster at ``ray_address`` (``local``: a private
+    one-machine instance on 127.0.0.1), calling ``progress(done, total, successes, eta_s)``
+    after each; results sorted by their ``index``."""
+    results: list[Any] = []
     t0 = time.perf_counter()
     ok = 0
 
-    def tick(r: TrialResult) -> None:
+    def tick(r: Any) -> None:
         nonlocal ok
         results.append(r)
-        ok += r.placed if r.phase == "place" else r.picked
+        ok += successes(r)
         if progress is not None:
             done = len(results)
             eta = (time.perf_counter() - t0) / done * (len(specs) - done)
             progress(done, len(specs), ok, eta)
 
     if ray_address is not None:
-        for r in _ray_results(specs, ray_address, workers, ray_temp_dir):
+        for r in _ray_results(specs, ray_address, workers, ray_temp_dir, runner):
             tick(r)
     elif workers <= 1:
         for s in specs:
-            tick(run_trial(s))
+            tick(runner(s))
     else:
         ctx = multiprocessing.get_context("spawn")
         with ctx.Pool(workers) as pool:
-            for r in pool.imap_unordered(run_trial, specs):
+            for r in pool.imap_unordered(runner, specs):
                 tick(r)
     return sorted(results, key=lambda r: r.index)
 
 
 def _ray_results(
-    specs: list[TrialSpec], address: str, workers: int, temp_dir: Path | None
-) -> Iterator[TrialResult]:
+    specs: list[Any], address: str, workers: int, temp_dir: Path | None, runner: Callable[[Any], Any]
+) -> Iterator[Any]:
     """Trials as Ray tasks, yielded as they finish. ``local`` starts a private instance bound to
     127.0.0.1 with its temp files under ``temp_dir`` (default ``.cache/ray``), usage stats off,
     and shuts it down afterwards; any other address joins that cluster."""
@@ -315,7 +322,7 @@ def _ray_results(
     else:
         ray.init(address=address, log_to_driver=False)
     try:
-        remote = ray.remote(num_cpus=1)(run_trial)
+        remote = ray.remote(num_cpus=1)(runner)
         pending = [remote.remote(s) for s in specs]
         while pending:
             done, pending = ray.wait(pending, num_returns=1)

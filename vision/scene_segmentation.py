@@ -112,8 +112,12 @@ def segment_scene(
     touch_m: float = 0.008,
     touch_min_points: int = 15,
     min_plane_extent_m: float = 0.15,
+    support_gap_m: float = 0.03,
 ) -> Scene:
-    """Planes, then the object cluster, its hull and the planes it touches (see module doc)."""
+    """Planes, then the object cluster, its hull and the planes it touches (see module doc).
+    A horizontal plane under the object whose gap to the object's lowest seen point is below
+    ``support_gap_m`` counts as touched: what it rests on, hidden from the camera by the
+    object itself (a sphere's contact is never in view)."""
     rng = np.random.default_rng(seed)
     rest = np.asarray(points, dtype=float)
     planes: list[Plane] = []
@@ -134,7 +138,12 @@ def segment_scene(
     touched = [
         i for i, p in enumerate(planes) if (np.abs(p.distance_m(obj)) < touch_m).sum() >= touch_min_points
     ]
-    return Scene(planes, obj, mesh, touched)
+    for i, p in enumerate(planes):
+        if i not in touched and p.kind == "table" and p.normal[2] > 0:
+            gap = float(np.min(p.distance_m(obj)))
+            if 0.0 <= gap < support_gap_m:
+                touched.append(i)
+    return Scene(planes, obj, mesh, sorted(touched))
 
 
 def plane_frame(plane: Plane, mesh: trimesh.Trimesh) -> np.ndarray:
@@ -176,3 +185,15 @@ def choose_plane(
         local = scene.object_mesh.copy().apply_transform(plane_frame(scene.planes[i], scene.object_mesh))
         scores[i] = float(score(local))
     return max(scores, key=scores.__getitem__), scores
+
+
+def complete_on_planes(scene: Scene) -> Scene:
+    """A camera sees an object from one side; the planes it touches hide the rest. Add the
+    object's points projected onto each touched plane (its footprint on the table, its face
+    on a wall) and rebuild the hull: the hull then reaches the surfaces it rests on."""
+    pts = [scene.object_points]
+    for i in scene.touched:
+        p = scene.planes[i]
+        pts.append(scene.object_points - np.outer(p.distance_m(scene.object_points), p.normal))
+    allp = np.vstack(pts)
+    return Scene(scene.planes, scene.object_points, trimesh.convex.convex_hull(allp), list(scene.touched))

@@ -16,7 +16,7 @@ zenoh:
 arm:
   model: iiwa7
   base_pose: {xyz_m: [-0.15, 0.0, 0.0]}
-  home_q_rad: [0.0, 0.5, 0.0, -1.5, 0.0, 0.6, 0.0]
+  home_q_rad: [-1.347, 0.578, 1.836, -1.851, -1.107, 0.864, -2.316]   # the hand level 45 cm above the table, out of the camera's crop
 gripper:
   model: ssg                     # the thesis's SSG: 101 x 70 mm scoop, fingers 85 mm above it
   scoop_length_m: 0.101
@@ -51,7 +51,7 @@ safety:
   max_joint_acc_rad_s2: [5.0, 5.0, 5.0, 7.0, 8.0, 10.0, 10.0]
   max_joint_jerk_rad_s3: [50.0, 50.0, 50.0, 70.0, 80.0, 100.0, 100.0]
   max_tcp_speed_m_s: 0.5
-  workspace_min_m: [-0.2, -0.8, -0.01]
+  workspace_min_m: [-0.2, -0.8, -0.04]   # guarded moves aim 2 cm into the surface they look for
   workspace_max_m: [0.9, 0.8, 1.0]
 sim:
   time_step_s: 0.0041666667

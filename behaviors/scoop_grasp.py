@@ -1,0 +1,304 @@
+"""The Soft ScoopGripper's scoop grasp (thesis ch. 3.2.3) as a machine and its executor.
+
+perceive (RGB-D cloud → planes, object hull, sliding plane) → plan (the GA's x* on the hull
+in the plane's frame) → set_fingers (dovetails θR*, θL*) → orient (the hand above the slide's
+start, the scoop turned by γ*) → approach (guarded move onto the plane until the wrist feels
+it) → slide (hybrid force–velocity: constant normal force, constant speed along the plane,
+rolling by α* on the way: ω = (v/ℓ)·α*) → flex (the finger tendon until the fingers stop on
+the object) → cage (the scoop tendon: the object is pushed toward the palm) → lift → carry (to
+the drop-off) → release. Every state ends with an outcome trigger: ``succeeded``, ``failed``
+or ``timed_out``; any failure goes to ``retreat`` (open the hand, lift clear) and then
+``failed``. The machine is data (``SCOOP_GRASP_MACHINE``) driven by ``transitions``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import itertools
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from transitions import Machine
+
+from devices.errors import DeviceError, DeviceTimeout
+from devices.interfaces import Arm, DepthCamera, ScoopHand
+from planners.genetic import GASettings
+from planners.scoop_grasp import ScoopGraspBounds, ScoopGraspPlan, SoftScoopGripperGeometry, plan_scoop_grasp
+from planners.scoop_grasp_poses import ScoopGraspPoses, grasp_poses, object_in_plane, sliding_frame
+from vision.point_cloud import crop_box, depth_to_points
+from vision.scene_segmentation import Scene, choose_plane, complete_on_planes, segment_scene
+
+EventSink = Callable[[str, dict[str, Any]], None]
+STATES = [
+    "perceive",
+    "plan",
+    "set_fingers",
+    "orient",
+    "approach",
+    "slide",
+    "flex",
+    "cage",
+    "lift",
+    "carry",
+    "release",
+    "retreat",
+    "done",
+    "failed",
+]
+_CHAIN = [*STATES[:11], "done"]
+SCOOP_GRASP_MACHINE: dict[str, Any] = {
+    "states": STATES,
+    "initial": "perceive",
+    "transitions": [
+        *({"trigger": "succeeded", "source": a, "dest": b} for a, b in itertools.pairwise(_CHAIN)),
+        {"trigger": "failed", "source": ["perceive", "plan"], "dest": "failed"},
+        {"trigger": "timed_out", "source": ["perceive", "plan"], "dest": "failed"},
+        {"trigger": "failed", "source": _CHAIN[2:11], "dest": "retreat"},
+        {"trigger": "timed_out", "source": _CHAIN[2:11], "dest": "retreat"},
+        {"trigger": "succeeded", "source": "retreat", "dest": "failed"},
+        {"trigger": "failed", "source": "retreat", "dest": "failed"},
+        {"trigger": "timed_out", "source": "retreat", "dest": "failed"},
+    ],
+}
+
+PlaneName = Literal["table", "wall", "auto"]
+
+
+@dataclass(frozen=True)
+class ScoopGraspSettings:
+    """Execution parameters (m, N, rad, s). ``workspace_lo_m``/``hi_m`` crop the cloud to the
+    bench; ``arm_base_xy_m`` orients the table slide (away from the base)."""
+
+    plane: PlaneName = "table"
+    objective: Literal["f_o1", "f_o2"] = "f_o2"
+    seed: int = 0
+    workspace_lo_m: tuple[float, float, float] = (0.35, -0.3, -0.02)
+    workspace_hi_m: tuple[float, float, float] = (0.95, 0.3, 0.30)
+    min_plane_extent_m: float = 0.2  # a bowl's rim (16 cm) is not a plane of the scene
+    arm_base_xy_m: tuple[float, float] = (0.0, 0.0)
+    table_bounds: ScoopGraspBounds = field(
+        default_factory=lambda: ScoopGraspBounds(gamma_rad=(-math.pi / 3, math.pi / 3), alpha_rad=(-0.17, 0.17))
+    )
+    wall_bounds: ScoopGraspBounds = field(
+        default_factory=lambda: ScoopGraspBounds(gamma_rad=(-math.pi / 6, math.pi / 6), alpha_rad=(-0.17, 0.17))
+    )
+    ga: GASettings = field(default_factory=GASettings)
+    approach_height_m: float = 0.05
+    contact_force_n: float = 3.0
+    slide_force_n: float = 10.0
+    slide_speed_m_s: float = 0.05
+    attack_rad: float = math.radians(4.0)
+    clearance_m: float = 0.02
+    overtravel_m: float = 0.02
+    unload_m: float = 0.003
+    flex_effort: float = 1.0
+    cage_effort: float = 1.0
+    lift_m: float = 0.15
+    carry_speed_scale: float = 0.5
+    dropoff_pose: np.ndarray | None = None  # T_world_tcp the hand carries the object to
+    min_object_points: int = 60
+
+
+@dataclass
+class ScoopGraspReport:
+    """How a grasp went: the final state, the state where it failed and why, the plan, the
+    plane used, the states visited with their outcomes, and the time taken (cell clock, s)."""
+
+    outcome: str = "failed"
+    failed_in: str | None = None
+    reason: str | None = None
+    plane: str | None = None
+    plan: ScoopGraspPlan | None = None
+    trace: list[tuple[str, str]] = field(default_factory=list)
+    held_at_dropoff: bool | None = None
+    duration_s: float = 0.0
+
+
+class ScoopGrasp:
+    """Runs one scoop grasp with an arm (with wrist force sensing), the SSG and a fixed RGB-D
+    camera. ``held`` (optional) says whether the object is still in the hand at the drop-off
+    — the palm-less SSG has no in-hand sensor, so a caller that knows (the simulation's
+    judge, an operator) may answer; without it the report leaves it unknown."""
+
+    def __init__(
+        self,
+        arm: Arm,
+        hand: ScoopHand,
+        camera: DepthCamera,
+        geometry: SoftScoopGripperGeometry,
+        settings: ScoopGraspSettings,
+        on_event: EventSink | None = None,
+        held: Callable[[], bool] | None = None,
+        clock: Callable[[], float] = time.monotonic,
+        object_name: str = "object",
+    ) -> None:
+        self.arm, self.hand, self.camera = arm, hand, camera
+        self.g = geometry
+        self.s = settings
+        self._emit = on_event or (lambda name, data: None)
+        self._held = held
+        self._clock = clock
+        self._name = object_name
+        self.report = ScoopGraspReport()
+        self._scene: Scene | None = None
+        self._plane_index: int | None = None
+        self._poses: ScoopGraspPoses | None = None
+        self._obj = None
+        self.machine = Machine(model=self, **SCOOP_GRASP_MACHINE, auto_transitions=False)
+
+    def run(self) -> ScoopGraspReport:
+        """Drive the machine to ``done`` or ``failed``."""
+        t0 = self._clock()
+        while self.state not in ("done", "failed"):  # type: ignore[attr-defined]
+            state = str(self.state)  # type: ignore[attr-defined]
+            try:
+                outcome, why = getattr(self, f"_do_{state}")()
+            except DeviceTimeout as e:
+                outcome, why = "timed_out", f"{type(e).__name__}: {e}"
+            except DeviceError as e:
+                outcome, why = "failed", f"{type(e).__name__}: {e}"
+            self.report.trace.append((state, outcome))
+            self._emit("scoop_grasp_state", {"state": state, "outcome": outcome, "why": why})
+            if outcome != "succeeded" and state != "retreat" and self.report.failed_in is None:
+                self.report.failed_in, self.report.reason = state, why
+            self.trigger(outcome)  # type: ignore[attr-defined]
+        self.report.outcome = str(self.state)  # type: ignore[attr-defined]
+        self.report.duration_s = self._clock() - t0
+        return self.report
+
+    # -- states ---------------------------------------------------------------------------
+    def _do_perceive(self) -> tuple[str, str | None]:
+        frame = self.camera.read_rgbd()
+        pts = depth_to_points(frame.depth_m, frame.intrinsics.matrix(), frame.T_world_camera)
+        pts = crop_box(pts, np.asarray(self.s.workspace_lo_m), np.asarray(self.s.workspace_hi_m))
+        try:
+            scene = segment_scene(
+                pts, seed=self.s.seed, touch_m=0.012, min_plane_extent_m=self.s.min_plane_extent_m
+            )
+        except ValueError as e:
+            return "failed", str(e)
+        if len(scene.object_points) < self.s.min_object_points:
+            return "failed", f"the object cluster has {len(scene.object_points)} points"
+        self._scene = complete_on_planes(scene)
+        if self.s.plane == "auto":
+            idx, scores = choose_plane(self._scene, "auto", score=self._plan_score)
+        else:
+            try:
+                idx, scores = choose_plane(self._scene, self.s.plane)
+            except ValueError as e:
+                return "failed", str(e)
+        self._plane_index = idx
+        self.report.plane = self._scene.planes[idx].kind
+        self._emit("scene", {"planes": len(scene.planes), "plane": self.report.plane, "scores": scores})
+        return "succeeded", None
+
+    def _plan_score(self, local_mesh) -> float:  # type: ignore[no-untyped-def]
+        from planners.ssg_objects import GraspObject
+
+        obj = GraspObject(self._name, 0.0, (), local_mesh)
+        return plan_scoop_grasp(obj, self.s.objective, seed=self.s.seed, geometry=self.g, settings=self.s.ga).fitness
+
+    def _do_plan(self) -> tuple[str, str | None]:
+        assert self._scene is not None and self._plane_index is not None
+        plane = self._scene.planes[self._plane_index]
+        hull = self._scene.object_mesh
+        if plane.kind == "wall":
+            hint, bounds = np.array([0.0, 0.0, -1.0]), self.s.wall_bounds
+        else:
+            c = np.asarray(hull.centroid)
+            hint, bounds = np.r_[c[:2] - np.asarray(self.s.arm_base_xy_m), 0.0], self.s.table_bounds
+        T_wp = sliding_frame(plane.normal, plane.offset_m, hull, hint)
+        obj = object_in_plane(self._name, hull, T_wp)
+        plan = plan_scoop_grasp(
+            obj, self.s.objective, plane.kind, self.s.seed, self.g, bounds=bounds, settings=self.s.ga
+        )
+        self.report.plan = plan
+        if plan.fitness <= 0.0:
+            return "failed", "no feasible pre-grasp pose"
+        self._poses = grasp_poses(
+            plan.x,
+            obj,
+            T_wp,
+            self.g,
+            self.s.attack_rad,
+            self.s.clearance_m,
+            self.s.overtravel_m,
+            self.s.approach_height_m,
+        )
+        self._emit("plan", {"x": plan.x, "fitness": plan.fitness, "time_s": plan.time_s})
+        return "succeeded", None
+
+    def _do_set_fingers(self) -> tuple[str, str | None]:
+        assert self.report.plan is not None
+        x = self.report.plan.x
+        self.hand.open_scoop()
+        self.hand.extend_fingers()
+        self.hand.set_dovetails(x["theta_r_rad"], x["theta_l_rad"])
+        return "succeeded", None
+
+    def _do_orient(self) -> tuple[str, str | None]:
+        assert self._poses is not None
+        r = self.arm.move_to_pose(self._poses.T_approach)
+        return ("succeeded", None) if r.status == "done" else ("failed", f"move ended {r.status}")
+
+    def _do_approach(self) -> tuple[str, str | None]:
+        assert self._poses is not None
+        T = self._poses.T_slide_start.copy()
+        T[:3, 3] -= 0.02 * self._poses.normal_world  # 2 cm into the plane: contact comes first
+        r = self.arm.guarded_move_linear(T, self.s.contact_force_n, 0.02)
+        return ("succeeded", None) if r.status == "contact" else ("failed", f"no contact with the plane ({r.status})")
+
+    def _do_slide(self) -> tuple[str, str | None]:
+        assert self._poses is not None
+        r = self.arm.force_move_linear(
+            self._poses.T_slide_end, -self._poses.normal_world, self.s.slide_force_n, self.s.slide_speed_m_s
+        )
+        return ("succeeded", None) if r.status == "done" else ("failed", f"slide ended {r.status}")
+
+    def _do_flex(self) -> tuple[str, str | None]:
+        assert self._poses is not None
+        T = self.arm.tcp_pose()
+        T[:3, 3] += self.s.unload_m * self._poses.normal_world  # stop pressing before closing
+        self.arm.move_linear(T, 0.02)
+        self.hand.flex_fingers(self.s.flex_effort)
+        return "succeeded", None
+
+    def _do_cage(self) -> tuple[str, str | None]:
+        self.hand.close_scoop(self.s.cage_effort)
+        return "succeeded", None
+
+    def _do_lift(self) -> tuple[str, str | None]:
+        T = self.arm.tcp_pose()
+        T[2, 3] += self.s.lift_m
+        r = self.arm.move_linear(T, 0.1)
+        return ("succeeded", None) if r.status == "done" else ("failed", f"lift ended {r.status}")
+
+    def _do_carry(self) -> tuple[str, str | None]:
+        if self.s.dropoff_pose is not None:
+            r = self.arm.move_to_pose(self.s.dropoff_pose, self.s.carry_speed_scale)
+            if r.status != "done":
+                return "failed", f"carry ended {r.status}"
+        if self._held is not None:
+            self.report.held_at_dropoff = bool(self._held())
+            if not self.report.held_at_dropoff:
+                return "failed", "the object is not in the hand at the drop-off"
+        return "succeeded", None
+
+    def _do_release(self) -> tuple[str, str | None]:
+        self.hand.open_scoop()
+        self.hand.extend_fingers()
+        return "succeeded", None
+
+    def _do_retreat(self) -> tuple[str, str | None]:
+        self.arm.stop()
+        self.hand.open_scoop()
+        self.hand.extend_fingers()
+        T = self.arm.tcp_pose()
+        T[2, 3] += 0.08
+        with contextlib.suppress(DeviceError):  # nowhere to go above: stay, the hand open
+            self.arm.move_linear(T, 0.1)
+        return "succeeded", None
