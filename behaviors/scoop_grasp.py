@@ -1,11 +1,12 @@
 """The Soft ScoopGripper's scoop grasp (thesis ch. 3.2.3) as a machine and its executor.
 
 perceive (RGB-D cloud → planes, object hull, sliding plane) → plan (the GA's x* on the hull
-in the plane's frame) → set_fingers (dovetails θR*, θL*) → orient (the hand above the slide's
+in the plane's frame) → set_fingers (scoop flat, fingers straight) → orient (the hand above the slide's
 start, the scoop turned by γ*) → approach (guarded move onto the plane until the wrist feels
 it) → slide (hybrid force–velocity: constant normal force, constant speed along the plane,
-rolling by α* on the way: ω = (v/ℓ)·α*) → flex (the finger tendon until the fingers stop on
-the object) → cage (the scoop tendon: the object is pushed toward the palm) → lift → carry (to
+rolling by α* on the way: ω = (v/ℓ)·α*) → flex (the dovetails to θR*, θL*, then the finger tendon
+until the fingers stop on the object; the thesis turns the dovetails first, but a turned
+square phalanx hangs 3 mm lower and catches tall objects during the slide) → cage (the scoop tendon: the object is pushed toward the palm) → lift → carry (to
 the drop-off) → release. Every state ends with an outcome trigger: ``succeeded``, ``failed``
 or ``timed_out``; any failure goes to ``retreat`` (open the hand, lift clear) and then
 ``failed``. The machine is data (``SCOOP_GRASP_MACHINE``) driven by ``transitions``.
@@ -79,12 +80,17 @@ class ScoopGraspSettings:
     workspace_lo_m: tuple[float, float, float] = (0.35, -0.3, -0.02)
     workspace_hi_m: tuple[float, float, float] = (0.95, 0.3, 0.30)
     min_plane_extent_m: float = 0.2  # a bowl's rim (16 cm) is not a plane of the scene
+    support_gap_m: float = 0.08  # a bowl seen from above shows its rim only, 5 cm up
     arm_base_xy_m: tuple[float, float] = (0.0, 0.0)
     table_bounds: ScoopGraspBounds = field(
-        default_factory=lambda: ScoopGraspBounds(gamma_rad=(-math.pi / 3, math.pi / 3), alpha_rad=(-0.17, 0.17))
+        default_factory=lambda: ScoopGraspBounds(
+            gamma_rad=(-math.pi / 3, math.pi / 3), alpha_rad=(-0.17, 0.17)
+        )
     )
     wall_bounds: ScoopGraspBounds = field(
-        default_factory=lambda: ScoopGraspBounds(gamma_rad=(-math.pi / 6, math.pi / 6), alpha_rad=(-0.17, 0.17))
+        default_factory=lambda: ScoopGraspBounds(
+            gamma_rad=(-math.pi / 6, math.pi / 6), alpha_rad=(-0.17, 0.17)
+        )
     )
     ga: GASettings = field(default_factory=GASettings)
     approach_height_m: float = 0.05
@@ -177,7 +183,11 @@ class ScoopGrasp:
         pts = crop_box(pts, np.asarray(self.s.workspace_lo_m), np.asarray(self.s.workspace_hi_m))
         try:
             scene = segment_scene(
-                pts, seed=self.s.seed, touch_m=0.012, min_plane_extent_m=self.s.min_plane_extent_m
+                pts,
+                seed=self.s.seed,
+                touch_m=0.012,
+                min_plane_extent_m=self.s.min_plane_extent_m,
+                support_gap_m=self.s.support_gap_m,
             )
         except ValueError as e:
             return "failed", str(e)
@@ -200,7 +210,9 @@ class ScoopGrasp:
         from planners.ssg_objects import GraspObject
 
         obj = GraspObject(self._name, 0.0, (), local_mesh)
-        return plan_scoop_grasp(obj, self.s.objective, seed=self.s.seed, geometry=self.g, settings=self.s.ga).fitness
+        return plan_scoop_grasp(
+            obj, self.s.objective, seed=self.s.seed, geometry=self.g, settings=self.s.ga
+        ).fitness
 
     def _do_plan(self) -> tuple[str, str | None]:
         assert self._scene is not None and self._plane_index is not None
@@ -233,11 +245,11 @@ class ScoopGrasp:
         return "succeeded", None
 
     def _do_set_fingers(self) -> tuple[str, str | None]:
-        assert self.report.plan is not None
-        x = self.report.plan.x
+        """Scoop flat, fingers straight and flat (dovetails at 0: a turned square phalanx
+        reaches lower and would catch tall objects during the slide)."""
         self.hand.open_scoop()
         self.hand.extend_fingers()
-        self.hand.set_dovetails(x["theta_r_rad"], x["theta_l_rad"])
+        self.hand.set_dovetails(0.0, 0.0)
         return "succeeded", None
 
     def _do_orient(self) -> tuple[str, str | None]:
@@ -250,7 +262,11 @@ class ScoopGrasp:
         T = self._poses.T_slide_start.copy()
         T[:3, 3] -= 0.02 * self._poses.normal_world  # 2 cm into the plane: contact comes first
         r = self.arm.guarded_move_linear(T, self.s.contact_force_n, 0.02)
-        return ("succeeded", None) if r.status == "contact" else ("failed", f"no contact with the plane ({r.status})")
+        return (
+            ("succeeded", None)
+            if r.status == "contact"
+            else ("failed", f"no contact with the plane ({r.status})")
+        )
 
     def _do_slide(self) -> tuple[str, str | None]:
         assert self._poses is not None
@@ -264,6 +280,9 @@ class ScoopGrasp:
         T = self.arm.tcp_pose()
         T[:3, 3] += self.s.unload_m * self._poses.normal_world  # stop pressing before closing
         self.arm.move_linear(T, 0.02)
+        assert self.report.plan is not None
+        x = self.report.plan.x
+        self.hand.set_dovetails(x["theta_r_rad"], x["theta_l_rad"])  # θR*, θL*
         self.hand.flex_fingers(self.s.flex_effort)
         return "succeeded", None
 

@@ -87,14 +87,20 @@ def grasp_poses(
     u = np.array([np.cos(gamma), -np.sin(gamma), 0.0])  # S's x axis in P
     R_P_S = Rotation.from_euler("z", -gamma).as_matrix()
     verts = np.asarray(obj.mesh.convex_hull.vertices)
-    near = float(np.min((verts - [0.0, 0.0, 0.0]) @ u))  # the object's nearest point along u (P origin = centre)
+    near = float(
+        np.min((verts - [0.0, 0.0, 0.0]) @ u)
+    )  # the object's nearest point along u (P origin = centre)
     o_end = -d * u + overtravel_m * u  # S's origin at the slide's end
     tip_end = float(o_end @ u) + geometry.scoop_length_m / 2
     start_back = max(tip_end - (near - clearance_m), 0.0)  # how far back the slide starts
     o_start = o_end - start_back * u
 
     def pose(origin_P: np.ndarray, roll: float, lift_m: float) -> np.ndarray:
-        R = R_P_S @ Rotation.from_euler("x", roll).as_matrix() @ Rotation.from_euler("y", attack_rad).as_matrix()
+        R = (
+            R_P_S
+            @ Rotation.from_euler("x", roll).as_matrix()
+            @ Rotation.from_euler("y", attack_rad).as_matrix()
+        )
         T_P = np.eye(4)
         T_P[:3, :3] = R
         T_P[:3, 3] = origin_P + np.array([0.0, 0.0, lift_m])

@@ -47,7 +47,7 @@ class SoftScoopGripperSpec(StrictModel):
     scoop_wedge_length_m: PositiveFloat = 0.02  # the tip is ground to a wedge this long
     scoop_tip_thickness_m: PositiveFloat = 0.0002
     scoop_max_close_rad: Annotated[float, Field(gt=0.0, lt=1.6)] = 0.9
-    palm_height_m: PositiveFloat = 0.085
+    palm_height_m: PositiveFloat = 0.085  # the extended fingers' underside above the scoop
     finger_offset_m: PositiveFloat = 0.028
     finger_width_m: PositiveFloat = 0.016
     phalanx_lengths_m: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = (0.045, 0.035, 0.030)
@@ -69,11 +69,16 @@ class SoftScoopGripperSpec(StrictModel):
         return SoftScoopGripperGeometry(
             scoop_length_m=self.scoop_length_m,
             scoop_width_m=self.scoop_width_m,
-            palm_height_m=self.palm_height_m,
+            palm_height_m=self.finger_axis_height_m,
             finger_offset_m=self.finger_offset_m,
             phalanx_lengths_m=tuple(self.phalanx_lengths_m),
             max_flex_rad=self.max_flex_rad,
         )
+
+    @property
+    def finger_axis_height_m(self) -> float:
+        """Height of the fingers' axes (their dovetail and flexion joints) above the scoop."""
+        return self.palm_height_m + self.finger_width_m / 2
 
     @property
     def palm_block_height_m(self) -> float:

@@ -31,7 +31,7 @@ class SsgCollisionChecker(CollisionChecker):
         attach("ssg_palm", coal.Box(PALM_DEPTH_M, W + 0.02, hb - 0.02), T_fh @ T)
         finger = sum(g.phalanx_lengths_m)
         T = np.eye(4)
-        T[:3, 3] = (-L / 2 + finger / 2, 0.0, g.palm_height_m)
+        T[:3, 3] = (-L / 2 + finger / 2, 0.0, g.finger_axis_height_m)
         attach(
             "ssg_fingers",
             coal.Box(finger, 2 * g.finger_offset_m + g.finger_width_m, g.finger_width_m),

@@ -144,7 +144,7 @@ def hand_links_xml(spec: SoftScoopGripperSpec, scoop_mesh: Path | None) -> str:
                 joint,
                 PALM_LINK,
                 mount,
-                (-L / 2, y, spec.palm_height_m),
+                (-L / 2, y, spec.finger_axis_height_m),
                 "1 0 0",
                 -spec.max_dovetail_rad,
                 spec.max_dovetail_rad,

@@ -29,6 +29,7 @@ depth_camera:                     # a RealSense-D435-like camera on a post besid
   width_px: 320
   height_px: 240
   hfov_rad: 1.2
+  far_m: 2.0
   depth_noise_m: 0.001
 furniture:
   - {name: wall, pose: {xyz_m: [0.90, 0.0, 0.15]}, size_m: [0.04, 0.80, 0.30], rgba: [0.7, 0.75, 0.8, 1]}
@@ -43,7 +44,7 @@ containers:
 dropoff: dropoff
 wall: wall
 object_area_xy_m: [0.66, 0.0]
-table_friction: 0.5
+table_friction: 1.0          # Bullet multiplies the two bodies' frictions: object-table = the object's own
 safety:
   joint_lower_rad: [-2.967, -2.094, -2.967, -2.094, -2.967, -2.094, -3.054]
   joint_upper_rad: [2.967, 2.094, 2.967, 2.094, 2.967, 2.094, 3.054]
