@@ -55,6 +55,26 @@ class SsgCondition(StrictModel):
     plane: Literal["table", "wall", "auto"]
 
 
+class GraspOverrides(StrictModel):
+    """Execution parameters of the scoop grasp a trials file may change (units as in
+    ``behaviors.scoop_grasp.ScoopGraspSettings``); unset ones keep its defaults."""
+
+    approach_height_m: Annotated[float, Field(gt=0.0, le=0.2)] | None = None
+    contact_force_n: Annotated[float, Field(gt=0.0, le=50.0)] | None = None
+    slide_force_n: Annotated[float, Field(gt=0.0, le=50.0)] | None = None
+    slide_speed_m_s: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
+    attack_rad: Annotated[float, Field(ge=0.0, le=0.5)] | None = None
+    clearance_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None
+    overtravel_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
+    flex_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    cage_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    lift_m: Annotated[float, Field(gt=0.0, le=0.4)] | None = None
+
+    def values(self) -> dict[str, float]:
+        """The fields that are set."""
+        return {k: v for k, v in self.model_dump().items() if v is not None}
+
+
 class SsgTrialsConfig(StrictModel):
     """A scoop-grasp trials file (``kind: ssg_scoop_grasp``)."""
 
@@ -68,7 +88,7 @@ class SsgTrialsConfig(StrictModel):
     objective: Literal["f_o1", "f_o2"] = "f_o2"
     xy_jitter_m: Annotated[float, Field(ge=0.0, le=0.1)] = 0.02
     object_friction: Annotated[float, Field(ge=0.0, le=2.0)] = 0.5
-    time_limit_s: Annotated[float, Field(gt=0.0)] = 120.0  # wall-clock seconds per trial
+    grasp: GraspOverrides = GraspOverrides()
 
 
 @dataclass(frozen=True)
@@ -86,6 +106,7 @@ class SsgTrialSpec:
     yaw_rad: float
     cell_path: str
     object_friction: float
+    grasp: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass
@@ -150,6 +171,7 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
                         yaw_rad=float(offset + t * math.pi / k),
                         cell_path=cell_path,
                         object_friction=cfg.object_friction,
+                        grasp=tuple(sorted(cfg.grasp.values().items())),
                     )
                 )
     return specs
@@ -197,6 +219,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
             seed=spec.seed % 10_000,
             arm_base_xy_m=(cell.arm.base_pose.xyz_m[0], cell.arm.base_pose.xyz_m[1]),
             dropoff_pose=T_drop,
+            **dict(spec.grasp),
         )
         grasp = ScoopGrasp(
             sim.arm,

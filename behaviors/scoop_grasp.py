@@ -97,7 +97,7 @@ class ScoopGraspSettings:
     contact_force_n: float = 3.0
     slide_force_n: float = 10.0
     slide_speed_m_s: float = 0.05
-    attack_rad: float = math.radians(4.0)
+    attack_rad: float = math.radians(8.0)  # tip down: the wedge leads and presses into the mat
     clearance_m: float = 0.02
     overtravel_m: float = 0.02
     unload_m: float = 0.003

@@ -8,6 +8,10 @@ metal bowl — a truncated cone Ø159 mm at the rim, Ø80 mm at the foot, 53 mm 
 a cylinder Ø31 × 215 mm lying along x; chips can — a cylinder Ø75 × 250 mm standing; plastic
 funnel — a truncated cone Ø125 mm at the top, Ø25 mm at the spout, 115 mm high. The hollow
 objects (mug, bowl, funnel) are their convex hulls: the grasp analysis needs only the outside.
+
+The primitives roll far more freely than the real things (an apple has flat spots, a banana
+is bent, a screwdriver has a handle): in the simulation every object gets a rolling
+resistance with a lever of 5 mm (``rolling_friction_m``, PyBullet's rolling friction).
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ class GraspObject:
     mass_kg: float
     size_mm: tuple[float, ...]  # as the table lists it
     mesh: trimesh.Trimesh  # in the object frame: resting on z = 0, centred on the z axis
+    rolling_friction_m: float = 0.005  # the lever of its rolling resistance (see module doc)
 
 
 def _frustum(r_bottom_m: float, r_top_m: float, h_m: float, sections: int = 20) -> trimesh.Trimesh:

@@ -180,7 +180,7 @@ class SsgWorld(PhysicsWorld):
             body,
             -1,
             lateralFriction=lateral_friction,
-            rollingFriction=0.0005,
+            rollingFriction=obj.rolling_friction_m,
             spinningFriction=0.001,
             linearDamping=0.04,
             angularDamping=0.04,
