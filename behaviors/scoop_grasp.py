@@ -25,7 +25,7 @@ from typing import Any, Literal
 import numpy as np
 from transitions import Machine
 
-from devices.errors import DeviceError, DeviceTimeout
+from devices.errors import DeviceError, DeviceTimeout, MotionRejected
 from devices.interfaces import Arm, DepthCamera, ScoopHand
 from planners.genetic import GASettings
 from planners.scoop_grasp import ScoopGraspBounds, ScoopGraspPlan, SoftScoopGripperGeometry, plan_scoop_grasp
@@ -258,10 +258,20 @@ class ScoopGrasp:
         return ("succeeded", None) if r.status == "done" else ("failed", f"move ended {r.status}")
 
     def _do_approach(self) -> tuple[str, str | None]:
+        """Guarded move along the plane's normal until the wrist feels the surface. Where the
+        straight line from the approach pose is beyond the arm's limits (near a singularity),
+        a short joint move to 1 cm above the start goes first."""
         assert self._poses is not None
+        n = self._poses.normal_world
         T = self._poses.T_slide_start.copy()
-        T[:3, 3] -= 0.02 * self._poses.normal_world  # 2 cm into the plane: contact comes first
-        r = self.arm.guarded_move_linear(T, self.s.contact_force_n, 0.02)
+        T[:3, 3] -= 0.02 * n  # 2 cm into the plane: contact comes first
+        try:
+            r = self.arm.guarded_move_linear(T, self.s.contact_force_n, 0.02)
+        except MotionRejected:
+            hover = self._poses.T_slide_start.copy()
+            hover[:3, 3] += 0.01 * n
+            self.arm.move_to_pose(hover, 0.3)
+            r = self.arm.guarded_move_linear(T, self.s.contact_force_n, 0.02)
         return (
             ("succeeded", None)
             if r.status == "contact"

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from devices.interfaces import CameraIntrinsics, GripperState, JointState, MoveResult, Wrench
+from devices.interfaces import CameraIntrinsics, GripperState, JointState, MoveResult, ScoopHandState, Wrench
 
 
 def to_jsonable(obj: Any) -> Any:
@@ -68,4 +68,15 @@ def intrinsics_from(d: dict[str, Any]) -> CameraIntrinsics:
         cx_px=float(d["cx_px"]),
         cy_px=float(d["cy_px"]),
         distortion=tuple(float(x) for x in d.get("distortion", (0, 0, 0, 0, 0))),
+    )
+
+
+def scoop_hand_state_from(d: dict[str, Any]) -> ScoopHandState:
+    return ScoopHandState(
+        dovetail_rad=(float(d["dovetail_rad"][0]), float(d["dovetail_rad"][1])),
+        flex_rad=(float(d["flex_rad"][0]), float(d["flex_rad"][1])),
+        scoop_rad=float(d["scoop_rad"]),
+        load=tuple(float(x) for x in d["load"]),  # type: ignore[arg-type]
+        moving=bool(d["moving"]),
+        stamp_s=float(d["stamp_s"]),
     )

@@ -14,7 +14,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
-DeviceKind = Literal["arm", "gripper", "camera", "ft"]
+DeviceKind = Literal["arm", "gripper", "camera", "ft", "scoop_hand", "depth_camera"]
 
 
 def _finite(v: float) -> float:
@@ -92,6 +92,21 @@ class CloseArgs(Args):
     wait: bool = True
 
 
+class DovetailArgs(Args):
+    theta_r_rad: Annotated[float, Field(ge=-math.pi, le=math.pi)]
+    theta_l_rad: Annotated[float, Field(ge=-math.pi, le=math.pi)]
+    wait: bool = True
+
+
+class EffortArgs(Args):
+    effort: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
+    wait: bool = True
+
+
+class WaitArgs(Args):
+    wait: bool = True
+
+
 @dataclass(frozen=True)
 class Verb:
     """One RPC verb: its argument model, whether it is a long motion (served one at a time on
@@ -137,6 +152,23 @@ VERBS: dict[DeviceKind, dict[str, Verb]] = {
         "ping": Verb(NoArgs),
         "health": Verb(NoArgs, slow=True),
     },
+    "scoop_hand": {
+        "state": Verb(NoArgs),
+        "set_dovetails": Verb(DovetailArgs, motion=True),
+        "flex_fingers": Verb(EffortArgs, motion=True),
+        "extend_fingers": Verb(WaitArgs, motion=True),
+        "close_scoop": Verb(EffortArgs, motion=True),
+        "open_scoop": Verb(WaitArgs, motion=True),
+        "stop": Verb(NoArgs),
+        "ping": Verb(NoArgs),
+        "health": Verb(NoArgs, slow=True),
+    },
+    "depth_camera": {
+        "intrinsics": Verb(NoArgs),
+        "read_rgbd": Verb(NoArgs, slow=True),
+        "ping": Verb(NoArgs),
+        "health": Verb(NoArgs, slow=True),
+    },
 }
 
 # The state each node publishes periodically: the verb whose result is the state.
@@ -145,4 +177,6 @@ STATE_VERB: dict[DeviceKind, str | None] = {
     "gripper": "state",
     "camera": None,
     "ft": "wrench",
+    "scoop_hand": "state",
+    "depth_camera": None,
 }

@@ -9,6 +9,7 @@ Every call has a timeout. A client watches its device's liveliness token: when t
 from __future__ import annotations
 
 import contextlib
+import io
 import json
 import threading
 from collections.abc import Callable
@@ -23,11 +24,21 @@ from devices.codec import (
     intrinsics_from,
     joint_state_from,
     move_result_from,
+    scoop_hand_state_from,
     to_jsonable,
     wrench_from,
 )
 from devices.errors import DeviceError, DeviceLost, DeviceTimeout, error_from_reply
-from devices.interfaces import CameraIntrinsics, Frame, GripperState, JointState, MoveResult, Wrench
+from devices.interfaces import (
+    CameraIntrinsics,
+    Frame,
+    GripperState,
+    JointState,
+    MoveResult,
+    RgbdFrame,
+    ScoopHandState,
+    Wrench,
+)
 from devices.zenoh_node import device_prefix
 
 NO_ARGS = b'{"args":{}}'
@@ -287,3 +298,62 @@ class CameraClient(DeviceClient):
             callback(decode_frame(s.payload.to_bytes(), s.attachment.to_bytes() if s.attachment else None))
 
         return self.session.declare_subscriber(f"{self.prefix}/frame", on_sample)
+
+
+class ScoopHandClient(DeviceClient):
+    """The ScoopHand interface (the Soft ScoopGripper's four motors) over zenoh."""
+
+    def set_dovetails(self, theta_r_rad: float, theta_l_rad: float, wait: bool = True) -> ScoopHandState:
+        args = {"theta_r_rad": theta_r_rad, "theta_l_rad": theta_l_rad, "wait": wait}
+        return scoop_hand_state_from(self.call("set_dovetails", args, motion=True))
+
+    def flex_fingers(self, effort: float = 1.0, wait: bool = True) -> ScoopHandState:
+        return scoop_hand_state_from(self.call("flex_fingers", {"effort": effort, "wait": wait}, motion=True))
+
+    def extend_fingers(self, wait: bool = True) -> ScoopHandState:
+        return scoop_hand_state_from(self.call("extend_fingers", {"wait": wait}, motion=True))
+
+    def close_scoop(self, effort: float = 1.0, wait: bool = True) -> ScoopHandState:
+        return scoop_hand_state_from(self.call("close_scoop", {"effort": effort, "wait": wait}, motion=True))
+
+    def open_scoop(self, wait: bool = True) -> ScoopHandState:
+        return scoop_hand_state_from(self.call("open_scoop", {"wait": wait}, motion=True))
+
+    def state(self) -> ScoopHandState:
+        return scoop_hand_state_from(self.call("state"))
+
+    def stop(self) -> None:
+        self.call("stop")
+
+
+def decode_rgbd(body: bytes, meta: bytes | None) -> RgbdFrame:
+    """An RgbdFrame from a node's .npz payload and its JSON metadata."""
+    try:
+        with np.load(io.BytesIO(body), allow_pickle=False) as z:
+            image, depth_mm = z["image_bgr"], z["depth_mm"]
+        m = json.loads(meta or b"{}")
+        return RgbdFrame(
+            image_bgr=image,
+            depth_m=depth_mm.astype(np.float32) / 1000.0,
+            T_world_camera=np.asarray(m["T_world_camera"], dtype=float),
+            intrinsics=intrinsics_from(m["intrinsics"]),
+            stamp_s=float(m.get("stamp_s", 0.0)),
+            seq=int(m.get("seq", 0)),
+        )
+    except (OSError, ValueError, KeyError, json.JSONDecodeError) as e:
+        raise DeviceError(f"RGB-D frame could not be decoded: {e}") from e
+
+
+class DepthCameraClient(DeviceClient):
+    """The DepthCamera interface over zenoh (lossless colour and depth in mm)."""
+
+    def intrinsics(self) -> CameraIntrinsics:
+        return intrinsics_from(self.call("intrinsics"))
+
+    def read_rgbd(self) -> RgbdFrame:
+        body, meta = self._request("read_rgbd", None, self.call_timeout_s)
+        if meta is None:  # an error reply is JSON
+            msg = json.loads(body)
+            err = msg.get("error") or {}
+            raise error_from_reply(str(err.get("kind", "DeviceError")), str(err.get("message", "")))
+        return decode_rgbd(body, meta)

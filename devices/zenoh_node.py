@@ -18,6 +18,7 @@ Nothing a client sends can crash the node: a bad request gets an error reply and
 from __future__ import annotations
 
 import contextlib
+import io
 import json
 import logging
 import threading
@@ -32,7 +33,7 @@ from pydantic import ValidationError
 
 from devices.codec import to_jsonable
 from devices.errors import DeviceError
-from devices.interfaces import Frame
+from devices.interfaces import Frame, RgbdFrame
 from devices.rpc_schema import STATE_VERB, VERBS, DeviceKind, NoArgs
 
 log = logging.getLogger(__name__)
@@ -48,6 +49,21 @@ def device_prefix(cell_id: str, name: str) -> str:
 def error_reply(kind: str, message: str) -> bytes:
     """The JSON bytes of an error reply."""
     return json.dumps({"ok": False, "error": {"kind": kind, "message": message}}).encode()
+
+
+def encode_rgbd(frame: RgbdFrame) -> tuple[bytes, bytes]:
+    """An RGB-D frame as lossless bytes (an .npz of the BGR image and the depth in mm as
+    uint16) and its JSON metadata (pose, intrinsics, stamp, seq)."""
+    buf = io.BytesIO()
+    depth_mm = np.clip(np.round(frame.depth_m * 1000.0), 0, 65535).astype(np.uint16)
+    np.savez_compressed(buf, image_bgr=frame.image_bgr, depth_mm=depth_mm)
+    meta = {
+        "T_world_camera": frame.T_world_camera.tolist(),
+        "intrinsics": to_jsonable(frame.intrinsics),
+        "stamp_s": frame.stamp_s,
+        "seq": frame.seq,
+    }
+    return buf.getvalue(), json.dumps(meta).encode()
 
 
 def encode_frame(frame: Frame, jpeg_quality: int = 90) -> tuple[bytes, bytes]:
@@ -188,6 +204,11 @@ class DeviceNode:
             if isinstance(result, Frame):
                 jpeg, meta = encode_frame(result)
                 query.reply(query.key_expr, jpeg, encoding=zenoh.Encoding.IMAGE_JPEG, attachment=meta)
+            elif isinstance(result, RgbdFrame):
+                body, meta = encode_rgbd(result)
+                query.reply(
+                    query.key_expr, body, encoding=zenoh.Encoding.APPLICATION_OCTET_STREAM, attachment=meta
+                )
             else:
                 payload = json.dumps({"ok": True, "result": to_jsonable(result)}).encode()
                 query.reply(query.key_expr, payload, encoding=zenoh.Encoding.APPLICATION_JSON)

@@ -1,0 +1,153 @@
+"""The scoop grasp end to end on the simulated SSG bench, through zenoh device clients:
+perception on the rendered RGB-D cloud, the GA plan, the force-controlled slide, the caging
+and the carry, judged by the physics (no constraint ever joins object and hand). And the
+trials runner of Experiments 1 and 2 on a shortened protocol."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from app.config import load_ssg_cell
+from app.ssg_service import connect_ssg_bench, serve_ssg_bench
+from app.ssg_trials import load_ssg_trials, plan_ssg_trials, run_ssg_trial, summarise_ssg, write_ssg_outputs
+from behaviors.scoop_grasp import SCOOP_GRASP_MACHINE, ScoopGrasp, ScoopGraspSettings
+from devices.errors import DeviceError
+from planners.ssg_objects import grasp_objects
+from sim_cell.ssg_cell import build_ssg_sim_cell
+from tests.zenoh_helpers import connecting_session, free_port, listening_session
+
+ROOT = Path(__file__).resolve().parents[1]
+CELL = ROOT / "config" / "cells" / "ssg_iiwa.yaml"
+
+
+def test_a_spring_clamp_is_scooped_off_the_table_and_carried_through_zenoh(tmp_path: Path) -> None:
+    cell = load_ssg_cell(CELL)
+    sim = build_ssg_sim_cell(cell, seed=5, cache_dir=tmp_path / "models")
+    placed = sim.world.place_object(grasp_objects()["spring_clamp"], (0.66, 0.01), 0.4)
+    sim.world.advance(0.5)
+    port = free_port()
+    srv, cli = listening_session(port), connecting_session(port)
+    served = serve_ssg_bench(srv, "t1", sim)
+    clients = connect_ssg_bench(cli, "t1")
+    try:
+        drop = cell.container(cell.dropoff).pose.xyz_m
+        T_drop = np.eye(4)
+        T_drop[:3, :3] = Rotation.from_euler("z", math.atan2(drop[1], drop[0])).as_matrix()
+        T_drop[:3, 3] = (drop[0], drop[1], 0.25)
+
+        def held() -> bool:  # the physics' view, asked at the drop-off
+            c = sim.world.object_centre(placed)
+            return (
+                not sim.world.touching_world(placed) and bool(sim.world.touching_hand(placed)) and c[2] > 0.1
+            )
+
+        events: list[str] = []
+        grasp = ScoopGrasp(
+            clients.arm,
+            clients.hand,
+            clients.camera,
+            cell.gripper.geometry(),
+            ScoopGraspSettings(arm_base_xy_m=(-0.15, 0.0), dropoff_pose=T_drop),
+            on_event=lambda name, data: events.append(f"{name}:{data.get('state', '')}"),
+            held=held,
+            object_name="spring_clamp",
+        )
+        report = grasp.run()
+        assert report.outcome == "done", report
+        assert report.held_at_dropoff is True
+        assert [s for s, _ in report.trace] == [t["source"] for t in SCOOP_GRASP_MACHINE["transitions"][:11]]
+        assert report.plane == "table" and report.plan is not None and report.plan.fitness > 0
+        assert sim.world.bc.getNumConstraints() == 0  # nothing welded the clamp to the hand
+        # Released over the drop-off box: the clamp lies in it.
+        sim.world.advance(1.5)
+        c = sim.world.object_centre(placed)
+        assert abs(c[0] - drop[0]) < 0.12 and abs(c[1] - drop[1]) < 0.12 and c[2] < 0.06
+        assert "scene:" in events and "plan:" in events
+    finally:
+        clients.disconnect()
+        served.close()
+        cli.close()
+        srv.close()
+        sim.close()
+
+
+def test_the_hand_and_depth_camera_nodes_refuse_bad_calls_and_send_exact_depth(tmp_path: Path) -> None:
+    sim = build_ssg_sim_cell(load_ssg_cell(CELL), seed=2, cache_dir=tmp_path / "models")
+    port = free_port()
+    srv, cli = listening_session(port), connecting_session(port)
+    served = serve_ssg_bench(srv, "t2", sim)
+    clients = connect_ssg_bench(cli, "t2")
+    try:
+        with pytest.raises(DeviceError, match="theta_r_rad"):
+            clients.hand.call("set_dovetails", {"theta_r_rad": 9.0, "theta_l_rad": 0.0}, motion=True)
+        with pytest.raises(DeviceError, match="outside"):
+            clients.hand.set_dovetails(3.0, 0.0)  # within the schema, beyond the joint
+        with pytest.raises(DeviceError, match="effort"):
+            clients.hand.call("flex_fingers", {"effort": -1}, motion=True)
+        s = clients.hand.set_dovetails(0.5, -0.5)
+        assert s.dovetail_rad == pytest.approx((0.5, -0.5), abs=0.02)
+        remote = clients.camera.read_rgbd()
+        local = sim.camera.read_rgbd()
+        assert remote.depth_m.shape == local.depth_m.shape
+        ok = local.depth_m > 0
+        diff = np.abs(remote.depth_m[ok] - local.depth_m[ok])  # two draws of 1 mm noise, mm steps
+        assert float(np.median(diff)) < 0.0015 and float(np.mean(diff)) < 0.002
+        assert np.allclose(remote.T_world_camera, local.T_world_camera)
+    finally:
+        clients.disconnect()
+        served.close()
+        cli.close()
+        srv.close()
+        sim.close()
+
+
+def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path: Path) -> None:
+    src = (ROOT / "config" / "trials" / "ssg_exp2.yaml").read_text()
+    src = src.replace("../cells/ssg_iiwa.yaml", str(CELL)).replace(
+        "trials_per_condition: 9", "trials_per_condition: 1"
+    )
+    src = (
+        src.split("objects:")[0]
+        + "objects: [metal_bowl, gelatin_box]\n"
+        + src.split("          screwdriver, chips_can, plastic_funnel]\n")[1]
+    )
+    path = tmp_path / "exp2.yaml"
+    path.write_text(src)
+    cfg = load_ssg_trials(path)
+    specs = plan_ssg_trials(cfg, path)
+    assert [(s.object, s.condition) for s in specs] == [
+        ("metal_bowl", "wall"),
+        ("gelatin_box", "wall"),
+        ("metal_bowl", "table"),
+        ("gelatin_box", "table"),
+    ]
+    # Against the wall: the object's hull touches the wall's face.
+    wall_x = load_ssg_cell(CELL).wall_face_x_m()
+    results = [run_ssg_trial(s) for s in specs]
+    assert all(r.error is None for r in results), [r.error for r in results]
+    summary = summarise_ssg(results, cfg)
+    for key in ("wall", "table", "total"):
+        assert summary[key]["trials"] == (4 if key == "total" else 2)
+    assert summary["total"]["success"] == sum(r.success for r in results)
+    assert set(summary["per_object"]) == {"metal_bowl", "gelatin_box"}
+    write_ssg_outputs(tmp_path / "out", summary, results, cfg)
+    md = (tmp_path / "out" / "results.md").read_text()
+    assert "Exp. 2 (wall) ours | thesis" in md and "56/99" in md and "85/99" in md
+    assert wall_x == pytest.approx(0.88)
+
+
+def test_a_bad_trials_file_names_the_field(tmp_path: Path) -> None:
+    from app.config import ConfigError
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(f"kind: ssg_scoop_grasp\nexperiment: 1\ncell: {CELL}\nobjects: [teapot]\nconditions: []\n")
+    with pytest.raises(ConfigError, match="teapot"):
+        load_ssg_trials(bad)
+    bad.write_text(f"kind: ssg_scoop_grasp\nexperiment: 3\ncell: {CELL}\nobjects: [apple]\nconditions: []\n")
+    with pytest.raises(ConfigError, match="experiment"):
+        load_ssg_trials(bad)
