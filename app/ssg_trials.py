@@ -68,9 +68,11 @@ class GraspOverrides(StrictModel):
     overtravel_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
     flex_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
     cage_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    tuck_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None
+    close_scoop: bool | None = None
     lift_m: Annotated[float, Field(gt=0.0, le=0.4)] | None = None
 
-    def values(self) -> dict[str, float]:
+    def values(self) -> dict[str, float | bool]:
         """The fields that are set."""
         return {k: v for k, v in self.model_dump().items() if v is not None}
 
@@ -126,6 +128,7 @@ class SsgTrialResult:
     sim_s: float
     wall_s: float
     error: str | None = None
+    contacts: str | None = None  # what of the hand touched the object after each state (physics)
 
 
 def load_ssg_trials(path: Path, cell: str | None = None) -> SsgTrialsConfig:
@@ -221,12 +224,22 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
             dropoff_pose=T_drop,
             **dict(spec.grasp),
         )
+        contacts: list[str] = []
+
+        def note(name: str, data: dict[str, Any]) -> None:
+            if name == "scoop_grasp_state" and data["state"] in ("slide", "flex", "cage", "lift"):
+                parts = "+".join(sorted(sim.world.touching_hand(placed))) or "-"
+                contacts.append(
+                    f"{data['state']}:{parts}{'' if sim.world.touching_world(placed) else '(off)'}"
+                )
+
         grasp = ScoopGrasp(
             sim.arm,
             sim.hand,
             sim.camera,
             cell.gripper.geometry(),
             settings,
+            on_event=note,
             held=held,
             clock=lambda: sim.world.time_s,
             object_name=spec.object,
@@ -245,6 +258,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
             x=json.dumps(rep.plan.x) if rep.plan else None,
             sim_s=round(rep.duration_s, 2),
             wall_s=round(time.perf_counter() - t0, 2),
+            contacts=" ".join(contacts),
         )
     except Exception as e:  # a crashed trial is a failed trial, reported, never a lost campaign
         return SsgTrialResult(

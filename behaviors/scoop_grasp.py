@@ -77,8 +77,8 @@ class ScoopGraspSettings:
     plane: PlaneName = "table"
     objective: Literal["f_o1", "f_o2"] = "f_o2"
     seed: int = 0
-    workspace_lo_m: tuple[float, float, float] = (0.35, -0.3, -0.02)
-    workspace_hi_m: tuple[float, float, float] = (0.95, 0.3, 0.30)
+    workspace_lo_m: tuple[float, float, float] = (0.3, -0.3, -0.02)
+    workspace_hi_m: tuple[float, float, float] = (0.85, 0.3, 0.30)
     min_plane_extent_m: float = 0.2  # a bowl's rim (16 cm) is not a plane of the scene
     support_gap_m: float = 0.08  # a bowl seen from above shows its rim only, 5 cm up
     arm_base_xy_m: tuple[float, float] = (0.0, 0.0)
@@ -95,14 +95,16 @@ class ScoopGraspSettings:
     ga: GASettings = field(default_factory=GASettings)
     approach_height_m: float = 0.05
     contact_force_n: float = 3.0
-    slide_force_n: float = 10.0
+    slide_force_n: float = 15.0
     slide_speed_m_s: float = 0.05
     attack_rad: float = math.radians(8.0)  # tip down: the wedge leads and presses into the mat
     clearance_m: float = 0.02
     overtravel_m: float = 0.02
     unload_m: float = 0.003
     flex_effort: float = 1.0
+    tuck_m: float = 0.03  # after the fingers close, slide on this much further: they hold it back
     cage_effort: float = 1.0
+    close_scoop: bool = True
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5
     dropoff_pose: np.ndarray | None = None  # T_world_tcp the hand carries the object to
@@ -236,13 +238,23 @@ class ScoopGrasp:
             obj,
             T_wp,
             self.g,
-            self.s.attack_rad,
+            self._attack_rad(float(obj.mesh.bounds[1][2])),
             self.s.clearance_m,
             self.s.overtravel_m,
             self.s.approach_height_m,
         )
         self._emit("plan", {"x": plan.x, "fitness": plan.fitness, "time_s": plan.time_s})
         return "succeeded", None
+
+    def _attack_rad(self, height_m: float) -> float:
+        """The tip-down pitch, less where it would lower the extended fingertips onto an
+        object of ``height_m`` (3 mm to spare)."""
+        g = self.g
+        reach = g.finger_length_m - g.scoop_length_m / 2  # fingertips ahead of the hand's origin
+        room = g.palm_height_m - g.finger_width_m / 2 - height_m - 0.003
+        if room <= 0.0:
+            return 0.0  # taller than the fingers: they will meet it whatever the pitch
+        return float(min(self.s.attack_rad, math.asin(min(room / reach, 1.0))))
 
     def _do_set_fingers(self) -> tuple[str, str | None]:
         """Scoop flat, fingers straight and flat (dovetails at 0: a turned square phalanx
@@ -253,8 +265,20 @@ class ScoopGrasp:
         return "succeeded", None
 
     def _do_orient(self) -> tuple[str, str | None]:
+        """A joint move to 15 cm above the approach pose (clear of the table and the object),
+        then straight down to it."""
         assert self._poses is not None
-        r = self.arm.move_to_pose(self._poses.T_approach)
+        for rise_m in (0.15, 0.08, 0.0):  # the highest waypoint the arm reaches
+            above = self._poses.T_approach.copy()
+            above[2, 3] += rise_m
+            try:
+                r = self.arm.move_to_pose(above)
+                if rise_m > 0.0 and r.status == "done":
+                    r = self.arm.move_linear(self._poses.T_approach, 0.15)
+                break
+            except MotionRejected as e:
+                if rise_m == 0.0:
+                    return "failed", f"{type(e).__name__}: {e}"
         return ("succeeded", None) if r.status == "done" else ("failed", f"move ended {r.status}")
 
     def _do_approach(self) -> tuple[str, str | None]:
@@ -289,7 +313,8 @@ class ScoopGrasp:
         assert self._poses is not None
         T = self.arm.tcp_pose()
         T[:3, 3] += self.s.unload_m * self._poses.normal_world  # stop pressing before closing
-        self.arm.move_linear(T, 0.02)
+        with contextlib.suppress(MotionRejected):  # a 3 mm line can be near-singular: then press on
+            self.arm.move_linear(T, 0.02)
         assert self.report.plan is not None
         x = self.report.plan.x
         self.hand.set_dovetails(x["theta_r_rad"], x["theta_l_rad"])  # θR*, θL*
@@ -297,7 +322,22 @@ class ScoopGrasp:
         return "succeeded", None
 
     def _do_cage(self) -> tuple[str, str | None]:
-        self.hand.close_scoop(self.s.cage_effort)
+        """Optionally tuck the scoop further under (the flexed fingers hold the object back),
+        then close the scoop toward the fingers."""
+        assert self._poses is not None
+        if self.s.tuck_m > 0.0:
+            T = self.arm.tcp_pose()
+            u = (
+                self._poses.T_slide_end[:3, 0]
+                - (self._poses.T_slide_end[:3, 0] @ self._poses.normal_world) * self._poses.normal_world
+            )
+            T[:3, 3] += self.s.tuck_m * u / np.linalg.norm(u)
+            with contextlib.suppress(MotionRejected):
+                self.arm.force_move_linear(
+                    T, -self._poses.normal_world, self.s.slide_force_n, self.s.slide_speed_m_s / 2
+                )
+        if self.s.close_scoop:
+            self.hand.close_scoop(self.s.cage_effort)
         return "succeeded", None
 
     def _do_lift(self) -> tuple[str, str | None]:
@@ -307,10 +347,18 @@ class ScoopGrasp:
         return ("succeeded", None) if r.status == "done" else ("failed", f"lift ended {r.status}")
 
     def _do_carry(self) -> tuple[str, str | None]:
+        """To the drop-off in a straight line with the hand's orientation turned only about
+        the vertical (a joint move swings the hand and throws tall objects off); a joint move
+        at low speed where the line is beyond the arm."""
         if self.s.dropoff_pose is not None:
-            r = self.arm.move_to_pose(self.s.dropoff_pose, self.s.carry_speed_scale)
+            T = self.arm.tcp_pose()
+            goal = self.s.dropoff_pose.copy()
+            try:
+                r = self.arm.move_linear(goal, 0.15)
+            except MotionRejected:
+                r = self.arm.move_to_pose(goal, min(self.s.carry_speed_scale, 0.3))
             if r.status != "done":
-                return "failed", f"carry ended {r.status}"
+                return "failed", f"carry ended {r.status} at {np.round(T[:3, 3], 3).tolist()}"
         if self._held is not None:
             self.report.held_at_dropoff = bool(self._held())
             if not self.report.held_at_dropoff:

@@ -44,8 +44,9 @@ class SoftScoopGripperGeometry:
 
     scoop_length_m: float = 0.101
     scoop_width_m: float = 0.070
-    palm_height_m: float = 0.085
+    palm_height_m: float = 0.085  # the fingers' axes above the scoop
     finger_offset_m: float = 0.028  # |y| of each finger's base
+    finger_width_m: float = 0.016  # a phalanx's thickness
     phalanx_lengths_m: tuple[float, ...] = (0.045, 0.035, 0.030)
     max_flex_rad: float = math.radians(100.0)
     flex_steps: int = 48

@@ -70,6 +70,7 @@ class SoftScoopGripperSpec(StrictModel):
             scoop_length_m=self.scoop_length_m,
             scoop_width_m=self.scoop_width_m,
             palm_height_m=self.finger_axis_height_m,
+            finger_width_m=self.finger_width_m,
             finger_offset_m=self.finger_offset_m,
             phalanx_lengths_m=tuple(self.phalanx_lengths_m),
             max_flex_rad=self.max_flex_rad,

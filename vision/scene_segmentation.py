@@ -113,11 +113,13 @@ def segment_scene(
     touch_min_points: int = 15,
     min_plane_extent_m: float = 0.15,
     support_gap_m: float = 0.03,
+    wall_gap_m: float = 0.02,
 ) -> Scene:
     """Planes, then the object cluster, its hull and the planes it touches (see module doc).
     A horizontal plane under the object whose gap to the object's lowest seen point is below
     ``support_gap_m`` counts as touched: what it rests on, hidden from the camera by the
-    object itself (a sphere's contact is never in view)."""
+    object itself (a sphere's contact is never in view); any other plane within
+    ``wall_gap_m`` of the object does too (a wall behind an apple)."""
     rng = np.random.default_rng(seed)
     rest = np.asarray(points, dtype=float)
     planes: list[Plane] = []
@@ -139,10 +141,12 @@ def segment_scene(
         i for i, p in enumerate(planes) if (np.abs(p.distance_m(obj)) < touch_m).sum() >= touch_min_points
     ]
     for i, p in enumerate(planes):
-        if i not in touched and p.kind == "table" and p.normal[2] > 0:
-            gap = float(np.min(p.distance_m(obj)))
-            if 0.0 <= gap < support_gap_m:
-                touched.append(i)
+        # What the object leans on may be hidden by the object itself: a plane under it (a
+        # bowl shows its rim only), or a wall behind a round object, counts when near enough.
+        gap = float(np.min(p.distance_m(obj))) if len(obj) else np.inf
+        limit = support_gap_m if (p.kind == "table" and p.normal[2] > 0) else wall_gap_m
+        if i not in touched and -plane_threshold_m <= gap < limit:
+            touched.append(i)
     return Scene(planes, obj, mesh, sorted(touched))
 
 

@@ -15,8 +15,8 @@ zenoh:
   call_timeout_s: 5.0
 arm:
   model: iiwa7
-  base_pose: {xyz_m: [-0.15, 0.0, 0.0]}
-  home_q_rad: [-1.347, 0.578, 1.836, -1.851, -1.107, 0.864, -2.316]   # the hand level 45 cm above the table, out of the camera's crop
+  base_pose: {xyz_m: [-0.20, 0.0, 0.0]}
+  home_q_rad: [-1.276, 0.56, 1.748, -1.803, -1.089, 0.841, -2.343]   # the hand level 45 cm above the table, out of the camera's crop
 gripper:
   model: ssg                     # the thesis's SSG: 101 x 70 mm scoop, fingers 85 mm above it
   scoop_length_m: 0.101
@@ -24,26 +24,26 @@ gripper:
   palm_height_m: 0.085
   phalanx_lengths_m: [0.045, 0.035, 0.030]
 depth_camera:                     # a RealSense-D435-like camera on a post beside the table
-  eye_m: [0.55, -0.50, 0.70]
-  target_m: [0.70, 0.0, 0.0]
+  eye_m: [0.45, -0.50, 0.70]
+  target_m: [0.60, 0.0, 0.0]
   width_px: 320
   height_px: 240
   hfov_rad: 1.2
   far_m: 2.0
   depth_noise_m: 0.001
 furniture:
-  - {name: wall, pose: {xyz_m: [0.90, 0.0, 0.15]}, size_m: [0.04, 0.80, 0.30], rgba: [0.7, 0.75, 0.8, 1]}
+  - {name: wall, pose: {xyz_m: [0.76, 0.0, 0.15]}, size_m: [0.04, 0.80, 0.30], rgba: [0.7, 0.75, 0.8, 1]}
 containers:
   - name: dropoff
     kind: box
     role: target
-    pose: {xyz_m: [0.30, 0.45, 0.005]}
+    pose: {xyz_m: [0.20, 0.45, 0.005]}
     inner_size_m: [0.22, 0.22]
     wall_height_m: 0.05
     rgba: [0.3, 0.6, 0.3, 1]
 dropoff: dropoff
 wall: wall
-object_area_xy_m: [0.66, 0.0]
+object_area_xy_m: [0.58, 0.0]
 table_friction: 1.0          # Bullet multiplies the two bodies' frictions: object-table = the object's own
 safety:
   joint_lower_rad: [-2.967, -2.094, -2.967, -2.094, -2.967, -2.094, -3.054]
