@@ -23,7 +23,6 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
-from scipy.spatial.transform import Rotation
 
 from app.config import ConfigError, load_ssg_cell, read_yaml, validate
 from planners.cell_spec import StrictModel
@@ -71,6 +70,7 @@ class GraspOverrides(StrictModel):
     tuck_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None
     close_scoop: bool | None = None
     lift_m: Annotated[float, Field(gt=0.0, le=0.4)] | None = None
+    back_off_m: Annotated[float, Field(ge=0.0, le=0.05)] | None = None
 
     def values(self) -> dict[str, float | bool]:
         """The fields that are set."""
@@ -182,6 +182,7 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
 
 def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     """Build the bench, place the object, run the scoop grasp, judge by the physics."""
+    from app.grasp_run import against_wall_xy, dropoff_pose
     from behaviors.scoop_grasp import ScoopGrasp, ScoopGraspSettings
     from sim_cell.ssg_cell import build_ssg_sim_cell
 
@@ -192,20 +193,11 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
         obj = grasp_objects()[spec.object]
         xy = spec.xy_m
         if spec.placement == "against_wall":
-            verts = obj.mesh.convex_hull.vertices - obj.mesh.convex_hull.centroid
-            reach_x = float(
-                np.max(verts[:, :2] @ Rotation.from_euler("z", spec.yaw_rad).as_matrix()[:2, :2].T[:, 0])
-            )
-            xy = (cell.wall_face_x_m() - reach_x - 0.001, xy[1])
+            xy = against_wall_xy(cell, obj, xy, spec.yaw_rad)
         placed = sim.world.place_object(obj, xy, spec.yaw_rad, lateral_friction=spec.object_friction)
         sim.world.advance(0.5)
-        dropoff = cell.container(cell.dropoff)
-        T_drop = np.eye(4)
-        T_drop[:3, :3] = Rotation.from_euler(
-            "z", math.atan2(dropoff.pose.xyz_m[1], dropoff.pose.xyz_m[0])
-        ).as_matrix()
-        T_drop[:3, 3] = (dropoff.pose.xyz_m[0], dropoff.pose.xyz_m[1], dropoff.pose.xyz_m[2] + 0.25)
-        floor_z = dropoff.pose.xyz_m[2]
+        T_drop = dropoff_pose(cell)
+        floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
 
         def held() -> bool:
             c = sim.world.object_centre(placed)

@@ -105,6 +105,7 @@ class ScoopGraspSettings:
     tuck_m: float = 0.03  # after the fingers close, slide on this much further: they hold it back
     cage_effort: float = 1.0
     close_scoop: bool = True
+    back_off_m: float = 0.02
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5
     dropoff_pose: np.ndarray | None = None  # T_world_tcp the hand carries the object to
@@ -341,6 +342,16 @@ class ScoopGrasp:
         return "succeeded", None
 
     def _do_lift(self) -> tuple[str, str | None]:
+        """Back off 1 cm against the slide (an object pinned on a wall by the scoop would drag
+        on it), then straight up."""
+        assert self._poses is not None
+        n = self._poses.normal_world
+        u = self._poses.T_slide_end[:3, 0] - (self._poses.T_slide_end[:3, 0] @ n) * n
+        if self.s.back_off_m > 0.0 and np.linalg.norm(u) > 1e-6:
+            T = self.arm.tcp_pose()
+            T[:3, 3] += 0.002 * n - self.s.back_off_m * u / np.linalg.norm(u)
+            with contextlib.suppress(MotionRejected):
+                self.arm.move_linear(T, 0.02)
         T = self.arm.tcp_pose()
         T[2, 3] += self.s.lift_m
         r = self.arm.move_linear(T, 0.1)

@@ -13,6 +13,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from app.config import load_ssg_cell
+from app.grasp_run import against_wall_xy
 from app.ssg_service import connect_ssg_bench, serve_ssg_bench
 from app.ssg_trials import load_ssg_trials, plan_ssg_trials, run_ssg_trial, summarise_ssg, write_ssg_outputs
 from behaviors.scoop_grasp import SCOOP_GRASP_MACHINE, ScoopGrasp, ScoopGraspSettings
@@ -126,8 +127,14 @@ def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path:
         ("metal_bowl", "table"),
         ("gelatin_box", "table"),
     ]
-    # Against the wall: the object's hull touches the wall's face.
-    wall_x = load_ssg_cell(CELL).wall_face_x_m()
+    # Against the wall: the object's hull, turned by the trial's yaw, ends 1 mm from the wall.
+    cell = load_ssg_cell(CELL)
+    for s in specs:
+        obj = grasp_objects()[s.object]
+        x, _ = against_wall_xy(cell, obj, s.xy_m, s.yaw_rad)
+        hull = obj.mesh.convex_hull
+        verts = (hull.vertices - hull.centroid) @ Rotation.from_euler("z", s.yaw_rad).as_matrix().T
+        assert x + verts[:, 0].max() == pytest.approx(cell.wall_face_x_m() - 0.001, abs=1e-9)
     results = [run_ssg_trial(s) for s in specs]
     assert all(r.error is None for r in results), [r.error for r in results]
     summary = summarise_ssg(results, cfg)
@@ -138,7 +145,6 @@ def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path:
     write_ssg_outputs(tmp_path / "out", summary, results, cfg)
     md = (tmp_path / "out" / "results.md").read_text()
     assert "Exp. 2 (wall) ours | thesis" in md and "56/99" in md and "85/99" in md
-    assert wall_x == pytest.approx(0.88)
 
 
 def test_a_bad_trials_file_names_the_field(tmp_path: Path) -> None:
