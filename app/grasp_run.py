@@ -27,11 +27,13 @@ from devices.zenoh_config import loopback_settings, make_zenoh_config
 from planners.ssg_objects import GraspObject, grasp_objects
 
 
-def dropoff_pose(cell: SsgCellFile, height_m: float = 0.25) -> np.ndarray:
-    """T_world_tcp above the drop-off box, the scoop level and facing away from the base."""
+def dropoff_pose(cell: SsgCellFile, height_m: float = 0.14) -> np.ndarray:
+    """T_world_tcp ``height_m`` above the drop-off box's floor (its walls are 5 cm), the scoop
+    level and facing away from the base."""
     p = cell.container(cell.dropoff).pose.xyz_m
+    b = cell.arm.base_pose.xyz_m
     T = np.eye(4)
-    T[:3, :3] = Rotation.from_euler("z", math.atan2(p[1], p[0])).as_matrix()
+    T[:3, :3] = Rotation.from_euler("z", math.atan2(p[1] - b[1], p[0] - b[0])).as_matrix()
     T[:3, 3] = (p[0], p[1], p[2] + height_m)
     return T
 

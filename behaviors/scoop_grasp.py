@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 from transitions import Machine
 
 from devices.errors import DeviceError, DeviceTimeout, MotionRejected
@@ -108,6 +109,7 @@ class ScoopGraspSettings:
     back_off_m: float = 0.02
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5
+    release_tilt_rad: float = math.radians(50.0)
     dropoff_pose: np.ndarray | None = None  # T_world_tcp the hand carries the object to
     min_object_points: int = 60
 
@@ -377,8 +379,14 @@ class ScoopGrasp:
         return "succeeded", None
 
     def _do_release(self) -> tuple[str, str | None]:
+        """Open the scoop, straighten the fingers and tip the scoop down so the object slides off."""
         self.hand.open_scoop()
         self.hand.extend_fingers()
+        T = self.arm.tcp_pose()
+        R_tip_down = Rotation.from_rotvec(T[:3, 1] * self.s.release_tilt_rad).as_matrix()
+        T[:3, :3] = R_tip_down @ T[:3, :3]
+        with contextlib.suppress(MotionRejected):
+            self.arm.move_to_pose(T, 0.3)
         return "succeeded", None
 
     def _do_retreat(self) -> tuple[str, str | None]:

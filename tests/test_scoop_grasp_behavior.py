@@ -5,7 +5,6 @@ trials runner of Experiments 1 and 2 on a shortened protocol."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +12,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from app.config import load_ssg_cell
-from app.grasp_run import against_wall_xy
+from app.grasp_run import against_wall_xy, dropoff_pose
 from app.ssg_service import connect_ssg_bench, serve_ssg_bench
 from app.ssg_trials import load_ssg_trials, plan_ssg_trials, run_ssg_trial, summarise_ssg, write_ssg_outputs
 from behaviors.scoop_grasp import SCOOP_GRASP_MACHINE, ScoopGrasp, ScoopGraspSettings
@@ -26,10 +25,10 @@ ROOT = Path(__file__).resolve().parents[1]
 CELL = ROOT / "config" / "cells" / "ssg_iiwa.yaml"
 
 
-def test_a_spring_clamp_is_scooped_off_the_table_and_carried_through_zenoh(tmp_path: Path) -> None:
+def test_a_metal_bowl_is_scooped_off_the_table_and_carried_through_zenoh(tmp_path: Path) -> None:
     cell = load_ssg_cell(CELL)
     sim = build_ssg_sim_cell(cell, seed=5, cache_dir=tmp_path / "models")
-    placed = sim.world.place_object(grasp_objects()["spring_clamp"], (0.66, 0.01), 0.4)
+    placed = sim.world.place_object(grasp_objects()["metal_bowl"], (0.58, 0.01), 0.4)
     sim.world.advance(0.5)
     port = free_port()
     srv, cli = listening_session(port), connecting_session(port)
@@ -37,9 +36,7 @@ def test_a_spring_clamp_is_scooped_off_the_table_and_carried_through_zenoh(tmp_p
     clients = connect_ssg_bench(cli, "t1")
     try:
         drop = cell.container(cell.dropoff).pose.xyz_m
-        T_drop = np.eye(4)
-        T_drop[:3, :3] = Rotation.from_euler("z", math.atan2(drop[1], drop[0])).as_matrix()
-        T_drop[:3, 3] = (drop[0], drop[1], 0.25)
+        T_drop = dropoff_pose(cell)
 
         def held() -> bool:  # the physics' view, asked at the drop-off
             c = sim.world.object_centre(placed)
@@ -53,21 +50,22 @@ def test_a_spring_clamp_is_scooped_off_the_table_and_carried_through_zenoh(tmp_p
             clients.hand,
             clients.camera,
             cell.gripper.geometry(),
-            ScoopGraspSettings(arm_base_xy_m=(-0.15, 0.0), dropoff_pose=T_drop),
+            ScoopGraspSettings(arm_base_xy_m=(-0.2, 0.0), dropoff_pose=T_drop),
             on_event=lambda name, data: events.append(f"{name}:{data.get('state', '')}"),
             held=held,
-            object_name="spring_clamp",
+            object_name="metal_bowl",
         )
         report = grasp.run()
         assert report.outcome == "done", report
         assert report.held_at_dropoff is True
         assert [s for s, _ in report.trace] == [t["source"] for t in SCOOP_GRASP_MACHINE["transitions"][:11]]
         assert report.plane == "table" and report.plan is not None and report.plan.fitness > 0
-        assert sim.world.bc.getNumConstraints() == 0  # nothing welded the clamp to the hand
-        # Released over the drop-off box: the clamp lies in it.
+        assert sim.world.bc.getNumConstraints() == 0  # nothing welded the bowl to the hand
+        # Released over the drop-off box: the bowl is down in it (a 16 cm bowl may lean on a wall).
         sim.world.advance(1.5)
         c = sim.world.object_centre(placed)
-        assert abs(c[0] - drop[0]) < 0.12 and abs(c[1] - drop[1]) < 0.12 and c[2] < 0.06
+        assert abs(c[0] - drop[0]) < 0.12 and abs(c[1] - drop[1]) < 0.12 and c[2] < 0.11
+        assert any(sim.world.bc.getContactPoints(placed.body, b) for b in sim.world.containers.values())
         assert "scene:" in events and "plan:" in events
     finally:
         clients.disconnect()

@@ -37,7 +37,7 @@ containers:
   - name: dropoff
     kind: box
     role: target
-    pose: {xyz_m: [0.20, 0.45, 0.005]}
+    pose: {xyz_m: [0.35, 0.45, 0.005]}
     inner_size_m: [0.22, 0.22]
     wall_height_m: 0.05
     rgba: [0.3, 0.6, 0.3, 1]
