@@ -106,6 +106,7 @@ class ScoopGraspSettings:
     tuck_m: float = 0.03  # after the fingers close, slide on this much further: they hold it back
     cage_effort: float = 1.0
     close_scoop: bool = True
+    curl_for_tall: bool = True  # objects taller than the fingers: slide with the fingers curled
     back_off_m: float = 0.02
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5
@@ -159,6 +160,7 @@ class ScoopGrasp:
         self._plane_index: int | None = None
         self._poses: ScoopGraspPoses | None = None
         self._obj = None
+        self._tall = False
         self.machine = Machine(model=self, **SCOOP_GRASP_MACHINE, auto_transitions=False)
 
     def run(self) -> ScoopGraspReport:
@@ -236,18 +238,24 @@ class ScoopGrasp:
         self.report.plan = plan
         if plan.fitness <= 0.0:
             return "failed", "no feasible pre-grasp pose"
+        height = float(obj.mesh.bounds[1][2])
+        self._tall = self.s.curl_for_tall and self._taller_than_fingers(height)
         self._poses = grasp_poses(
             plan.x,
             obj,
             T_wp,
             self.g,
-            self._attack_rad(float(obj.mesh.bounds[1][2])),
+            self._attack_rad(height),
             self.s.clearance_m,
             self.s.overtravel_m,
             self.s.approach_height_m,
         )
         self._emit("plan", {"x": plan.x, "fitness": plan.fitness, "time_s": plan.time_s})
         return "succeeded", None
+
+    def _taller_than_fingers(self, height_m: float) -> bool:
+        g = self.g
+        return height_m + 0.003 > g.palm_height_m - g.finger_width_m / 2
 
     def _attack_rad(self, height_m: float) -> float:
         """The tip-down pitch, less where it would lower the extended fingertips onto an
@@ -265,6 +273,8 @@ class ScoopGrasp:
         self.hand.open_scoop()
         self.hand.extend_fingers()
         self.hand.set_dovetails(0.0, 0.0)
+        if self._tall:  # curled up against the palm: they would push a tall object away
+            self.hand.flex_fingers(self.s.flex_effort)
         return "succeeded", None
 
     def _do_orient(self) -> tuple[str, str | None]:
@@ -319,6 +329,8 @@ class ScoopGrasp:
         with contextlib.suppress(MotionRejected):  # a 3 mm line can be near-singular: then press on
             self.arm.move_linear(T, 0.02)
         assert self.report.plan is not None
+        if self._tall:
+            return "succeeded", None  # already curled: the object leans on them and the palm
         x = self.report.plan.x
         self.hand.set_dovetails(x["theta_r_rad"], x["theta_l_rad"])  # θR*, θL*
         self.hand.flex_fingers(self.s.flex_effort)
