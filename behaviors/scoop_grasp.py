@@ -106,10 +106,11 @@ class ScoopGraspSettings:
     tuck_m: float = 0.03  # after the fingers close, slide on this much further: they hold it back
     cage_effort: float = 1.0
     close_scoop: bool = True
-    curl_for_tall: bool = True  # objects taller than the fingers: slide with the fingers curled
+    curl_for_tall: bool = True  # on the table, objects taller than the fingers: slide with them curled
     back_off_m: float = 0.02
     lift_m: float = 0.15
-    carry_speed_scale: float = 0.5
+    carry_speed_scale: float = 0.5  # of the joint limits, where the straight carry is not possible
+    carry_speed_m_s: float = 0.1
     release_tilt_rad: float = math.radians(50.0)
     dropoff_pose: np.ndarray | None = None  # T_world_tcp the hand carries the object to
     min_object_points: int = 60
@@ -239,7 +240,8 @@ class ScoopGrasp:
         if plan.fitness <= 0.0:
             return "failed", "no feasible pre-grasp pose"
         height = float(obj.mesh.bounds[1][2])
-        self._tall = self.s.curl_for_tall and self._taller_than_fingers(height)
+        # On a wall the curled fingers did worse (10/99 against 19/99 straight): table only.
+        self._tall = self.s.curl_for_tall and plane.kind == "table" and self._taller_than_fingers(height)
         self._poses = grasp_poses(
             plan.x,
             obj,
@@ -379,7 +381,7 @@ class ScoopGrasp:
             T = self.arm.tcp_pose()
             goal = self.s.dropoff_pose.copy()
             try:
-                r = self.arm.move_linear(goal, 0.15)
+                r = self.arm.move_linear(goal, self.s.carry_speed_m_s)
             except MotionRejected:
                 r = self.arm.move_to_pose(goal, min(self.s.carry_speed_scale, 0.3))
             if r.status != "done":
