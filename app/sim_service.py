@@ -23,7 +23,7 @@ from typing import Any
 
 import zenoh
 
-from devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
+from devices.zenoh_client import ArmClient, CameraClient, DeviceClient, ForceTorqueClient, GripperClient
 from devices.zenoh_node import DeviceNode
 from sim_cell.cell import SimCell
 from sim_cell.fault_injection import BROKEN_BY, Faultable
@@ -176,6 +176,18 @@ class DevicesNotFound(RuntimeError):
     """Some device never showed its presence token."""
 
 
+def require_present(clients: list[DeviceClient], cell_id: str, timeout_s: float) -> None:
+    """Wait for every client's device; disconnect them all and raise ``DevicesNotFound``
+    naming the missing ones if any stays away for ``timeout_s``."""
+    missing = [c.name for c in clients if not c.wait_alive(timeout_s)]
+    if missing:
+        for c in clients:
+            c.disconnect()
+        raise DevicesNotFound(
+            f"no presence token from {', '.join(missing)} on cell {cell_id!r} within {timeout_s:.0f} s"
+        )
+
+
 def connect_cell(
     session: zenoh.Session, cell_id: str, timeout_s: float = 10.0, call_timeout_s: float = 5.0
 ) -> CellClients:
@@ -186,14 +198,5 @@ def connect_cell(
         camera=CameraClient(session, cell_id, "camera", call_timeout_s),
         ft=ForceTorqueClient(session, cell_id, "ft", call_timeout_s),
     )
-    missing = [
-        c.name
-        for c in (clients.arm, clients.gripper, clients.camera, clients.ft)
-        if not c.wait_alive(timeout_s)
-    ]
-    if missing:
-        clients.disconnect()
-        raise DevicesNotFound(
-            f"no presence token from {', '.join(missing)} on cell {cell_id!r} within {timeout_s:.0f} s"
-        )
+    require_present([clients.arm, clients.gripper, clients.camera, clients.ft], cell_id, timeout_s)
     return clients

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import zenoh
 
+from app.sim_service import require_present
 from devices.rpc_schema import DeviceKind
 from devices.zenoh_client import ArmClient, DepthCameraClient, ForceTorqueClient, ScoopHandClient
 from devices.zenoh_node import DeviceNode
@@ -72,18 +73,11 @@ def connect_ssg_bench(
     session: zenoh.Session, cell_id: str, timeout_s: float = 10.0, call_timeout_s: float = 5.0
 ) -> SsgBenchClients:
     """Clients of the bench's devices once each is present (``DevicesNotFound`` otherwise)."""
-    from app.sim_service import DevicesNotFound
-
     c = SsgBenchClients(
         arm=ArmClient(session, cell_id, "arm", call_timeout_s),
         hand=ScoopHandClient(session, cell_id, "hand", call_timeout_s),
         camera=DepthCameraClient(session, cell_id, "camera", call_timeout_s),
         ft=ForceTorqueClient(session, cell_id, "ft", call_timeout_s),
     )
-    missing = [d.name for d in (c.arm, c.hand, c.camera, c.ft) if not d.wait_alive(timeout_s)]
-    if missing:
-        c.disconnect()
-        raise DevicesNotFound(
-            f"no presence token from {', '.join(missing)} on cell {cell_id!r} within {timeout_s:.0f} s"
-        )
+    require_present([c.arm, c.hand, c.camera, c.ft], cell_id, timeout_s)
     return c

@@ -163,6 +163,15 @@ class DeviceClient:
             raise error_from_reply(str(err.get("kind", "DeviceError")), str(err.get("message", "")))
         return msg.get("result")
 
+    def binary_call(self, verb: str) -> tuple[bytes, bytes]:
+        """A call whose reply is binary (an image) with JSON metadata as the attachment; an
+        error reply (JSON, no attachment) is raised as its error."""
+        body, meta = self._request(verb, None, self.call_timeout_s)
+        if meta is None:
+            err = json.loads(body).get("error") or {}
+            raise error_from_reply(str(err.get("kind", "DeviceError")), str(err.get("message", "")))
+        return body, meta
+
     def health(self) -> str | None:
         """Ask the node now what is wrong with its device (None when it is well)."""
         reply = self.call("health")
@@ -284,12 +293,7 @@ class CameraClient(DeviceClient):
         return intrinsics_from(self.call("intrinsics"))
 
     def read(self) -> Frame:
-        body, meta = self._request("read", None, self.call_timeout_s)
-        if meta is None:  # an error reply is JSON
-            msg = json.loads(body)
-            err = msg.get("error") or {}
-            raise error_from_reply(str(err.get("kind", "DeviceError")), str(err.get("message", "")))
-        return decode_frame(body, meta)
+        return decode_frame(*self.binary_call("read"))
 
     def subscribe(self, callback: Callable[[Frame], None]) -> zenoh.Subscriber:
         """Decode every streamed frame and hand it to ``callback`` (on a zenoh thread: be quick)."""
@@ -351,9 +355,4 @@ class DepthCameraClient(DeviceClient):
         return intrinsics_from(self.call("intrinsics"))
 
     def read_rgbd(self) -> RgbdFrame:
-        body, meta = self._request("read_rgbd", None, self.call_timeout_s)
-        if meta is None:  # an error reply is JSON
-            msg = json.loads(body)
-            err = msg.get("error") or {}
-            raise error_from_reply(str(err.get("kind", "DeviceError")), str(err.get("message", "")))
-        return decode_rgbd(body, meta)
+        return decode_rgbd(*self.binary_call("read_rgbd"))

@@ -8,7 +8,6 @@ backend's controller would receive them, then streamed to the simulated joints s
 
 from __future__ import annotations
 
-import math
 import threading
 from collections.abc import Callable
 
@@ -29,7 +28,7 @@ from planners.trajectory import (
     plan_joint_move,
     plan_linear_move,
 )
-from sim_cell.physics_world import PhysicsWorld
+from sim_cell.physics_world import PhysicsWorld, pinhole_projection
 from sim_cell.world import SimWorld
 
 
@@ -457,11 +456,9 @@ class SimCamera:
         self.world = world
         self.spec = spec
         self._seq = 0
-        w, h = spec.width_px, spec.height_px
-        f = (w / 2.0) / math.tan(spec.hfov_rad / 2.0)
-        self._intr = CameraIntrinsics(w, h, f, f, w / 2.0, h / 2.0)
-        vfov_deg = math.degrees(2.0 * math.atan((h / 2.0) / f))
-        self._proj = world.bc.computeProjectionMatrixFOV(vfov_deg, w / h, spec.near_m, spec.far_m)
+        self._intr, self._proj = pinhole_projection(
+            world.bc, spec.width_px, spec.height_px, spec.hfov_rad, spec.near_m, spec.far_m
+        )
 
     def intrinsics(self) -> CameraIntrinsics:
         """Pinhole intrinsics of the rendered images."""

@@ -19,6 +19,7 @@ import numpy as np
 import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
+from devices.interfaces import CameraIntrinsics
 from planners.cell_spec import SimSpec
 from sim_cell.quiet_stdout import c_stdout_to_stderr
 
@@ -32,6 +33,39 @@ class ArmIndices(Protocol):
     arm_joints: tuple[int, ...]
     arm_max_force_nm: tuple[float, ...]
     flange_joint: int
+
+
+@dataclass(frozen=True)
+class BodyNames:
+    """A multibody's joint and link indices by name, and each joint's torque limit (N·m)."""
+
+    joints: dict[str, int]
+    links: dict[str, int]
+    max_force_nm: dict[str, float]
+
+
+def body_names(bc: BulletClient, body: int) -> BodyNames:
+    """Index a loaded URDF's joints and links by name."""
+    joints: dict[str, int] = {}
+    links: dict[str, int] = {}
+    limits: dict[str, float] = {}
+    for j in range(bc.getNumJoints(body)):
+        info = bc.getJointInfo(body, j)
+        joints[info[1].decode()] = j
+        links[info[12].decode()] = j
+        limits[info[1].decode()] = float(info[10])
+    return BodyNames(joints, links, limits)
+
+
+def pinhole_projection(
+    bc: BulletClient, width_px: int, height_px: int, hfov_rad: float, near_m: float, far_m: float
+) -> tuple[CameraIntrinsics, list[float]]:
+    """The intrinsics of a square-pixel pinhole camera and the matching OpenGL projection
+    matrix for PyBullet's renderer."""
+    f = (width_px / 2.0) / math.tan(hfov_rad / 2.0)
+    intr = CameraIntrinsics(width_px, height_px, f, f, width_px / 2.0, height_px / 2.0)
+    vfov_deg = math.degrees(2.0 * math.atan((height_px / 2.0) / f))
+    return intr, bc.computeProjectionMatrixFOV(vfov_deg, width_px / height_px, near_m, far_m)
 
 
 @dataclass

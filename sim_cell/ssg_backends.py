@@ -12,6 +12,7 @@ from devices.command_checks import check_effort
 from devices.errors import MotionRejected
 from devices.interfaces import CameraIntrinsics, RgbdFrame, ScoopHandState
 from planners.ssg_cell_spec import DepthCameraSpec, SoftScoopGripperSpec
+from sim_cell.physics_world import pinhole_projection
 from sim_cell.ssg_world import SsgWorld
 
 
@@ -174,11 +175,9 @@ class SimDepthCamera:
         self.spec = spec
         self._rng = np.random.default_rng(seed)
         self._seq = 0
-        w, h = spec.width_px, spec.height_px
-        f = (w / 2.0) / math.tan(spec.hfov_rad / 2.0)
-        self._intr = CameraIntrinsics(w, h, f, f, w / 2.0, h / 2.0)
-        vfov_deg = math.degrees(2.0 * math.atan((h / 2.0) / f))
-        self._proj = world.bc.computeProjectionMatrixFOV(vfov_deg, w / h, spec.near_m, spec.far_m)
+        self._intr, self._proj = pinhole_projection(
+            world.bc, spec.width_px, spec.height_px, spec.hfov_rad, spec.near_m, spec.far_m
+        )
         self._view = world.bc.computeViewMatrix(list(spec.eye_m), list(spec.target_m), list(spec.up))
         self._T = self._pose()
 

@@ -17,7 +17,7 @@ from planners.ssg_cell_spec import SsgCellSpec
 from planners.ssg_objects import GraspObject
 from sim_cell import ssg_model
 from sim_cell.furniture import add_box_obstacle, add_container, add_table
-from sim_cell.physics_world import PhysicsWorld
+from sim_cell.physics_world import PhysicsWorld, body_names
 from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
 
 MESH_MARGIN_M = 1e-4
@@ -93,15 +93,8 @@ class SsgWorld(PhysicsWorld):
         self._reset_arm(np.asarray(cell.arm.home_q_rad))
 
     def _index_robot(self) -> SsgRobotIndices:
-        bc, rid = self.bc, self.robot
-        by_joint: dict[str, int] = {}
-        by_link: dict[str, int] = {}
-        limits: dict[str, float] = {}
-        for j in range(bc.getNumJoints(rid)):
-            info = bc.getJointInfo(rid, j)
-            by_joint[info[1].decode()] = j
-            by_link[info[12].decode()] = j
-            limits[info[1].decode()] = float(info[10])
+        names = body_names(self.bc, self.robot)
+        by_joint, by_link, limits = names.joints, names.links, names.max_force_nm
         g = self.cell.gripper
         return SsgRobotIndices(
             arm_joints=tuple(by_joint[n] for n in self.arm_model.joint_names),

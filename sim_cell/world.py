@@ -14,7 +14,7 @@ from planners.robot_models import load_arm_model
 from sim_cell import dsg_model
 from sim_cell.food import spawn_item
 from sim_cell.furniture import add_box_obstacle, add_container, add_table
-from sim_cell.physics_world import PhysicsWorld
+from sim_cell.physics_world import PhysicsWorld, body_names
 from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
 
 
@@ -89,15 +89,8 @@ class SimWorld(PhysicsWorld):
 
     # -- construction -------------------------------------------------------------------
     def _index_robot(self) -> RobotIndices:
-        bc, rid = self.bc, self.robot
-        by_joint: dict[str, int] = {}
-        by_link: dict[str, int] = {}
-        limits: dict[str, float] = {}
-        for j in range(bc.getNumJoints(rid)):
-            info = bc.getJointInfo(rid, j)
-            by_joint[info[1].decode()] = j
-            by_link[info[12].decode()] = j
-            limits[info[1].decode()] = float(info[10])
+        names = body_names(self.bc, self.robot)
+        by_joint, by_link, limits = names.joints, names.links, names.max_force_nm
         arm = tuple(by_joint[n] for n in self.arm_model.joint_names)
         return RobotIndices(
             arm_joints=arm,

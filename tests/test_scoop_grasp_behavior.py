@@ -5,6 +5,8 @@ trials runner of Experiments 1 and 2 on a shortened protocol."""
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -13,16 +15,33 @@ from scipy.spatial.transform import Rotation
 
 from app.config import load_ssg_cell
 from app.grasp_run import against_wall_xy, dropoff_pose
-from app.ssg_service import connect_ssg_bench, serve_ssg_bench
+from app.ssg_service import SsgBenchClients, connect_ssg_bench, serve_ssg_bench
 from app.ssg_trials import load_ssg_trials, plan_ssg_trials, run_ssg_trial, summarise_ssg, write_ssg_outputs
 from behaviors.scoop_grasp import SCOOP_GRASP_MACHINE, ScoopGrasp, ScoopGraspSettings
 from devices.errors import DeviceError
 from planners.ssg_objects import grasp_objects
-from sim_cell.ssg_cell import build_ssg_sim_cell
+from sim_cell.ssg_cell import SsgSimCell, build_ssg_sim_cell
 from tests.zenoh_helpers import connecting_session, free_port, listening_session
 
 ROOT = Path(__file__).resolve().parents[1]
 CELL = ROOT / "config" / "cells" / "ssg_iiwa.yaml"
+
+
+@contextlib.contextmanager
+def served_bench(sim: SsgSimCell, cell_id: str) -> Iterator[SsgBenchClients]:
+    """The bench's nodes on one loopback session, its clients on another."""
+    port = free_port()
+    srv, cli = listening_session(port), connecting_session(port)
+    served = serve_ssg_bench(srv, cell_id, sim)
+    clients = connect_ssg_bench(cli, cell_id)
+    try:
+        yield clients
+    finally:
+        clients.disconnect()
+        served.close()
+        cli.close()
+        srv.close()
+        sim.close()
 
 
 def test_a_metal_bowl_is_scooped_off_the_table_and_carried_through_zenoh(tmp_path: Path) -> None:
@@ -30,11 +49,7 @@ def test_a_metal_bowl_is_scooped_off_the_table_and_carried_through_zenoh(tmp_pat
     sim = build_ssg_sim_cell(cell, seed=5, cache_dir=tmp_path / "models")
     placed = sim.world.place_object(grasp_objects()["metal_bowl"], (0.58, 0.01), 0.4)
     sim.world.advance(0.5)
-    port = free_port()
-    srv, cli = listening_session(port), connecting_session(port)
-    served = serve_ssg_bench(srv, "t1", sim)
-    clients = connect_ssg_bench(cli, "t1")
-    try:
+    with served_bench(sim, "t1") as clients:
         drop = cell.container(cell.dropoff).pose.xyz_m
         T_drop = dropoff_pose(cell)
 
@@ -67,21 +82,11 @@ def test_a_metal_bowl_is_scooped_off_the_table_and_carried_through_zenoh(tmp_pat
         assert abs(c[0] - drop[0]) < 0.12 and abs(c[1] - drop[1]) < 0.12 and c[2] < 0.11
         assert any(sim.world.bc.getContactPoints(placed.body, b) for b in sim.world.containers.values())
         assert "scene:" in events and "plan:" in events
-    finally:
-        clients.disconnect()
-        served.close()
-        cli.close()
-        srv.close()
-        sim.close()
 
 
 def test_the_hand_and_depth_camera_nodes_refuse_bad_calls_and_send_exact_depth(tmp_path: Path) -> None:
     sim = build_ssg_sim_cell(load_ssg_cell(CELL), seed=2, cache_dir=tmp_path / "models")
-    port = free_port()
-    srv, cli = listening_session(port), connecting_session(port)
-    served = serve_ssg_bench(srv, "t2", sim)
-    clients = connect_ssg_bench(cli, "t2")
-    try:
+    with served_bench(sim, "t2") as clients:
         with pytest.raises(DeviceError, match="theta_r_rad"):
             clients.hand.call("set_dovetails", {"theta_r_rad": 9.0, "theta_l_rad": 0.0}, motion=True)
         with pytest.raises(DeviceError, match="outside"):
@@ -97,12 +102,6 @@ def test_the_hand_and_depth_camera_nodes_refuse_bad_calls_and_send_exact_depth(t
         diff = np.abs(remote.depth_m[ok] - local.depth_m[ok])  # two draws of 1 mm noise, mm steps
         assert float(np.median(diff)) < 0.0015 and float(np.mean(diff)) < 0.002
         assert np.allclose(remote.T_world_camera, local.T_world_camera)
-    finally:
-        clients.disconnect()
-        served.close()
-        cli.close()
-        srv.close()
-        sim.close()
 
 
 def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path: Path) -> None:
