@@ -52,10 +52,11 @@ def status_packet(motor_id: int, error: int, params: bytes = b"") -> bytes:
 
 @dataclass
 class EmulatedMotor:
-    """An MX-28 on the bus."""
+    """A Dynamixel position servo on the bus (an MX-28 unless ``model`` says otherwise)."""
 
     id: int
     position: float = 2048.0
+    model: int = 30  # MX-28 (Protocol 2.0); an XM430-W350 is 1020
     answering: bool = True
     obstacle_ticks: float | None = None  # the position cannot pass below this (something is held)
     overload_after_s: float | None = None  # stalled at full load this long → overload error
@@ -63,7 +64,7 @@ class EmulatedMotor:
     _stalled_for_s: float = 0.0
 
     def __post_init__(self) -> None:
-        self.put("model", 2, 30)
+        self.put("model", 2, self.model)
         self.put("pwm", 2, 885)
         self.put("goal", 4, int(self.position))
         self.put("temperature", 1, 31)
@@ -173,7 +174,9 @@ class DynamixelBusEmulator:
             return  # silence: the driver times out
         alert = ALERT if m.get("hw_error", 1) else 0
         if inst == PING:
-            self._send(status_packet(m.id, alert, bytes([30, 0, 1])))  # model 30, firmware 1
+            self._send(
+                status_packet(m.id, alert, bytes([m.model & 0xFF, m.model >> 8, 1]))
+            )  # model, firmware 1
         elif inst == READ:
             addr, size = params[0] | (params[1] << 8), params[2] | (params[3] << 8)
             self._send(status_packet(m.id, alert, bytes(m.table[addr : addr + size])))

@@ -16,16 +16,9 @@ from typing import Annotated
 from pydantic import BaseModel, ConfigDict, Field
 
 from devices.command_checks import check_effort, check_opening
-from devices.dynamixel.bus import BusConfig, DynamixelBus, MotorHardwareError
-from devices.dynamixel.control_table import (
-    LOAD_UNIT,
-    MX28_MODEL_NUMBER,
-    PWM_LIMIT,
-    TICKS_PER_REV,
-    Register,
-    describe_hardware_error,
-)
-from devices.errors import DeviceError
+from devices.dynamixel.bus import MotorHardwareError
+from devices.dynamixel.control_table import LOAD_UNIT, MX28_MODEL_NUMBER, PWM_LIMIT, TICKS_PER_REV, Register
+from devices.dynamixel.motors import DynamixelMotors
 from devices.interfaces import GripperState
 from planners.cell_spec import DoubleScoopGripperSpec
 
@@ -63,30 +56,31 @@ class DynamixelScoopGripper:
         self, config: DynamixelGripperConfig, spec: DoubleScoopGripperSpec, clock=time.monotonic
     ) -> None:
         self.config, self.spec, self._clock = config, spec, clock
-        overrides = {Register[name]: tuple(v) for name, v in config.registers.items()}
-        self.bus = DynamixelBus(BusConfig(config.port, config.baud_rate, config.protocol), overrides)  # type: ignore[arg-type]
-        self._goal: dict[int, int] = {}
+        self.motors = DynamixelMotors.on_port(
+            config.port,
+            config.baud_rate,
+            config.protocol,
+            config.registers,
+            ids=[m.id for m in config.motors],
+            model_number=MX28_MODEL_NUMBER,
+            model_name="an MX-28",
+            profile_velocity=config.profile_velocity,
+            pwm_limit=PWM_LIMIT,
+            reboot_on_error=config.reboot_on_error,
+            wait_timeout_s=config.wait_timeout_s,
+            position_tolerance_ticks=config.position_tolerance_ticks,
+            clock=clock,
+        )
+        self.bus = self.motors.bus
 
     # -- connection ---------------------------------------------------------------------
     def connect(self) -> None:
         """Open the bus, check every motor answers and is an MX-28, set position mode and profile."""
-        self.bus.open()
-        for m in self.config.motors:
-            model = self.bus.ping(m.id)
-            if model != MX28_MODEL_NUMBER:
-                raise DeviceError(f"motor {m.id} is model {model}, expected an MX-28 ({MX28_MODEL_NUMBER})")
-            self._init_motor(m.id)
-
-    def _init_motor(self, motor_id: int) -> None:
-        self.bus.write(motor_id, Register.TORQUE_ENABLE, 0)
-        self.bus.write(motor_id, Register.OPERATING_MODE, 3)  # position control
-        self.bus.write(motor_id, Register.PROFILE_VELOCITY, self.config.profile_velocity)
-        self.bus.write(motor_id, Register.GOAL_PWM, PWM_LIMIT)
-        self.bus.write(motor_id, Register.TORQUE_ENABLE, 1)
+        self.motors.connect()
 
     def disconnect(self) -> None:
         """Close the bus (the motors keep their last goal)."""
-        self.bus.close()
+        self.motors.close()
 
     def __enter__(self) -> DynamixelScoopGripper:
         self.connect()
@@ -104,58 +98,24 @@ class DynamixelScoopGripper:
         span = m.open_ticks - m.closed_ticks
         return self.spec.max_open_rad * (ticks - m.closed_ticks) / span if span else 0.0
 
-    def _recover(self, e: MotorHardwareError) -> None:
-        if self.config.reboot_on_error:
-            self.bus.reboot(e.motor_id)
-            time.sleep(0.05)
-            self._init_motor(e.motor_id)
-
-    def _command(self, angle_rad: float, pwm: int) -> None:
-        try:
-            for m in self.config.motors:
-                self.bus.write(m.id, Register.GOAL_PWM, pwm)
-                goal = self._ticks_for_angle(m, angle_rad)
-                self.bus.write(m.id, Register.GOAL_POSITION, goal)
-                self._goal[m.id] = goal
-        except MotorHardwareError as e:
-            self._recover(e)
-            raise
-
-    def _wait(self) -> None:
-        """Until every motor is at its goal or has stopped moving (held back by a load)."""
-        deadline = self._clock() + self.config.wait_timeout_s
-        last: dict[int, int] = {}
-        still = 0
-        while self._clock() < deadline:
-            try:
-                pos = {m.id: self.bus.read(m.id, Register.PRESENT_POSITION) for m in self.config.motors}
-            except MotorHardwareError as e:
-                self._recover(e)
-                raise
-            if all(abs(pos[i] - self._goal[i]) <= self.config.position_tolerance_ticks for i in pos):
-                return
-            still = still + 1 if last and all(abs(pos[i] - last[i]) <= 1 for i in pos) else 0
-            if still >= 5:
-                return  # stalled on what the scoops hold: the effort limit holds it
-            last = pos
-            time.sleep(0.01)
-        raise DeviceError(f"gripper did not settle within {self.config.wait_timeout_s:.1f} s")
+    def _command(self, angle_rad: float, effort: float) -> None:
+        self.motors.command({m.id: self._ticks_for_angle(m, angle_rad) for m in self.config.motors}, effort)
 
     # -- the Gripper interface ------------------------------------------------------------
     def open(self, opening_m: float, wait: bool = True) -> GripperState:
         """Open so the scoop tips are ``opening_m`` apart (clipped to the mechanical range)."""
         check_opening(opening_m)
-        self._command(self.spec.open_angle_for_width(opening_m), PWM_LIMIT)
+        self._command(self.spec.open_angle_for_width(opening_m), 1.0)
         if wait:
-            self._wait()
+            self.motors.wait(what="gripper")
         return self.state()
 
     def close(self, effort: float = 1.0, wait: bool = True) -> GripperState:
         """Close with the motors' PWM limited to ``effort`` of full scale."""
         check_effort(effort)
-        self._command(0.0, max(1, round(effort * PWM_LIMIT)))
+        self._command(0.0, effort)
         if wait:
-            self._wait()
+            self.motors.wait(what="gripper")
         return self.state()
 
     def state(self) -> GripperState:
@@ -169,35 +129,20 @@ class DynamixelScoopGripper:
                 moving = moving or bool(self.bus.read(m.id, Register.MOVING))
                 angles.append(self._angle_for_ticks(m, t))
         except MotorHardwareError as e:
-            self._recover(e)
+            self.motors.recover(e)
             raise
         opening = 2.0 * sum(self.spec.tip_half_opening_m(max(a, 0.0)) for a in angles) / len(angles)
         return GripperState(tuple(pos), tuple(load), opening, moving, self._clock())
 
     def motor_status(self) -> list[dict[str, int]]:
         """Per motor: ID, temperature (°C) and hardware error status byte (0 = healthy)."""
-        return [
-            {
-                "id": m.id,
-                "temperature_c": self.bus.read(m.id, Register.PRESENT_TEMPERATURE, check_alert=False),
-                "hardware_error": self.bus.read(m.id, Register.HARDWARE_ERROR_STATUS, check_alert=False),
-            }
-            for m in self.config.motors
-        ]
+        return self.motors.status()
 
     def health(self) -> str | None:
         """None when every motor answers with a clear hardware error status; otherwise which
         motor reports what (overload, overheating, ...), or which one is silent."""
-        bad = [
-            f"motor {m['id']} reports hardware error {describe_hardware_error(m['hardware_error'])}"
-            for m in self.motor_status()
-            if m["hardware_error"]
-        ]
-        return "; ".join(bad) or None
+        return self.motors.health()
 
     def stop(self) -> None:
         """Hold every motor where it is."""
-        for m in self.config.motors:
-            here = self.bus.read(m.id, Register.PRESENT_POSITION)
-            self.bus.write(m.id, Register.GOAL_POSITION, here)
-            self._goal[m.id] = here
+        self.motors.hold()
