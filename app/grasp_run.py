@@ -27,7 +27,7 @@ from devices.zenoh_config import loopback_settings, make_zenoh_config
 from planners.ssg_objects import GraspObject, grasp_objects
 
 
-def dropoff_pose(cell: SsgCellFile, height_m: float = 0.14) -> np.ndarray:
+def dropoff_pose(cell: SsgCellFile, height_m: float = 0.12) -> np.ndarray:
     """T_world_tcp ``height_m`` above the drop-off box's floor (its walls are 5 cm), the scoop
     level and facing away from the base."""
     p = cell.container(cell.dropoff).pose.xyz_m

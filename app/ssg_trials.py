@@ -71,6 +71,7 @@ class GraspOverrides(StrictModel):
     close_scoop: bool | None = None
     curl_for_tall: bool | None = None
     carry_speed_m_s: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
+    carry_retreat_m: Annotated[float, Field(ge=0.0, le=0.3)] | None = None
     lift_m: Annotated[float, Field(gt=0.0, le=0.4)] | None = None
     back_off_m: Annotated[float, Field(ge=0.0, le=0.05)] | None = None
 

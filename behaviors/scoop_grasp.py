@@ -107,11 +107,12 @@ class ScoopGraspSettings:
     cage_effort: float = 1.0
     close_scoop: bool = True
     curl_for_tall: bool = True  # on the table, objects taller than the fingers: slide with them curled
-    back_off_m: float = 0.02
+    back_off_m: float = 0.04
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5  # of the joint limits, where the straight carry is not possible
     carry_speed_m_s: float = 0.1
-    release_tilt_rad: float = math.radians(50.0)
+    carry_retreat_m: float = 0.1
+    release_tilt_rad: float = math.radians(40.0)
     dropoff_pose: np.ndarray | None = None  # T_world_tcp the hand carries the object to
     min_object_points: int = 60
 
@@ -358,7 +359,7 @@ class ScoopGrasp:
         return "succeeded", None
 
     def _do_lift(self) -> tuple[str, str | None]:
-        """Back off 1 cm against the slide (an object pinned on a wall by the scoop would drag
+        """Back off against the slide (an object pinned on a wall by the scoop would drag
         on it), then straight up."""
         assert self._poses is not None
         n = self._poses.normal_world
@@ -379,6 +380,13 @@ class ScoopGrasp:
         at low speed where the line is beyond the arm."""
         if self.s.dropoff_pose is not None:
             T = self.arm.tcp_pose()
+            # First straight back toward the arm's base, clear of a wall the hand may be at.
+            back = np.r_[np.asarray(self.s.arm_base_xy_m) - T[:2, 3], 0.0]
+            if np.linalg.norm(back) > 1e-6 and self.s.carry_retreat_m > 0.0:
+                W = T.copy()
+                W[:3, 3] += self.s.carry_retreat_m * back / np.linalg.norm(back)
+                with contextlib.suppress(MotionRejected):
+                    self.arm.move_linear(W, self.s.carry_speed_m_s)
             goal = self.s.dropoff_pose.copy()
             try:
                 r = self.arm.move_linear(goal, self.s.carry_speed_m_s)

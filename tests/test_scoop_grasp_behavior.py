@@ -79,7 +79,7 @@ def test_a_metal_bowl_is_scooped_off_the_table_and_carried_through_zenoh(tmp_pat
         # Released over the drop-off box: the bowl is down in it (a 16 cm bowl may lean on a wall).
         sim.world.advance(1.5)
         c = sim.world.object_centre(placed)
-        assert abs(c[0] - drop[0]) < 0.12 and abs(c[1] - drop[1]) < 0.12 and c[2] < 0.11
+        assert abs(c[0] - drop[0]) < 0.15 and abs(c[1] - drop[1]) < 0.15 and c[2] < 0.11
         assert any(sim.world.bc.getContactPoints(placed.body, b) for b in sim.world.containers.values())
         assert "scene:" in events and "plan:" in events
 

@@ -38,7 +38,7 @@ containers:
     kind: box
     role: target
     pose: {xyz_m: [0.35, 0.45, 0.005]}
-    inner_size_m: [0.22, 0.22]
+    inner_size_m: [0.30, 0.30]      # a tote
     wall_height_m: 0.05
     rgba: [0.3, 0.6, 0.3, 1]
 dropoff: dropoff
