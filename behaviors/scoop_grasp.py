@@ -78,8 +78,8 @@ class ScoopGraspSettings:
     plane: PlaneName = "table"
     objective: Literal["f_o1", "f_o2"] = "f_o2"
     seed: int = 0
-    workspace_lo_m: tuple[float, float, float] = (0.3, -0.3, -0.02)
-    workspace_hi_m: tuple[float, float, float] = (0.85, 0.3, 0.30)
+    workspace_lo_m: tuple[float, float, float] = (0.3, -0.27, -0.02)
+    workspace_hi_m: tuple[float, float, float] = (0.85, 0.27, 0.30)  # clear of the tote
     min_plane_extent_m: float = 0.2  # a bowl's rim (16 cm) is not a plane of the scene
     support_gap_m: float = 0.08  # a bowl seen from above shows its rim only, 5 cm up
     arm_base_xy_m: tuple[float, float] = (0.0, 0.0)
@@ -107,7 +107,7 @@ class ScoopGraspSettings:
     cage_effort: float = 1.0
     close_scoop: bool = True
     curl_for_tall: bool = True  # on the table, objects taller than the fingers: slide with them curled
-    back_off_m: float = 0.04
+    back_off_m: float = 0.02
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5  # of the joint limits, where the straight carry is not possible
     carry_speed_m_s: float = 0.1
