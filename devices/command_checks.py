@@ -37,3 +37,10 @@ def check_contact_normal(normal_world: object) -> np.ndarray:
     if n.shape != (3,) or not np.isfinite(n).all() or np.linalg.norm(n) < 1e-9:
         raise MotionRejected(f"normal_world must be a finite non-zero 3-vector, got {normal_world!r}")
     return n / np.linalg.norm(n)
+
+
+def check_dovetails(theta_r_rad: float, theta_l_rad: float, limit_rad: float) -> None:
+    """Both dovetail angles finite and within ±``limit_rad`` (MotionRejected otherwise)."""
+    for name, v in (("theta_r_rad", theta_r_rad), ("theta_l_rad", theta_l_rad)):
+        if not math.isfinite(v) or abs(v) > limit_rad + 1e-9:
+            raise MotionRejected(f"{name} = {v} is outside ±{limit_rad:.3f} rad")

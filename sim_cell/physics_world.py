@@ -13,6 +13,7 @@ import math
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Protocol
 
 import numpy as np
@@ -20,7 +21,7 @@ import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
 from devices.interfaces import CameraIntrinsics
-from planners.cell_spec import SimSpec
+from planners.cell_spec import Pose, SimSpec
 from sim_cell.quiet_stdout import c_stdout_to_stderr
 
 StepHook = Callable[[], None]
@@ -55,6 +56,17 @@ def body_names(bc: BulletClient, body: int) -> BodyNames:
         links[info[12].decode()] = j
         limits[info[1].decode()] = float(info[10])
     return BodyNames(joints, links, limits)
+
+
+def load_fixed_robot(bc: BulletClient, urdf: Path, base_pose: Pose) -> int:
+    """Load an arm-with-gripper URDF with its base fixed at ``base_pose`` (inertias as written)."""
+    return bc.loadURDF(
+        str(urdf),
+        basePosition=list(base_pose.xyz_m),
+        baseOrientation=base_pose.quaternion_xyzw(),
+        useFixedBase=True,
+        flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
+    )
 
 
 def pinhole_projection(

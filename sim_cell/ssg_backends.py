@@ -3,13 +3,10 @@ camera (the arm and the wrist F/T sensor are ``sim_cell.backends``' SimArm/SimFo
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pybullet
 
-from devices.command_checks import check_effort
-from devices.errors import MotionRejected
+from devices.command_checks import check_dovetails, check_effort
 from devices.interfaces import CameraIntrinsics, RgbdFrame, ScoopHandState
 from planners.ssg_cell_spec import DepthCameraSpec, SoftScoopGripperSpec
 from sim_cell.physics_world import pinhole_projection
@@ -73,10 +70,7 @@ class SimScoopHand:
 
     def set_dovetails(self, theta_r_rad: float, theta_l_rad: float, wait: bool = True) -> ScoopHandState:
         """Turn the fingers' flexion planes to θR, θL (rad, within ±max_dovetail_rad)."""
-        lim = self.spec.max_dovetail_rad
-        for name, v in (("theta_r_rad", theta_r_rad), ("theta_l_rad", theta_l_rad)):
-            if not math.isfinite(v) or abs(v) > lim + 1e-9:
-                raise MotionRejected(f"{name} = {v} is outside ±{lim:.3f} rad")
+        check_dovetails(theta_r_rad, theta_l_rad, self.spec.max_dovetail_rad)
         with self.world.lock:
             self._position(
                 self._dovetails,

@@ -17,7 +17,7 @@ from planners.ssg_cell_spec import SsgCellSpec
 from planners.ssg_objects import GraspObject
 from sim_cell import ssg_model
 from sim_cell.furniture import add_box_obstacle, add_container, add_table
-from sim_cell.physics_world import PhysicsWorld, body_names
+from sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
 from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
 
 MESH_MARGIN_M = 1e-4
@@ -80,14 +80,7 @@ class SsgWorld(PhysicsWorld):
             lambda mesh_dir: ssg_model.ssg_urdf_parts(cell.gripper, mesh_dir),
             self.cache_dir,
         )
-        base = cell.arm.base_pose
-        self.robot = bc.loadURDF(
-            str(urdf),
-            basePosition=list(base.xyz_m),
-            baseOrientation=base.quaternion_xyzw(),
-            useFixedBase=True,
-            flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
-        )
+        self.robot = load_fixed_robot(bc, urdf, cell.arm.base_pose)
         self.idx = self._index_robot()
         self.objects: list[PlacedObject] = []
         self._reset_arm(np.asarray(cell.arm.home_q_rad))

@@ -14,7 +14,7 @@ from planners.robot_models import load_arm_model
 from sim_cell import dsg_model
 from sim_cell.food import spawn_item
 from sim_cell.furniture import add_box_obstacle, add_container, add_table
-from sim_cell.physics_world import PhysicsWorld, body_names
+from sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
 from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
 
 
@@ -73,14 +73,7 @@ class SimWorld(PhysicsWorld):
             lambda mesh_dir: dsg_model.gripper_urdf_parts(cell.gripper, mesh_dir),
             cache_dir or default_cache_dir(),
         )
-        base = cell.arm.base_pose
-        self.robot = bc.loadURDF(
-            str(urdf),
-            basePosition=list(base.xyz_m),
-            baseOrientation=base.quaternion_xyzw(),
-            useFixedBase=True,
-            flags=pybullet.URDF_USE_INERTIA_FROM_FILE,
-        )
+        self.robot = load_fixed_robot(bc, urdf, cell.arm.base_pose)
         self.idx = self._index_robot()
         for link in (-1, *self.idx.arm_joints):  # the arm's links are drawn with collision meshes
             bc.changeVisualShape(self.robot, link, rgbaColor=[0.62, 0.66, 0.72, 1.0])

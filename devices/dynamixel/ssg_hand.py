@@ -16,11 +16,10 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from devices.command_checks import check_effort
+from devices.command_checks import check_dovetails, check_effort
 from devices.dynamixel.bus import MotorHardwareError
 from devices.dynamixel.control_table import LOAD_UNIT, Register
 from devices.dynamixel.motors import DynamixelMotors
-from devices.errors import MotionRejected
 from devices.interfaces import ScoopHandState
 from planners.ssg_cell_spec import SoftScoopGripperSpec
 
@@ -115,10 +114,7 @@ class DynamixelScoopHand:
     # -- the ScoopHand interface ----------------------------------------------------------
     def set_dovetails(self, theta_r_rad: float, theta_l_rad: float, wait: bool = True) -> ScoopHandState:
         """Turn the fingers' flexion planes to θR, θL (rad, within ±max_dovetail_rad)."""
-        lim = self.spec.max_dovetail_rad
-        for name, v in (("theta_r_rad", theta_r_rad), ("theta_l_rad", theta_l_rad)):
-            if not math.isfinite(v) or abs(v) > lim + 1e-9:
-                raise MotionRejected(f"{name} = {v} is outside ±{lim:.3f} rad")
+        check_dovetails(theta_r_rad, theta_l_rad, self.spec.max_dovetail_rad)
         c = self.config
         return self._move({c.dovetail_r: theta_r_rad, c.dovetail_l: theta_l_rad}, 1.0, wait, "dovetails")
 
