@@ -245,7 +245,32 @@ def _cmd_grasp(args: argparse.Namespace) -> int:
 
 
 def _cmd_sim(args: argparse.Namespace) -> int:
-    from app.sim_process import run_sim_process
+    from app.config import read_yaml
+    from app.sim_process import run_sim_process, run_ssg_sim_process
+    from planners.ssg_objects import grasp_objects
+
+    raw = read_yaml(Path(args.config))
+    if (
+        isinstance(raw, dict)
+        and isinstance(raw.get("gripper"), dict)
+        and raw["gripper"].get("model") == "ssg"
+    ):
+        unknown = [o for o in args.object or [] if o not in grasp_objects()]
+        if unknown:
+            print(
+                f"scoopcell sim: unknown object {unknown[0]!r} (known: {', '.join(grasp_objects())})",
+                file=sys.stderr,
+            )
+            return EXIT_BAD_INPUT
+        return run_ssg_sim_process(
+            Path(args.config),
+            args.cell_id,
+            args.listen,
+            args.gui,
+            args.seed,
+            args.object or [],
+            say=lambda m: print(m, file=sys.stderr),
+        )
 
     return run_sim_process(
         Path(args.config),
@@ -420,6 +445,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sim.add_argument("--seed", type=int, default=None)
     sim.add_argument("--gui", action="store_true")
+    sim.add_argument(
+        "--object",
+        action="append",
+        default=None,
+        help="SSG bench: a Table 3.3 object to put on the table (repeatable)",
+    )
     sim.set_defaults(func=_cmd_sim)
     dev = sub.add_parser("device", help="run one real device driver as a zenoh node")
     dev.add_argument("kind", choices=["arm", "gripper", "camera", "ft"])

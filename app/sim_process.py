@@ -29,6 +29,50 @@ def load_sim_config(path: Path) -> tuple[CellFile, ItemCatalogue, TrayTask | Non
     return cell, items, None, 0
 
 
+def run_ssg_sim_process(
+    path: Path,
+    cell_id: str | None,
+    listen: list[str] | None,
+    gui: bool,
+    seed: int | None,
+    objects: list[str],
+    say=print,
+) -> int:
+    """Serve an SSG bench (``gripper.model: ssg``) until SIGINT/SIGTERM, with the named
+    Table 3.3 objects placed in a row across its object area."""
+    from app.config import load_ssg_cell
+    from app.ssg_service import serve_ssg_bench
+    from planners.ssg_objects import grasp_objects
+    from sim_cell.ssg_cell import build_ssg_sim_cell
+
+    cell = load_ssg_cell(path)
+    cid = cell_id or cell.cell_id
+    z: ZenohSettings = cell.zenoh
+    if listen:
+        z = z.model_copy(update={"listen": listen})
+    sim = build_ssg_sim_cell(cell, seed=seed or 0, gui=gui)
+    known = grasp_objects()
+    x0, y0 = cell.object_area_xy_m
+    for k, name in enumerate(objects):
+        sim.world.place_object(known[name], (x0, y0 + 0.2 * (k - (len(objects) - 1) / 2)), 0.0)
+    sim.world.advance(0.5)
+    session = zenoh.open(make_zenoh_config(z))
+    served = serve_ssg_bench(session, cid, sim, z.state_period_s)
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
+    say(f"scoopcell sim: SSG bench {cid!r} serving arm, hand, camera, ft on {where}")
+    sys.stdout.flush()
+    try:
+        stop.wait()
+    finally:
+        served.close()
+        session.close()
+        sim.close()
+    return 0
+
+
 def run_sim_process(
     path: Path, cell_id: str | None, listen: list[str] | None, gui: bool, seed: int | None, say=print
 ) -> int:

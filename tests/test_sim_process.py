@@ -76,3 +76,68 @@ def test_a_task_file_fills_the_sources_it_names() -> None:
             assert sim.world.item_position(item)[2] > pan.pose.xyz_m[2]  # resting in the pan
     finally:
         sim.close()
+
+
+@pytest.mark.integration
+def test_ssg_bench_served_by_scoopcell_sim_is_grasped_from_another_process(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    port = free_port()
+    sim = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "app.cli",
+            "sim",
+            "config/cells/ssg_iiwa.yaml",
+            "--object",
+            "metal_bowl",
+            "--listen",
+            f"tcp/127.0.0.1:{port}",
+        ],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert sim.stderr is not None
+        deadline = time.monotonic() + 30
+        line = ""
+        while "serving" not in line and time.monotonic() < deadline:
+            line = sim.stderr.readline()
+        assert "SSG bench 'ssg1' serving arm, hand, camera, ft" in line
+        r = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "app.cli",
+                "grasp",
+                "config/cells/ssg_iiwa.yaml",
+                "--object",
+                "metal_bowl",
+                "--connect",
+                f"tcp/127.0.0.1:{port}",
+                "--runs-dir",
+                str(tmp_path),
+                "--json",
+            ],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+        assert r.returncode == 0, r.stderr[-2000:]
+        import json
+
+        summary = json.loads(r.stdout.strip().splitlines()[-1])
+        assert (
+            summary["outcome"] == "done" and summary["held_at_dropoff"] is None
+        )  # no physics judge remotely
+        assert (tmp_path / summary["run_id"] / "events.jsonl").read_text().count("scoop_grasp_state") == 11
+    finally:
+        sim.send_signal(signal.SIGTERM)
+        try:
+            assert sim.wait(10) == 0
+        finally:
+            sim.kill()
+            if sim.stderr is not None:
+                sim.stderr.close()
