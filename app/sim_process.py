@@ -29,6 +29,21 @@ def load_sim_config(path: Path) -> tuple[CellFile, ItemCatalogue, TrayTask | Non
     return cell, items, None, 0
 
 
+def _serve_until_signalled(served, session: zenoh.Session, sim) -> int:  # type: ignore[no-untyped-def]
+    """Wait for SIGINT/SIGTERM, then withdraw the nodes, close the session and the world."""
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    sys.stdout.flush()
+    try:
+        stop.wait()
+    finally:
+        served.close()
+        session.close()
+        sim.close()
+    return 0
+
+
 def run_ssg_sim_process(
     path: Path,
     cell_id: str | None,
@@ -58,19 +73,9 @@ def run_ssg_sim_process(
     sim.world.advance(0.5)
     session = zenoh.open(make_zenoh_config(z))
     served = serve_ssg_bench(session, cid, sim, z.state_period_s)
-    stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
     where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
     say(f"scoopcell sim: SSG bench {cid!r} serving arm, hand, camera, ft on {where}")
-    sys.stdout.flush()
-    try:
-        stop.wait()
-    finally:
-        served.close()
-        session.close()
-        sim.close()
-    return 0
+    return _serve_until_signalled(served, session, sim)
 
 
 def run_sim_process(
@@ -93,17 +98,7 @@ def run_sim_process(
         session, cid, sim, state_period_s=z.state_period_s, frame_period_s=z.frame_period_s
     )
     served.serve_control(lambda: items_report(sim.world, spawned, cell))
-    stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
     where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
     say(f"scoopcell sim: cell {cid!r} serving arm, gripper, camera, ft on {where}")
     say(f"  fault injection on scoopcell/{cid}/sim/fault, item locations on scoopcell/{cid}/sim/items")
-    sys.stdout.flush()
-    try:
-        stop.wait()
-    finally:
-        served.close()
-        session.close()
-        sim.close()
-    return 0
+    return _serve_until_signalled(served, session, sim)

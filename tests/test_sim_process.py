@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
+import json
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 
@@ -13,19 +17,11 @@ from tests.conftest import ROOT
 from tests.zenoh_helpers import free_port
 
 
-@pytest.mark.integration
-def test_sim_process_and_client_script() -> None:
-    port = free_port()
+@contextlib.contextmanager
+def sim_process(args: list[str], serving: str) -> Iterator[subprocess.Popen]:  # type: ignore[type-arg]
+    """``scoopcell sim ARGS`` until it says it serves ``serving``; SIGTERM'd (exit 0) after."""
     sim = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "app.cli",
-            "sim",
-            "config/cells/dsg_ur5.yaml",
-            "--listen",
-            f"tcp/127.0.0.1:{port}",
-        ],
+        [sys.executable, "-m", "app.cli", "sim", *args],
         cwd=ROOT,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
@@ -37,7 +33,24 @@ def test_sim_process_and_client_script() -> None:
         line = ""
         while "serving" not in line and time.monotonic() < deadline:
             line = sim.stderr.readline()
-        assert "serving arm, gripper, camera, ft" in line
+        assert serving in line, line
+        yield sim
+    finally:
+        sim.send_signal(signal.SIGTERM)
+        try:
+            assert sim.wait(10) == 0
+        finally:
+            sim.kill()
+            if sim.stderr is not None:
+                sim.stderr.close()
+
+
+@pytest.mark.integration
+def test_sim_process_and_client_script() -> None:
+    port = free_port()
+    with sim_process(
+        ["config/cells/dsg_ur5.yaml", "--listen", f"tcp/127.0.0.1:{port}"], "serving arm, gripper, camera, ft"
+    ):
         r = subprocess.run(
             [sys.executable, "examples/move_via_zenoh.py", "--connect", f"tcp/127.0.0.1:{port}"],
             cwd=ROOT,
@@ -48,14 +61,6 @@ def test_sim_process_and_client_script() -> None:
         assert r.returncode == 0, r.stderr
         assert "moved: done TCP at [0.5, -0.2, 0.15]" in r.stdout
         assert "opened to 0.08 m" in r.stdout
-    finally:
-        sim.send_signal(signal.SIGTERM)
-        try:
-            assert sim.wait(10) == 0
-        finally:
-            sim.kill()
-            if sim.stderr is not None:
-                sim.stderr.close()
 
 
 def test_a_task_file_fills_the_sources_it_names() -> None:
@@ -79,32 +84,10 @@ def test_a_task_file_fills_the_sources_it_names() -> None:
 
 
 @pytest.mark.integration
-def test_ssg_bench_served_by_scoopcell_sim_is_grasped_from_another_process(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_ssg_bench_served_by_scoopcell_sim_is_grasped_from_another_process(tmp_path: Path) -> None:
     port = free_port()
-    sim = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "app.cli",
-            "sim",
-            "config/cells/ssg_iiwa.yaml",
-            "--object",
-            "metal_bowl",
-            "--listen",
-            f"tcp/127.0.0.1:{port}",
-        ],
-        cwd=ROOT,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        assert sim.stderr is not None
-        deadline = time.monotonic() + 30
-        line = ""
-        while "serving" not in line and time.monotonic() < deadline:
-            line = sim.stderr.readline()
-        assert "SSG bench 'ssg1' serving arm, hand, camera, ft" in line
+    args = ["config/cells/ssg_iiwa.yaml", "--object", "metal_bowl", "--listen", f"tcp/127.0.0.1:{port}"]
+    with sim_process(args, "SSG bench 'ssg1' serving arm, hand, camera, ft"):
         r = subprocess.run(
             [
                 sys.executable,
@@ -126,18 +109,8 @@ def test_ssg_bench_served_by_scoopcell_sim_is_grasped_from_another_process(tmp_p
             timeout=120,
         )
         assert r.returncode == 0, r.stderr[-2000:]
-        import json
-
         summary = json.loads(r.stdout.strip().splitlines()[-1])
         assert (
             summary["outcome"] == "done" and summary["held_at_dropoff"] is None
         )  # no physics judge remotely
         assert (tmp_path / summary["run_id"] / "events.jsonl").read_text().count("scoop_grasp_state") == 11
-    finally:
-        sim.send_signal(signal.SIGTERM)
-        try:
-            assert sim.wait(10) == 0
-        finally:
-            sim.kill()
-            if sim.stderr is not None:
-                sim.stderr.close()
