@@ -38,6 +38,13 @@ def dropoff_pose(cell: SsgCellFile, height_m: float = 0.12) -> np.ndarray:
     return T
 
 
+def bench_grasp_settings(cell: SsgCellFile, **overrides: Any) -> ScoopGraspSettings:
+    """The scoop grasp's settings for this bench: the slide oriented away from its arm's base,
+    the carry to its drop-off; ``overrides`` set any other field."""
+    base = cell.arm.base_pose.xyz_m
+    return ScoopGraspSettings(arm_base_xy_m=(base[0], base[1]), dropoff_pose=dropoff_pose(cell), **overrides)
+
+
 def against_wall_xy(
     cell: SsgCellFile, obj: GraspObject, xy_m: tuple[float, float], yaw_rad: float
 ) -> tuple[float, float]:
@@ -106,12 +113,7 @@ def run_grasp(
                 clients.hand,
                 clients.camera,
                 cell.gripper.geometry(),
-                ScoopGraspSettings(
-                    plane=plane,
-                    seed=seed,
-                    arm_base_xy_m=(cell.arm.base_pose.xyz_m[0], cell.arm.base_pose.xyz_m[1]),
-                    dropoff_pose=dropoff_pose(cell),
-                ),
+                bench_grasp_settings(cell, plane=plane, seed=seed),
                 on_event=lambda name, data: log.event(name, **data),
                 held=held,
                 object_name=object_name,

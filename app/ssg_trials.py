@@ -185,8 +185,8 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
 
 def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     """Build the bench, place the object, run the scoop grasp, judge by the physics."""
-    from app.grasp_run import against_wall_xy, dropoff_pose
-    from behaviors.scoop_grasp import ScoopGrasp, ScoopGraspSettings
+    from app.grasp_run import against_wall_xy, bench_grasp_settings
+    from behaviors.scoop_grasp import ScoopGrasp
     from sim_cell.ssg_cell import build_ssg_sim_cell
 
     t0 = time.perf_counter()
@@ -199,7 +199,6 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
             xy = against_wall_xy(cell, obj, xy, spec.yaw_rad)
         placed = sim.world.place_object(obj, xy, spec.yaw_rad, lateral_friction=spec.object_friction)
         sim.world.advance(0.5)
-        T_drop = dropoff_pose(cell)
         floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
 
         def held() -> bool:
@@ -211,13 +210,8 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
                 and c[2] > floor_z + 0.05
             )
 
-        settings = ScoopGraspSettings(
-            plane=spec.plane,  # type: ignore[arg-type]
-            objective=spec.objective,  # type: ignore[arg-type]
-            seed=spec.seed % 10_000,
-            arm_base_xy_m=(cell.arm.base_pose.xyz_m[0], cell.arm.base_pose.xyz_m[1]),
-            dropoff_pose=T_drop,
-            **dict(spec.grasp),
+        settings = bench_grasp_settings(
+            cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000, **dict(spec.grasp)
         )
         contacts: list[str] = []
 

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
+import trimesh
 from scipy.spatial.transform import Rotation
 from transitions import Machine
 
@@ -31,6 +32,7 @@ from devices.interfaces import Arm, DepthCamera, ScoopHand
 from planners.genetic import GASettings
 from planners.scoop_grasp import ScoopGraspBounds, ScoopGraspPlan, SoftScoopGripperGeometry, plan_scoop_grasp
 from planners.scoop_grasp_poses import ScoopGraspPoses, grasp_poses, object_in_plane, sliding_frame
+from planners.ssg_objects import GraspObject
 from vision.point_cloud import crop_box, depth_to_points
 from vision.scene_segmentation import Scene, choose_plane, complete_on_planes, segment_scene
 
@@ -161,7 +163,6 @@ class ScoopGrasp:
         self._scene: Scene | None = None
         self._plane_index: int | None = None
         self._poses: ScoopGraspPoses | None = None
-        self._obj = None
         self._tall = False
         self.machine = Machine(model=self, **SCOOP_GRASP_MACHINE, auto_transitions=False)
 
@@ -215,9 +216,8 @@ class ScoopGrasp:
         self._emit("scene", {"planes": len(scene.planes), "plane": self.report.plane, "scores": scores})
         return "succeeded", None
 
-    def _plan_score(self, local_mesh) -> float:  # type: ignore[no-untyped-def]
-        from planners.ssg_objects import GraspObject
-
+    def _plan_score(self, local_mesh: trimesh.Trimesh) -> float:
+        """The f_o2 (or configured) fitness of the hull in a candidate plane's frame."""
         obj = GraspObject(self._name, 0.0, (), local_mesh)
         return plan_scoop_grasp(
             obj, self.s.objective, seed=self.s.seed, geometry=self.g, settings=self.s.ga

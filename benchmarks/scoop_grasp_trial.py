@@ -22,8 +22,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from app.config import load_ssg_cell  # noqa: E402
-from app.grasp_run import dropoff_pose  # noqa: E402
-from behaviors.scoop_grasp import ScoopGrasp, ScoopGraspSettings  # noqa: E402
+from app.grasp_run import bench_grasp_settings  # noqa: E402
+from behaviors.scoop_grasp import ScoopGrasp  # noqa: E402
 from planners.ssg_objects import grasp_objects  # noqa: E402
 from sim_cell.ssg_cell import build_ssg_sim_cell  # noqa: E402
 
@@ -48,10 +48,7 @@ def one(name: str, seed: int) -> dict[str, float]:
             sim.hand,
             sim.camera,
             cell.gripper.geometry(),
-            ScoopGraspSettings(
-                arm_base_xy_m=(cell.arm.base_pose.xyz_m[0], cell.arm.base_pose.xyz_m[1]),
-                dropoff_pose=dropoff_pose(cell),
-            ),
+            bench_grasp_settings(cell),
             on_event=note,
             held=lambda: not sim.world.touching_world(placed),
             object_name=name,
