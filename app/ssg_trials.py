@@ -65,6 +65,7 @@ class GraspOverrides(StrictModel):
     attack_rad: Annotated[float, Field(ge=0.0, le=0.5)] | None = None
     clearance_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None
     overtravel_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
+    wall_overtravel_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
     flex_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
     cage_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
     tuck_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None

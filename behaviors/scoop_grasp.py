@@ -98,11 +98,12 @@ class ScoopGraspSettings:
     ga: GASettings = field(default_factory=GASettings)
     approach_height_m: float = 0.05
     contact_force_n: float = 3.0
-    slide_force_n: float = 15.0
+    slide_force_n: float = 25.0
     slide_speed_m_s: float = 0.05
     attack_rad: float = math.radians(8.0)  # tip down: the wedge leads and presses into the mat
     clearance_m: float = 0.02
-    overtravel_m: float = 0.02
+    overtravel_m: float = 0.08  # the object is pushed ahead as the wedge gets under it
+    wall_overtravel_m: float = 0.02  # down a wall the object stands on the table: it is not pushed
     unload_m: float = 0.003
     flex_effort: float = 1.0
     tuck_m: float = 0.03  # after the fingers close, slide on this much further: they hold it back
@@ -243,6 +244,9 @@ class ScoopGrasp:
         height = float(obj.mesh.bounds[1][2])
         # On a wall the curled fingers did worse (10/99 against 19/99 straight): table only.
         self._tall = self.s.curl_for_tall and plane.kind == "table" and self._taller_than_fingers(height)
+        others = tuple(
+            (p.normal, p.offset_m) for i, p in enumerate(self._scene.planes) if i != self._plane_index
+        )
         self._poses = grasp_poses(
             plan.x,
             obj,
@@ -250,8 +254,9 @@ class ScoopGrasp:
             self.g,
             self._attack_rad(height),
             self.s.clearance_m,
-            self.s.overtravel_m,
+            self.s.wall_overtravel_m if plane.kind == "wall" else self.s.overtravel_m,
             self.s.approach_height_m,
+            stop_planes=others,
         )
         self._emit("plan", {"x": plan.x, "fitness": plan.fitness, "time_s": plan.time_s})
         return "succeeded", None

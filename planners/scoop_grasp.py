@@ -15,7 +15,12 @@ object's convex hull; that point is the finger's contact and the hull facet it c
 its normal. The scoop is one contact under the object's centre (normal +z). G is built with
 hard-finger contacts (``planners.grasp_quality``) about the object's centroid; A_scoop/A_tot
 is the fraction of a grid on the scoop covered by the object's shadow. A pose whose object
-would cut into the palm, or with fewer than two contacts, scores 0. Everything is evaluated
+would cut into the palm, or with fewer than two contacts, scores 0; so does one whose scoop
+would strike the object's foot with its blunt side edge before its wedge tip gets under it
+(a long object crossed obliquely is pushed aside, not scooped), and one where the object's
+centre of mass would not lie over the part of its foot the scoop carries (a long object
+taken end-on tips off the tip) — two additions to the thesis's model, which the simulated
+trials needed. Everything is evaluated
 for the whole GA population at once.
 """
 
@@ -52,6 +57,10 @@ class SoftScoopGripperGeometry:
     flex_steps: int = 48
     points_per_phalanx: int = 5
     scoop_grid: tuple[int, int] = (24, 16)
+    foot_height_m: float = 0.008  # the part of the object the scoop's 4 mm edge can strike
+    edge_margin_m: float = 0.005  # of the scoop's width, the tip's corners
+    tip_first_tolerance_m: float = 0.005
+    support_margin_m: float = 0.01
 
     @property
     def finger_length_m(self) -> float:
@@ -94,6 +103,27 @@ def _rodrigues(axis: np.ndarray, angle: np.ndarray, v: np.ndarray) -> np.ndarray
     return v * c + np.cross(axis, v) * s + axis * (axis * v).sum(-1, keepdims=True) * (1 - c)
 
 
+def _foot_polygon(
+    vertices: np.ndarray, height_m: float, step_m: float = 0.002
+) -> tuple[np.ndarray, np.ndarray]:
+    """The object's foot on the plane — the 2D hull of its vertices within ``height_m`` of
+    its lowest point: its outline sampled every ``step_m`` (K, 2) and its half-planes
+    (a x + b y + c ≤ 0 inside). Feet thinner than 5 mm (a sphere's point, a cylinder's line)
+    are widened by 2.5 mm all round."""
+    z = vertices[:, 2]
+    xy = vertices[z <= z.min() + height_m, :2]
+    if len(xy) < 3 or np.ptp(xy, axis=0).min() < 0.005:
+        a = np.arange(12) * np.pi / 6
+        xy = (xy[:, None] + 0.0025 * np.stack([np.cos(a), np.sin(a)], 1)).reshape(-1, 2)
+    hull = ConvexHull(xy)
+    corners = xy[hull.vertices]
+    outline = []
+    for a, b in zip(corners, np.roll(corners, -1, 0), strict=True):
+        n = max(int(np.ceil(np.linalg.norm(b - a) / step_m)), 1)
+        outline.append(a + (b - a) * (np.arange(n) / n)[:, None])
+    return np.vstack(outline), hull.equations
+
+
 @dataclass
 class ScoopGraspModel:
     """The vectorised grasp evaluation of one object (see the module doc)."""
@@ -117,6 +147,7 @@ class ScoopGraspModel:
         xs = (np.arange(nx) + 0.5) / nx * g.scoop_length_m - g.scoop_length_m / 2
         ys = (np.arange(ny) + 0.5) / ny * g.scoop_width_m - g.scoop_width_m / 2
         self._grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), -1).reshape(-1, 2)
+        self._foot_outline, self._foot_eq = _foot_polygon(hull.vertices, g.foot_height_m)
         self.evaluations = 0
 
     # -- pieces ---------------------------------------------------------------------------
@@ -199,7 +230,11 @@ class ScoopGraspModel:
             np.einsum("pij,kj->pki", _rot_z(X[:, 3]), verts)
             + np.stack([X[:, 2], np.zeros(P), np.zeros(P)], 1)[:, None]
         )
-        feasible = verts_S[..., 0].min(-1) >= -g.scoop_length_m / 2
+        feasible = (
+            (verts_S[..., 0].min(-1) >= -g.scoop_length_m / 2)
+            & self._tip_first(X)
+            & self._rests_on_scoop(X, grid_O)
+        )
         n_contacts = valid.sum(1)
         ok = feasible & (n_contacts >= 2)
         return {
@@ -211,6 +246,39 @@ class ScoopGraspModel:
             "contact_normals": normals,  # inward (a hard-finger G uses the points only)
             "contact_valid": valid,
         }
+
+    def _foot_in_S(self, X: np.ndarray) -> np.ndarray:
+        """The foot outline's points (P, K, 2) in S for every individual."""
+        R = _rot_z(X[:, 3])[:, :2, :2]
+        return np.einsum("pij,kj->pki", R, self._foot_outline) + np.c_[X[:, 2], np.zeros(len(X))][:, None]
+
+    def _tip_first(self, X: np.ndarray) -> np.ndarray:
+        """Whether the advancing scoop (moving along +x in S) meets the object's foot with
+        its wedge tip, not its blunt side edge: the foot's first point along x inside the
+        scoop's width is no more than ``tip_first_tolerance_m`` behind its first point
+        overall. A long object crossed obliquely is met by a corner and pushed aside."""
+        g = self.geometry
+        foot = self._foot_in_S(X)
+        x, y = foot[..., 0], foot[..., 1]
+        in_band = np.abs(y) <= g.scoop_width_m / 2 - g.edge_margin_m
+        first_band = np.where(in_band, x, np.inf).min(-1)
+        return first_band <= x.min(-1) + g.tip_first_tolerance_m
+
+    def _rests_on_scoop(self, X: np.ndarray, grid_O: np.ndarray) -> np.ndarray:
+        """Whether the object, once on the scoop, can rest there: its centre of mass lies
+        ``support_margin_m`` (at most a quarter of the box) inside the box of the scoop's grid
+        points under its foot (S, x-y). A long object taken end-on overhangs the tip with its centre beyond it and
+        tips off."""
+        eq = self._foot_eq
+        under = np.all(grid_O[..., :1] * eq[:, 0] + grid_O[..., 1:2] * eq[:, 1] + eq[:, 2] <= 0.0, axis=-1)
+        pts = np.broadcast_to(self._grid, (len(X), *self._grid.shape))
+        lo = np.where(under[..., None], pts, np.inf).min(1)
+        hi = np.where(under[..., None], pts, -np.inf).max(1)
+        com = (
+            np.einsum("pij,j->pi", _rot_z(X[:, 3]), self._centroid)[:, :2] + np.c_[X[:, 2], np.zeros(len(X))]
+        )
+        m = np.minimum(self.geometry.support_margin_m, 0.25 * (hi - lo))  # a narrow foot: a quarter of it
+        return np.all((com >= lo + m) & (com <= hi - m), axis=1)
 
     def fitness(self, objective: Objective) -> Callable[[np.ndarray], np.ndarray]:
         """The GA's fitness for ``objective``."""

@@ -78,11 +78,15 @@ def grasp_poses(
     clearance_m: float,
     overtravel_m: float,
     approach_height_m: float,
+    stop_planes: tuple[tuple[np.ndarray, float], ...] = (),
+    tip_margin_m: float = 0.005,
 ) -> ScoopGraspPoses:
     """The poses for plan ``x`` (the GA's variables) of ``obj`` (in P) on the plane ``P``.
     The slide starts with the scoop's tip ``clearance_m`` before the object's nearest point
-    and ends ``overtravel_m`` past the planned S (the object is pushed a little as the wedge
-    gets under it)."""
+    and ends ``overtravel_m`` past the planned S (the object is pushed ahead as the wedge
+    gets under it) — but short of every plane in ``stop_planes`` (world (n, offset), n out of
+    the surface: a wall ahead of a table slide, the table below a wall slide) by
+    ``tip_margin_m`` at the tip."""
     d, gamma, alpha = x["d_m"], x["gamma_rad"], x["alpha_rad"]
     u = np.array([np.cos(gamma), -np.sin(gamma), 0.0])  # S's x axis in P
     R_P_S = Rotation.from_euler("z", -gamma).as_matrix()
@@ -91,6 +95,15 @@ def grasp_poses(
         np.min((verts - [0.0, 0.0, 0.0]) @ u)
     )  # the object's nearest point along u (P origin = centre)
     o_end = -d * u + overtravel_m * u  # S's origin at the slide's end
+    R_wP = T_world_plane[:3, :3]
+    tip_S = Rotation.from_euler("y", attack_rad).apply([geometry.scoop_length_m / 2, 0.0, 0.0])
+    for n, offset in stop_planes:
+        n = np.asarray(n, dtype=float)
+        rate = float(n @ R_wP @ u)  # < 0: the slide runs toward the plane
+        tip_w = T_world_plane[:3, 3] + R_wP @ (o_end + R_P_S @ tip_S)
+        short = tip_margin_m - (float(n @ tip_w) - offset)
+        if rate < -1e-6 and short > 0.0:
+            o_end = o_end - min(short / -rate, overtravel_m) * u
     tip_end = float(o_end @ u) + geometry.scoop_length_m / 2
     start_back = max(tip_end - (near - clearance_m), 0.0)  # how far back the slide starts
     o_start = o_end - start_back * u

@@ -62,11 +62,26 @@ def test_ga_is_reproducible_and_finds_a_known_maximum() -> None:
 def test_closure_touches_the_object_and_scores_a_centred_box() -> None:
     model = ScoopGraspModel(grasp_objects()["gelatin_box"])
     x = np.array([[0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0]])
-    x[1, 2] = 0.06  # the same box pushed toward the tip
+    x[1, 3] = np.pi / 2  # the same box turned a quarter: its 85 mm side along the scoop
     e = model.evaluate(x)
-    assert (e["contacts"] == 3).all()  # the scoop and both fingers
-    assert e["gii"][0] > 0.1
-    assert e["area_ratio"][0] > e["area_ratio"][1] > 0.0  # less of it on the scoop
+    assert e["contacts"][0] == 3  # the scoop and both fingers
+    assert e["contacts"][1] == 1  # 28 mm wide now: the fingers close beside it
+    assert e["gii"][0] > 0.1 and e["gii"][1] == 0.0
+    assert e["area_ratio"][1] > e["area_ratio"][0] > 0.0  # 85 x 28 mm of its foot on the scoop, not 28 x 70
+
+
+def test_poses_that_push_the_object_aside_or_leave_it_overhanging_are_infeasible() -> None:
+    """A long object (the 215 mm screwdriver, lying along its x) is scooped across its length;
+    crossed obliquely, the scoop's blunt side edge meets it first; taken end-on, its centre
+    lies beyond the tip (it would tip off); a box pushed out to the tip likewise."""
+    screwdriver = ScoopGraspModel(grasp_objects()["screwdriver"])
+    across, oblique, end_on = (np.array([0.0, 0.0, 0.01, g, 0.0]) for g in (np.pi / 2, np.pi / 4, 0.0))
+    end_on[2] = 0.06  # as near as the palm lets it come
+    e = screwdriver.evaluate(np.stack([across, oblique, end_on]))
+    assert e["feasible"].tolist() == [True, False, False]
+    assert e["gii"][1] == e["gii"][2] == 0.0
+    box = ScoopGraspModel(grasp_objects()["gelatin_box"])
+    assert box.evaluate(np.array([[0.0, 0.0, 0.06, 0.0, 0.0]]))["feasible"].tolist() == [False]
 
 
 @pytest.mark.parametrize("name", ["apple", "chips_can", "gelatin_box"])
