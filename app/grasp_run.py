@@ -100,12 +100,9 @@ def run_grasp(
         if sim is not None and placed is not None:
 
             def held() -> bool:
-                c = sim.world.object_centre(placed)
-                return (
-                    not sim.world.touching_world(placed)
-                    and bool(sim.world.touching_hand(placed))
-                    and c[2] > 0.1
-                )
+                assert sim is not None and placed is not None
+                floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
+                return sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], floor_z)
 
         try:
             grasp = ScoopGrasp(

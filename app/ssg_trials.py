@@ -203,13 +203,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
         floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
 
         def held() -> bool:
-            c = sim.world.object_centre(placed)
-            return (
-                not sim.world.touching_world(placed)
-                and bool(sim.world.touching_hand(placed))
-                and float(np.linalg.norm(c - sim.arm.tcp_pose()[:3, 3])) < 0.2
-                and c[2] > floor_z + 0.05
-            )
+            return sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], floor_z)
 
         settings = bench_grasp_settings(
             cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000, **dict(spec.grasp)

@@ -50,7 +50,9 @@ def one(name: str, seed: int) -> dict[str, float]:
             cell.gripper.geometry(),
             bench_grasp_settings(cell),
             on_event=note,
-            held=lambda: not sim.world.touching_world(placed),
+            held=lambda: sim.world.held_in_hand(
+                placed, sim.arm.tcp_pose()[:3, 3], cell.container(cell.dropoff).pose.xyz_m[2]
+            ),
             object_name=name,
         )
         grasp.run()

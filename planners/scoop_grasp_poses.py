@@ -103,7 +103,7 @@ def grasp_poses(
         tip_w = T_world_plane[:3, 3] + R_wP @ (o_end + R_P_S @ tip_S)
         short = tip_margin_m - (float(n @ tip_w) - offset)
         if rate < -1e-6 and short > 0.0:
-            o_end = o_end - min(short / -rate, overtravel_m) * u
+            o_end = o_end - (short / -rate) * u
     tip_end = float(o_end @ u) + geometry.scoop_length_m / 2
     start_back = max(tip_end - (near - clearance_m), 0.0)  # how far back the slide starts
     o_start = o_end - start_back * u

@@ -6,8 +6,10 @@ lying along x; apple — a sphere of 75 mm; toy dolphin — an ellipsoid 80 × 2
 clamp, pasta pack, gelatin box — boxes of their sizes; metal mug — a cylinder Ø80 × 82 mm;
 metal bowl — a truncated cone Ø159 mm at the rim, Ø80 mm at the foot, 53 mm high; screwdriver —
 a cylinder Ø31 × 215 mm lying along x; chips can — a cylinder Ø75 × 250 mm standing; plastic
-funnel — a truncated cone Ø125 mm at the top, Ø25 mm at the spout, 115 mm high. The hollow
-objects (mug, bowl, funnel) are their convex hulls: the grasp analysis needs only the outside.
+funnel — a truncated cone Ø125 mm at the rim, Ø25 mm at the spout, 115 mm high, resting on
+its rim (the thesis does not say how it lay; a funnel does not stay up on its 25 mm spout).
+The hollow objects (mug, bowl, funnel) are their convex hulls: the grasp analysis needs only
+the outside.
 
 The primitives roll far more freely than the real things (an apple has flat spots, a banana
 is bent, a screwdriver has a handle): in the simulation every object gets a rolling
@@ -96,6 +98,6 @@ def grasp_objects() -> dict[str, GraspObject]:
             (75, 250),
             trimesh.creation.cylinder(radius=37.5 * mm, height=250 * mm, sections=20),
         ),
-        ("plastic_funnel", 0.021, (125, 115), _frustum(12.5 * mm, 62.5 * mm, 115 * mm)),
+        ("plastic_funnel", 0.021, (125, 115), _frustum(62.5 * mm, 12.5 * mm, 115 * mm)),
     ]
     return {name: GraspObject(name, mass, size, _rest(mesh)) for name, mass, size, mesh in specs}

@@ -4,6 +4,7 @@ masses (convex collision hulls: PyBullet's dynamic meshes are convex)."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -129,7 +130,8 @@ class SsgWorld(PhysicsWorld):
     def _mesh_file(self, obj: GraspObject) -> Path:
         d = self.cache_dir / "ssg_objects"
         d.mkdir(parents=True, exist_ok=True)
-        path = d / f"{obj.name}.obj"
+        digest = hashlib.sha1(np.ascontiguousarray(obj.mesh.vertices, dtype=np.float64).tobytes()).hexdigest()
+        path = d / f"{obj.name}-{digest[:10]}.obj"  # a changed shape is a new file, not a stale one
         if not path.is_file():
             tmp = d / f".{obj.name}.{os.getpid()}.obj"
             centred = obj.mesh.copy()
@@ -210,3 +212,15 @@ class SsgWorld(PhysicsWorld):
         """Whether the object touches the table, a furniture box or a container."""
         others = [self.table, *self.furniture.values(), *self.containers.values()]
         return any(self.bc.getContactPoints(placed.body, b) for b in others)
+
+    def held_in_hand(self, placed: PlacedObject, tcp_m: np.ndarray, floor_z_m: float) -> bool:
+        """The physics' verdict on a grasp at the drop-off: the object touches the hand and
+        nothing else, its centre within 20 cm of the TCP (``tcp_m``, world) and 5 cm above
+        ``floor_z_m`` (the drop-off's floor). Nothing joins object and hand but contacts."""
+        c = self.object_centre(placed)
+        return (
+            not self.touching_world(placed)
+            and bool(self.touching_hand(placed))
+            and float(np.linalg.norm(c - np.asarray(tcp_m))) < 0.2
+            and float(c[2]) > floor_z_m + 0.05
+        )

@@ -54,10 +54,7 @@ def test_a_metal_bowl_is_scooped_off_the_table_and_carried_through_zenoh(tmp_pat
         T_drop = dropoff_pose(cell)
 
         def held() -> bool:  # the physics' view, asked at the drop-off
-            c = sim.world.object_centre(placed)
-            return (
-                not sim.world.touching_world(placed) and bool(sim.world.touching_hand(placed)) and c[2] > 0.1
-            )
+            return sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], drop[2])
 
         events: list[str] = []
         grasp = ScoopGrasp(

@@ -69,3 +69,23 @@ def test_a_wall_frame_slides_down_the_wall() -> None:
     assert T[0, 3] == pytest.approx(0.73)
     obj = object_in_plane("box", m, T)
     assert obj.mesh.bounds[1][2] == pytest.approx(0.06)  # its depth off the wall
+
+
+def test_the_overtravel_stops_short_of_a_wall_ahead() -> None:
+    """A box 1 cm from a wall (face at x = 0.65, normal −x): the 8 cm overtravel would drive
+    the tip into the wall; the slide ends with the tip 5 mm short of it instead."""
+    g = SoftScoopGripperGeometry()
+    hull = box_on_table((0.62, 0.0), 0.0)  # its far face at x = 0.64
+    T_wp = sliding_frame(np.array([0, 0, 1.0]), 0.0, hull, np.array([1.0, 0, 0]))
+    obj = object_in_plane("box", hull, T_wp)
+    x = {"theta_r_rad": 0.0, "theta_l_rad": 0.0, "d_m": 0.0, "gamma_rad": 0.0, "alpha_rad": 0.0}
+    kw = dict(attack_rad=0.1, clearance_m=0.02, overtravel_m=0.08, approach_height_m=0.05)
+    free = grasp_poses(x, obj, T_wp, g, **kw)
+    walled = grasp_poses(x, obj, T_wp, g, **kw, stop_planes=((np.array([-1.0, 0, 0]), -0.65),))
+
+    def tip_x(T: np.ndarray) -> float:
+        return float((T @ np.r_[g.scoop_length_m / 2, 0.0, 0.0, 1.0])[0])
+
+    assert tip_x(free.T_slide_end) > 0.65  # without the wall: through it
+    assert tip_x(walled.T_slide_end) == pytest.approx(0.645, abs=1e-6)
+    assert walled.slide_m < free.slide_m
