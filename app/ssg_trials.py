@@ -70,6 +70,7 @@ class GraspOverrides(StrictModel):
     cage_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
     tuck_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None
     close_scoop: bool | None = None
+    slender_ratio: Annotated[float, Field(gt=0.0)] | None = None
     curl_for_tall: bool | None = None
     carry_speed_m_s: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
     carry_retreat_m: Annotated[float, Field(ge=0.0, le=0.3)] | None = None

@@ -109,6 +109,7 @@ class ScoopGraspSettings:
     tuck_m: float = 0.03  # after the fingers close, slide on this much further: they hold it back
     cage_effort: float = 1.0
     close_scoop: bool = True
+    slender_ratio: float = 1.5  # taller than this times its narrowest width: the scoop stays open
     curl_for_tall: bool = True  # on the table, objects taller than the fingers: slide with them curled
     back_off_m: float = 0.02
     lift_m: float = 0.15
@@ -165,6 +166,7 @@ class ScoopGrasp:
         self._plane_index: int | None = None
         self._poses: ScoopGraspPoses | None = None
         self._tall = False
+        self._slender = False
         self.machine = Machine(model=self, **SCOOP_GRASP_MACHINE, auto_transitions=False)
 
     def run(self) -> ScoopGraspReport:
@@ -244,6 +246,8 @@ class ScoopGrasp:
         height = float(obj.mesh.bounds[1][2])
         # On a wall the curled fingers did worse (10/99 against 19/99 straight): table only.
         self._tall = self.s.curl_for_tall and plane.kind == "table" and self._taller_than_fingers(height)
+        width = float(np.min(obj.mesh.extents[:2]))
+        self._slender = plane.kind == "table" and height > self.s.slender_ratio * width
         others = tuple(
             (p.normal, p.offset_m) for i, p in enumerate(self._scene.planes) if i != self._plane_index
         )
@@ -346,7 +350,9 @@ class ScoopGrasp:
 
     def _do_cage(self) -> tuple[str, str | None]:
         """Optionally tuck the scoop further under (the flexed fingers hold the object back),
-        then close the scoop toward the fingers."""
+        then close the scoop toward the fingers — except under a slender object standing on
+        the table (a chips can): tilted by the closing scoop, it topples over the palm; it is
+        lifted standing on the open scoop between palm and curled fingers."""
         assert self._poses is not None
         if self.s.tuck_m > 0.0:
             T = self.arm.tcp_pose()
@@ -359,7 +365,7 @@ class ScoopGrasp:
                 self.arm.force_move_linear(
                     T, -self._poses.normal_world, self.s.slide_force_n, self.s.slide_speed_m_s / 2
                 )
-        if self.s.close_scoop:
+        if self.s.close_scoop and not self._slender:
             self.hand.close_scoop(self.s.cage_effort)
         return "succeeded", None
 
