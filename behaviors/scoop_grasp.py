@@ -90,6 +90,11 @@ class ScoopGraspSettings:
             gamma_rad=(-math.pi / 3, math.pi / 3), alpha_rad=(-0.17, 0.17)
         )
     )
+    table_bounds_wide: ScoopGraspBounds = field(  # tried when nothing within table_bounds is feasible
+        default_factory=lambda: ScoopGraspBounds(
+            gamma_rad=(-math.pi / 2, math.pi / 2), alpha_rad=(-0.17, 0.17)
+        )
+    )
     wall_bounds: ScoopGraspBounds = field(
         default_factory=lambda: ScoopGraspBounds(
             gamma_rad=(-math.pi / 6, math.pi / 6), alpha_rad=(-0.17, 0.17)
@@ -240,6 +245,16 @@ class ScoopGrasp:
         plan = plan_scoop_grasp(
             obj, self.s.objective, plane.kind, self.s.seed, self.g, bounds=bounds, settings=self.s.ga
         )
+        if plan.fitness <= 0.0 and plane.kind == "table":  # nothing within easy reach: turn further
+            plan = plan_scoop_grasp(
+                obj,
+                self.s.objective,
+                plane.kind,
+                self.s.seed,
+                self.g,
+                bounds=self.s.table_bounds_wide,
+                settings=self.s.ga,
+            )
         self.report.plan = plan
         if plan.fitness <= 0.0:
             return "failed", "no feasible pre-grasp pose"
