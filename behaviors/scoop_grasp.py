@@ -95,6 +95,11 @@ class ScoopGraspSettings:
             gamma_rad=(-math.pi / 2, math.pi / 2), alpha_rad=(-0.17, 0.17)
         )
     )
+    table_at_wall_bounds: ScoopGraspBounds = field(  # on the table toward a wall the object touches
+        default_factory=lambda: ScoopGraspBounds(
+            gamma_rad=(-math.pi / 9, math.pi / 9), alpha_rad=(-0.17, 0.17)
+        )
+    )
     wall_bounds: ScoopGraspBounds = field(
         default_factory=lambda: ScoopGraspBounds(
             gamma_rad=(-math.pi / 6, math.pi / 6), alpha_rad=(-0.17, 0.17)
@@ -240,6 +245,11 @@ class ScoopGrasp:
         else:
             c = np.asarray(hull.centroid)
             hint, bounds = np.r_[c[:2] - np.asarray(self.s.arm_base_xy_m), 0.0], self.s.table_bounds
+            walls = [
+                self._scene.planes[i] for i in self._scene.touched if self._scene.planes[i].kind == "wall"
+            ]
+            if walls:  # straight at the wall it leans on: the wall holds it while the wedge gets under
+                hint, bounds = -walls[0].normal, self.s.table_at_wall_bounds
         T_wp = sliding_frame(plane.normal, plane.offset_m, hull, hint)
         obj = object_in_plane(self._name, hull, T_wp)
         plan = plan_scoop_grasp(
