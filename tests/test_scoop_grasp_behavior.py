@@ -6,6 +6,8 @@ trials runner of Experiments 1 and 2 on a shortened protocol."""
 from __future__ import annotations
 
 import contextlib
+import json
+import math
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -151,3 +153,19 @@ def test_a_bad_trials_file_names_the_field(tmp_path: Path) -> None:
     bad.write_text(f"kind: ssg_scoop_grasp\nexperiment: 3\ncell: {CELL}\nobjects: [apple]\nconditions: []\n")
     with pytest.raises(ConfigError, match="experiment"):
         load_ssg_trials(bad)
+
+
+def test_chips_cans_ride_the_open_scoop_and_a_screwdriver_is_taken_across_its_length() -> None:
+    """Exp. 1's first three chips-can trials and a screwdriver lying along the slide: the
+    250 mm can stands on the open scoop (closing it toppled the can: 1/10 before), at least two
+    of three reach the drop-off; the screwdriver is scooped across its length (γ* beyond 60°:
+    nothing within ±60° is feasible) and carried."""
+    path = ROOT / "config" / "trials" / "ssg_exp1.yaml"
+    specs = plan_ssg_trials(load_ssg_trials(path), path)
+    chips = [run_ssg_trial(s) for s in [s for s in specs if s.object == "chips_can"][:3]]
+    assert all(r.error is None for r in chips)
+    assert sum(r.success for r in chips) >= 2, [(r.failed_in, r.contacts) for r in chips]
+    spec = next(s for s in specs if s.object == "screwdriver" and abs(math.cos(s.yaw_rad)) > 0.87)
+    r = run_ssg_trial(spec)
+    assert r.error is None and r.success, (r.failed_in, r.reason, r.contacts)
+    assert r.x is not None and abs(json.loads(r.x)["gamma_rad"]) > math.radians(60)
