@@ -84,12 +84,14 @@ def ransac_plane(
 
 
 def _extent_m(points: np.ndarray, normal: np.ndarray) -> float:
-    """The smaller of a planar patch's two in-plane extents (along its principal axes)."""
+    """The smaller of a planar patch's two in-plane extents (along its principal axes), from
+    the 5th to the 95th percentile: a few stray inliers (a line of table points where an
+    object's vertical side meets it) do not make a tall object's side a wall."""
     flat = points - points.mean(0)
     flat -= np.outer(flat @ normal, normal)
     axes = np.linalg.svd(flat, full_matrices=False)[2][:2]
-    spans = np.ptp(flat @ axes.T, axis=0)
-    return float(np.min(spans))
+    lo, hi = np.percentile(flat @ axes.T, [5.0, 95.0], axis=0)
+    return float(np.min(hi - lo))
 
 
 def largest_cluster(points: np.ndarray, radius_m: float) -> np.ndarray:
