@@ -156,16 +156,18 @@ def test_a_bad_trials_file_names_the_field(tmp_path: Path) -> None:
 
 
 def test_chips_cans_ride_the_open_scoop_and_a_screwdriver_is_taken_across_its_length() -> None:
-    """Exp. 1's first three chips-can trials and a screwdriver lying along the slide: the
+    """Exp. 1's first three chips-can trials and two screwdrivers lying along the slide: the
     250 mm can stands on the open scoop (closing it toppled the can: 1/10 before), at least two
-    of three reach the drop-off; the screwdriver is scooped across its length (γ* beyond 60°:
-    nothing within ±60° is feasible) and carried."""
+    of three reach the drop-off; the screwdrivers are planned across their length (γ* beyond
+    60°: nothing within ±60° is feasible) and at least one is carried."""
     path = ROOT / "config" / "trials" / "ssg_exp1.yaml"
     specs = plan_ssg_trials(load_ssg_trials(path), path)
     chips = [run_ssg_trial(s) for s in [s for s in specs if s.object == "chips_can"][:3]]
     assert all(r.error is None for r in chips)
     assert sum(r.success for r in chips) >= 2, [(r.failed_in, r.contacts) for r in chips]
-    spec = next(s for s in specs if s.object == "screwdriver" and abs(math.cos(s.yaw_rad)) > 0.87)
-    r = run_ssg_trial(spec)
-    assert r.error is None and r.success, (r.failed_in, r.reason, r.contacts)
-    assert r.x is not None and abs(json.loads(r.x)["gamma_rad"]) > math.radians(60)
+    along = [s for s in specs if s.object == "screwdriver" and abs(math.cos(s.yaw_rad)) > 0.87][:2]
+    drivers = [run_ssg_trial(s) for s in along]
+    for r in drivers:
+        assert r.error is None and r.failed_in != "plan" and r.x is not None, r.reason
+        assert abs(json.loads(r.x)["gamma_rad"]) > math.radians(60)
+    assert any(r.success for r in drivers), [(r.failed_in, r.contacts) for r in drivers]

@@ -26,6 +26,7 @@ class DynamixelMotors:
         reboot_on_error: bool = True,
         wait_timeout_s: float = 3.0,
         position_tolerance_ticks: int = 15,
+        stall_s: float = 0.2,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.bus = bus
@@ -34,6 +35,7 @@ class DynamixelMotors:
         self.profile_velocity, self.pwm_limit = profile_velocity, pwm_limit
         self.reboot_on_error = reboot_on_error
         self.wait_timeout_s, self.tolerance = wait_timeout_s, position_tolerance_ticks
+        self.stall_s = stall_s  # no tick of motion this long, short of the goal: held by a load
         self._clock = clock
         self.goal: dict[int, int] = {}
 
@@ -92,13 +94,14 @@ class DynamixelMotors:
         ids = list(ids or self.goal)
         deadline = self._clock() + self.wait_timeout_s
         last: dict[int, int] = {}
-        still = 0
+        moved_at = self._clock()
         while self._clock() < deadline:
             pos = self.positions(ids)
             if all(abs(pos[i] - self.goal[i]) <= self.tolerance for i in ids):
                 return
-            still = still + 1 if last and all(abs(pos[i] - last[i]) <= 1 for i in ids) else 0
-            if still >= 5:
+            if not last or any(abs(pos[i] - last[i]) > 1 for i in ids):
+                moved_at = self._clock()
+            elif self._clock() - moved_at >= self.stall_s:
                 return  # stalled on what the hand holds: the effort limit holds it
             last = pos
             time.sleep(0.01)
