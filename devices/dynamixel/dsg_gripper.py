@@ -18,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from devices.command_checks import check_effort, check_opening
 from devices.dynamixel.bus import MotorHardwareError
 from devices.dynamixel.control_table import LOAD_UNIT, MX28_MODEL_NUMBER, PWM_LIMIT, TICKS_PER_REV, Register
-from devices.dynamixel.motors import DynamixelMotors
+from devices.dynamixel.motors import DynamixelBusSettings, DynamixelDevice, DynamixelMotors
 from devices.interfaces import GripperState
 from planners.cell_spec import DoubleScoopGripperSpec
 
@@ -33,61 +33,30 @@ class MotorCalibration(BaseModel):
     open_ticks: Annotated[int, Field(ge=0, le=4095)]
 
 
-class DynamixelGripperConfig(BaseModel):
+class DynamixelGripperConfig(DynamixelBusSettings):
     """The gripper's motors on their bus, from the cell config."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-    port: str
-    baud_rate: int = 57600
-    protocol: float = 2.0
     motors: Annotated[list[MotorCalibration], Field(min_length=1, max_length=4)]
     profile_velocity: Annotated[int, Field(ge=0, le=1023)] = 200  # 0.229 rev/min units; 0 = maximum
-    registers: dict[str, tuple[int, int]] = {}
-    reboot_on_error: bool = True
-    wait_timeout_s: Annotated[float, Field(gt=0.0, le=30.0)] = 3.0
-    position_tolerance_ticks: Annotated[int, Field(ge=1, le=200)] = 15
 
 
-class DynamixelScoopGripper:
+class DynamixelScoopGripper(DynamixelDevice):
     """Gripper backend for the DSG's two MX-28 motors (Protocol 2.0, dynamixel-sdk)."""
 
     def __init__(
         self, config: DynamixelGripperConfig, spec: DoubleScoopGripperSpec, clock=time.monotonic
     ) -> None:
         self.config, self.spec, self._clock = config, spec, clock
-        self.motors = DynamixelMotors.on_port(
-            config.port,
-            config.baud_rate,
-            config.protocol,
-            config.registers,
-            ids=[m.id for m in config.motors],
-            model_number=MX28_MODEL_NUMBER,
-            model_name="an MX-28",
-            profile_velocity=config.profile_velocity,
-            pwm_limit=PWM_LIMIT,
-            reboot_on_error=config.reboot_on_error,
-            wait_timeout_s=config.wait_timeout_s,
-            position_tolerance_ticks=config.position_tolerance_ticks,
-            clock=clock,
+        self.motors = DynamixelMotors.from_settings(
+            config,
+            [m.id for m in config.motors],
+            MX28_MODEL_NUMBER,
+            "an MX-28",
+            config.profile_velocity,
+            PWM_LIMIT,
+            clock,
         )
         self.bus = self.motors.bus
-
-    # -- connection ---------------------------------------------------------------------
-    def connect(self) -> None:
-        """Open the bus, check every motor answers and is an MX-28, set position mode and profile."""
-        self.motors.connect()
-
-    def disconnect(self) -> None:
-        """Close the bus (the motors keep their last goal)."""
-        self.motors.close()
-
-    def __enter__(self) -> DynamixelScoopGripper:
-        self.connect()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.disconnect()
 
     # -- mapping ------------------------------------------------------------------------
     def _ticks_for_angle(self, m: MotorCalibration, angle_rad: float) -> int:

@@ -6,10 +6,48 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterable
+from typing import Annotated, Self
+
+from pydantic import BaseModel, ConfigDict, Field
 
 from devices.dynamixel.bus import BusConfig, DynamixelBus, MotorHardwareError
 from devices.dynamixel.control_table import Register, describe_hardware_error
 from devices.errors import DeviceError
+
+
+class DynamixelBusSettings(BaseModel):
+    """The bus and wait settings every Dynamixel device's config shares (from the cell file)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    port: str
+    baud_rate: int = 57600
+    protocol: float = 2.0
+    registers: dict[str, tuple[int, int]] = {}
+    reboot_on_error: bool = True
+    wait_timeout_s: Annotated[float, Field(gt=0.0, le=30.0)] = 3.0
+    position_tolerance_ticks: Annotated[int, Field(ge=1, le=200)] = 15
+
+
+class DynamixelDevice:
+    """The connection lifecycle of a device built on ``self.motors`` (a ``DynamixelMotors``)."""
+
+    motors: DynamixelMotors
+
+    def connect(self) -> None:
+        """Open the bus, check every motor answers and is the expected model, set it up."""
+        self.motors.connect()
+
+    def disconnect(self) -> None:
+        """Close the bus (the motors keep their last goals)."""
+        self.motors.close()
+
+    def __enter__(self) -> Self:
+        self.connect()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.disconnect()
 
 
 class DynamixelMotors:
@@ -40,12 +78,32 @@ class DynamixelMotors:
         self.goal: dict[int, int] = {}
 
     @classmethod
-    def on_port(
-        cls, port: str, baud_rate: int, protocol: float, registers: dict[str, tuple[int, int]], **kw
-    ) -> DynamixelMotors:  # type: ignore[no-untyped-def]
-        """A bus on ``port`` with any register addresses overridden by name."""
-        overrides = {Register[name]: tuple(v) for name, v in registers.items()}
-        return cls(DynamixelBus(BusConfig(port, baud_rate, protocol), overrides), **kw)  # type: ignore[arg-type]
+    def from_settings(
+        cls,
+        settings: DynamixelBusSettings,
+        ids: Iterable[int],
+        model_number: int,
+        model_name: str,
+        profile_velocity: int,
+        pwm_limit: int,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> DynamixelMotors:
+        """The motors ``ids`` on the bus ``settings`` names (register addresses overridden by
+        name)."""
+        overrides = {Register[name]: tuple(v) for name, v in settings.registers.items()}
+        bus = DynamixelBus(BusConfig(settings.port, settings.baud_rate, settings.protocol), overrides)
+        return cls(
+            bus,  # type: ignore[arg-type]
+            ids,
+            model_number,
+            model_name,
+            profile_velocity,
+            pwm_limit,
+            reboot_on_error=settings.reboot_on_error,
+            wait_timeout_s=settings.wait_timeout_s,
+            position_tolerance_ticks=settings.position_tolerance_ticks,
+            clock=clock,
+        )
 
     def connect(self) -> None:
         """Open the bus, check every motor answers and is the expected model, set it up."""

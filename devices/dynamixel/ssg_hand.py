@@ -19,7 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from devices.command_checks import check_dovetails, check_effort
 from devices.dynamixel.bus import MotorHardwareError
 from devices.dynamixel.control_table import LOAD_UNIT, Register
-from devices.dynamixel.motors import DynamixelMotors
+from devices.dynamixel.motors import DynamixelBusSettings, DynamixelDevice, DynamixelMotors
 from devices.interfaces import ScoopHandState
 from planners.ssg_cell_spec import SoftScoopGripperSpec
 
@@ -43,14 +43,9 @@ class JointMotor(BaseModel):
         return (ticks - self.zero_ticks) / self.ticks_per_rad if self.ticks_per_rad else 0.0
 
 
-class DynamixelScoopHandConfig(BaseModel):
+class DynamixelScoopHandConfig(DynamixelBusSettings):
     """The hand's four motors on their bus, from the bench config."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-    port: str
-    baud_rate: int = 57600
-    protocol: float = 2.0
     model_number: int = XM430_MODEL_NUMBER
     pwm_limit: Annotated[int, Field(ge=1, le=2000)] = XM430_PWM_LIMIT
     dovetail_r: JointMotor
@@ -58,13 +53,9 @@ class DynamixelScoopHandConfig(BaseModel):
     fingers: JointMotor  # the finger tendon; its angle is the fingers' mean flexion
     scoop: JointMotor  # the scoop tendon; its angle is the scoop hinge's
     profile_velocity: Annotated[int, Field(ge=0, le=1023)] = 100
-    registers: dict[str, tuple[int, int]] = {}
-    reboot_on_error: bool = True
-    wait_timeout_s: Annotated[float, Field(gt=0.0, le=30.0)] = 3.0
-    position_tolerance_ticks: Annotated[int, Field(ge=1, le=200)] = 15
 
 
-class DynamixelScoopHand:
+class DynamixelScoopHand(DynamixelDevice):
     """ScoopHand backend for the SSG's four motors."""
 
     def __init__(
@@ -72,38 +63,16 @@ class DynamixelScoopHand:
     ) -> None:
         self.config, self.spec, self._clock = config, spec, clock
         self._joints = [config.dovetail_r, config.dovetail_l, config.fingers, config.scoop]
-        self.motors = DynamixelMotors.on_port(
-            config.port,
-            config.baud_rate,
-            config.protocol,
-            config.registers,
-            ids=[j.id for j in self._joints],
-            model_number=config.model_number,
-            model_name="an XM430-W350"
-            if config.model_number == XM430_MODEL_NUMBER
-            else "the configured model",
-            profile_velocity=config.profile_velocity,
-            pwm_limit=config.pwm_limit,
-            reboot_on_error=config.reboot_on_error,
-            wait_timeout_s=config.wait_timeout_s,
-            position_tolerance_ticks=config.position_tolerance_ticks,
-            clock=clock,
+        model_name = "an XM430-W350" if config.model_number == XM430_MODEL_NUMBER else "the configured model"
+        self.motors = DynamixelMotors.from_settings(
+            config,
+            [j.id for j in self._joints],
+            config.model_number,
+            model_name,
+            config.profile_velocity,
+            config.pwm_limit,
+            clock,
         )
-
-    def connect(self) -> None:
-        """Open the bus, check the four motors, set them up."""
-        self.motors.connect()
-
-    def disconnect(self) -> None:
-        """Close the bus (the motors keep their last goals)."""
-        self.motors.close()
-
-    def __enter__(self) -> DynamixelScoopHand:
-        self.connect()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.disconnect()
 
     def _move(self, goals: dict[JointMotor, float], effort: float, wait: bool, what: str) -> ScoopHandState:
         self.motors.command({j.id: j.ticks(a) for j, a in goals.items()}, effort)
