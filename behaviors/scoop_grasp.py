@@ -252,19 +252,13 @@ class ScoopGrasp:
                 hint, bounds = -walls[0].normal, self.s.table_at_wall_bounds
         T_wp = sliding_frame(plane.normal, plane.offset_m, hull, hint)
         obj = object_in_plane(self._name, hull, T_wp)
-        plan = plan_scoop_grasp(
-            obj, self.s.objective, plane.kind, self.s.seed, self.g, bounds=bounds, settings=self.s.ga
-        )
-        if plan.fitness <= 0.0 and plane.kind == "table":  # nothing within easy reach: turn further
+        # On the table, where nothing within easy reach is feasible: turn further.
+        for b in (bounds, self.s.table_bounds_wide) if plane.kind == "table" else (bounds,):
             plan = plan_scoop_grasp(
-                obj,
-                self.s.objective,
-                plane.kind,
-                self.s.seed,
-                self.g,
-                bounds=self.s.table_bounds_wide,
-                settings=self.s.ga,
+                obj, self.s.objective, plane.kind, self.s.seed, self.g, bounds=b, settings=self.s.ga
             )
+            if plan.fitness > 0.0:
+                break
         self.report.plan = plan
         if plan.fitness <= 0.0:
             return "failed", "no feasible pre-grasp pose"
