@@ -28,7 +28,7 @@ from behaviors.top_down import T_world_tcp_down, nearest_equivalent_yaw, tool_ya
 from devices.errors import MotionRejected
 from devices.interfaces import Arm, Gripper, MoveResult
 from planners.cell_spec import DoubleScoopGripperSpec
-from planners.collision import finger_envelope_half_m
+from planners.collision import finger_half_width_m, finger_reach_m
 
 
 @dataclass(frozen=True)
@@ -42,12 +42,14 @@ class PickSettings:
     descent_speed_m_s: float = 0.08
     contact_force_n: float = 8.0
     opening_margin_m: float = 0.0175
-    target_margin_m: float = 0.025
+    target_margin_m: float = 0.015
+    target_side_margin_m: float = 0.005
     close_effort: float = 0.4
     wall_force_n: float = 3.0
     wall_floor_stop_n: float = 4.0
     wall_slide_speed_m_s: float = 0.04
     wall_standoff_m: float = 0.015
+    wall_tip_down_rad: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -118,7 +120,9 @@ def plan_multi(
         for yaw in (preferred, reference_yaw_rad, reference_yaw_rad + math.pi / 2)
     ]
     for plan in plans:
-        if _fits(np.asarray(plan.centre_xy_m), plan.yaw_rad, _envelope(gripper, plan.opening_m), source):
+        if _fits(
+            np.asarray(plan.centre_xy_m), plan.yaw_rad, _envelope(gripper, plan.opening_m, source), source
+        ):
             return plan
     # Nowhere fits the full opening: the widest opening that fits, in any of the directions
     # (a narrower grasp that takes most of the group beats a refused one).
@@ -127,15 +131,21 @@ def plan_multi(
         w = plan.opening_m
         while w > flat_opening_m(gripper) / 2:
             w -= 0.005
-            if _fits(np.asarray(plan.centre_xy_m), plan.yaw_rad, _envelope(gripper, w), source):
+            if _fits(np.asarray(plan.centre_xy_m), plan.yaw_rad, _envelope(gripper, w, source), source):
                 if w > best.opening_m or best is plans[0]:
                     best = replace(plan, opening_m=w)
                 break
     return best
 
 
-def _envelope(gripper: DoubleScoopGripperSpec, opening_m: float) -> tuple[float, float]:
-    return finger_envelope_half_m(gripper, gripper.open_angle_for_width(opening_m))
+def _envelope(
+    gripper: DoubleScoopGripperSpec, opening_m: float, source: SourceContainer
+) -> tuple[float, float]:
+    """Half extents (m, tool x and y) of what the open fingers, tips on the source floor, need
+    clear of the walls: their outward reach up to the wall's height (higher parts pass over
+    it), and the scoops' width."""
+    reach = finger_reach_m(gripper, gripper.open_angle_for_width(opening_m), source.wall_height_m + 0.005)
+    return reach, finger_half_width_m(gripper)
 
 
 def _multi_at(
@@ -181,6 +191,15 @@ def _fits(
     return True
 
 
+def plate_sweep_half_m(gripper: DoubleScoopGripperSpec, open_rad: float) -> float:
+    """How far from the tool axis (m, along the closing direction) the scoop plates' outer
+    bottom edges reach with the fingers opened by ``open_rad``: closing, the plates come down
+    over everything out to there, and food lying there is pushed in or jams them."""
+    outer = gripper.scoop_depth_m + 0.001 - gripper.pivot_offset_m
+    reach = gripper.pivot_offset_m + outer * math.cos(open_rad) + gripper.finger_drop_m * math.sin(open_rad)
+    return max(reach, gripper.scoop_depth_m + 0.001)
+
+
 def plan_target(
     target: Sighting,
     others: list[Sighting],
@@ -190,40 +209,55 @@ def plan_target(
     source: SourceContainer,
 ) -> tuple[GraspPlan, float]:
     """A narrow grasp of one item among others, and its cost (lower is better). The opening is
-    the item's size plus a small margin, so the tips slide between the items; the closing
-    direction is the one, among those whose open fingers fit in the container, that leaves
-    the fewest neighbours in the band the closing scoops sweep (their width, the length of the
-    closed plate). Cost: neighbours in that band, plus 100 when no direction fits."""
-    c = target.centre_m[:2]
-    plate_half_x = gripper.scoop_depth_m + 0.001
+    the item's size plus a small margin, so the tips come down in the gaps between the items;
+    the closing direction and the grasp centre's shift along the scoops' width (the item may
+    lie anywhere across the plate) are chosen, among those whose open fingers fit in the
+    container, to keep the neighbours out of the region the closing plates sweep (out to
+    their outer edges along the closing direction, the scoops' width across it): a neighbour
+    there is pushed in with the target or jams the scoops half closed. Cost: the neighbours'
+    overlap with that region (m, summed), plus 100 when no direction fits."""
+    c = np.asarray(target.centre_m[:2], dtype=float)
+    half_w = gripper.scoop_width_m / 2
     if target.long_axis_yaw_rad is not None:
-        # Across the item (its long axis along the scoops' width), or along it.
-        across = _yaw_for(target, reference_yaw_rad)
-        candidates = [(across, target.width_m), (across + math.pi / 2, target.length_m)]
+        # Across the item, its long axis along the scoops' width: closing along it, the tips
+        # meet its blunt ends and push it lengthwise instead of sliding under its round side.
+        yaws = [_yaw_for(target, reference_yaw_rad)]
     else:
-        candidates = [(reference_yaw_rad + k * math.pi / 12, target.length_m) for k in range(12)]
-    best: tuple[float, float, float] | None = None
-    for yaw, size in candidates:
+        yaws = [reference_yaw_rad + k * math.pi / 24 for k in range(24)]
+    best: tuple[float, float, np.ndarray, float] | None = None
+    for yaw in yaws:
+        size = _across_toward(target, yaw)
+        half_y = _across_toward(target, yaw + math.pi / 2) / 2
         opening = min(size + 2 * settings.target_margin_m, flat_opening_m(gripper))
-        half = finger_envelope_half_m(gripper, gripper.open_angle_for_width(opening))
+        open_rad = gripper.open_angle_for_width(opening)
+        envelope = _envelope(gripper, opening, source)
+        sweep = plate_sweep_half_m(gripper, open_rad)
         x_axis = np.array([math.cos(yaw), math.sin(yaw)])
         y_axis = np.array([-x_axis[1], x_axis[0]])
-        cost = 0.0 if _fits(c, yaw, half, source) else 100.0
-        for o in others:
-            d = o.centre_m[:2] - c
-            r = o.length_m / 2
-            if (
-                abs(float(d @ y_axis)) < gripper.scoop_width_m / 2 + r
-                and abs(float(d @ x_axis)) < plate_half_x + r
-            ):
-                cost += 1.0
-        cost += 0.01 * abs(yaw - reference_yaw_rad)
-        if best is None or cost < best[0]:
-            best = (cost, yaw, opening)
+        max_shift = max(half_w - half_y - settings.target_side_margin_m, 0.0)
+        for shift in np.linspace(-max_shift, max_shift, 2 * int(max_shift / 0.005) + 1):
+            centre = c + y_axis * shift
+            cost = 0.0 if _fits(centre, yaw, envelope, source) else 100.0
+            for o in others:
+                d = np.asarray(o.centre_m[:2]) - centre
+                pen_x = sweep + _across_toward(o, yaw) / 2 - abs(float(d @ x_axis))
+                pen_y = (
+                    half_w
+                    + settings.target_side_margin_m
+                    + _across_toward(o, yaw + math.pi / 2) / 2
+                    - abs(float(d @ y_axis))
+                )
+                cost += max(min(pen_x, pen_y), 0.0)
+            cost += 0.01 * abs(shift) + 1e-4 * abs(yaw - reference_yaw_rad)
+            if best is None or cost < best[0]:
+                best = (cost, yaw, centre, opening)
     assert best is not None
-    cost, yaw, opening = best
+    cost, yaw, centre, opening = best
     plan = GraspPlan(
-        "target", (float(c[0]), float(c[1])), nearest_equivalent_yaw(yaw, reference_yaw_rad), opening
+        "target",
+        (float(centre[0]), float(centre[1])),
+        nearest_equivalent_yaw(yaw, reference_yaw_rad),
+        opening,
     )
     return plan, cost
 
@@ -262,7 +296,7 @@ def plan_wall(
         yaw,
         flat_opening_m(gripper),
         wall_normal_in=(float(n_in[0]), float(n_in[1]), 0.0),
-        tilt_rad=sign * gripper.flat_sweep_rad,
+        tilt_rad=sign * (gripper.flat_sweep_rad + settings.wall_tip_down_rad),
         item_half_across_m=_across_toward(s, yaw) / 2,
     )
 

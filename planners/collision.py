@@ -2,13 +2,14 @@
 and containers, with pinocchio's geometry model and the coal library.
 
 The arm's links use the collision meshes of its URDF; the Double-Scoop Gripper is its pipe, its
-palm and the envelope of its closed fingers (ending a few millimetres above the TCP, so a scoop
-resting on a container floor does not count as a collision). Obstacles are the boxes of the
+palm and the convex hull of its fingers at their present opening (ending a few millimetres above
+the scoop tips, so a scoop resting on a container floor does not count as a collision). Obstacles are the boxes of the
 cell config and the box walls and floors of every container.
 """
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -36,15 +37,39 @@ class Contact:
     obstacle: str
 
 
-def finger_envelope_half_m(g: DoubleScoopGripperSpec, open_rad: float) -> tuple[float, float]:
-    """Half extents (m) along the tool's x (closing) and y axes of the box that holds both
-    fingers opened by ``open_rad``: the yokes and the scoops' outer edges and walls swing out
-    with the angle (the tips stay at the floor line, below the box)."""
-    outer = g.scoop_depth_m + 0.001 - g.pivot_offset_m
-    reach = (
-        g.pivot_offset_m + outer * np.cos(open_rad) + (g.finger_drop_m + g.wall_height_m) * np.sin(open_rad)
-    )
-    return max(float(reach), g.scoop_depth_m + 0.003), g.scoop_width_m / 2 + 0.01
+def finger_profile_m(g: DoubleScoopGripperSpec, open_rad: float) -> np.ndarray:
+    """One finger's outline in its plane, opened by ``open_rad``: the pivot, the scoop tip, the
+    plate's outer bottom edge and the top of its outer wall, as (x outward from the tool axis,
+    height above the closed plate's underside = the TCP) rows (m). Both fingers are mirror
+    images across the tool's y–z plane; across y each spans the scoop width."""
+    p, d = g.pivot_offset_m, g.finger_drop_m
+    outer = g.scoop_depth_m + 0.001 - p
+    # Relative to the pivot, closed: x outward, z down from the palm.
+    pts = np.array([[0.0, 0.0], [0.001 - p, d], [outer, d], [outer, d - g.wall_height_m]])
+    c, s = np.cos(open_rad), np.sin(open_rad)
+    x = p + pts[:, 0] * c + pts[:, 1] * s
+    z_down = -pts[:, 0] * s + pts[:, 1] * c
+    return np.column_stack([x, d - z_down])
+
+
+def finger_reach_m(g: DoubleScoopGripperSpec, open_rad: float, below_height_m: float) -> float:
+    """How far out from the tool axis (m) the fingers opened by ``open_rad`` reach at heights
+    up to ``below_height_m`` above the scoop tips (what a container wall of that height must
+    clear, the tips resting on its floor). Parts higher up pass over the wall."""
+    prof = finger_profile_m(g, open_rad)
+    prof[:, 1] -= prof[1, 1]  # heights above the tip
+    poly = np.vstack([prof, prof[:1]])
+    reach = max((x for x, z in prof if z <= below_height_m), default=0.0)
+    for (x0, z0), (x1, z1) in itertools.pairwise(poly):
+        if (z0 - below_height_m) * (z1 - below_height_m) < 0:
+            reach = max(reach, x0 + (x1 - x0) * (below_height_m - z0) / (z1 - z0))
+    return float(reach)
+
+
+def finger_half_width_m(g: DoubleScoopGripperSpec) -> float:
+    """Half the fingers' extent across the closing direction (m): the scoop width and its side
+    walls' give."""
+    return g.scoop_width_m / 2 + 0.01
 
 
 class CollisionChecker:
@@ -150,23 +175,35 @@ class CollisionChecker:
             coal.Box(2 * g.pivot_offset_m + 0.03, g.scoop_width_m + 0.02, g.palm_thickness_m),
             T.copy(),
         )
-        finger_len = g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M
-        T[2, 3] = g.pipe_length_m + g.palm_thickness_m + finger_len / 2
+        T[2, 3] = g.pipe_length_m + g.palm_thickness_m + g.finger_drop_m  # the TCP
         self._fingers_id = attach("dsg_fingers", self._finger_envelope(g, 0.0), T.copy())
         self._gripper = g
 
     @staticmethod
-    def _finger_envelope(g: DoubleScoopGripperSpec, open_rad: float) -> coal.Box:
-        """A box around both fingers opened by ``open_rad`` (see ``finger_envelope_half_m``)."""
-        half_x, half_y = finger_envelope_half_m(g, open_rad)
-        return coal.Box(2 * half_x, 2 * half_y, g.finger_drop_m - SCOOP_FLOOR_CLEARANCE_M)
+    def _finger_envelope(g: DoubleScoopGripperSpec, open_rad: float) -> coal.Convex:
+        """The convex hull of both fingers opened by ``open_rad`` (their outlines from
+        ``finger_profile_m`` across the scoop width), in the TCP frame (z toward the palm is
+        −z). Nothing of it lies lower than ``SCOOP_FLOOR_CLEARANCE_M`` above the tips, so
+        scoops resting on a container floor do not count as a collision."""
+        prof = finger_profile_m(g, open_rad)
+        floor = prof[1, 1] + SCOOP_FLOOR_CLEARANCE_M
+        half_y = finger_half_width_m(g)
+        pts = [
+            (side * x, y, -max(h, floor)) for side in (-1.0, 1.0) for x, h in prof for y in (-half_y, half_y)
+        ]
+        vertices = coal.StdVec_Vec3s()
+        for v in pts:
+            vertices.append(np.asarray(v, dtype=float))
+        hull = coal.Convex.convexHull(vertices, False, "Qt")
+        hull.computeLocalAABB()
+        return hull
 
     def set_finger_angle(self, open_rad: float) -> None:
         """Size the fingers' envelope for the gripper's current opening (rad)."""
-        box = self._finger_envelope(self._gripper, max(open_rad, 0.0))
-        box.computeLocalAABB()
-        self.geom.geometryObjects[self._fingers_id].geometry = box
-        self._radius[self._fingers_id] = box.aabb_radius
+        hull = self._finger_envelope(self._gripper, max(open_rad, 0.0))
+        self.geom.geometryObjects[self._fingers_id].geometry = hull
+        self._radius[self._fingers_id] = hull.aabb_radius
+        self._centre_local[self._fingers_id] = hull.aabb_center
 
     def contacts(self, q_rad: np.ndarray, allow: frozenset[str] = frozenset()) -> list[Contact]:
         """Every robot–obstacle pair in collision at ``q_rad``, except obstacles named in ``allow``."""

@@ -77,7 +77,7 @@ def _strategies(run_dir: Path) -> list[str]:
     [
         ("meatball", "free", "plate", 1, 1, "free"),
         ("meatball", "wall", "plate", 1, 1, "wall"),
-        ("sausage", "target", "plate", 1, 4, "target"),
+        ("meatball", "target", "plate", 1, 4, "target"),
         ("carrot", "cluster", "bowl", 3, 2, "multi"),
     ],
 )

@@ -1,0 +1,81 @@
+"""The pick plans' geometry: where a target grasp puts its scoops among neighbours, and how
+far the open fingers reach at a container wall's height."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from behaviors.pick_skills import PickSettings, best_target_plan, plan_target, plate_sweep_half_m
+from behaviors.scan import Sighting, SourceContainer
+from planners.cell_spec import CellSpec
+from planners.collision import finger_profile_m, finger_reach_m
+from vision.food_detection import FoodDetection
+
+BIN = SourceContainer("bin", (0.0, 0.0), 0.0, (0.15, 0.12), 0.0, (0.9, 0.9, 0.9), 0.05)
+
+
+def _round(x: float, y: float, d: float = 0.03) -> Sighting:
+    det = FoodDetection((0.0, 0.0), (x, y), d, d, 0.0, 0.05, d * d)
+    return Sighting(np.array([x, y, 0.015]), None, d, d, 0.05, np.array([1.0, 0.0, 0.0]), det)
+
+
+def _overlap_m(plan, other: Sighting, cell: CellSpec) -> float:
+    """How deep ``other`` lies in the region the closing plates of ``plan`` come down on (m)."""
+    g = cell.gripper
+    sweep = plate_sweep_half_m(g, g.open_angle_for_width(plan.opening_m))
+    d = other.centre_m[:2] - np.asarray(plan.centre_xy_m)
+    x = np.array([math.cos(plan.yaw_rad), math.sin(plan.yaw_rad)])
+    y = np.array([-x[1], x[0]])
+    r = other.length_m / 2
+    side = g.scoop_width_m / 2 + PickSettings().target_side_margin_m + r
+    return max(min(sweep + r - abs(d @ x), side - abs(d @ y)), 0.0)
+
+
+def _holds_target(plan, target: Sighting, cell: CellSpec) -> bool:
+    """The target between the open tips along the closing direction, on the plate across it."""
+    d = target.centre_m[:2] - np.asarray(plan.centre_xy_m)
+    x = np.array([math.cos(plan.yaw_rad), math.sin(plan.yaw_rad)])
+    r = target.length_m / 2
+    return (
+        abs(d @ x) + r < plan.opening_m / 2
+        and abs(d @ np.array([-x[1], x[0]])) + r <= cell.gripper.scoop_width_m / 2
+    )
+
+
+def test_a_target_grasp_keeps_its_neighbours_out_of_the_closing_scoops(cell: CellSpec) -> None:
+    """Meatballs around a target, 120-150 degrees apart as the trials lay them out: the grasp
+    turns and shifts along the scoops' width (the target may lie anywhere across the plate)
+    so that the neighbours are clear of the closing plates, or as little under them as the
+    layout allows — less than any grasp centred on the target."""
+    g, s = cell.gripper, PickSettings()
+    target = _round(0.0, 0.0)
+    roomy = [_round(0.075, 0.0), _round(0.075 * math.cos(2.6), 0.075 * math.sin(2.6))]
+    plan, _ = plan_target(target, roomy, 0.0, g, s, BIN)
+    assert _holds_target(plan, target, cell)
+    assert [_overlap_m(plan, o, cell) for o in roomy] == [0.0, 0.0]
+    tight = [_round(0.065, 0.0), _round(0.065 * math.cos(2.1), 0.065 * math.sin(2.1))]
+    plan, _ = plan_target(target, tight, 0.0, g, s, BIN)
+    assert _holds_target(plan, target, cell)
+    ours = sum(_overlap_m(plan, o, cell) for o in tight)
+    for k in range(24):
+        centred = type(plan)("target", (0.0, 0.0), k * math.pi / 24, plan.opening_m)
+        assert ours < sum(_overlap_m(centred, o, cell) for o in tight)
+    # Of the three items, the one whose grasp leaves the others clearest is taken.
+    chosen, seen = best_target_plan([target, *roomy], 0.0, g, s, BIN)
+    assert sum(_overlap_m(chosen, o, cell) for o in [target, *roomy] if o is not seen) == 0.0
+
+
+def test_the_open_fingers_pass_over_a_wall_lower_than_their_raised_plates(cell: CellSpec) -> None:
+    g = cell.gripper
+    closed = finger_profile_m(g, 0.0)
+    assert closed[1].tolist() == pytest.approx([0.001, 0.0])  # the tip, on the TCP
+    assert closed[2].tolist() == pytest.approx([g.scoop_depth_m + 0.001, 0.0])  # the plate's outer edge
+    wide = math.radians(60)
+    # Near the floor the fingers reach no farther than the tips; at a tall wall's height, the
+    # plates' raised outer edges.
+    assert finger_reach_m(g, wide, 0.001) == pytest.approx(g.tip_half_opening_m(wide), abs=2e-3)
+    low, tall = finger_reach_m(g, wide, 0.02), finger_reach_m(g, wide, 0.06)
+    assert g.tip_half_opening_m(wide) < low < tall <= float(np.max(finger_profile_m(g, wide)[:, 0]))
