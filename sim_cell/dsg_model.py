@@ -81,6 +81,25 @@ def wedge_plate_mesh(spec: DoubleScoopGripperSpec) -> trimesh.Trimesh:
     return trimesh.convex.convex_hull(np.array(pts))
 
 
+def wedge_plate_steps(
+    spec: DoubleScoopGripperSpec, steps: int = 3
+) -> list[tuple[float, float, float, float]]:
+    """The wedge plate's collision as a staircase of flat boxes in its hinge frame, each as
+    (centre x, centre z, length along x, thickness) (m): the lowest runs the plate's full depth
+    at the tip thickness, each one above starts farther back along the chamfer. Bullet pads a
+    convex mesh with a 1 mm margin (the 0.4 mm tip would meet food as a 2.4 mm rounded bumper,
+    and the plate would float 1 mm above a floor); a box's margin lies inside its faces."""
+    d, t = spec.scoop_depth_m, spec.scoop_thickness_m
+    wl, tt = spec.scoop_wedge_length_m, spec.scoop_tip_thickness_m
+    out = [(-d / 2, -tt / 2, d, tt)]
+    layer = (t - tt) / (steps - 1)
+    for k in range(1, steps):
+        start = -d + wl * k / (steps - 1)  # where the chamfer reaches this layer's bottom
+        z0 = tt + layer * (k - 1)
+        out.append((start / 2, -(z0 + layer / 2), -start, layer))
+    return out
+
+
 def _finger_xml(spec: DoubleScoopGripperSpec, side: str, mesh_path: Path, pivot_z_m: float) -> str:
     """One finger (yoke + scoop) as URDF; ``side`` 'r' is at +x, 'l' is the same turned by π about z."""
     w_piv = spec.pivot_offset_m
@@ -115,7 +134,10 @@ def _finger_xml(spec: DoubleScoopGripperSpec, side: str, mesh_path: Path, pivot_
     mesh = f'<geometry><mesh filename="{mesh_path}"/></geometry>'
     plate = (
         f'<visual><origin xyz="0 0 0"/>{mesh}<material name="p"><color rgba="0.85 0.85 0.9 1"/></material></visual>'
-        f'<collision><origin xyz="0 0 0"/>{mesh}</collision>'
+        + "".join(
+            f'<collision><origin xyz="{x:.5f} 0 {z:.5f}"/><geometry><box size="{sx:.5f} {W:.5f} {sz:.5f}"/></geometry></collision>'
+            for x, z, sx, sz in wedge_plate_steps(spec)
+        )
     )
     scoop_mass = 0.04
     k = spec.hinge_stiffness_nm_per_rad

@@ -8,10 +8,12 @@ for arm and gripper keeps the gripper rigidly on the flange, with no constraint 
 from __future__ import annotations
 
 import hashlib
+import inspect
 import os
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
 
 from planners.robot_models import ArmModel
 from sim_cell.dsg_model import GripperUrdfParts
@@ -52,6 +54,12 @@ def _rpy_from_matrix(R) -> tuple[float, float, float]:
 
     r = Rotation.from_matrix(R).as_euler("xyz")
     return (float(r[0]), float(r[1]), float(r[2]))
+
+
+def generator_key(module: ModuleType) -> str:
+    """A short hash of a gripper model generator's source: part of the cache key, so a changed
+    model is written anew instead of served stale from the cache."""
+    return hashlib.sha1(inspect.getsource(module).encode()).hexdigest()[:12]
 
 
 def build_arm_with_gripper_urdf(

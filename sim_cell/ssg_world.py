@@ -19,7 +19,7 @@ from planners.ssg_objects import GraspObject
 from sim_cell import ssg_model
 from sim_cell.furniture import add_box_obstacle, add_container, add_table
 from sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
-from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
+from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
 
 MESH_MARGIN_M = 1e-4
 
@@ -77,7 +77,7 @@ class SsgWorld(PhysicsWorld):
         urdf = build_arm_with_gripper_urdf(
             self.arm_model,
             "ssg",
-            cell.gripper.model_dump_json(),
+            cell.gripper.model_dump_json() + generator_key(ssg_model),
             lambda mesh_dir: ssg_model.ssg_urdf_parts(cell.gripper, mesh_dir),
             self.cache_dir,
         )

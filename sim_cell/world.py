@@ -15,7 +15,7 @@ from sim_cell import dsg_model
 from sim_cell.food import spawn_item
 from sim_cell.furniture import add_box_obstacle, add_container, add_table
 from sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
-from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf
+from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class SimWorld(PhysicsWorld):
         urdf = build_arm_with_gripper_urdf(
             self.arm_model,
             "dsg",
-            cell.gripper.model_dump_json(),
+            cell.gripper.model_dump_json() + generator_key(dsg_model),
             lambda mesh_dir: dsg_model.gripper_urdf_parts(cell.gripper, mesh_dir),
             cache_dir or default_cache_dir(),
         )

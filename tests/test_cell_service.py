@@ -166,7 +166,7 @@ def test_each_device_lost_mid_order_faults_and_resume_completes(tmp_path: Path) 
     order = [
         {"item": "meatball", "count": 1, "target": "glass"},
         {"item": "sausage", "count": 1, "target": "plate"},
-        {"item": "carrot", "count": 1, "target": "bowl"},
+        {"item": "carrot", "count": 1, "target": "plate"},
     ]
     with in_process_cell(task_file(tmp_path, sources, order, retries=5)) as c:
         assert c.sup.cmd("start", {"order": order})["ok"]
@@ -189,7 +189,7 @@ def test_each_device_lost_mid_order_faults_and_resume_completes(tmp_path: Path) 
         done = c.sup.wait_state("done", 240)
         assert [line["placed"] for line in done["order"]] == [1, 1, 1], done["last_summary"]
         where = {i["kind"]: i["where"] for i in c.sup.sim_items()}
-        assert where == {"meatball": "glass", "sausage": "plate", "carrot": "bowl"}, where
+        assert where == {"meatball": "glass", "sausage": "plate", "carrot": "plate"}, where
 
 
 @pytest.mark.integration

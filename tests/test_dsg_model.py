@@ -67,3 +67,20 @@ def test_camera_pose_matches_the_generated_model(sim) -> None:
     T_world_cam = sim.camera.T_world_camera()
     expected = sim.arm.tcp_pose() @ sim.world.cell.gripper.T_tcp_camera()
     np.testing.assert_allclose(T_world_cam, expected, atol=1e-6)
+
+
+def test_the_scoop_collides_as_its_thin_wedge_not_a_padded_hull(cell: CellSpec) -> None:
+    """The plate's collision is flat boxes (whose margin lies inside their faces): the lowest
+    runs the whole depth at the 0.4 mm tip thickness with its underside on the plate's bottom
+    face, the ones above step back along the chamfer, and together they are the plate's
+    thickness — no 1 mm shell that would blunt the tip and float the plate off a floor."""
+    g = cell.gripper
+    steps = dsg_model.wedge_plate_steps(g)
+    x0, z0, sx0, sz0 = steps[0]
+    assert sx0 == pytest.approx(g.scoop_depth_m) and sz0 == pytest.approx(g.scoop_tip_thickness_m)
+    assert z0 + sz0 / 2 == pytest.approx(0.0)  # the underside, on the bottom face (z = 0)
+    assert x0 - sx0 / 2 == pytest.approx(-g.scoop_depth_m)  # reaching the tip
+    starts = [x - sx / 2 for x, _, sx, _ in steps]
+    assert starts == sorted(starts) and starts[-1] == pytest.approx(-g.scoop_depth_m + g.scoop_wedge_length_m)
+    assert sum(sz for *_, sz in steps) == pytest.approx(g.scoop_thickness_m)
+    assert all(x + sx / 2 == pytest.approx(0.0) for x, _, sx, _ in steps)  # all up to the outer edge

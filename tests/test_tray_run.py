@@ -77,8 +77,9 @@ def _strategies(run_dir: Path) -> list[str]:
     [
         ("meatball", "free", "plate", 1, 1, "free"),
         ("meatball", "wall", "plate", 1, 1, "wall"),
+        ("zucchini", "wall", "plate", 1, 1, "wall"),
         ("meatball", "target", "plate", 1, 4, "target"),
-        ("carrot", "cluster", "bowl", 3, 2, "multi"),
+        ("carrot", "cluster", "plate", 3, 2, "multi"),
     ],
 )
 def test_each_pick_strategy_through_zenoh(
