@@ -13,6 +13,8 @@ Frames: world (m, rad); the tool's x axis is the closing direction, z points dow
 
 from __future__ import annotations
 
+import itertools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,9 +84,14 @@ def _one_wall(
     gripper.open(s.trough_opening_m)
     rim_z = z0 + container.wall_height_m
     last: MotionRejected | None = None
-    for sign in (1.0, -1.0):
+    # The tool's heading as it came, else turned a quarter or a half about the vertical (the
+    # food turns with the level scoops): at some headings the tilted line runs through a
+    # wrist singularity.
+    for heading, sign in itertools.product(
+        (yaw, yaw + math.pi / 2, yaw - math.pi / 2, yaw + math.pi), (1.0, -1.0)
+    ):
         R = (
-            T_world_tcp_down((0.0, 0.0, 0.0), yaw)[:3, :3]
+            T_world_tcp_down((0.0, 0.0, 0.0), heading)[:3, :3]
             @ Rotation.from_rotvec([sign * s.glass_tilt_rad, 0, 0]).as_matrix()
         )
         # The low end of the trough, in the tool frame: the side (±y) that the tilt lowers.

@@ -48,6 +48,7 @@ def container_boxes(
         r_mid = (r0 + r1) / 2 + (wt / 2) * math.cos(flare)
         chord = 2 * ((r0 + r1) / 2 + wt) * math.tan(math.pi / segments) + 0.002
         centre = np.array([r_mid * math.cos(phi), r_mid * math.sin(phi), wh / 2])
-        q = Rotation.from_euler("zy", [phi, flare]).as_quat()
+        # Intrinsic: turned to its bearing, then tilted about its own chord (outward at the top).
+        q = Rotation.from_euler("ZY", [phi, flare]).as_quat()
         boxes.append((np.array([wt / 2, chord / 2, slant / 2]), centre, q))
     return boxes
