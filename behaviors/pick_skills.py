@@ -219,9 +219,10 @@ def plan_target(
     c = np.asarray(target.centre_m[:2], dtype=float)
     half_w = gripper.scoop_width_m / 2
     if target.long_axis_yaw_rad is not None:
-        # Across the item, its long axis along the scoops' width: closing along it, the tips
-        # meet its blunt ends and push it lengthwise instead of sliding under its round side.
-        yaws = [_yaw_for(target, reference_yaw_rad)]
+        # Across the item (its long axis along the scoops' width), or along it: the thin wedge
+        # tips slide under its ends, and its neighbours, lying beside it, stay off the plates.
+        across = _yaw_for(target, reference_yaw_rad)
+        yaws = [across, across + math.pi / 2]
     else:
         yaws = [reference_yaw_rad + k * math.pi / 24 for k in range(24)]
     best: tuple[float, float, np.ndarray, float] | None = None
