@@ -28,7 +28,7 @@ from behaviors.top_down import T_world_tcp_down, nearest_equivalent_yaw, tool_ya
 from devices.errors import MotionRejected
 from devices.interfaces import Arm, Gripper, MoveResult
 from planners.cell_spec import DoubleScoopGripperSpec
-from planners.collision import finger_half_width_m, finger_reach_m
+from planners.collision import finger_half_width_m, finger_profile_m, finger_reach_m
 
 
 @dataclass(frozen=True)
@@ -49,7 +49,6 @@ class PickSettings:
     wall_floor_stop_n: float = 4.0
     wall_slide_speed_m_s: float = 0.04
     wall_standoff_m: float = 0.015
-    wall_tip_down_rad: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -195,9 +194,7 @@ def plate_sweep_half_m(gripper: DoubleScoopGripperSpec, open_rad: float) -> floa
     """How far from the tool axis (m, along the closing direction) the scoop plates' outer
     bottom edges reach with the fingers opened by ``open_rad``: closing, the plates come down
     over everything out to there, and food lying there is pushed in or jams them."""
-    outer = gripper.scoop_depth_m + 0.001 - gripper.pivot_offset_m
-    reach = gripper.pivot_offset_m + outer * math.cos(open_rad) + gripper.finger_drop_m * math.sin(open_rad)
-    return max(reach, gripper.scoop_depth_m + 0.001)
+    return float(finger_profile_m(gripper, open_rad)[2, 0])
 
 
 def plan_target(
@@ -297,7 +294,7 @@ def plan_wall(
         yaw,
         flat_opening_m(gripper),
         wall_normal_in=(float(n_in[0]), float(n_in[1]), 0.0),
-        tilt_rad=sign * (gripper.flat_sweep_rad + settings.wall_tip_down_rad),
+        tilt_rad=sign * gripper.flat_sweep_rad,
         item_half_across_m=_across_toward(s, yaw) / 2,
     )
 
