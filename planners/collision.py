@@ -67,9 +67,9 @@ def finger_reach_m(g: DoubleScoopGripperSpec, open_rad: float, below_height_m: f
 
 
 def finger_half_width_m(g: DoubleScoopGripperSpec) -> float:
-    """Half the fingers' extent across the closing direction (m): the scoop width and its side
-    walls' give."""
-    return g.scoop_width_m / 2 + 0.01
+    """Half the fingers' extent across the closing direction (m): the scoop width and the
+    yokes' side bars beside it (4 mm bars 2 mm out, ``sim_cell.dsg_model``)."""
+    return g.scoop_width_m / 2 + 0.006
 
 
 class CollisionChecker:
