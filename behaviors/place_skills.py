@@ -5,24 +5,22 @@ the transfer height and ends with the scoops open and retreated above it.
 - ``floor`` (plate): down to just above the floor, open, the scoop tips running on the floor;
 - ``both_walls`` (bowl): down until the closed plate rests on the bowl's flared wall, open: the
   two scoops slide down the wall and the food drops between them;
-- ``one_wall`` (glass): the scoops cracked open into a trough and tilted along it, so the food
-  gathers at the low end; that end rests on the glass's rim over its axis, then they open.
+- ``over_rim`` (glass): level, the closed plate's seam over the glass's axis just above its
+  rim, open gently: the food slides to the seam and drops through it. (The thesis lays one
+  scoop on the glass's wall; a trough tilted along the scoops with its low end over the glass
+  placed 77 of 100 items in our trials, this 87-89: see the issue notes.)
 
 Frames: world (m, rad); the tool's x axis is the closing direction, z points down.
 """
 
 from __future__ import annotations
 
-import itertools
-import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from behaviors.strategy_choice import PlaceStrategy
 from behaviors.top_down import T_world_tcp_down, tool_yaw
-from devices.errors import MotionRejected
 from devices.interfaces import Arm, Gripper
 from planners.cell_spec import ContainerSpec, DoubleScoopGripperSpec
 
@@ -37,12 +35,10 @@ class PlaceSettings:
     release_height_m: float = 0.012
     lower_speed_m_s: float = 0.15
     rest_force_n: float = 3.0
-    glass_tilt_rad: float = 0.35
     glass_clearance_m: float = 0.015
-    trough_opening_m: float = 0.012
     open_opening_m: float = 0.14
     bowl_open_steps: int = 12  # the scoops open in this many waited steps (food slides, not flung)
-    glass_open_steps: int = 20  # more for the glass: the food must drop through one end
+    glass_open_steps: int = 20  # more for the glass: the food must drop through its narrow mouth
 
 
 @dataclass(frozen=True)
@@ -72,49 +68,16 @@ class TargetContainer:
         return self.floor_diameter_m + (self.top_diameter_m - self.floor_diameter_m) * f
 
 
-def _one_wall(
-    arm: Arm, gripper: Gripper, container: TargetContainer, yaw: float, end_m: float, s: PlaceSettings
-) -> None:
-    """Release into a glass narrower than a scoop: open a crack so the two plates form a
-    trough whose bottom is the tips' line, tilt about the closing axis so the food slides down
-    the trough against the scoops' side wall, bring that low end over the glass's axis to rest
-    on its rim, and open. ``end_m`` is where the food's centre comes to rest, from the plate's
-    centre along the trough. Either end may be the low one: the one the arm can reach."""
+def _over_rim(arm: Arm, gripper: Gripper, container: TargetContainer, yaw: float, s: PlaceSettings) -> None:
+    """Release into a glass narrower than a scoop: level, the closed plate's seam over the
+    glass's axis and just above its rim (not on it: resting there, the opening scoops drag on
+    the rim and the food spills outside), open gently: the plates tilt into a V and the food
+    slides to the seam and drops through it into the glass."""
     x, y, z0 = container.floor_xyz_m
-    gripper.open(s.trough_opening_m)
-    rim_z = z0 + container.wall_height_m
-    last: MotionRejected | None = None
-    # The tool's heading as it came, else turned a quarter or a half about the vertical (the
-    # food turns with the level scoops): at some headings the tilted line runs through a
-    # wrist singularity.
-    for heading, sign in itertools.product(
-        (yaw, yaw + math.pi / 2, yaw - math.pi / 2, yaw + math.pi), (1.0, -1.0)
-    ):
-        R = (
-            T_world_tcp_down((0.0, 0.0, 0.0), heading)[:3, :3]
-            @ Rotation.from_rotvec([sign * s.glass_tilt_rad, 0, 0]).as_matrix()
-        )
-        # The low end of the trough, in the tool frame: the side (±y) that the tilt lowers.
-        ends = [np.array([0.0, e * end_m, 0.0]) for e in (1.0, -1.0)]
-        low = min(ends, key=lambda p: float((R @ p)[2]))
-        T = np.eye(4)
-        T[:3, :3] = R
-        T[:3, 3] = np.array([x, y, rim_z + s.glass_clearance_m + 0.06]) - R @ low
-        try:
-            arm.move_linear(T, s.lower_speed_m_s)
-        except MotionRejected as e:
-            last = e
-            continue
-        # Down until the low end is just above the rim, not on it: pressed on the rim the
-        # compliant scoop hinges give and the food spills outside.
-        down = T.copy()
-        down[2, 3] -= 0.06
-        arm.move_linear(down, 0.05)
-        _open_gently(gripper, s, s.glass_open_steps)
-        arm.move_linear(T)
-        return
-    assert last is not None
-    raise last
+    arm.move_linear(
+        T_world_tcp_down((x, y, z0 + container.wall_height_m + s.glass_clearance_m), yaw), s.lower_speed_m_s
+    )
+    _open_gently(gripper, s, s.glass_open_steps)
 
 
 def _open_gently(gripper: Gripper, s: PlaceSettings, steps: int) -> None:
@@ -138,10 +101,8 @@ def place(
     container: TargetContainer,
     gripper_spec: DoubleScoopGripperSpec,
     settings: PlaceSettings,
-    item_length_m: float = 0.03,
 ) -> None:
-    """Release what the scoops hold into ``container`` with ``strategy``, from above it.
-    ``item_length_m`` is the item's length along the scoops' width (for the glass)."""
+    """Release what the scoops hold into ``container`` with ``strategy``, from above it."""
     s = settings
     here = arm.tcp_pose()
     yaw = tool_yaw(here)
@@ -163,7 +124,6 @@ def place(
         )
         _open_gently(gripper, s, s.bowl_open_steps)
     else:
-        end_m = max(gripper_spec.scoop_width_m / 2 - item_length_m / 2 - 0.003, 0.0)
-        _one_wall(arm, gripper, container, yaw, end_m, s)
+        _over_rim(arm, gripper, container, yaw, s)
     arm.move_linear(over)
     gripper.close()  # narrow again before the arm moves on

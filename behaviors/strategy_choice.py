@@ -6,7 +6,7 @@ Pick: (i) ``free`` — a single item away from the walls, top grasp on the conta
 (iv) ``multi`` — several items close together, taken in one grasp.
 The free/wall threshold follows the thesis: the distance of the item from the container
 centre against a threshold from the container's longest side and the gripper's maximum
-opening. Place: ``floor`` of a wide low container (plate), ``both_walls`` of a bowl, ``one_wall``
+opening. Place: ``floor`` of a wide low container (plate), ``both_walls`` of a bowl, ``over_rim``
 of a narrow glass, chosen from the container's geometry against the closed scoop plate's size.
 """
 
@@ -20,7 +20,7 @@ from planners.cell_spec import ContainerSpec, DoubleScoopGripperSpec
 from vision.food_detection import FoodDetection
 
 PickStrategy = Literal["free", "wall", "target", "multi"]
-PlaceStrategy = Literal["floor", "both_walls", "one_wall"]
+PlaceStrategy = Literal["floor", "both_walls", "over_rim"]
 
 
 @dataclass(frozen=True)
@@ -121,17 +121,17 @@ def scoop_opening_m(item_across_m: float, margin_m: float, gripper: DoubleScoopG
 
 def choose_place(container: ContainerSpec, gripper: DoubleScoopGripperSpec) -> PlaceStrategy:
     """Floor of a wide low container; both walls when the closed plate cannot reach the floor
-    but spans the rim; one wall when the container is narrower than a scoop."""
+    but spans the rim; over the rim when the container is narrower than a scoop."""
     plate_long = 2.0 * (gripper.scoop_depth_m + 0.001)
     plate_wide = gripper.scoop_width_m
     if container.kind == "box":
         sx, sy = container.inner_size_m or (0.0, 0.0)
         floor_fits = min(sx, sy) >= plate_wide and max(sx, sy) >= plate_long
-        return "floor" if floor_fits else "one_wall"
+        return "floor" if floor_fits else "over_rim"
     floor_d = container.inner_diameter_m or 0.0
     top_d = container.top_diameter_m or floor_d
     if floor_d >= math.hypot(plate_long, plate_wide) * 0.9 and container.wall_height_m <= 0.04:
         return "floor"
     if top_d >= plate_wide:
         return "both_walls"
-    return "one_wall"
+    return "over_rim"

@@ -596,8 +596,7 @@ class TrayAssembly:
         strategy = self.cell.place_strategies[dst.name]
         self._emit("placing", {"line": self.progress.index(p), "target": dst.name, "count": self._in_hand})
         try:
-            spec = self.cell.items.get(p.line.item)
-            place(self.arm, self.gripper, strategy, dst, self.cell.gripper, self.s.place, spec.footprint_m[0])
+            place(self.arm, self.gripper, strategy, dst, self.cell.gripper, self.s.place)
         except MotionRejected as e:
             # Nothing moved for the refused motion: release from where the arm is, over the
             # container, rather than carry the food back.

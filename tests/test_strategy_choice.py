@@ -17,7 +17,7 @@ def test_place_strategy_follows_the_container(cell: CellSpec) -> None:
     g = cell.gripper
     assert choose_place(cell.container("plate"), g) == "floor"
     assert choose_place(cell.container("bowl"), g) == "both_walls"
-    assert choose_place(cell.container("glass"), g) == "one_wall"
+    assert choose_place(cell.container("glass"), g) == "over_rim"
 
 
 def test_free_or_wall_by_the_thesis_threshold() -> None:
