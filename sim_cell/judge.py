@@ -47,9 +47,28 @@ def hold_report(world: SimWorld, item: SpawnedItem, gravity_m_s2: float = 9.81) 
         elif f > 1e-4:
             touching_other += 1
     weight = mass * gravity_m_s2
-    held = touching_robot > 0 and touching_other == 0
-    on_scoops = held and up >= 0.6 * weight and side <= 2.0 * weight
+    # Touching nothing at all this step, it is held when it is airborne inside the closed
+    # scoops (bouncing on the plates as the arm moves), not when it is falling beside them.
+    airborne_in_hand = touching_robot == 0 and touching_other == 0 and _inside_scoops(world, item)
+    held = (touching_robot > 0 and touching_other == 0) or airborne_in_hand
+    on_scoops = held and (airborne_in_hand or (up >= 0.6 * weight and side <= 2.0 * weight))
     return HoldReport(held, on_scoops, round(up, 4), round(side, 4), round(weight, 4))
+
+
+def _inside_scoops(world: SimWorld, item: SpawnedItem) -> bool:
+    """Whether the item's centre lies within the closed scoops' tray: over the two plates
+    (their length along the closing axis, their width across it), below the top of their
+    walls plus the item's own size (TCP frame; its z axis points down, out of the plates)."""
+    g = world.cell.gripper
+    state = world.bc.getLinkState(world.robot, world.idx.tcp_link, computeForwardKinematics=True)
+    R = np.asarray(world.bc.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+    d = R.T @ (world.item_position(item) - np.asarray(state[4]))
+    size = max(world.items.get(item.kind).footprint_m)
+    return bool(
+        abs(d[0]) <= g.scoop_depth_m
+        and abs(d[1]) <= g.scoop_width_m / 2
+        and -(g.wall_height_m + size) <= d[2] <= 0.0
+    )
 
 
 @dataclass
