@@ -40,24 +40,50 @@ def add_box_obstacle(bc: BulletClient, spec: BoxObstacleSpec) -> int:
     )
 
 
+MAX_SHAPES_PER_COMPOUND = 16  # pybullet's createCollisionShapeArray keeps only the first 16
+
+
 def add_container(bc: BulletClient, spec: ContainerSpec) -> int:
-    """Build a container as one static compound body; returns its body id."""
+    """Build a container as one static body; returns its body id. Its boxes are split into
+    compounds of at most 16 (pybullet silently drops the rest of a larger one: a glass of 20
+    wall segments lost a quarter of its wall): the first is the base, the others fixed links."""
     boxes = container_boxes(spec)
     T = spec.pose.matrix()
     R = Rotation.from_matrix(T[:3, :3])
-    half = [b[0].tolist() for b in boxes]
-    pos = [b[1].tolist() for b in boxes]
-    orn = [b[2].tolist() for b in boxes]
-    n = len(boxes)
-    col = bc.createCollisionShapeArray(
-        [bc.GEOM_BOX] * n, halfExtents=half, collisionFramePositions=pos, collisionFrameOrientations=orn
-    )
-    vis = bc.createVisualShapeArray(
-        [bc.GEOM_BOX] * n, halfExtents=half, visualFramePositions=pos, visualFrameOrientations=orn
-    )
+    chunks = [boxes[i : i + MAX_SHAPES_PER_COMPOUND] for i in range(0, len(boxes), MAX_SHAPES_PER_COMPOUND)]
+    shapes = []
+    for chunk in chunks:
+        half = [b[0].tolist() for b in chunk]
+        pos = [b[1].tolist() for b in chunk]
+        orn = [b[2].tolist() for b in chunk]
+        n = len(chunk)
+        col = bc.createCollisionShapeArray(
+            [bc.GEOM_BOX] * n, halfExtents=half, collisionFramePositions=pos, collisionFrameOrientations=orn
+        )
+        vis = bc.createVisualShapeArray(
+            [bc.GEOM_BOX] * n, halfExtents=half, visualFramePositions=pos, visualFrameOrientations=orn
+        )
+        shapes.append((col, vis))
+    links = shapes[1:]
+    k = len(links)
     body = bc.createMultiBody(
-        0, col, vis, basePosition=T[:3, 3].tolist(), baseOrientation=R.as_quat().tolist()
+        0,
+        shapes[0][0],
+        shapes[0][1],
+        basePosition=T[:3, 3].tolist(),
+        baseOrientation=R.as_quat().tolist(),
+        linkMasses=[0.0] * k,
+        linkCollisionShapeIndices=[c for c, _ in links],
+        linkVisualShapeIndices=[v for _, v in links],
+        linkPositions=[[0.0, 0.0, 0.0]] * k,
+        linkOrientations=[[0.0, 0.0, 0.0, 1.0]] * k,
+        linkInertialFramePositions=[[0.0, 0.0, 0.0]] * k,
+        linkInertialFrameOrientations=[[0.0, 0.0, 0.0, 1.0]] * k,
+        linkParentIndices=[0] * k,
+        linkJointTypes=[bc.JOINT_FIXED] * k,
+        linkJointAxis=[[0.0, 0.0, 1.0]] * k,
     )
-    bc.changeDynamics(body, -1, lateralFriction=spec.lateral_friction)
-    bc.changeVisualShape(body, -1, rgbaColor=list(spec.rgba))
+    for link in range(-1, k):
+        bc.changeDynamics(body, link, lateralFriction=spec.lateral_friction)
+        bc.changeVisualShape(body, link, rgbaColor=list(spec.rgba))
     return body

@@ -27,3 +27,22 @@ def test_flared_walls_lean_outward_on_every_side(cell: CellSpec) -> None:
             assert math.hypot(*bottom_inner[:2]) == pytest.approx(r0, abs=1.5e-3)
             assert math.hypot(*top_inner[:2]) == pytest.approx(r1, abs=1.5e-3)
             assert up @ radial > 0.0  # the top edge further out than the bottom
+
+
+def test_the_simulated_glass_and_bowl_are_walled_all_the_way_round(sim) -> None:  # noqa: ANN001
+    """A ray from the axis outward hits the wall at every bearing (pybullet keeps only 16
+    shapes of one compound: with 20 wall segments a quarter of the glass was open)."""
+    bc = sim.world.bc
+    for name in ("glass", "bowl", "plate"):
+        spec = sim.world.cell.container(name)
+        x, y, z = spec.pose.xyz_m
+        r_mid = (spec.inner_diameter_m + spec.top_diameter_m) / 4
+        for deg in range(0, 360, 5):
+            a = math.radians(deg)
+            reach = 2 * r_mid
+            hit = bc.rayTest(
+                [x, y, z + spec.wall_height_m / 2],
+                [x + reach * math.cos(a), y + reach * math.sin(a), z + spec.wall_height_m / 2],
+            )[0]
+            assert hit[0] == sim.world.containers[name], f"{name}: no wall at {deg} degrees"
+            assert hit[2] * reach == pytest.approx(r_mid, abs=4e-3)  # the plate: a steep flare
