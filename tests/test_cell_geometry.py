@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from planners.cell_geometry import container_boxes
 from planners.cell_spec import CellSpec
+from sim_cell.cell import SimCell
 
 
 def test_flared_walls_lean_outward_on_every_side(cell: CellSpec) -> None:
@@ -29,7 +30,7 @@ def test_flared_walls_lean_outward_on_every_side(cell: CellSpec) -> None:
             assert up @ radial > 0.0  # the top edge further out than the bottom
 
 
-def test_the_simulated_glass_and_bowl_are_walled_all_the_way_round(sim) -> None:  # noqa: ANN001
+def test_the_simulated_glass_and_bowl_are_walled_all_the_way_round(sim: SimCell) -> None:
     """A ray from the axis outward hits the wall at every bearing (pybullet keeps only 16
     shapes of one compound: with 20 wall segments a quarter of the glass was open)."""
     bc = sim.world.bc
