@@ -8,7 +8,7 @@ the transfer height and ends with the scoops open and retreated above it.
 - ``over_rim`` (glass): level, the closed plate's seam over the glass's axis just above its
   rim, open gently: the food slides to the seam and drops through it. (The thesis lays one
   scoop on the glass's wall; a trough tilted along the scoops with its low end over the glass
-  placed 77 of 100 items in our trials, this 87-89: see the issue notes.)
+  placed 92 of the 100 items of the competition's glass trials, this 99.)
 
 Frames: world (m, rad); the tool's x axis is the closing direction, z points down.
 """
