@@ -38,12 +38,13 @@ from app.resume import NothingToResume, ResumePoint, read_resume_point
 from app.run_log import RunLog
 from app.sim_service import DEVICE_NAMES, CellClients
 from app.tray_run import (
-    _judge,
-    _safe,
+    begin_run,
     cell_event_logger,
     execute_order,
+    ignoring_device_errors,
     order_lines,
     remote_items_report,
+    summarise_run,
 )
 from behaviors.cell_machine import CellController
 from behaviors.tray_assembly import TrayReport, TraySettings
@@ -104,7 +105,9 @@ class CellService:
             camera=CameraClient(session, cid, "camera", call_timeout_s),
             ft=ForceTorqueClient(session, cid, "ft", call_timeout_s),
         )
-        self.controller = CellController(stop_arm=_safe(self.devices.arm.stop), on_event=self._on_cell_event)
+        self.controller = CellController(
+            stop_arm=ignoring_device_errors(self.devices.arm.stop), on_event=self._on_cell_event
+        )
         prefix = f"scoopcell/{cid}"
         self._events_pub = session.declare_publisher(
             f"{prefix}/events", encoding=zenoh.Encoding.APPLICATION_JSON
@@ -322,9 +325,8 @@ class CellService:
             items_path=self.resolved.items_path,
         )
         log = self._attach(RunLog(self.runs_dir))
-        log.write_config({**resolved.as_dict(), "devices": {"in_process": False, "connect": self._connect}})
         lines = order_lines(resolved)
-        log.event("run_started", task=task.task, seed=task.seed, order=[asdict(line) for line in lines])
+        begin_run(log, resolved, lines, {"in_process": False, "connect": self._connect})
         self._launch(resolved, lines, log, None)
         return {"run_id": log.run_id}
 
@@ -364,12 +366,7 @@ class CellService:
         if point.resolved.cell.cell_id != self.cell_id:
             raise Refused(f"cannot resume: {path} ran on cell {point.resolved.cell.cell_id!r}")
         log = self._attach(RunLog.reopen(point.run_dir))
-        log.event(
-            "run_resumed",
-            interrupted_state=point.interrupted_state,
-            placed=[p.placed for p in point.progress],
-            remaining=point.remaining,
-        )
+        begin_run(log, point.resolved, point.lines, {}, point)
         self._launch(point.resolved, point.lines, log, point)
         return {"run_id": log.run_id}
 
@@ -440,7 +437,7 @@ class CellService:
         try:
             if report is not None:
                 where = remote_items_report(self.session, self.cell_id, timeout_s=2.0)
-                summary = _judge(log.run_id, resolved, where, report, lines)
+                summary = summarise_run(log.run_id, resolved, where, report, lines)
                 log.event(
                     "run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done
                 )

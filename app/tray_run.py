@@ -117,7 +117,34 @@ def order_lines(resolved: ResolvedTask) -> list[OrderLine]:
     return [OrderLine(o.item, o.count, t.source_of(o.item), o.target, o.per_grasp) for o in t.order]
 
 
-def _safe(call: Callable[[], None]) -> Callable[[], None]:
+def begin_run(
+    log: RunLog,
+    resolved: ResolvedTask,
+    lines: list[OrderLine],
+    devices: dict[str, Any],
+    resume: ResumePoint | None = None,
+) -> None:
+    """Write what a run's folder starts with: for a fresh run the fully resolved config (and
+    how its devices are reached) and ``run_started`` with the order; for a resumed one
+    ``run_resumed`` with where it was interrupted and what is left."""
+    if resume is None:
+        log.write_config({**resolved.as_dict(), "devices": devices})
+        log.event(
+            "run_started",
+            task=resolved.task.task,
+            seed=resolved.task.seed,
+            order=[asdict(line) for line in lines],
+        )
+    else:
+        log.event(
+            "run_resumed",
+            interrupted_state=resume.interrupted_state,
+            placed=[p.placed for p in resume.progress],
+            remaining=resume.remaining,
+        )
+
+
+def ignoring_device_errors(call: Callable[[], None]) -> Callable[[], None]:
     """``call`` with device errors swallowed: stopping a vanished arm must not raise."""
 
     def run() -> None:
@@ -251,18 +278,7 @@ def run_tray_task(
     with log:
         log.listeners.append(lambda line: events_pub.put(line.encode()))
         lines = resume.lines if resume is not None else order_lines(resolved)
-        if resume is None:
-            log.write_config(
-                {**resolved.as_dict(), "devices": {"in_process": sim is not None, "connect": connect or []}}
-            )
-            log.event("run_started", task=task.task, seed=task.seed, order=[asdict(line) for line in lines])
-        else:
-            log.event(
-                "run_resumed",
-                interrupted_state=resume.interrupted_state,
-                placed=[p.placed for p in resume.progress],
-                remaining=resume.remaining,
-            )
+        begin_run(log, resolved, lines, {"in_process": sim is not None, "connect": connect or []}, resume)
         try:
             spawned: list[SpawnedItem] = []
             if sim is not None:
@@ -279,7 +295,7 @@ def run_tray_task(
             clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
             t_start, t_wall = clock(), time.perf_counter()
             controller = CellController(
-                stop_arm=_safe(devices.arm.stop), on_event=cell_event_logger(log, clock, say)
+                stop_arm=ignoring_device_errors(devices.arm.stop), on_event=cell_event_logger(log, clock, say)
             )
             if on_controller is not None:
                 on_controller(controller)
@@ -292,7 +308,7 @@ def run_tray_task(
                 where = items_report(sim.world, spawned, cell)
             else:
                 where = remote_items_report(session, cell.cell_id)
-            summary = _judge(log.run_id, resolved, where, report, lines)
+            summary = summarise_run(log.run_id, resolved, where, report, lines)
             summary.sim_time_s = round(clock() - t_start, 3)
             summary.wall_time_s = round(time.perf_counter() - t_wall, 3)
             summary.realtime_factor = round(summary.sim_time_s / max(summary.wall_time_s, 1e-9), 2)
@@ -341,7 +357,7 @@ _SAID = (
 _SHOWN = ("pick", "reason", "item", "target", "strategy", "count", "error", "not_done", "held", "state")
 
 
-def _judge(
+def summarise_run(
     run_id: str,
     resolved: ResolvedTask,
     where: dict[str, Any] | None,
