@@ -90,6 +90,8 @@ def _cmd_trials(args: argparse.Namespace) -> int:
     if isinstance(raw, dict) and raw.get("kind") == "ssg_scoop_grasp":
         return _cmd_ssg_trials(args)
     cfg, path = tr.load_trials(Path(args.config), args.cell, args.items)
+    if args.seed is not None:
+        cfg = cfg.model_copy(update={"seed": args.seed})
     specs = tr.plan_trials(cfg, path, args.trials_per_condition)
     workers = args.workers or tr.default_workers()
     where = f"Ray at {args.ray}" if args.ray else f"{workers} worker(s)"
@@ -112,6 +114,8 @@ def _cmd_ssg_trials(args: argparse.Namespace) -> int:
 
     path = Path(args.config)
     cfg = st.load_ssg_trials(path, args.cell)
+    if args.seed is not None:
+        cfg = cfg.model_copy(update={"seed": args.seed})
     specs = st.plan_ssg_trials(cfg, path, args.trials_per_condition)
     workers = args.workers or tr.default_workers()
     where = f"Ray at {args.ray}" if args.ray else f"{workers} worker(s)"
@@ -402,6 +406,9 @@ def build_parser() -> argparse.ArgumentParser:
     tri.add_argument("--cell", default=None, help="cell file to use instead of the config's")
     tri.add_argument(
         "--trials-per-condition", type=int, default=None, help="shorten (or lengthen) the protocol"
+    )
+    tri.add_argument(
+        "--seed", type=int, default=None, help="draw the trials from this seed instead of the config's"
     )
     tri.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
     tri.add_argument(

@@ -123,6 +123,17 @@ def plan_multi(
             np.asarray(plan.centre_xy_m), plan.yaw_rad, _envelope(gripper, plan.opening_m, source), source
         ):
             return plan
+    # Near a wall: the same opening, moved toward the container's centre along the closing
+    # direction by up to the opening's margin (the tips still land beyond the group).
+    inward = np.asarray(source.centre_xy_m) - pts.mean(axis=0)
+    for plan in plans:
+        x_axis = np.array([math.cos(plan.yaw_rad), math.sin(plan.yaw_rad)])
+        toward = math.copysign(1.0, float(inward @ x_axis))
+        envelope = _envelope(gripper, plan.opening_m, source)
+        for step in np.arange(0.0025, settings.opening_margin_m + 1e-9, 0.0025):
+            centre = np.asarray(plan.centre_xy_m) + x_axis * toward * step
+            if _fits(centre, plan.yaw_rad, envelope, source):
+                return replace(plan, centre_xy_m=(float(centre[0]), float(centre[1])))
     # Nowhere fits the full opening: the widest opening that fits, in any of the directions
     # (a narrower grasp that takes most of the group beats a refused one).
     best = plans[0]

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from behaviors.pick_skills import PickSettings, best_target_plan, plan_target, plate_sweep_half_m
+from behaviors.pick_skills import PickSettings, best_target_plan, plan_multi, plan_target, plate_sweep_half_m
 from behaviors.scan import Sighting, SourceContainer
 from planners.cell_spec import CellSpec
 from planners.collision import finger_profile_m, finger_reach_m
@@ -79,3 +79,16 @@ def test_the_open_fingers_pass_over_a_wall_lower_than_their_raised_plates(cell: 
     assert finger_reach_m(g, wide, 0.001) == pytest.approx(g.tip_half_opening_m(wide), abs=2e-3)
     low, tall = finger_reach_m(g, wide, 0.02), finger_reach_m(g, wide, 0.06)
     assert g.tip_half_opening_m(wide) < low < tall <= float(np.max(finger_profile_m(g, wide)[:, 0]))
+
+
+def test_a_pile_near_a_wall_keeps_its_opening_and_moves_in(cell: CellSpec) -> None:
+    """Three touching cookies seen as one 11 cm blob 5 cm off the pan's centre along its long
+    side: the wide-open fingers would meet the wall there, so the grasp moves toward the
+    centre by less than the opening's margin rather than narrowing onto the cookies."""
+    g, s = cell.gripper, PickSettings()
+    pile = _round(-0.053, -0.04, 0.114)
+    plan = plan_multi([pile], 0.0, g, s, BIN)
+    assert plan.opening_m >= pile.length_m + 0.02  # the tips still come down beyond the pile
+    shift = float(np.hypot(*(np.asarray(plan.centre_xy_m) - pile.centre_m[:2])))
+    assert 0.0 < shift <= s.opening_margin_m
+    assert plan.centre_xy_m[0] > pile.centre_m[0]  # toward the centre (the wall is at -x)
