@@ -7,9 +7,11 @@ the item(s), still in the source container; ``lift`` raises them out.
   lies flat on the floor behind the item, slid toward the wall under force control (pressing
   the floor at a set force) until the item, wedged against the wall, stops it; then the
   wall-side scoop closes over it;
-- ``target``: a narrow opening set by the target's own size, the closing direction turned to
-  where its neighbours are, so the tips enter the gaps and push the neighbours away;
-- ``multi``: a top grasp on the group's centre with an opening that spans the group.
+- ``target``: a narrow opening set by the target's own size, so the tips come down in the gaps;
+  the closing direction and the grasp centre's shift along the scoops' width chosen to keep
+  the neighbours out from under the closing plates (which would push them in or jam);
+- ``multi``: a top grasp on the group's centre with an opening that spans the group (moved
+  toward the container's centre near a wall rather than narrowed).
 
 Frames: world (m, rad); the tool's x axis is the closing direction, z points down at a grasp.
 """
