@@ -432,10 +432,21 @@ def turn_in_place(arm: Arm, plan: GraspPlan) -> GraspPlan:
 def lift(arm: Arm, source: SourceContainer, settings: PickSettings) -> MoveResult:
     """Raise the closed scoops straight up to the lift height above the source floor, keeping
     the grasp's orientation (the wrist sensor's tare is the one taken in that orientation just
-    before the grasp, so what it reads now is what the scoops carry)."""
-    up = arm.tcp_pose()
-    up[2, 3] = source.floor_z_m + settings.lift_height_m
-    return reach(arm, up)
+    before the grasp, so what it reads now is what the scoops carry). Under a shelf that the
+    tilted hand of a wall grasp would hit, as high as it goes clear of it, but at least 3 cm
+    above the container's walls."""
+    here = arm.tcp_pose()
+    lowest = source.floor_z_m + source.wall_height_m + 0.03
+    heights = np.arange(source.floor_z_m + settings.lift_height_m, lowest - 1e-9, -0.02)
+    for k, z in enumerate(heights):
+        up = here.copy()
+        up[2, 3] = z
+        try:
+            return reach(arm, up)
+        except MotionRejected:
+            if k == len(heights) - 1:
+                raise
+    raise MotionRejected(f"no lift height between {lowest:.3f} and the lift height is reachable")
 
 
 def level_tool(arm: Arm) -> MoveResult | None:

@@ -1,5 +1,5 @@
 """The pick plans' geometry: where a target grasp puts its scoops among neighbours, and how
-far the open fingers reach at a container wall's height."""
+far the open fingers reach at a container wall's height, and how high a lift goes under a shelf."""
 
 from __future__ import annotations
 
@@ -8,8 +8,16 @@ import math
 import numpy as np
 import pytest
 
-from behaviors.pick_skills import PickSettings, best_target_plan, plan_multi, plan_target, plate_sweep_half_m
+from behaviors.pick_skills import (
+    PickSettings,
+    best_target_plan,
+    lift,
+    plan_multi,
+    plan_target,
+    plate_sweep_half_m,
+)
 from behaviors.scan import Sighting, SourceContainer
+from devices.errors import MotionRejected
 from planners.cell_spec import CellSpec
 from planners.collision import finger_profile_m, finger_reach_m
 from vision.food_detection import FoodDetection
@@ -92,3 +100,33 @@ def test_a_pile_near_a_wall_keeps_its_opening_and_moves_in(cell: CellSpec) -> No
     shift = float(np.hypot(*(np.asarray(plan.centre_xy_m) - pile.centre_m[:2])))
     assert 0.0 < shift <= s.opening_margin_m
     assert plan.centre_xy_m[0] > pile.centre_m[0]  # toward the centre (the wall is at -x)
+
+
+class _ShelfArm:
+    """An arm whose moves are refused above ``ceiling_z_m`` (a shelf over the tilted hand)."""
+
+    def __init__(self, ceiling_z_m: float) -> None:
+        self.ceiling_z_m = ceiling_z_m
+        self.T = np.eye(4)
+        self.T[2, 3] = BIN.floor_z_m + 0.01
+
+    def tcp_pose(self) -> np.ndarray:
+        return self.T.copy()
+
+    def move_linear(self, T: np.ndarray, speed_m_s: float | None = None) -> str:
+        if T[2, 3] > self.ceiling_z_m:
+            raise MotionRejected(f"the planned path hits shelf_high at z = {T[2, 3]:.3f}")
+        self.T = T.copy()
+        return "done"
+
+    move_to_pose = move_linear
+
+
+def test_a_lift_under_a_shelf_goes_as_high_as_it_is_clear() -> None:
+    s = PickSettings()
+    arm = _ShelfArm(ceiling_z_m=0.115)
+    lift(arm, BIN, s)  # type: ignore[arg-type]
+    assert BIN.wall_height_m + 0.03 <= arm.T[2, 3] <= 0.115
+    assert arm.T[2, 3] > 0.115 - 0.02  # the highest step below the shelf
+    with pytest.raises(MotionRejected):  # no room even above the walls: refused, not faked
+        lift(_ShelfArm(ceiling_z_m=0.05), BIN, s)  # type: ignore[arg-type]
