@@ -3,8 +3,8 @@ and containers, with pinocchio's geometry model and the coal library.
 
 The arm's links use the collision meshes of its URDF; the Double-Scoop Gripper is its pipe, its
 palm and the convex hull of its fingers at their present opening (ending a few millimetres above
-the scoop tips, so a scoop resting on a container floor does not count as a collision). Obstacles are the boxes of the
-cell config and the box walls and floors of every container.
+the scoop tips, so a scoop resting on a container floor does not count as a collision).
+Obstacles are the boxes of the cell config and the box walls and floors of every container.
 """
 
 from __future__ import annotations
