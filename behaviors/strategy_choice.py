@@ -38,12 +38,15 @@ def free_threshold_m(container_longest_side_m: float, gripper_max_opening_m: flo
     return max(container_longest_side_m / 2.0 - gripper_max_opening_m / 2.0, 0.0)
 
 
-def item_count(d: FoodDetection, item_area_m2: float | None) -> int:
-    """How many items one detection holds: touching items merge into one outline, whose area
-    is then a multiple of one item's footprint."""
+def item_count(d: FoodDetection, item_area_m2: float | None, item_box_m2: float | None = None) -> int:
+    """How many items one detection holds: touching items merge into one outline (its convex
+    hull), which is one item's outline (``item_area_m2``) and about its footprint rectangle
+    (``item_box_m2``, default the outline) more for each further item — the hull bridges the
+    gaps between round ones, so dividing by one item's area would count two cookies as three."""
     if not item_area_m2:
         return 1
-    return max(1, round(d.area_m2 / item_area_m2))
+    box = item_box_m2 or item_area_m2
+    return max(1, 1 + round((d.area_m2 - item_area_m2) / box))
 
 
 def choose_pick(
@@ -52,6 +55,7 @@ def choose_pick(
     container_longest_side_m: float,
     gripper_max_opening_m: float,
     item_area_m2: float | None = None,
+    item_box_m2: float | None = None,
 ) -> PickChoice:
     """The pick strategy for taking ``wanted`` items from what the camera saw. With
     ``item_area_m2`` (one item's footprint seen from above) a large outline counts as several
@@ -64,7 +68,7 @@ def choose_pick(
     if not detections:
         raise ValueError("no item detected")
     thr = free_threshold_m(container_longest_side_m, gripper_max_opening_m)
-    counts = {id(d): item_count(d, item_area_m2) for d in detections}
+    counts = {id(d): item_count(d, item_area_m2, item_box_m2) for d in detections}
     seen = sum(counts.values())
     if wanted >= 2 and seen >= 2:
         pile = max(detections, key=lambda d: counts[id(d)])

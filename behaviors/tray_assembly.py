@@ -35,7 +35,7 @@ from behaviors.pick_skills import (
 )
 from behaviors.place_skills import PlaceSettings, TargetContainer, over_container, place
 from behaviors.scan import Sighting, SourceContainer, scan_source
-from behaviors.strategy_choice import PlaceStrategy, choose_pick
+from behaviors.strategy_choice import PlaceStrategy, choose_pick, item_count
 from behaviors.top_down import T_world_tcp_down, tool_yaw
 from behaviors.tray_machine import SAFE_STATES, outcomes_from
 from devices.errors import DeviceError, DeviceTimeout, MotionBlocked, MotionRejected
@@ -463,6 +463,7 @@ class TrayAssembly:
                 2 * src.half_size_m[0],
                 max_open,
                 spec.top_area_m2,
+                math.prod(spec.footprint_m),
             )
         except ValueError as e:
             self._count_failed_pick(str(e))
@@ -479,10 +480,8 @@ class TrayAssembly:
             chosen = [target]
         else:
             plan = plan_multi(chosen, ref, g, ps, src)
-        area = sum(s.detection.area_m2 for s in chosen)
-        self._in_hand = (
-            min(max(1, round(area / spec.top_area_m2)), wanted) if choice.strategy == "multi" else 1
-        )
+        seen = sum(item_count(s.detection, spec.top_area_m2, math.prod(spec.footprint_m)) for s in chosen)
+        self._in_hand = min(seen, wanted) if choice.strategy == "multi" else 1
         self._plan = plan
         self._target = chosen[0] if len(chosen) == 1 else None
         self._emit(

@@ -2,9 +2,17 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
-from behaviors.strategy_choice import choose_pick, choose_place, free_threshold_m, scoop_opening_m
+from behaviors.strategy_choice import (
+    choose_pick,
+    choose_place,
+    free_threshold_m,
+    item_count,
+    scoop_opening_m,
+)
 from planners.cell_spec import CellSpec
 from vision.food_detection import FoodDetection
 
@@ -46,3 +54,22 @@ def test_opening_follows_the_item_within_the_flat_sweep(cell: CellSpec) -> None:
     assert scoop_opening_m(0.30, 0.015, g) == pytest.approx(2 * g.tip_half_opening_m(g.flat_sweep_rad))
     with pytest.raises(ValueError):
         choose_pick([], 1, 0.3, 0.17)
+
+
+def test_touching_round_items_are_counted_by_their_hull_not_their_area_sum() -> None:
+    """Two touching 5 cm cookies outline as a stadium (the hull bridges them): 44.6 cm², which
+    one cookie's 19.6 cm² would call 2.3 — and, 24 % larger as the camera saw it, three. Each
+    item beyond the first adds about its footprint square (25 cm²)."""
+    r = 0.025
+    one, box = math.pi * r * r, (2 * r) ** 2
+    pair = math.pi * r * r + 2 * r * 2 * r  # two touching discs' convex hull
+    triangle = math.pi * r * r + 3 * (2 * r * r) + math.sqrt(3) * r * r  # three, each touching two
+
+    def det(area: float) -> FoodDetection:
+        return FoodDetection((0.0, 0.0), (0.0, 0.0), 0.1, 0.05, 0.0, 0.05, area)
+
+    assert item_count(det(one * 1.1), one, box) == 1
+    assert item_count(det(pair * 1.24), one, box) == 2
+    assert round(pair * 1.24 / one) == 3  # what dividing by one cookie's area said
+    assert item_count(det(triangle * 1.1), one, box) == 3
+    assert item_count(det(one * 2.0), one) == 2  # without a footprint: a multiple of the outline
