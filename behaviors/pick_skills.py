@@ -18,6 +18,7 @@ Frames: world (m, rad); the tool's x axis is the closing direction, z points dow
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass, replace
 
@@ -436,17 +437,17 @@ def lift(arm: Arm, source: SourceContainer, settings: PickSettings) -> MoveResul
     tilted hand of a wall grasp would hit, as high as it goes clear of it, but at least 3 cm
     above the container's walls."""
     here = arm.tcp_pose()
-    lowest = source.floor_z_m + source.wall_height_m + 0.03
-    heights = np.arange(source.floor_z_m + settings.lift_height_m, lowest - 1e-9, -0.02)
-    for k, z in enumerate(heights):
+    top = source.floor_z_m + settings.lift_height_m
+    lowest = min(source.floor_z_m + source.wall_height_m + 0.03, top)
+    heights = np.arange(top, lowest - 1e-9, -0.02)
+    for z in heights[:-1]:
         up = here.copy()
         up[2, 3] = z
-        try:
+        with contextlib.suppress(MotionRejected):
             return reach(arm, up)
-        except MotionRejected:
-            if k == len(heights) - 1:
-                raise
-    raise MotionRejected(f"no lift height between {lowest:.3f} and the lift height is reachable")
+    up = here.copy()
+    up[2, 3] = heights[-1]
+    return reach(arm, up)  # the last height tried: refused, it says why
 
 
 def level_tool(arm: Arm) -> MoveResult | None:

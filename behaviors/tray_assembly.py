@@ -463,7 +463,7 @@ class TrayAssembly:
                 2 * src.half_size_m[0],
                 max_open,
                 spec.top_area_m2,
-                math.prod(spec.footprint_m),
+                spec.footprint_box_m2,
             )
         except ValueError as e:
             self._count_failed_pick(str(e))
@@ -480,7 +480,7 @@ class TrayAssembly:
             chosen = [target]
         else:
             plan = plan_multi(chosen, ref, g, ps, src)
-        seen = sum(item_count(s.detection, spec.top_area_m2, math.prod(spec.footprint_m)) for s in chosen)
+        seen = sum(item_count(s.detection, spec.top_area_m2, spec.footprint_box_m2) for s in chosen)
         self._in_hand = min(seen, wanted) if choice.strategy == "multi" else 1
         self._plan = plan
         self._target = chosen[0] if len(chosen) == 1 else None

@@ -356,6 +356,13 @@ class ItemSpec(StrictModel):
         return (max(sx, sy), min(sx, sy))
 
     @property
+    def footprint_box_m2(self) -> float:
+        """Area of the rectangle around the item's outline seen from above (m²): what each
+        further touching item adds to a pile's outline."""
+        long_m, short_m = self.footprint_m
+        return long_m * short_m
+
+    @property
     def top_area_m2(self) -> float:
         """Area of the item's outline seen from above (m²)."""
         long_m, short_m = self.footprint_m
