@@ -8,6 +8,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from leak_guard import _no_leaks, pytest_configure, pytest_sessionfinish, pytest_unconfigure
 
 from app.config import load_cell, load_items
 from planners.cell_spec import CellSpec, ItemCatalogue
@@ -16,6 +17,7 @@ from sim_cell.cell import SimCell, build_sim_cell
 ROOT = Path(__file__).resolve().parents[1]
 CELL_FILE = ROOT / "config" / "cells" / "dsg_ur5.yaml"
 ITEMS_FILE = ROOT / "config" / "items" / "food.yaml"
+__all__ = ["_no_leaks", "pytest_configure", "pytest_sessionfinish", "pytest_unconfigure"]
 
 
 @pytest.fixture(scope="session")
