@@ -19,7 +19,7 @@ from transitions import MachineError
 from transitions.extensions import LockedHierarchicalMachine
 
 from behaviors.autonomy import OperatorGate
-from behaviors.tray_machine import TRAY_MACHINE
+from behaviors.tray.machine import TRAY_MACHINE
 
 EventSink = Callable[[dict[str, Any]], None]
 WORKING = ["homing", "running", "paused", "recovering"]

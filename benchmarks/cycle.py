@@ -25,9 +25,10 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from app.config import load_task  # noqa: E402
-from app.tray_run import run_tray_task  # noqa: E402
+from app.tray.run import run_tray_task  # noqa: E402
+from app.tray.task import load_task  # noqa: E402
 from sim_cell import backends  # noqa: E402
+from sim_cell.grippers import dsg_backend  # noqa: E402
 
 TASK = ROOT / "config" / "tasks" / "single_pick.yaml"
 
@@ -58,7 +59,7 @@ def main() -> None:
     clock = BusyClock()
     for cls, names in (
         (backends.SimArm, ("_execute", "force_move_linear")),
-        (backends.SimGripper, ("_wait",)),
+        (dsg_backend.SimGripper, ("_wait",)),
         (backends.SimCamera, ("read",)),
     ):
         for name in names:

@@ -11,7 +11,7 @@ import argparse
 import numpy as np
 import zenoh
 
-from app.sim_service import connect_cell
+from app.tray.sim_service import connect_cell
 from behaviors.top_down import T_world_tcp_down
 from devices.zenoh_config import ZenohSettings, make_zenoh_config
 

@@ -1,15 +1,9 @@
-"""Collision checking of arm configurations and planned paths against the cell's furniture
-and containers, with pinocchio's geometry model and the coal library.
-
-The arm's links use the collision meshes of its URDF; the Double-Scoop Gripper is its pipe, its
-palm and the convex hull of its fingers at their present opening (ending a few millimetres above
-the scoop tips, so a scoop resting on a container floor does not count as a collision).
-Obstacles are the boxes of the cell config and the box walls and floors of every container.
+"""Collision checking of arm configurations and planned paths against a cell's static
+obstacles, with pinocchio's geometry model and the coal library.
 """
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -18,9 +12,10 @@ import numpy as np
 import pinocchio as pin
 
 from planners.cell_geometry import container_boxes
-from planners.cell_spec import CellSpec, DoubleScoopGripperSpec
+from planners.grippers.dsg import DoubleScoopGripperSpec, finger_half_width_m, finger_profile_m
 from planners.kinematics import ArmKinematics, se3_from_matrix
 from planners.trajectory import JointTrajectory
+from planners.tray.cell_spec import CellSpec
 
 SCOOP_FLOOR_CLEARANCE_M = 0.004
 
@@ -35,41 +30,6 @@ class Contact:
 
     robot_part: str
     obstacle: str
-
-
-def finger_profile_m(g: DoubleScoopGripperSpec, open_rad: float) -> np.ndarray:
-    """One finger's outline in its plane, opened by ``open_rad``: the pivot, the scoop tip, the
-    plate's outer bottom edge and the top of its outer wall, as (x outward from the tool axis,
-    height above the closed plate's underside = the TCP) rows (m). Both fingers are mirror
-    images across the tool's y–z plane; across y each spans the scoop width."""
-    p, d = g.pivot_offset_m, g.finger_drop_m
-    outer = g.scoop_depth_m + 0.001 - p
-    # Relative to the pivot, closed: x outward, z down from the palm.
-    pts = np.array([[0.0, 0.0], [0.001 - p, d], [outer, d], [outer, d - g.wall_height_m]])
-    c, s = np.cos(open_rad), np.sin(open_rad)
-    x = p + pts[:, 0] * c + pts[:, 1] * s
-    z_down = -pts[:, 0] * s + pts[:, 1] * c
-    return np.column_stack([x, d - z_down])
-
-
-def finger_reach_m(g: DoubleScoopGripperSpec, open_rad: float, below_height_m: float) -> float:
-    """How far out from the tool axis (m) the fingers opened by ``open_rad`` reach at heights
-    up to ``below_height_m`` above the scoop tips (what a container wall of that height must
-    clear, the tips resting on its floor). Parts higher up pass over the wall."""
-    prof = finger_profile_m(g, open_rad)
-    prof[:, 1] -= prof[1, 1]  # heights above the tip
-    poly = np.vstack([prof, prof[:1]])
-    reach = max((x for x, z in prof if z <= below_height_m), default=0.0)
-    for (x0, z0), (x1, z1) in itertools.pairwise(poly):
-        if (z0 - below_height_m) * (z1 - below_height_m) < 0:
-            reach = max(reach, x0 + (x1 - x0) * (below_height_m - z0) / (z1 - z0))
-    return float(reach)
-
-
-def finger_half_width_m(g: DoubleScoopGripperSpec) -> float:
-    """Half the fingers' extent across the closing direction (m): the scoop width and the
-    yokes' side bars beside it (4 mm bars 2 mm out, ``sim_cell.dsg_model``)."""
-    return g.scoop_width_m / 2 + 0.006
 
 
 class CollisionChecker:

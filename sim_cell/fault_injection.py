@@ -1,7 +1,7 @@
 """Faults an engineer injects into the simulated devices, to see what a controller does when
 hardware misbehaves: a camera whose stream stops delivering fresh frames, a gripper motor
 that reports a hardware error. (A device that vanishes altogether is its node withdrawn from
-zenoh: ``app.sim_service.ServedSimCell.withdraw``.)
+zenoh: ``app.tray.sim_service.ServedSimCell.withdraw``.)
 
 ``Faultable`` wraps a sim backend and stands in for it behind the same interface: while a
 fault is set, its ``health()`` names the fault, and the calls the fault breaks raise

@@ -10,7 +10,7 @@ from pybullet_utils.bullet_client import BulletClient
 from scipy.spatial.transform import Rotation
 
 from planners.cell_geometry import container_boxes
-from planners.cell_spec import BoxObstacleSpec, ContainerSpec
+from planners.specs import BoxObstacleSpec, ContainerSpec
 
 TABLE_SIZE_M = (1.6, 1.8, 0.04)
 

@@ -21,7 +21,7 @@ import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
 from devices.interfaces import CameraIntrinsics
-from planners.cell_spec import Pose, SimSpec
+from planners.specs import Pose, SimSpec
 from sim_cell.quiet_stdout import c_stdout_to_stderr
 
 StepHook = Callable[[], None]

@@ -16,7 +16,7 @@ from pathlib import Path
 from types import ModuleType
 
 from planners.robot_models import ArmModel
-from sim_cell.dsg_model import GripperUrdfParts
+from sim_cell.grippers.dsg_model import GripperUrdfParts
 
 FLANGE_JOINT = "flange_to_gripper"
 

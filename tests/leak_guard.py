@@ -79,7 +79,10 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
     session.config.stash[_EXIT_STATUS] = int(exitstatus)
     left = still_open_sessions()
     if left:
-        print(f"\nzenoh sessions still open at the end, opened by: {', '.join(sorted(set(left)))}", file=sys.stderr)
+        print(
+            f"\nzenoh sessions still open at the end, opened by: {', '.join(sorted(set(left)))}",
+            file=sys.stderr,
+        )
         session.exitstatus = pytest.ExitCode.TESTS_FAILED
 
 
@@ -88,7 +91,10 @@ def pytest_unconfigure(config: pytest.Config) -> None:
 
     def watchdog() -> None:
         time.sleep(EXIT_GRACE_S)
-        print(f"\nthe interpreter did not exit {EXIT_GRACE_S:.0f} s after the tests: stacks follow", file=sys.stderr)
+        print(
+            f"\nthe interpreter did not exit {EXIT_GRACE_S:.0f} s after the tests: stacks follow",
+            file=sys.stderr,
+        )
         faulthandler.dump_traceback(all_threads=True)
         os._exit(status or 1)  # a hang is a failure, even after every test passed
 

@@ -19,12 +19,12 @@ import numpy as np
 import yaml
 import zenoh
 
-from app.cell_service import CellService
-from app.config import ResolvedTask, load_task
-from app.sim_service import ServedSimCell, serve_sim_cell
-from app.tray_run import fill_sources, items_report
+from app.services.cell_service import CellService
+from app.tray.run import fill_sources, items_report
+from app.tray.sim_service import ServedSimCell, serve_sim_cell
+from app.tray.task import ResolvedTask, load_task
 from devices.zenoh_config import ZenohSettings, make_zenoh_config
-from sim_cell.cell import SimCell, build_sim_cell
+from sim_cell.tray.cell import SimCell, build_sim_cell
 from tests.conftest import ROOT
 from tests.zenoh_helpers import free_port
 

@@ -8,7 +8,7 @@ import pytest
 from devices.errors import MotionRejected
 from planners.collision import CollisionError
 from planners.trajectory import MotionLimits, plan_joint_move
-from sim_cell.cell import SimCell
+from sim_cell.tray.cell import SimCell
 
 
 def test_home_is_free_and_a_crash_is_named(sim: SimCell) -> None:

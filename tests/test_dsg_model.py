@@ -10,9 +10,9 @@ import pybullet
 import pytest
 from pybullet_utils.bullet_client import BulletClient
 
-from planners.cell_spec import CellSpec
 from planners.robot_models import load_arm_model
-from sim_cell import dsg_model
+from planners.tray.cell_spec import CellSpec
+from sim_cell.grippers import dsg_model
 from sim_cell.robot_assembly import build_arm_with_gripper_urdf
 
 

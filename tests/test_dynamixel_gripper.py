@@ -10,7 +10,7 @@ from devices.dynamixel.bus import MotorHardwareError
 from devices.dynamixel.control_table import Register
 from devices.dynamixel.dsg_gripper import DynamixelGripperConfig, DynamixelScoopGripper, MotorCalibration
 from devices.errors import DeviceLost, MotionRejected
-from planners.cell_spec import CellSpec
+from planners.tray.cell_spec import CellSpec
 from tests.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor, crc16, status_packet, stuff, unstuff
 
 CLOSED, OPEN = 2048, 2048 + 700

@@ -17,7 +17,7 @@ from devices.dynamixel.ssg_hand import (
 )
 from devices.errors import DeviceError, MotionRejected
 from devices.interfaces import ScoopHand
-from planners.ssg_cell_spec import SoftScoopGripperSpec
+from planners.grippers.ssg import SoftScoopGripperSpec
 from tests.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
 
 PER_RAD = 4096 / (2 * math.pi)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from planners.cell_spec import CellSpec
 from planners.kinematics import ArmKinematics, UnreachableError
 from planners.robot_models import load_arm_model
+from planners.tray.cell_spec import CellSpec
 
 
 def _kin(arm: str, cell: CellSpec) -> ArmKinematics:

@@ -11,8 +11,8 @@ import pytest
 
 from planners.genetic import maximise
 from planners.grasp_quality import gii, gii_batch, grasp_matrix, grasp_matrix_batch
-from planners.scoop_grasp import ScoopGraspModel, plan_scoop_grasp
-from planners.ssg_objects import grasp_objects
+from planners.scoop_grasp.objects import grasp_objects
+from planners.scoop_grasp.plan import ScoopGraspModel, plan_scoop_grasp
 from tests.conftest import run_cli
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import zenoh.ext
 
-from app.run_log import read_events
+from app.runs.run_log import read_events
 from devices.zenoh_client import ArmClient
 from tests.conftest import ROOT
 from tests.supervision import Supervisor, peer, scoopcell, stop, task_file, wait_for_text
@@ -78,7 +78,15 @@ def test_serve_driven_by_a_supervisor_over_zenoh(tmp_path: Path) -> None:
 
             # ctl, as an operator would, from a terminal.
             r = subprocess.run(
-                [sys.executable, "-m", "app.cli", "ctl", "status", "--connect", f"tcp/127.0.0.1:{p_srv}"],
+                [
+                    sys.executable,
+                    "-m",
+                    "app.cli",
+                    "ctl",
+                    "status",
+                    "--connect",
+                    f"tcp/127.0.0.1:{p_srv}",
+                ],
                 cwd=ROOT,
                 capture_output=True,
                 text=True,

@@ -66,9 +66,9 @@ def test_sim_process_and_client_script() -> None:
 def test_a_task_file_fills_the_sources_it_names() -> None:
     import numpy as np
 
-    from app.sim_process import load_sim_config
-    from app.tray_run import fill_sources
-    from sim_cell.cell import build_sim_cell
+    from app.tray.run import fill_sources
+    from app.tray.sim_process import load_sim_config
+    from sim_cell.tray.cell import build_sim_cell
 
     cell, items, task, seed = load_sim_config(ROOT / "config" / "tasks" / "tray_assembly.yaml")
     assert task is not None and seed == task.seed

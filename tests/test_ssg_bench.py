@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.config import load_ssg_cell
-from planners.ssg_objects import grasp_objects
-from sim_cell.ssg_cell import SsgSimCell, build_ssg_sim_cell
+from app.scoop_grasp.bench_file import load_ssg_cell
+from planners.scoop_grasp.objects import grasp_objects
+from sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
 from vision.point_cloud import crop_box, depth_to_points
 from vision.scene_segmentation import choose_plane, segment_scene
 

@@ -6,14 +6,14 @@ import math
 
 import pytest
 
-from behaviors.strategy_choice import (
+from behaviors.tray.strategy_choice import (
     choose_pick,
     choose_place,
     free_threshold_m,
     item_count,
     scoop_opening_m,
 )
-from planners.cell_spec import CellSpec
+from planners.tray.cell_spec import CellSpec
 from vision.food_detection import FoodDetection
 
 

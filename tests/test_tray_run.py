@@ -11,11 +11,20 @@ from pathlib import Path
 import pytest
 import yaml
 
-from app.config import load_task
-from app.run_log import read_events
-from app.tray_run import run_tray_task
-from app.trials import PICK_CONDITIONS, load_trials, plan_trials, run_campaign, summarise, write_outputs
-from behaviors.tray_machine import SAFE_STATES
+from app.campaigns.engine import run_campaign
+from app.runs.run_log import read_events
+from app.tray.run import run_tray_task
+from app.tray.task import load_task
+from app.tray.trials import (
+    PICK_CONDITIONS,
+    load_trials,
+    plan_trials,
+    run_trial,
+    summarise,
+    tray_successes,
+    write_outputs,
+)
+from behaviors.tray.machine import SAFE_STATES
 from tests.conftest import ROOT
 
 TASKS = ROOT / "config" / "tasks"
@@ -187,7 +196,7 @@ def test_trials_campaign_writes_table_8_1(tmp_path: Path) -> None:
     cfg, path = load_trials(ROOT / "config/trials/competition.yaml", None, None)
     cfg = cfg.model_copy(update={"items_under_test": ["meatball"]})
     specs = [s for s in plan_trials(cfg, path, 1) if s.condition in ("free_n1", "plate_n1")]
-    results = run_campaign(specs, workers=1)
+    results = run_campaign(specs, workers=1, runner=run_trial, successes=tray_successes)
     summary = summarise(results, cfg)
     write_outputs(tmp_path, summary, results, 1)
     assert set(summary["pick"]) == set(PICK_CONDITIONS)
@@ -211,11 +220,18 @@ def test_trials_run_on_a_local_ray_instance_bound_to_loopback(tmp_path: Path) ->
     cfg = cfg.model_copy(update={"items_under_test": ["meatball"], "sources": ["bin_table"]})
     specs = [s for s in plan_trials(cfg, path, 1) if s.condition in ("free_n1", "plate_n1")]
     ray_tmp = Path("/tmp") / f"scoopcell-ray-{tmp_path.name[-12:]}"  # Ray's socket paths must stay short
-    results = run_campaign(specs, workers=2, ray_address="local", ray_temp_dir=ray_tmp)
+    results = run_campaign(
+        specs,
+        workers=2,
+        ray_address="local",
+        ray_temp_dir=ray_tmp,
+        runner=run_trial,
+        successes=tray_successes,
+    )
     assert [r.index for r in results] == [s.index for s in specs]
     assert not [r.error for r in results if r.error]
     # The same trials in this process give the same outcome: the seed decides, not the engine.
-    local = run_campaign(specs, workers=1)
+    local = run_campaign(specs, workers=1, runner=run_trial, successes=tray_successes)
     assert [(r.picked, r.placed) for r in results] == [(r.picked, r.placed) for r in local]
     session = ray_tmp / "session_latest" / "node_ip_address.json"
     if session.exists():

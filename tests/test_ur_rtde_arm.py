@@ -17,9 +17,9 @@ import pytest
 from behaviors.top_down import T_world_tcp_down
 from devices.errors import DeviceError, MotionRejected
 from devices.ur.rtde_arm import URConfig, URRtdeArm, pose_matrix, pose_vector
-from planners.cell_spec import CellSpec
 from planners.trajectory import MotionLimits
-from sim_cell.cell import make_kinematics
+from planners.tray.cell_spec import CellSpec
+from sim_cell.tray.cell import make_kinematics
 
 
 class StandInRobot:

@@ -2,6 +2,7 @@
 # Double-Scoop Gripper; a pick area of three containers at three heights (on the table,
 # on a low shelf, on a high shelf) and a place area with a plate, a bowl and a glass.
 # World frame: table top at z = 0, the robot's pedestal centred at the origin, x to the front.
+kind: tray
 name: dsg_ur5_sim
 cell_id: cell1
 zenoh:                          # how this cell's processes meet (scoopcell sim / device / run)

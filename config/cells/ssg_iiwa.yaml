@@ -2,6 +2,7 @@
 # SSG on its flange, a wall across the far side of the table (Experiment 2 leans objects on it),
 # a drop-off box and an RGB-D camera overlooking the table.
 # World frame: table top at z = 0, the arm's base at the origin, x away from the arm.
+kind: scoop_grasp
 name: ssg_iiwa_sim
 cell_id: ssg1
 zenoh:

@@ -1,5 +1,5 @@
 # The smallest tray order: one meatball from the table's food pan onto the plate.
-task: tray_assembly
+kind: tray
 cell: ../cells/dsg_ur5.yaml
 items: ../items/food.yaml
 seed: 1

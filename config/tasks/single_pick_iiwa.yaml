@@ -1,5 +1,5 @@
 # The smallest tray order on the KUKA LBR iiwa 7 cell: one meatball from the table's food pan onto the plate.
-task: tray_assembly
+kind: tray
 cell: ../cells/dsg_iiwa.yaml
 items: ../items/food.yaml
 seed: 1

@@ -1,7 +1,7 @@
 # The default simulated tray order (thesis ch. 8): one meatball each on the plate, in the bowl
 # and in the glass — the three place strategies (floor, both walls, one wall) — picked from
 # the table's food pan, where the first picks are target picks among several meatballs.
-task: tray_assembly
+kind: tray
 cell: ../cells/dsg_ur5.yaml
 items: ../items/food.yaml
 seed: 1

@@ -1,6 +1,7 @@
 # The pick-and-place protocol of thesis Table 8.1: each item under the four pick conditions
 # (free n=1, constrained n=1, target n=1, free n=3) and the three place containers with n=1
 # and n=3, five trials each. Item poses are drawn from the seed.
+kind: tray
 cell: ../cells/dsg_ur5.yaml
 items: ../items/food.yaml
 seed: 8100

@@ -2,7 +2,7 @@
 # grasped with the scoop sliding on the table; ten trials each (a seeded pose per trial: a few
 # cm of position jitter and yaws spread over a half turn). Run:
 #   scoopcell trials config/trials/ssg_exp1.yaml [--trials-per-condition N] [--json]
-kind: ssg_scoop_grasp
+kind: scoop_grasp
 experiment: 1
 cell: ../cells/ssg_iiwa.yaml
 seed: 3301

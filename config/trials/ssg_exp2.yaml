@@ -3,7 +3,7 @@
 # the table toward the wall. The thesis ran 3 to 18 trials per object (one per distinct
 # orientation, 99 per condition in all); here nine seeded orientations per object and condition
 # (99 each). Run:  scoopcell trials config/trials/ssg_exp2.yaml [--trials-per-condition N] [--json]
-kind: ssg_scoop_grasp
+kind: scoop_grasp
 experiment: 2
 cell: ../cells/ssg_iiwa.yaml
 seed: 3302

@@ -20,7 +20,7 @@ from devices.dynamixel.bus import MotorHardwareError
 from devices.dynamixel.control_table import LOAD_UNIT, MX28_MODEL_NUMBER, PWM_LIMIT, TICKS_PER_REV, Register
 from devices.dynamixel.motors import DynamixelBusSettings, DynamixelDevice, DynamixelMotors
 from devices.interfaces import GripperState
-from planners.cell_spec import DoubleScoopGripperSpec
+from planners.grippers.dsg import DoubleScoopGripperSpec
 
 
 class MotorCalibration(BaseModel):

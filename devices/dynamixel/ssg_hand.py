@@ -21,7 +21,7 @@ from devices.dynamixel.bus import MotorHardwareError
 from devices.dynamixel.control_table import LOAD_UNIT, Register
 from devices.dynamixel.motors import DynamixelBusSettings, DynamixelDevice, DynamixelMotors
 from devices.interfaces import ScoopHandState
-from planners.ssg_cell_spec import SoftScoopGripperSpec
+from planners.grippers.ssg import SoftScoopGripperSpec
 
 XM430_MODEL_NUMBER = 1020  # XM430-W350 (the SSG's motors); an MX-28 (2.0 firmware) is 30
 XM430_PWM_LIMIT = 885

@@ -1,0 +1,165 @@
+"""The campaign engine: runs seeded trial specs on worker processes (or a Ray cluster), each
+under a watchdog, with a progress line; a system supplies the runner and its success count.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import sys
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+
+class TrialTimeout(Exception):
+    """A trial ran past its wall-clock limit (a hang is recorded, not waited on forever)."""
+
+
+class _Watchdog:
+    """SIGALRM-based wall-clock limit for the trial running in this (main) thread."""
+
+    def __init__(self, limit_s: float) -> None:
+        import signal
+        import threading
+
+        self._armed = threading.current_thread() is threading.main_thread() and hasattr(signal, "SIGALRM")
+        if self._armed:
+
+            def fire(signum: int, frame: Any) -> None:
+                raise TrialTimeout(f"trial exceeded {limit_s:.0f} s of wall time")
+
+            signal.signal(signal.SIGALRM, fire)
+            signal.alarm(max(int(limit_s), 1))
+
+    def cancel(self) -> None:
+        if self._armed:
+            import signal
+
+            signal.alarm(0)
+
+
+def run_campaign(
+    specs: list[Any],
+    workers: int,
+    progress: Callable[[int, int, int, float], None] | None = None,
+    ray_address: str | None = None,
+    ray_temp_dir: Path | None = None,
+    *,
+    runner: Callable[[Any], Any],
+    successes: Callable[[Any], int],
+) -> list[Any]:
+    """Run the trials (``runner(spec)``, a module-level function) on ``workers`` processes (1:
+    in this process), or on a Ray cluster at ``ray_address`` (``local``: a private
+    one-machine instance on 127.0.0.1), calling ``progress(done, total, successes, eta_s)``
+    after each; results sorted by their ``index``."""
+    results: list[Any] = []
+    t0 = time.perf_counter()
+    ok = 0
+
+    def tick(r: Any) -> None:
+        nonlocal ok
+        results.append(r)
+        ok += successes(r)
+        if progress is not None:
+            done = len(results)
+            eta = (time.perf_counter() - t0) / done * (len(specs) - done)
+            progress(done, len(specs), ok, eta)
+
+    if ray_address is not None:
+        for r in _ray_results(specs, ray_address, workers, ray_temp_dir, runner):
+            tick(r)
+    elif workers <= 1:
+        for s in specs:
+            tick(runner(s))
+    else:
+        ctx = multiprocessing.get_context("spawn")
+        with ctx.Pool(workers) as pool:
+            for r in pool.imap_unordered(runner, specs):
+                tick(r)
+    return sorted(results, key=lambda r: r.index)
+
+
+def _ray_results(
+    specs: list[Any], address: str, workers: int, temp_dir: Path | None, runner: Callable[[Any], Any]
+) -> Iterator[Any]:
+    """Trials as Ray tasks, yielded as they finish. ``local`` starts a private instance bound to
+    127.0.0.1 with its temp files under ``temp_dir`` (default ``.cache/ray``), usage stats off,
+    and shuts it down afterwards; any other address joins that cluster."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
+    import ray
+
+    local = address == "local"
+    if local:
+        tmp = (temp_dir or Path.cwd() / ".cache" / "ray").resolve()
+        tmp.mkdir(parents=True, exist_ok=True)
+        ray.init(
+            num_cpus=workers,
+            include_dashboard=False,
+            _node_ip_address="127.0.0.1",
+            _temp_dir=str(tmp),
+            log_to_driver=False,
+        )
+    else:
+        ray.init(address=address, log_to_driver=False)
+    try:
+        remote = ray.remote(num_cpus=1)(runner)
+        pending = [remote.remote(s) for s in specs]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(done[0])
+    finally:
+        ray.shutdown()
+
+
+def default_workers() -> int:
+    """All cores."""
+    return max(os.cpu_count() or 1, 1)
+
+
+def print_progress(done: int, total: int, ok: int, eta_s: float) -> None:
+    """A one-line progress bar on stderr."""
+    width = 30
+    fill = int(width * done / max(total, 1))
+    bar = "#" * fill + "-" * (width - fill)
+    end = "\n" if done == total else "\r"
+    sys.stderr.write(f"[{bar}] {done}/{total} trials, {ok} successes, {math.ceil(eta_s)} s left{end}")
+    sys.stderr.flush()
+
+
+@dataclass(frozen=True)
+class CampaignOptions:
+    """What the command line may change in a trials file: its cell or items file (paths from
+    the working directory), its seed and the trials per condition (≥ 1)."""
+
+    cell: str | None = None
+    items: str | None = None
+    seed: int | None = None
+    trials_per_condition: int | None = None
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """What the engine needs of one system's campaigns: ``load`` a trials file with the
+    options (ConfigError naming file and field), ``plan`` its trial specs, ``run_trial`` one
+    spec in a worker (module level, so it pickles), ``successes`` of a result (for the
+    progress line), ``summarise`` the results and ``write_outputs`` (results.json, .csv, .md,
+    plots) into the campaign's folder; ``describe`` names the campaign in one line."""
+
+    kind: str
+    load: Callable[[Path, CampaignOptions], Any]
+    plan: Callable[[Any, Path, int | None], list[Any]]
+    run_trial: Callable[[Any], Any]
+    successes: Callable[[Any], int]
+    summarise: Callable[[list[Any], Any], dict[str, Any]]
+    write_outputs: Callable[[Path, dict[str, Any], list[Any], Any], None]
+    describe: Callable[[Any, int], str]
+
+
+def crashed(results: list[Any]) -> list[Any]:
+    """The results whose trial raised (their ``error`` is set): the campaign did not run whole."""
+    return [r for r in results if getattr(r, "error", None)]

@@ -1,0 +1,26 @@
+"""The campaign of each system, by its ``kind:``: module paths imported when asked for (no
+registration by import side effect, no default system)."""
+
+from __future__ import annotations
+
+import importlib
+
+from app.campaigns.engine import Campaign
+from app.config.kinds import SYSTEM_KINDS
+
+CAMPAIGN_MODULES: dict[str, str] = {
+    "tray": "app.tray.trials",
+    "scoop_grasp": "app.scoop_grasp.trials",
+}
+
+
+def campaign_for(kind: str) -> Campaign:
+    """The ``CAMPAIGN`` of the system ``kind`` (KeyError naming the known kinds)."""
+    if kind not in CAMPAIGN_MODULES:
+        raise KeyError(f"no campaigns for kind {kind!r} (known: {', '.join(CAMPAIGN_MODULES)})")
+    campaign = importlib.import_module(CAMPAIGN_MODULES[kind]).CAMPAIGN
+    assert isinstance(campaign, Campaign) and campaign.kind == kind
+    return campaign
+
+
+assert set(CAMPAIGN_MODULES) <= set(SYSTEM_KINDS)

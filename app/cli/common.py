@@ -1,0 +1,39 @@
+"""What every verb of the command line shares: the exit codes, the parser class that exits 2 on
+bad arguments, and argument types that refuse bad values with the reason."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from typing import Any, NoReturn
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+Subparsers = Any  # argparse's sub-parser action (a private class)
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with exit code 2 (bad input) and the usage on standard error on a bad argument."""
+
+    def error(self, message: str) -> NoReturn:
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def positive_int(text: str) -> int:
+    """An integer ≥ 1 (0 and negatives are refused, not read as "all" or "none")."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {value}")
+    return value
+
+
+def to_stderr(line: str) -> None:
+    """Progress and diagnostics go to standard error; standard output is for results."""
+    print(line, file=sys.stderr, flush=True)
+
+
+Say = Callable[[str], None]

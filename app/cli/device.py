@@ -1,0 +1,42 @@
+"""``scoopcell device KIND --config CELL``: one real driver as a zenoh node."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
+from app.config.kinds import find_config
+
+
+def register(sub: Subparsers) -> None:
+    """Add ``device`` to the command line."""
+    dev = sub.add_parser("device", help="run one real device driver as a zenoh node")
+    dev.add_argument("kind", choices=["arm", "gripper", "camera", "ft"])
+    dev.add_argument("--config", required=True, help="cell YAML file with a devices: section")
+    dev.add_argument("--backend", default=None, help="must match the cell file's devices.<kind>.backend")
+    dev.add_argument("--port", default=None, help="serial port (gripper)")
+    dev.add_argument("--host", default=None, help="robot / sensor address (arm, ft)")
+    dev.add_argument("--url", default=None, help="stream address (camera)")
+    dev.add_argument("--cell-id", default=None)
+    dev.add_argument(
+        "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
+    )
+    dev.set_defaults(func=device_command)
+
+
+def device_command(args: argparse.Namespace) -> int:
+    """Connect the configured driver and serve it until signalled."""
+    from app.config.loading import load_cell
+    from app.services.device_process import NoSuchBackend, run_device_process
+
+    cell = load_cell(find_config(Path(args.config)))
+    if args.cell_id:
+        cell = cell.model_copy(update={"cell_id": args.cell_id})
+    overrides = {"backend": args.backend, "port": args.port, "host": args.host, "url": args.url}
+    overrides = {k: v for k, v in overrides.items() if v is not None}
+    try:
+        return run_device_process(cell, args.kind, overrides, args.listen, say=to_stderr)
+    except NoSuchBackend as e:
+        to_stderr(f"scoopcell device: {e}")
+        return EXIT_BAD_INPUT

@@ -1,0 +1,56 @@
+"""``scoopcell grasp BENCH --object NAME``: one Soft ScoopGripper scoop grasp with a run folder."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from app.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
+from app.config.kinds import find_config
+
+
+def register(sub: Subparsers) -> None:
+    """Add ``grasp`` to the command line."""
+    gr = sub.add_parser("grasp", help="one Soft ScoopGripper scoop grasp on the SSG bench (thesis ch. 3)")
+    gr.add_argument("config", help="SSG bench file, e.g. config/cells/ssg_iiwa.yaml")
+    gr.add_argument("--object", required=True, help="a Table 3.3 object, e.g. spring_clamp")
+    gr.add_argument("--plane", choices=["table", "wall", "auto"], default="table")
+    gr.add_argument("--against-wall", action="store_true", help="put the object against the wall")
+    gr.add_argument("--yaw-deg", type=float, default=0.0, help="the object's yaw on the table")
+    gr.add_argument("--seed", type=int, default=0)
+    gr.add_argument("--runs-dir", default="runs")
+    gr.add_argument("--connect", action="append", default=None, help="drive a bench served elsewhere")
+    gr.add_argument("--json", action="store_true")
+    gr.set_defaults(func=grasp_command)
+
+
+def grasp_command(args: argparse.Namespace) -> int:
+    """Grasp once and print the outcome and the states it went through."""
+    from app.scoop_grasp.run import run_grasp
+    from planners.scoop_grasp.objects import grasp_objects
+
+    if args.object not in grasp_objects():
+        to_stderr(f"scoopcell grasp: unknown object {args.object!r} (known: {', '.join(grasp_objects())})")
+        return EXIT_BAD_INPUT
+    s = run_grasp(
+        find_config(Path(args.config)),
+        args.object,
+        args.plane,
+        args.against_wall,
+        math.radians(args.yaw_deg),
+        args.seed,
+        Path(args.runs_dir),
+        args.connect,
+    )
+    if args.json:
+        print(json.dumps(s))
+    else:
+        why = "" if s["success"] else f" (in {s['failed_in']}: {s['reason']})"
+        print(
+            f"scoop grasp of the {s['object']}: {s['outcome']}{why}; plane {s['plane']}; {s['duration_s']} s"
+        )
+        print(f"  states: {' → '.join(f'{st}:{o}' for st, o in s['trace'])}")
+        print(f"  run folder {Path(args.runs_dir) / s['run_id']}")
+    return EXIT_OK if s["success"] else EXIT_FAILED

@@ -1,0 +1,50 @@
+"""``scoopcell plan scoop-grasp --object NAME``: the GA's pre-grasp plan (thesis Eq. 3.2)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from dataclasses import asdict
+
+from app.cli.common import EXIT_BAD_INPUT, EXIT_OK, Subparsers, to_stderr
+
+
+def register(sub: Subparsers) -> None:
+    """Add ``plan`` to the command line."""
+    plan = sub.add_parser("plan", help="run a planner and print its plan")
+    plan.add_argument("what", choices=["scoop-grasp"])
+    plan.add_argument("--object", required=True, help="a Table 3.3 object, e.g. apple, chips_can")
+    plan.add_argument(
+        "--plane", choices=["table", "wall"], default="table", help="the plane the scoop slides on"
+    )
+    plan.add_argument("--objective", choices=["f_o1", "f_o2"], default="f_o2")
+    plan.add_argument("--seed", type=int, default=0)
+    plan.add_argument("--json", action="store_true")
+    plan.set_defaults(func=plan_command)
+
+
+def plan_command(args: argparse.Namespace) -> int:
+    """Plan and print x*, the fitness and the GA's effort."""
+    from planners.scoop_grasp.objects import grasp_objects
+    from planners.scoop_grasp.plan import plan_scoop_grasp
+
+    objects = grasp_objects()
+    if args.object not in objects:
+        to_stderr(f"scoopcell plan: unknown object {args.object!r} (known: {', '.join(objects)})")
+        return EXIT_BAD_INPUT
+    plan = plan_scoop_grasp(objects[args.object], args.objective, args.plane, seed=args.seed)
+    if args.json:
+        print(json.dumps(asdict(plan)))
+        return EXIT_OK
+    x = plan.x
+    print(
+        f"{plan.object} on the {plan.plane} ({plan.objective}): θR {math.degrees(x['theta_r_rad']):.1f}°, "
+        f"θL {math.degrees(x['theta_l_rad']):.1f}°, d {1e3 * x['d_m']:.1f} mm, "
+        f"γ {math.degrees(x['gamma_rad']):.1f}°, α {math.degrees(x['alpha_rad']):.1f}°"
+    )
+    print(
+        f"  fitness {plan.fitness:.3f} (GII {plan.gii:.3f}, A_scoop/A_tot {plan.area_ratio:.3f}); "
+        f"{plan.generations} generations, {plan.evaluations} evaluations in {plan.time_s:.2f} s"
+    )
+    return EXIT_OK

@@ -1,0 +1,55 @@
+"""``scoopcell sim CELL|TASK``: the simulated cell of the file's ``kind:`` as zenoh device nodes
+(one process, one world) until SIGINT/SIGTERM."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
+from app.config.kinds import find_config, read_kind
+
+
+def register(sub: Subparsers) -> None:
+    """Add ``sim`` to the command line."""
+    sim = sub.add_parser(
+        "sim", help="serve the simulated cell's devices as zenoh nodes (one process, one world)"
+    )
+    sim.add_argument("config", help="cell YAML file, or a task file whose item is placed in its source")
+    sim.add_argument("--cell-id", default=None, help="override the cell file's cell_id")
+    sim.add_argument(
+        "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
+    )
+    sim.add_argument("--seed", type=int, default=None)
+    sim.add_argument("--gui", action="store_true")
+    sim.add_argument(
+        "--object",
+        action="append",
+        default=None,
+        help="SSG bench: a Table 3.3 object to put on the table (repeatable)",
+    )
+    sim.set_defaults(func=sim_command)
+
+
+def sim_command(args: argparse.Namespace) -> int:
+    """Serve the tray cell or the SSG bench, as the file's kind says."""
+    path = find_config(Path(args.config))
+    if read_kind(path) == "scoop_grasp":
+        from app.scoop_grasp.sim_process import run_ssg_sim_process
+        from planners.scoop_grasp.objects import grasp_objects
+
+        unknown = [o for o in args.object or [] if o not in grasp_objects()]
+        if unknown:
+            to_stderr(f"scoopcell sim: unknown object {unknown[0]!r} (known: {', '.join(grasp_objects())})")
+            return EXIT_BAD_INPUT
+        return run_ssg_sim_process(
+            path, args.cell_id, args.listen, args.gui, args.seed, args.object or [], say=to_stderr
+        )
+    if args.object:
+        to_stderr(
+            "scoopcell sim: --object places SSG bench objects; a tray cell's food comes from its task file"
+        )
+        return EXIT_BAD_INPUT
+    from app.tray.sim_process import run_sim_process
+
+    return run_sim_process(path, args.cell_id, args.listen, args.gui, args.seed, say=to_stderr)

@@ -1,0 +1,77 @@
+"""``scoopcell trials TRIALS``: a seeded simulated campaign of the system the file's ``kind:``
+names, on worker processes or Ray, into its own folder (``runs/trials/<file name>`` unless
+``--out``). Exit code 1 when a trial crashed (the campaign did not run whole)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from app.cli.common import EXIT_FAILED, EXIT_OK, Subparsers, positive_int, to_stderr
+from app.config.kinds import find_config, read_kind
+
+
+def register(sub: Subparsers) -> None:
+    """Add ``trials`` to the command line."""
+    tri = sub.add_parser(
+        "trials", help="seeded simulated campaigns (Table 8.1, Table 3.4) by the file's kind"
+    )
+    tri.add_argument("config", help="trials YAML file, e.g. config/trials/competition.yaml")
+    tri.add_argument("--items", default=None, help="tray: items file to use instead of the config's")
+    tri.add_argument("--cell", default=None, help="cell file to use instead of the config's")
+    tri.add_argument(
+        "--trials-per-condition", type=positive_int, default=None, help="shorten (or lengthen) the protocol"
+    )
+    tri.add_argument(
+        "--seed", type=int, default=None, help="draw the trials from this seed instead of the config's"
+    )
+    tri.add_argument(
+        "--workers", type=positive_int, default=None, help="worker processes (default: all cores)"
+    )
+    tri.add_argument(
+        "--ray",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Ray cluster (local: a private one on 127.0.0.1; needs the 'ray' extra)",
+    )
+    tri.add_argument("--out", default=None, help="output folder (default runs/trials/<trials file name>)")
+    tri.add_argument("--json", action="store_true", help="print the summary counts as one JSON object")
+    tri.add_argument("--quiet", action="store_true", help="no progress lines")
+    tri.set_defaults(func=trials_command)
+
+
+def trials_command(args: argparse.Namespace) -> int:
+    """Load, plan, run, summarise and write one campaign."""
+    from app.campaigns.engine import CampaignOptions, crashed, default_workers, print_progress, run_campaign
+    from app.campaigns.registry import campaign_for
+
+    path = find_config(Path(args.config))
+    campaign = campaign_for(read_kind(path))
+    options = CampaignOptions(args.cell, args.items, args.seed, args.trials_per_condition)
+    cfg = campaign.load(path, options)
+    specs = campaign.plan(cfg, path, None)
+    workers = args.workers or default_workers()
+    where = f"Ray at {args.ray}" if args.ray else f"{workers} worker(s)"
+    to_stderr(f"scoopcell trials: {campaign.describe(cfg, len(specs))} on {where}")
+    results = run_campaign(
+        specs,
+        workers,
+        None if args.quiet else print_progress,
+        args.ray,
+        runner=campaign.run_trial,
+        successes=campaign.successes,
+    )
+    summary = campaign.summarise(results, cfg)
+    out = Path(args.out) if args.out else Path("runs") / "trials" / path.stem
+    campaign.write_outputs(out, summary, results, cfg)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print((out / "results.md").read_text())
+        print(f"results in {out}/ (results.json, results.csv, results.md)")
+    bad = crashed(results)
+    if bad:
+        to_stderr(f"scoopcell trials: {len(bad)} trial(s) crashed, e.g. #{bad[0].index}: {bad[0].error}")
+        return EXIT_FAILED
+    return EXIT_OK

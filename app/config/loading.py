@@ -1,0 +1,114 @@
+"""Loading and validating YAML configuration: cell files and item files.
+
+Every file is checked completely before anything starts. A bad file raises ConfigError with
+the file and the field named.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any, Literal, TypeVar
+
+import yaml
+from pydantic import BaseModel, Field, ValidationError, model_validator
+
+from app.config.devices import DevicesConfig
+from behaviors.autonomy import Autonomy, AutonomyPolicy
+from devices.zenoh_config import ZenohSettings
+from planners.specs import StrictModel
+from planners.tray.cell_spec import CellSpec, ItemCatalogue
+
+M = TypeVar("M", bound=BaseModel)
+
+
+class ConfigError(ValueError):
+    """A configuration file is missing, unreadable or invalid; the message names file and field."""
+
+
+def _field_path(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "(top level)"
+
+
+def read_yaml(path: Path) -> Any:
+    """Parse a YAML file; ConfigError if it is missing or not YAML."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read: {e.strerror or e}") from e
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"{path}: not valid YAML: {e}") from e
+
+
+def validate(model: type[M], data: Any, path: Path) -> M:
+    """Validate ``data`` against ``model``; ConfigError naming every bad field otherwise."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping at the top level, got {type(data).__name__}")
+    try:
+        return model.model_validate(data)
+    except ValidationError as e:
+        lines = []
+        for err in e.errors():
+            msg = err["msg"]
+            if err["type"] == "extra_forbidden":
+                msg = "unknown field"
+            lines.append(f"{path}: field {_field_path(tuple(err['loc']))}: {msg}")
+        raise ConfigError("\n".join(lines)) from None
+
+
+class CellFile(CellSpec):
+    """A cell file: the cell's physical description plus how its processes meet on zenoh."""
+
+    kind: Literal["tray"]
+    cell_id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = "cell1"
+    zenoh: ZenohSettings = ZenohSettings()
+    devices: DevicesConfig = DevicesConfig()
+
+
+def load_cell(path: Path) -> CellFile:
+    """Load and validate a cell file."""
+    return validate(CellFile, read_yaml(path), path)
+
+
+def load_items(path: Path) -> ItemCatalogue:
+    """Load and validate an items file."""
+    return validate(ItemCatalogue, read_yaml(path), path)
+
+
+AutonomyName = Literal["off", "low", "high", "full"]
+
+
+class AutonomyConfig(StrictModel):
+    """Operator gates (FlexBE's autonomy levels): the cell runs at ``level``; a transition whose
+    required level (``require``: ``"state.outcome"`` or ``"state"`` → level; others ``off``) is
+    not below it waits for an operator's ``confirm``. The default, ``full`` with nothing
+    required, never waits."""
+
+    level: AutonomyName = "full"
+    require: dict[str, AutonomyName] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _known_transitions(self) -> AutonomyConfig:
+        from behaviors.tray.machine import TRAY_MACHINE, outcomes_from
+
+        states = TRAY_MACHINE["states"]
+        for key in self.require:
+            state, _, outcome = key.partition(".")
+            if state not in states:
+                raise ValueError(f"require: unknown state {state!r} (states: {', '.join(states)})")
+            if outcome and outcome not in outcomes_from(state):
+                raise ValueError(
+                    f"require: {state} has no outcome {outcome!r} (outcomes: {', '.join(outcomes_from(state))})"
+                )
+        return self
+
+    def policy(self) -> AutonomyPolicy:
+        """The behaviors' view of this config."""
+        return AutonomyPolicy(Autonomy[self.level], {k: Autonomy[v] for k, v in self.require.items()})

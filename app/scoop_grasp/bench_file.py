@@ -1,0 +1,25 @@
+"""The SSG bench file: the bench's spec plus its zenoh transport (and, on a real bench, its drivers)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from app.config.loading import read_yaml, validate
+from devices.zenoh_config import ZenohSettings
+from planners.scoop_grasp.bench_spec import SsgCellSpec
+
+
+class SsgCellFile(SsgCellSpec):
+    """An SSG bench file: the bench's physical description plus its zenoh settings."""
+
+    kind: Literal["scoop_grasp"]
+    cell_id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = "ssg1"
+    zenoh: ZenohSettings = ZenohSettings()
+
+
+def load_ssg_cell(path: Path) -> SsgCellFile:
+    """Load and validate a Soft ScoopGripper bench file."""
+    return validate(SsgCellFile, read_yaml(path), path)

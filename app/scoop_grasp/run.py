@@ -1,0 +1,142 @@
+"""``scoopcell grasp``: one scoop grasp on the SSG bench, from a bench file.
+
+In simulation the bench is built in this process, an object of Table 3.3 is put on the table
+(free, or against the wall), the devices are served as zenoh nodes and the
+``behaviors.scoop_grasp.executor`` machine drives them only through zenoh clients; the physics judges
+whether the object reached the drop-off in the hand. With ``--connect`` it drives a bench
+served elsewhere (``scoopcell sim BENCH.yaml`` or real drivers), and the outcome is what the
+machine saw. Every state's outcome goes to ``runs/<run_id>/events.jsonl`` as it happens.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import zenoh
+from scipy.spatial.transform import Rotation
+
+from app.runs.run_log import RunLog
+from app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
+from app.scoop_grasp.sim_service import connect_ssg_bench, serve_ssg_bench
+from behaviors.scoop_grasp.executor import PlaneName, ScoopGrasp, ScoopGraspSettings
+from devices.zenoh_config import loopback_settings, make_zenoh_config
+from planners.scoop_grasp.objects import GraspObject, grasp_objects
+
+
+def dropoff_pose(cell: SsgCellFile, height_m: float = 0.12) -> np.ndarray:
+    """T_world_tcp ``height_m`` above the drop-off box's floor (its walls are 5 cm), the scoop
+    level and facing away from the base."""
+    p = cell.container(cell.dropoff).pose.xyz_m
+    b = cell.arm.base_pose.xyz_m
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_euler("z", math.atan2(p[1] - b[1], p[0] - b[0])).as_matrix()
+    T[:3, 3] = (p[0], p[1], p[2] + height_m)
+    return T
+
+
+def bench_grasp_settings(cell: SsgCellFile, **overrides: Any) -> ScoopGraspSettings:
+    """The scoop grasp's settings for this bench: the slide oriented away from its arm's base,
+    the carry to its drop-off; ``overrides`` set any other field."""
+    base = cell.arm.base_pose.xyz_m
+    return ScoopGraspSettings(arm_base_xy_m=(base[0], base[1]), dropoff_pose=dropoff_pose(cell), **overrides)
+
+
+def against_wall_xy(
+    cell: SsgCellFile, obj: GraspObject, xy_m: tuple[float, float], yaw_rad: float
+) -> tuple[float, float]:
+    """Where ``obj`` turned by ``yaw_rad`` touches the wall's face (1 mm gap), at ``xy_m``'s y."""
+    hull = obj.mesh.convex_hull
+    verts = (hull.vertices - hull.centroid)[:, :2] @ Rotation.from_euler("z", yaw_rad).as_matrix()[:2, :2].T
+    return (cell.wall_face_x_m() - float(np.max(verts[:, 0])) - 0.001, xy_m[1])
+
+
+def run_grasp(
+    cell_path: Path,
+    object_name: str,
+    plane: PlaneName = "table",
+    against_wall: bool = False,
+    yaw_rad: float = 0.0,
+    seed: int = 0,
+    runs_dir: Path = Path("runs"),
+    connect: list[str] | None = None,
+) -> dict[str, Any]:
+    """Run one grasp; returns its summary (also written to the run folder)."""
+    from sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+
+    cell = load_ssg_cell(cell_path)
+    sim = None if connect else build_ssg_sim_cell(cell, seed=seed)
+    placed = None
+    if sim is not None:
+        obj = grasp_objects()[object_name]
+        xy = cell.object_area_xy_m
+        if against_wall:
+            xy = against_wall_xy(cell, obj, xy, yaw_rad)
+        placed = sim.world.place_object(obj, xy, yaw_rad)
+        sim.world.advance(0.5)
+    z = loopback_settings()
+    if connect:
+        z = z.model_copy(update={"connect": connect})
+    session = zenoh.open(make_zenoh_config(z))
+    served = serve_ssg_bench(session, cell.cell_id, sim, cell.zenoh.state_period_s) if sim else None
+    log = RunLog(runs_dir)
+    try:
+        log.write_config(
+            {
+                "cell": str(cell_path.resolve()),
+                "object": object_name,
+                "plane": plane,
+                "against_wall": against_wall,
+                "yaw_rad": yaw_rad,
+                "seed": seed,
+                "connect": connect,
+            }
+        )
+        clients = connect_ssg_bench(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
+        held = None
+        if sim is not None and placed is not None:
+
+            def held() -> bool:
+                assert sim is not None and placed is not None
+                floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
+                return sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], floor_z)
+
+        try:
+            grasp = ScoopGrasp(
+                clients.arm,
+                clients.hand,
+                clients.camera,
+                cell.gripper.geometry(),
+                bench_grasp_settings(cell, plane=plane, seed=seed),
+                on_event=lambda name, data: log.event(name, **data),
+                held=held,
+                object_name=object_name,
+            )
+            report = grasp.run()
+        finally:
+            clients.disconnect()
+        summary = {
+            "run_id": log.run_id,
+            "object": object_name,
+            "outcome": report.outcome,
+            "success": report.outcome == "done" and report.held_at_dropoff is not False,
+            "held_at_dropoff": report.held_at_dropoff,
+            "failed_in": report.failed_in,
+            "reason": report.reason,
+            "plane": report.plane,
+            "plan": asdict(report.plan) if report.plan else None,
+            "trace": report.trace,
+            "duration_s": round(report.duration_s, 2),
+        }
+        log.write_summary(summary)
+        return summary
+    finally:
+        log.close()
+        if served is not None:
+            served.close()
+        session.close()
+        if sim is not None:
+            sim.close()

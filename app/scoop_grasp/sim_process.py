@@ -1,0 +1,44 @@
+"""``scoopcell sim`` of the SSG bench: its device nodes in one process and one world."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import zenoh
+
+from app.scoop_grasp.bench_file import load_ssg_cell
+from app.services.sim_process import _serve_until_signalled
+from devices.zenoh_config import ZenohSettings, make_zenoh_config
+
+
+def run_ssg_sim_process(
+    path: Path,
+    cell_id: str | None,
+    listen: list[str] | None,
+    gui: bool,
+    seed: int | None,
+    objects: list[str],
+    say=print,
+) -> int:
+    """Serve an SSG bench (``gripper.model: ssg``) until SIGINT/SIGTERM, with the named
+    Table 3.3 objects placed in a row across its object area."""
+    from app.scoop_grasp.sim_service import serve_ssg_bench
+    from planners.scoop_grasp.objects import grasp_objects
+    from sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+
+    cell = load_ssg_cell(path)
+    cid = cell_id or cell.cell_id
+    z: ZenohSettings = cell.zenoh
+    if listen:
+        z = z.model_copy(update={"listen": listen})
+    sim = build_ssg_sim_cell(cell, seed=seed or 0, gui=gui)
+    known = grasp_objects()
+    x0, y0 = cell.object_area_xy_m
+    for k, name in enumerate(objects):
+        sim.world.place_object(known[name], (x0, y0 + 0.2 * (k - (len(objects) - 1) / 2)), 0.0)
+    sim.world.advance(0.5)
+    session = zenoh.open(make_zenoh_config(z))
+    served = serve_ssg_bench(session, cid, sim, z.state_period_s)
+    where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
+    say(f"scoopcell sim: SSG bench {cid!r} serving arm, hand, camera, ft on {where}")
+    return _serve_until_signalled(served, session, sim)

@@ -1,0 +1,370 @@
+"""Seeded simulated trials of the SSG scoop grasp: thesis ch. 3.3, Experiments 1 and 2.
+
+Experiment 1: each Table 3.3 object lying free on the table, grasped by sliding on the
+table. Experiment 2: each object against the wall, grasped by sliding on the wall and, in a
+second condition, on the table. Each trial builds a fresh bench, puts the object at a seeded
+pose (position jitter, a yaw drawn per trial; against the wall: moved until its hull touches
+the wall), runs the ``behaviors.scoop_grasp.executor`` machine end to end — perception on the
+rendered RGB-D cloud, the GA plan, the force-controlled slide — and counts a grasp only
+when the physics has the object in the hand at the drop-off: touching nothing but the hand,
+within 20 cm of the TCP, above the drop-off box. Nothing is welded or teleported.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+import traceback
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import Field
+
+from app.campaigns.engine import Campaign, CampaignOptions
+from app.config.loading import ConfigError, read_yaml, validate
+from app.scoop_grasp.bench_file import load_ssg_cell
+from planners.scoop_grasp.objects import grasp_objects
+from planners.specs import StrictModel
+
+# Thesis Table 3.4: Exp. 1 and Exp. 2 (wall, table) successes, with Exp. 2's trial counts.
+THESIS_TABLE_3_4: dict[str, tuple[str, str, str]] = {
+    "banana": ("10/10", "3/6", "5/6"),
+    "apple": ("10/10", "3/3", "3/3"),
+    "toy_dolphin": ("10/10", "6/6", "6/6"),
+    "spring_clamp": ("9/10", "8/18", "16/18"),
+    "pasta_pack": ("4/10", "7/18", "12/18"),
+    "metal_mug": ("10/10", "3/3", "3/3"),
+    "metal_bowl": ("10/10", "3/3", "3/3"),
+    "gelatin_box": ("8/10", "6/18", "16/18"),
+    "screwdriver": ("6/10", "1/6", "3/6"),
+    "chips_can": ("9/10", "9/9", "9/9"),
+    "plastic_funnel": ("8/10", "7/9", "9/9"),
+}
+THESIS_TOTALS = {"exp1": "94/110", "wall": "56/99", "table": "85/99"}
+
+
+class SsgCondition(StrictModel):
+    """One condition: where the object is (free on the table, or against the wall) and the
+    plane the scoop slides on."""
+
+    name: Annotated[str, Field(pattern=r"^[a-z0-9_]+$")]
+    placement: Literal["free", "against_wall"]
+    plane: Literal["table", "wall", "auto"]
+
+
+class GraspOverrides(StrictModel):
+    """Execution parameters of the scoop grasp a trials file may change (units as in
+    ``behaviors.scoop_grasp.executor.ScoopGraspSettings``); unset ones keep its defaults."""
+
+    approach_height_m: Annotated[float, Field(gt=0.0, le=0.2)] | None = None
+    contact_force_n: Annotated[float, Field(gt=0.0, le=50.0)] | None = None
+    slide_force_n: Annotated[float, Field(gt=0.0, le=50.0)] | None = None
+    slide_speed_m_s: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
+    attack_rad: Annotated[float, Field(ge=0.0, le=0.5)] | None = None
+    clearance_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None
+    overtravel_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
+    wall_overtravel_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
+    flex_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    cage_effort: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    tuck_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None
+    close_scoop: bool | None = None
+    slender_ratio: Annotated[float, Field(gt=0.0)] | None = None
+    curl_for_tall: bool | None = None
+    carry_speed_m_s: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
+    carry_retreat_m: Annotated[float, Field(ge=0.0, le=0.3)] | None = None
+    lift_m: Annotated[float, Field(gt=0.0, le=0.4)] | None = None
+    back_off_m: Annotated[float, Field(ge=0.0, le=0.05)] | None = None
+
+    def values(self) -> dict[str, float | bool]:
+        """The fields that are set."""
+        return {k: v for k, v in self.model_dump().items() if v is not None}
+
+
+class SsgTrialsConfig(StrictModel):
+    """A scoop-grasp trials file (``kind: scoop_grasp``)."""
+
+    kind: Literal["scoop_grasp"]
+    experiment: Literal[1, 2]
+    cell: str
+    seed: int = 0
+    trials_per_condition: Annotated[int, Field(ge=1, le=100)] = 10
+    objects: list[str]
+    conditions: list[SsgCondition]
+    objective: Literal["f_o1", "f_o2"] = "f_o2"
+    xy_jitter_m: Annotated[float, Field(ge=0.0, le=0.1)] = 0.02
+    object_friction: Annotated[float, Field(ge=0.0, le=2.0)] = 0.5
+    grasp: GraspOverrides = GraspOverrides()
+
+
+@dataclass(frozen=True)
+class SsgTrialSpec:
+    """One trial, fully determined (a worker needs nothing else)."""
+
+    index: int
+    object: str
+    condition: str
+    placement: str
+    plane: str
+    objective: str
+    seed: int
+    xy_m: tuple[float, float]
+    yaw_rad: float
+    cell_path: str
+    object_friction: float
+    grasp: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass
+class SsgTrialResult:
+    """What one trial gave."""
+
+    index: int
+    object: str
+    condition: str
+    success: bool
+    outcome: str
+    failed_in: str | None
+    reason: str | None
+    plane: str | None
+    fitness: float | None
+    x: str | None
+    sim_s: float
+    wall_s: float
+    error: str | None = None
+    contacts: str | None = None  # what of the hand touched the object after each state (physics)
+
+
+def load_ssg_trials(path: Path, cell: str | None = None) -> SsgTrialsConfig:
+    """Load and check a scoop-grasp trials file (``cell`` replaces its bench file)."""
+    cfg = validate(SsgTrialsConfig, read_yaml(path), path)
+    if cell:
+        cfg = cfg.model_copy(update={"cell": str(Path(cell).resolve())})
+    known = grasp_objects()
+    for name in cfg.objects:
+        if name not in known:
+            raise ConfigError(f"{path}: field objects: unknown object {name!r} (known: {sorted(known)})")
+    names = [c.name for c in cfg.conditions]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"{path}: field conditions: names repeat: {names}")
+    load_ssg_cell((path.parent / cfg.cell).resolve())  # a bad bench file fails here, not in a worker
+    return cfg
+
+
+def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None = None) -> list[SsgTrialSpec]:
+    """Every (condition, object, trial) with its seeded pose; yaws spread over a half turn
+    (the objects' symmetry) with a seeded offset."""
+    cell_path = str((path.parent / cfg.cell).resolve())
+    bench = load_ssg_cell(Path(cell_path))
+    cx, cy = bench.object_area_xy_m
+    k = per_condition or cfg.trials_per_condition
+    rng = np.random.default_rng(cfg.seed)
+    specs = []
+    for cond in cfg.conditions:
+        for name in cfg.objects:
+            offset = rng.uniform(0.0, math.pi / k)
+            for t in range(k):
+                jitter = rng.uniform(-cfg.xy_jitter_m, cfg.xy_jitter_m, 2)
+                specs.append(
+                    SsgTrialSpec(
+                        index=len(specs),
+                        object=name,
+                        condition=cond.name,
+                        placement=cond.placement,
+                        plane=cond.plane,
+                        objective=cfg.objective,
+                        seed=int(rng.integers(0, 2**31)),
+                        xy_m=(float(cx + jitter[0]), float(cy + jitter[1])),
+                        yaw_rad=float(offset + t * math.pi / k),
+                        cell_path=cell_path,
+                        object_friction=cfg.object_friction,
+                        grasp=tuple(sorted(cfg.grasp.values().items())),
+                    )
+                )
+    return specs
+
+
+def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
+    """Build the bench, place the object, run the scoop grasp, judge by the physics."""
+    from app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
+    from behaviors.scoop_grasp.executor import ScoopGrasp
+    from sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+
+    t0 = time.perf_counter()
+    cell = load_ssg_cell(Path(spec.cell_path))
+    sim = build_ssg_sim_cell(cell, seed=spec.seed)
+    try:
+        obj = grasp_objects()[spec.object]
+        xy = spec.xy_m
+        if spec.placement == "against_wall":
+            xy = against_wall_xy(cell, obj, xy, spec.yaw_rad)
+        placed = sim.world.place_object(obj, xy, spec.yaw_rad, lateral_friction=spec.object_friction)
+        sim.world.advance(0.5)
+        floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
+
+        def held() -> bool:
+            return sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], floor_z)
+
+        settings = bench_grasp_settings(
+            cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000, **dict(spec.grasp)
+        )
+        contacts: list[str] = []
+
+        def note(name: str, data: dict[str, Any]) -> None:
+            if name == "scoop_grasp_state" and data["state"] in ("slide", "flex", "cage", "lift"):
+                parts = "+".join(sorted(sim.world.touching_hand(placed))) or "-"
+                contacts.append(
+                    f"{data['state']}:{parts}{'' if sim.world.touching_world(placed) else '(off)'}"
+                )
+
+        grasp = ScoopGrasp(
+            sim.arm,
+            sim.hand,
+            sim.camera,
+            cell.gripper.geometry(),
+            settings,
+            on_event=note,
+            held=held,
+            clock=lambda: sim.world.time_s,
+            object_name=spec.object,
+        )
+        rep = grasp.run()
+        return SsgTrialResult(
+            index=spec.index,
+            object=spec.object,
+            condition=spec.condition,
+            success=rep.outcome == "done" and bool(rep.held_at_dropoff),
+            outcome=rep.outcome,
+            failed_in=rep.failed_in,
+            reason=rep.reason,
+            plane=rep.plane,
+            fitness=rep.plan.fitness if rep.plan else None,
+            x=json.dumps(rep.plan.x) if rep.plan else None,
+            sim_s=round(rep.duration_s, 2),
+            wall_s=round(time.perf_counter() - t0, 2),
+            contacts=" ".join(contacts),
+        )
+    except Exception as e:  # a crashed trial is a failed trial, reported, never a lost campaign
+        return SsgTrialResult(
+            spec.index,
+            spec.object,
+            spec.condition,
+            False,
+            "error",
+            None,
+            None,
+            None,
+            None,
+            None,
+            0.0,
+            round(time.perf_counter() - t0, 2),
+            f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=3)}",
+        )
+    finally:
+        sim.close()
+
+
+def summarise_ssg(results: list[SsgTrialResult], cfg: SsgTrialsConfig) -> dict[str, Any]:
+    """per_object and total counts (and per condition: for Exp. 2 ``wall`` and ``table``),
+    where failures happened, and the timing."""
+
+    def count(rs: list[SsgTrialResult]) -> dict[str, int]:
+        return {"success": sum(r.success for r in rs), "trials": len(rs)}
+
+    out: dict[str, Any] = {
+        "experiment": cfg.experiment,
+        "per_object": {o: count([r for r in results if r.object == o]) for o in cfg.objects},
+        "total": count(results),
+    }
+    for c in cfg.conditions:
+        rs = [r for r in results if r.condition == c.name]
+        out[c.name] = count(rs)
+        out.setdefault("per_condition_object", {})[c.name] = {
+            o: count([r for r in rs if r.object == o]) for o in cfg.objects
+        }
+    fails: dict[str, int] = {}
+    for r in results:
+        if not r.success:
+            key = r.failed_in or r.outcome
+            fails[key] = fails.get(key, 0) + 1
+    out["failed_in"] = dict(sorted(fails.items(), key=lambda kv: -kv[1]))
+    out["errors"] = [f"trial {r.index} ({r.object}): {r.error.splitlines()[0]}" for r in results if r.error]
+    walls = [r.wall_s for r in results]
+    out["wall_s_median"] = round(float(np.median(walls)), 2) if walls else None
+    return out
+
+
+def write_ssg_outputs(
+    out_dir: Path, summary: dict[str, Any], results: list[SsgTrialResult], cfg: SsgTrialsConfig
+) -> None:
+    """results.json, results.csv and results.md in Table 3.4's layout with the thesis beside."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "results.json").write_text(
+        json.dumps({"summary": summary, "trials": [asdict(r) for r in results]}, indent=1)
+    )
+    with (out_dir / "results.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(SsgTrialResult.__dataclass_fields__))
+        w.writeheader()
+        for r in results:
+            w.writerow(asdict(r))
+    conds = [c.name for c in cfg.conditions]
+    col = {"table": 2, "wall": 1} if cfg.experiment == 2 else {}
+    head = (
+        "| ID | Object | " + " | ".join(f"Exp. {cfg.experiment} ({c}) ours | thesis" for c in conds) + " |\n"
+    )
+    head += "|---|---|" + "---|---|" * len(conds) + "\n"
+    rows = []
+    for i, o in enumerate(cfg.objects, start=1):
+        cells = []
+        for c in conds:
+            ours = summary["per_condition_object"][c][o]
+            th = THESIS_TABLE_3_4.get(o)
+            thesis = th[0] if th and cfg.experiment == 1 else (th[col[c]] if th and c in col else "–")
+            cells.append(f"{ours['success']}/{ours['trials']} | {thesis}")
+        rows.append(f"| {i} | {o} | " + " | ".join(cells) + " |")
+    tot = []
+    for c in conds:
+        t = summary[c]
+        th = THESIS_TOTALS["exp1"] if cfg.experiment == 1 else THESIS_TOTALS.get(c, "–")
+        tot.append(f"**{t['success']}/{t['trials']}** | {th}")
+    rows.append("| | **TOTAL** | " + " | ".join(tot) + " |")
+    md = (
+        f"# Scoop-grasp trials, Experiment {cfg.experiment} (layout of thesis Table 3.4)\n\n"
+        + head
+        + "\n".join(rows)
+        + "\n\nWhere the failed trials stopped: "
+        + ", ".join(f"{k} {v}" for k, v in summary["failed_in"].items())
+        + f"\n\nMedian wall time per trial: {summary['wall_s_median']} s.\n"
+    )
+    if summary["errors"]:
+        md += "\nTrials that crashed:\n" + "\n".join(f"- {e}" for e in summary["errors"]) + "\n"
+    (out_dir / "results.md").write_text(md)
+
+
+def load_campaign(path: Path, options: CampaignOptions) -> SsgTrialsConfig:
+    """A scoop-grasp trials file with the command line's options applied (it has no items
+    file: ``--items`` is refused)."""
+    if options.items is not None:
+        raise ConfigError(f"{path}: a scoop-grasp campaign takes objects, not an items file (--items)")
+    cfg = load_ssg_trials(path, options.cell)
+    upd: dict[str, Any] = {}
+    if options.seed is not None:
+        upd["seed"] = options.seed
+    if options.trials_per_condition is not None:
+        upd["trials_per_condition"] = options.trials_per_condition
+    return cfg.model_copy(update=upd)
+
+
+CAMPAIGN = Campaign(
+    kind="scoop_grasp",
+    load=load_campaign,
+    plan=plan_ssg_trials,
+    run_trial=run_ssg_trial,
+    successes=lambda r: int(r.success),
+    summarise=summarise_ssg,
+    write_outputs=write_ssg_outputs,
+    describe=lambda cfg, n: f"{n} scoop-grasp trials (thesis ch. 3.3, Experiment {cfg.experiment})",
+)

@@ -1,0 +1,424 @@
+"""``scoopcell run``: a tray order in the simulated cell, through zenoh device clients, with a
+run folder and a physical judgement of where every item ended up."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import zenoh
+
+from app.runs.run_log import RunLog
+from app.tray.resume import ResumePoint
+from app.tray.sim_service import CellClients, connect_cell, serve_sim_cell
+from app.tray.task import SIM_LAYOUTS, ResolvedTask, TrayTask
+from behaviors.cell_machine import CellController
+from behaviors.tray.executor import LineProgress, OrderLine, TrayAssembly, TrayCell, TrayReport, TraySettings
+from behaviors.tray.place_skills import TargetContainer
+from behaviors.tray.scan import SourceContainer
+from behaviors.tray.strategy_choice import choose_place
+from devices.errors import DeviceError
+from devices.zenoh_config import ZenohSettings, loopback_settings, make_zenoh_config
+from planners.specs import ContainerSpec
+from planners.tray.cell_spec import CellSpec, ItemCatalogue
+from sim_cell.tray.cell import build_sim_cell
+from sim_cell.tray.scenes import item_in_container, item_is_resting, spawn_pick_condition, spawn_scattered
+from sim_cell.tray.world import SimWorld, SpawnedItem
+
+Printer = Callable[[str], None]
+
+
+def source_container(c: ContainerSpec) -> SourceContainer:
+    """A box container of the cell config as the pick skills see it."""
+    sx, sy = c.inner_size_m or (0.0, 0.0)
+    return SourceContainer(
+        name=c.name,
+        centre_xy_m=(c.pose.xyz_m[0], c.pose.xyz_m[1]),
+        floor_z_m=c.pose.xyz_m[2],
+        half_size_m=(max(sx, sy) / 2, min(sx, sy) / 2),
+        long_axis_yaw_rad=c.pose.rpy_rad[2] + (0.0 if sx >= sy else math.pi / 2),
+        floor_rgb=(c.rgba[0], c.rgba[1], c.rgba[2]),
+        wall_height_m=c.wall_height_m,
+    )
+
+
+def tray_cell(cell: CellSpec, items: ItemCatalogue) -> TrayCell:
+    """The executor's view of a cell config: sources, targets with their place strategies."""
+    sources = {c.name: source_container(c) for c in cell.containers if c.role == "source" and c.kind == "box"}
+    targets = {c.name: TargetContainer.from_spec(c) for c in cell.containers if c.role == "target"}
+    return TrayCell(
+        home_q_rad=tuple(cell.arm.home_q_rad),
+        gripper=cell.gripper,
+        T_tcp_camera=cell.gripper.T_tcp_camera(),
+        sources=sources,
+        targets=targets,
+        place_strategies={
+            c.name: choose_place(c, cell.gripper) for c in cell.containers if c.role == "target"
+        },
+        items=items,
+    )
+
+
+def fill_sources(
+    world: SimWorld, task: TrayTask, cell: CellSpec, rng: np.random.Generator
+) -> dict[str, list[SpawnedItem]]:
+    """Spawn what each source container of the task holds, in its layout; returns the items
+    per source."""
+    out: dict[str, list[SpawnedItem]] = {}
+    for name, fill in task.sources.items():
+        if fill.layout == "scattered":
+            out[name] = spawn_scattered(world, cell.container(name), fill.item, fill.count, rng)
+        else:
+            condition = SIM_LAYOUTS[fill.layout][0]
+            out[name] = spawn_pick_condition(
+                world, cell.container(name), fill.item, condition, rng, cell.gripper
+            )
+    return out
+
+
+def where_is(world: SimWorld, item: SpawnedItem, cell: CellSpec) -> str:
+    """The container an item rests in, ``gripper`` if it is still held, else ``dropped``."""
+    for c in cell.containers:
+        if item_in_container(world, item, c):
+            return c.name
+    if world.bc.getContactPoints(bodyA=item.body, bodyB=world.robot):
+        return "gripper"
+    return "dropped"
+
+
+@dataclass
+class TrayRunSummary:
+    """The outcome of one tray run, as written to ``summary.json``."""
+
+    run_id: str
+    success: bool
+    final_state: str
+    placed: dict[str, dict[str, int]]  # target → item → count found there by the physics
+    order: list[dict[str, Any]]  # each line with wanted / placed (physics) / controller's count
+    not_done: list[str]
+    items_final: dict[str, str]  # item body name → where it ended
+    cycle_s: list[float]
+    sim_time_s: float
+    wall_time_s: float
+    realtime_factor: float
+    notes: list[str] = field(default_factory=list)
+
+
+def order_lines(resolved: ResolvedTask) -> list[OrderLine]:
+    """The task's order with each line's source container resolved."""
+    t = resolved.task
+    return [OrderLine(o.item, o.count, t.source_of(o.item), o.target, o.per_grasp) for o in t.order]
+
+
+def begin_run(
+    log: RunLog,
+    resolved: ResolvedTask,
+    lines: list[OrderLine],
+    devices: dict[str, Any],
+    resume: ResumePoint | None = None,
+) -> None:
+    """Write what a run's folder starts with: for a fresh run the fully resolved config (and
+    how its devices are reached) and ``run_started`` with the order; for a resumed one
+    ``run_resumed`` with where it was interrupted and what is left."""
+    if resume is None:
+        log.write_config({**resolved.as_dict(), "devices": devices})
+        log.event(
+            "run_started",
+            task=resolved.task.kind,
+            seed=resolved.task.seed,
+            order=[asdict(line) for line in lines],
+        )
+    else:
+        log.event(
+            "run_resumed",
+            interrupted_state=resume.interrupted_state,
+            placed=[p.placed for p in resume.progress],
+            remaining=resume.remaining,
+        )
+
+
+def ignoring_device_errors(call: Callable[[], None]) -> Callable[[], None]:
+    """``call`` with device errors swallowed: stopping a vanished arm must not raise."""
+
+    def run() -> None:
+        with contextlib.suppress(DeviceError):
+            call()
+
+    return run
+
+
+def execute_order(
+    resolved: ResolvedTask,
+    lines: list[OrderLine],
+    devices: CellClients,
+    log: RunLog,
+    controller: CellController,
+    settings: TraySettings,
+    clock: Callable[[], float],
+    say: Printer,
+    resume: ResumePoint | None = None,
+    on_progress: Callable[[list[LineProgress]], None] | None = None,
+) -> TrayReport:
+    """Work ``lines`` with the cell's devices under ``controller``, every event into ``log``
+    (and its listeners); ``resume`` continues a crashed run's order. Blocks until the cell
+    rests (done, idle; estopped only when the settings do not wait under a supervisor).
+    ``on_progress`` gets the executor's live progress list once, before it starts."""
+    t0 = clock()
+
+    def t_cell() -> float:
+        return round(clock() - t0, 3)
+
+    def on_event(name: str, data: dict[str, Any]) -> None:
+        log.event(name, sim_time_s=t_cell(), **data)
+        if name in _SAID:
+            detail = ", ".join(f"{k}={v}" for k, v in data.items() if k in _SHOWN)
+            say(f"[{t_cell():7.2f} s]   {name}: {detail}")
+
+    executor = TrayAssembly(
+        devices.arm,
+        devices.gripper,
+        devices.camera,
+        tray_cell(resolved.cell, resolved.items),
+        lines,
+        controller,
+        settings,
+        on_event,
+        clock=clock,
+        progress=resume.progress if resume else None,
+        resuming=resume is not None,
+        interrupted_state=resume.interrupted_state if resume else None,
+        in_hand=resume.in_hand if resume else 0,
+    )
+    if on_progress is not None:
+        on_progress(executor.progress)
+    return executor.run()
+
+
+def cell_event_logger(
+    log: RunLog, clock: Callable[[], float], say: Printer
+) -> Callable[[dict[str, Any]], None]:
+    """The cell controller's event sink: transitions into the log and on the terminal."""
+    t0 = clock()
+
+    def on_cell_event(e: dict[str, Any]) -> None:
+        t = round(clock() - t0, 3)
+        log.event(e["kind"], state=e["state"], sim_time_s=t)
+        if e["kind"] == "transition":
+            say(f"[{t:7.2f} s] {e['state']}")
+
+    return on_cell_event
+
+
+def run_tray_task(
+    resolved: ResolvedTask,
+    runs_dir: Path,
+    gui: bool = False,
+    printer: Printer | None = None,
+    via_zenoh: bool = True,
+    on_controller: Callable[[CellController], None] | None = None,
+    camera_resolution: tuple[int, int] | None = None,
+    zenoh_settings: ZenohSettings | None = None,
+    connect: list[str] | None = None,
+    resume: ResumePoint | None = None,
+) -> TrayRunSummary:
+    """Work a tray order; write the run folder; judge where every item ended up.
+
+    By default the simulated cell is built in this process (its nodes still reached only
+    through zenoh clients). With ``connect`` the devices are already served elsewhere
+    (``scoopcell sim``, or ``scoopcell device`` drivers) and reached at those endpoints; the
+    judge then asks the sim's ``sim/items`` key, or reports the controller's own counts.
+    ``resume`` continues a crashed run in its own folder, with the devices it used.
+
+    ``on_controller`` gets the cell controller before the run starts (a supervisor's handle:
+    pause, resume, abort and estop may come from any thread). Every event also goes out on
+    ``scoopcell/<cell_id>/events``; ``zenoh_settings`` says where this run's session meets
+    others (default: a loopback peer of its own)."""
+    say = printer or (lambda line: print(line, file=sys.stderr))
+    if resume is not None:
+        resolved = resume.resolved
+        connect = connect or list(resume.devices.get("connect", []))
+    task, cell = resolved.task, resolved.cell
+    if camera_resolution is not None:  # benchmarks: the cost of a bigger palm-camera frame
+        cam = cell.camera.model_copy(
+            update={"width_px": camera_resolution[0], "height_px": camera_resolution[1]}
+        )
+        cell = cell.model_copy(update={"camera": cam})
+    sim = None if connect else build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
+    z = zenoh_settings or loopback_settings()
+    if connect:
+        z = z.model_copy(update={"connect": connect})
+    session = zenoh.open(make_zenoh_config(z))
+    served = (
+        serve_sim_cell(session, cell.cell_id, sim, state_period_s=cell.zenoh.state_period_s)
+        if sim is not None
+        else None
+    )
+    summary: TrayRunSummary
+    events_pub = session.declare_publisher(f"scoopcell/{cell.cell_id}/events")
+    log = RunLog.reopen(resume.run_dir) if resume is not None else RunLog(runs_dir)
+    try:
+        clients = connect_cell(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
+    except Exception:
+        log.close()
+        events_pub.undeclare()
+        session.close()
+        if sim is not None:
+            sim.close()
+        raise
+    devices = clients
+    if sim is not None and not via_zenoh:
+        devices = CellClients(sim.arm, sim.gripper, sim.camera, sim.ft)  # type: ignore[arg-type]
+    with log:
+        log.listeners.append(lambda line: events_pub.put(line.encode()))
+        lines = resume.lines if resume is not None else order_lines(resolved)
+        begin_run(log, resolved, lines, {"in_process": sim is not None, "connect": connect or []}, resume)
+        try:
+            spawned: list[SpawnedItem] = []
+            if sim is not None:
+                for name, got in fill_sources(
+                    sim.world, task, cell, np.random.default_rng(task.seed)
+                ).items():
+                    spawned += got
+                    log.event(
+                        "scene",
+                        source=name,
+                        item=task.sources[name].item,
+                        xyz_m=[np.round(sim.world.item_position(i), 4).tolist() for i in got],
+                    )
+            clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
+            t_start, t_wall = clock(), time.perf_counter()
+            controller = CellController(
+                stop_arm=ignoring_device_errors(devices.arm.stop), on_event=cell_event_logger(log, clock, say)
+            )
+            if on_controller is not None:
+                on_controller(controller)
+            settings = TraySettings(
+                max_retries=task.retries, time_limit_s=600.0, autonomy=task.autonomy.policy()
+            )
+            report = execute_order(resolved, lines, devices, log, controller, settings, clock, say, resume)
+            if sim is not None:
+                sim.world.run_until(lambda: all(item_is_resting(sim.world, i) for i in spawned), 2.0)
+                where = items_report(sim.world, spawned, cell)
+            else:
+                where = remote_items_report(session, cell.cell_id)
+            summary = summarise_run(log.run_id, resolved, where, report, lines)
+            summary.sim_time_s = round(clock() - t_start, 3)
+            summary.wall_time_s = round(time.perf_counter() - t_wall, 3)
+            summary.realtime_factor = round(summary.sim_time_s / max(summary.wall_time_s, 1e-9), 2)
+            log.event(
+                "run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done
+            )
+            log.write_summary(asdict(summary))
+        finally:
+            events_pub.undeclare()
+            clients.disconnect()
+            if served is not None:
+                served.close()
+            session.close()
+            if sim is not None:
+                sim.close()
+    return summary
+
+
+def items_report(world: SimWorld, spawned: list[SpawnedItem], cell: CellSpec) -> dict[str, Any]:
+    """Where every item is, judged by the physics: ``{"items": [{"name", "kind", "where"}]}``."""
+    return {"items": [{"name": i.name, "kind": i.kind, "where": where_is(world, i, cell)} for i in spawned]}
+
+
+def remote_items_report(
+    session: zenoh.Session, cell_id: str, timeout_s: float = 5.0
+) -> dict[str, Any] | None:
+    """A simulated cell's own ``sim/items`` answer, None when nothing answers (a real cell)."""
+    for reply in session.get(f"scoopcell/{cell_id}/sim/items", timeout=timeout_s):
+        if reply.ok is not None:
+            body = json.loads(reply.ok.payload.to_bytes())
+            if body.get("ok"):
+                return {"items": body["items"]}
+    return None
+
+
+_SAID = (
+    "strategy",
+    "placed",
+    "fault",
+    "line_given_up",
+    "pick_failed",
+    "in_hand",
+    "gate_waiting",
+    "recovered",
+)
+_SHOWN = ("pick", "reason", "item", "target", "strategy", "count", "error", "not_done", "held", "state")
+
+
+def summarise_run(
+    run_id: str,
+    resolved: ResolvedTask,
+    where: dict[str, Any] | None,
+    report: TrayReport,
+    lines: list[OrderLine],
+) -> TrayRunSummary:
+    """The summary from where the items really are (``where``: an items report), or from the
+    controller's own counts when no judge answered."""
+    cell = resolved.cell
+    notes: list[str] = []
+    placed: dict[str, dict[str, int]] = {}
+    if where is None:
+        notes.append("no physics judge answered: placed counts are the controller's")
+        final: dict[str, str] = {}
+        for line, prog in zip(lines, report.lines, strict=True):
+            placed.setdefault(line.target, {}).setdefault(line.item, 0)
+            placed[line.target][line.item] += prog.placed
+    else:
+        final = {i["name"]: i["where"] for i in where["items"]}
+        for i in where["items"]:
+            c = next((c for c in cell.containers if c.name == i["where"]), None)
+            if c is not None and c.role == "target":
+                placed.setdefault(i["where"], {}).setdefault(i["kind"], 0)
+                placed[i["where"]][i["kind"]] += 1
+    order = []
+    not_done = []
+    used: dict[tuple[str, str], int] = {}
+    for line, prog in zip(lines, report.lines, strict=True):
+        there = placed.get(line.target, {}).get(line.item, 0) - used.get((line.target, line.item), 0)
+        got = max(0, min(there, line.count))
+        used[(line.target, line.item)] = used.get((line.target, line.item), 0) + got
+        order.append(
+            {
+                "item": line.item,
+                "target": line.target,
+                "wanted": line.count,
+                "placed": got,
+                "controller_placed": prog.placed,
+                "attempts": prog.attempts,
+                "notes": prog.notes,
+            }
+        )
+        if got < line.count:
+            not_done.append(f"{line.count - got} of {line.count} {line.item} into {line.target}")
+    for target, kinds in placed.items():
+        for kind, n in kinds.items():
+            wanted = sum(line.count for line in lines if line.item == kind and line.target == target)
+            if n > wanted:  # a tray with too much on it is as wrong as one with too little
+                not_done.append(f"{n - wanted} {kind} too many in {target}")
+    return TrayRunSummary(
+        run_id=run_id,
+        success=not not_done and report.final_state == "done",
+        final_state=report.final_state,
+        placed=placed,
+        order=order,
+        not_done=not_done,
+        items_final=final,
+        cycle_s=[round(c, 3) for c in report.cycle_s],
+        sim_time_s=0.0,
+        wall_time_s=0.0,
+        realtime_factor=0.0,
+        notes=notes,
+    )

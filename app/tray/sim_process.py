@@ -1,0 +1,55 @@
+"""``scoopcell sim`` of a tray cell: its device nodes in one process and one world."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import zenoh
+
+from app.config.kinds import PACKAGE_ROOT
+from app.config.loading import CellFile, load_cell, load_items, read_yaml
+from app.services.sim_process import _serve_until_signalled
+from app.tray.run import fill_sources, items_report
+from app.tray.sim_service import serve_sim_cell
+from app.tray.task import TrayTask, load_task
+from devices.zenoh_config import ZenohSettings, make_zenoh_config
+from planners.tray.cell_spec import ItemCatalogue
+from sim_cell.tray.cell import build_sim_cell
+
+
+def load_sim_config(path: Path) -> tuple[CellFile, ItemCatalogue, TrayTask | None, int]:
+    """A cell file, or a task file (whose sources are then filled as ``scoopcell run`` does)."""
+    data = read_yaml(path)
+    if isinstance(data, dict) and isinstance(data.get("cell"), str):  # a task file names its cell
+        t = load_task(path)
+        return t.cell, t.items, t.task, t.task.seed
+    cell = load_cell(path)
+    items = load_items(PACKAGE_ROOT / "config" / "items" / "food.yaml")  # the food a bare cell file serves
+    return cell, items, None, 0
+
+
+def run_sim_process(
+    path: Path, cell_id: str | None, listen: list[str] | None, gui: bool, seed: int | None, say=print
+) -> int:
+    """Serve the sim cell until SIGINT/SIGTERM; returns the exit code."""
+    cell, items, task, task_seed = load_sim_config(path)
+    cid = cell_id or cell.cell_id
+    z: ZenohSettings = cell.zenoh
+    if listen:
+        z = z.model_copy(update={"listen": listen})
+    seed = task_seed if seed is None else seed
+    sim = build_sim_cell(cell, items, seed=seed, gui=gui)
+    spawned = []
+    if task is not None:
+        for got in fill_sources(sim.world, task, cell, np.random.default_rng(seed)).values():
+            spawned += got
+    session = zenoh.open(make_zenoh_config(z))
+    served = serve_sim_cell(
+        session, cid, sim, state_period_s=z.state_period_s, frame_period_s=z.frame_period_s
+    )
+    served.serve_control(lambda: items_report(sim.world, spawned, cell))
+    where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
+    say(f"scoopcell sim: cell {cid!r} serving arm, gripper, camera, ft on {where}")
+    say(f"  fault injection on scoopcell/{cid}/sim/fault, item locations on scoopcell/{cid}/sim/items")
+    return _serve_until_signalled(served, session, sim)

@@ -1,0 +1,177 @@
+"""The simulated tray cell on zenoh: its four devices served as nodes, and clients to reach them."""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import zenoh
+
+from app.services.presence import require_present
+from devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
+from devices.zenoh_node import DeviceNode
+from sim_cell.fault_injection import BROKEN_BY, Faultable
+from sim_cell.tray.cell import SimCell
+
+DEVICE_NAMES = ("arm", "gripper", "camera", "ft")
+
+
+SIM_FAULTS = ("vanish", "clear", *BROKEN_BY)
+
+
+@dataclass
+class ServedSimCell:
+    """A sim cell whose devices are zenoh nodes, each backend behind a ``Faultable``."""
+
+    sim: SimCell
+    session: zenoh.Session
+    cell_id: str
+    state_period_s: float | None
+    frame_period_s: float | None
+    backends: dict[str, Faultable] = field(default_factory=dict)
+    nodes: dict[str, DeviceNode] = field(default_factory=dict)
+    _lock: threading.Lock = field(default_factory=threading.Lock)
+    _control: list[Any] = field(default_factory=list)
+
+    def _declare(self, name: str) -> DeviceNode:
+        periods = (None, self.frame_period_s) if name == "camera" else (self.state_period_s, None)
+        return DeviceNode(self.session, self.cell_id, name, name, self.backends[name], *periods)  # type: ignore[arg-type]
+
+    def withdraw(self, name: str) -> None:
+        """Take the device off zenoh as if its process died (presence token gone, no replies).
+        The arm stops first, as a real arm does when its driver stops streaming."""
+        with self._lock:
+            node = self.nodes.pop(name, None)
+            if node is None:
+                return
+            if name == "arm":
+                self.sim.arm.stop()
+            node.close()  # no new motion gets in; one that slipped in meanwhile is stopped too
+            if name == "arm":
+                deadline = time.monotonic() + 5.0
+                while self.sim.arm.moving and time.monotonic() < deadline:
+                    self.sim.arm.stop()
+                    time.sleep(0.002)
+
+    def restore(self, name: str) -> None:
+        """Bring a withdrawn device back and clear any fault it had."""
+        with self._lock:
+            self.backends[name].clear()
+            if name not in self.nodes:
+                self.nodes[name] = self._declare(name)
+
+    def apply_fault(self, device: str, fault: str) -> None:
+        """One ``sim/fault`` command (see the module doc); ValueError when it makes no sense."""
+        if device not in self.backends:
+            raise ValueError(f"unknown device {device!r} (known: {', '.join(DEVICE_NAMES)})")
+        if fault == "vanish":
+            self.withdraw(device)
+        elif fault == "clear":
+            self.restore(device)
+        elif fault in BROKEN_BY:
+            if (fault == "stale_frames") != (device == "camera") or (fault == "motor_error") != (
+                device == "gripper"
+            ):
+                raise ValueError(f"fault {fault!r} does not apply to the {device}")
+            self.backends[device].inject(fault)  # type: ignore[arg-type]
+        else:
+            raise ValueError(f"unknown fault {fault!r} (known: {', '.join(SIM_FAULTS)})")
+
+    def serve_control(self, items_report: Callable[[], dict[str, Any]] | None = None) -> None:
+        """Declare ``sim/fault`` (and ``sim/items`` when ``items_report`` is given)."""
+        prefix = f"scoopcell/{self.cell_id}/sim"
+        self._control.append(self.session.declare_queryable(f"{prefix}/fault", self._on_fault))
+        if items_report is not None:
+
+            def on_items(query: zenoh.Query) -> None:
+                try:
+                    with self.sim.world.lock:
+                        body = {"ok": True, "error": None, **items_report()}
+                    query.reply(query.key_expr, json.dumps(body).encode())
+                finally:
+                    query.drop()
+
+            self._control.append(self.session.declare_queryable(f"{prefix}/items", on_items))
+
+    def _on_fault(self, query: zenoh.Query) -> None:
+        try:
+            raw = query.payload.to_bytes() if query.payload is not None else b""
+            body = json.loads(raw or b"{}")
+            if not isinstance(body, dict):
+                raise ValueError('expected {"device": ..., "fault": ...}')
+            device, fault = str(body.get("device", "")), str(body.get("fault", ""))
+            errors: list[str] = []
+
+            def run() -> None:
+                try:
+                    self.apply_fault(device, fault)
+                except ValueError as e:
+                    errors.append(str(e))
+
+            done = threading.Thread(target=run)
+            done.start()
+            done.join(10.0)
+            reply = {"ok": not errors, "error": errors[0] if errors else None}
+        except (ValueError, UnicodeDecodeError) as e:
+            reply = {"ok": False, "error": f"bad sim/fault request: {e}"}
+        try:
+            query.reply(query.key_expr, json.dumps(reply).encode())
+        finally:
+            query.drop()
+
+    def close(self) -> None:
+        """Withdraw every node (their presence tokens first) and the control keys."""
+        for q in self._control:
+            q.undeclare()
+        with self._lock:
+            for n in self.nodes.values():
+                n.close()
+            self.nodes.clear()
+
+
+def serve_sim_cell(
+    session: zenoh.Session,
+    cell_id: str,
+    sim: SimCell,
+    state_period_s: float | None = 0.05,
+    frame_period_s: float | None = None,
+) -> ServedSimCell:
+    """Declare the arm, gripper, camera and F/T nodes of ``sim`` on ``session``."""
+    served = ServedSimCell(sim, session, cell_id, state_period_s, frame_period_s)
+    for name in DEVICE_NAMES:
+        served.backends[name] = Faultable(getattr(sim, name))
+        served.nodes[name] = served._declare(name)
+    return served
+
+
+@dataclass
+class CellClients:
+    """Zenoh clients of a cell's four devices."""
+
+    arm: ArmClient
+    gripper: GripperClient
+    camera: CameraClient
+    ft: ForceTorqueClient
+
+    def disconnect(self) -> None:
+        """Stop watching the devices."""
+        for c in (self.arm, self.gripper, self.camera, self.ft):
+            c.disconnect()
+
+
+def connect_cell(
+    session: zenoh.Session, cell_id: str, timeout_s: float = 10.0, call_timeout_s: float = 5.0
+) -> CellClients:
+    """Clients of the cell's devices, once each one is present (DevicesNotFound otherwise)."""
+    clients = CellClients(
+        arm=ArmClient(session, cell_id, "arm", call_timeout_s),
+        gripper=GripperClient(session, cell_id, "gripper", call_timeout_s),
+        camera=CameraClient(session, cell_id, "camera", call_timeout_s),
+        ft=ForceTorqueClient(session, cell_id, "ft", call_timeout_s),
+    )
+    require_present([clients.arm, clients.gripper, clients.camera, clients.ft], cell_id, timeout_s)
+    return clients

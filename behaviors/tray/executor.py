@@ -1,0 +1,633 @@
+"""The tray-assembly executor: works a tray order through the cell machine's nested task states,
+calling the pick and place skills over the device interfaces.
+
+It never decides what the machine allows: each state's work ends in an outcome trigger
+(``succeeded``, ``failed``, ``timed_out``); a supervisor's pause is honoured at the safe states,
+abort and estop preempt the running state (the arm is stopped by the machine; every device call
+here is followed by a check), a device fault parks the cell in ``fault`` until ``resume`` sends
+it through ``recovering`` (home, scoops open: whatever was held is re-found by scanning).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import cv2
+import numpy as np
+
+from behaviors.autonomy import AutonomyPolicy, GateRequest
+from behaviors.cell_machine import CellController
+from behaviors.top_down import T_world_tcp_down, tool_yaw
+from behaviors.tray.machine import SAFE_STATES, outcomes_from
+from behaviors.tray.pick_skills import (
+    GraspPlan,
+    PickSettings,
+    best_target_plan,
+    grasp,
+    level_tool,
+    lift,
+    plan_free,
+    plan_multi,
+    plan_wall,
+)
+from behaviors.tray.place_skills import PlaceSettings, TargetContainer, over_container, place
+from behaviors.tray.scan import Sighting, SourceContainer, scan_source
+from behaviors.tray.strategy_choice import PlaceStrategy, choose_pick, item_count
+from devices.errors import DeviceError, DeviceTimeout, MotionBlocked, MotionRejected
+from devices.interfaces import Arm, Camera, Gripper, MoveResult
+from planners.grippers.dsg import DoubleScoopGripperSpec
+from planners.tray.cell_spec import ItemCatalogue
+from vision.hsv import HsvRange
+
+EventSink = Callable[[str, dict[str, Any]], None]
+
+
+@dataclass(frozen=True)
+class OrderLine:
+    """One line of a tray order: ``count`` of ``item`` from ``source`` into ``target``, taking
+    up to ``per_grasp`` at a time."""
+
+    item: str
+    count: int
+    source: str
+    target: str
+    per_grasp: int = 1
+
+
+@dataclass
+class LineProgress:
+    """How far a line got: items placed (as the controller saw it), grasps tried, retries left,
+    and why items were not done."""
+
+    line: OrderLine
+    placed: int = 0
+    attempts: int = 0
+    failed_picks: int = 0
+    given_up: int = 0
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def remaining(self) -> int:
+        """Items still to place."""
+        return self.line.count - self.placed - self.given_up
+
+
+@dataclass(frozen=True)
+class TrayCell:
+    """What the executor needs to know of the cell (world frame, m, rad)."""
+
+    home_q_rad: tuple[float, ...]
+    gripper: DoubleScoopGripperSpec
+    T_tcp_camera: np.ndarray
+    sources: dict[str, SourceContainer]
+    targets: dict[str, TargetContainer]
+    place_strategies: dict[str, PlaceStrategy]
+    items: ItemCatalogue
+    base_xy_m: np.ndarray = field(default_factory=lambda: np.zeros(2))  # the arm's base axis
+
+
+@dataclass(frozen=True)
+class TraySettings:
+    """Pick and place settings, retries per item, and the in-hand check's threshold (fraction
+    of the palm camera's pixels that must show the item's colour after the lift)."""
+
+    pick: PickSettings = field(default_factory=PickSettings)
+    place: PlaceSettings = field(default_factory=PlaceSettings)
+    max_retries: int = 2
+    in_hand_min_fraction: float = 0.01
+    poll_s: float = 0.02
+    carry_speed_scale: float = 0.5  # joint speeds while carrying food (it rolls off a fast swing)
+    carry_tcp_speed_m_s: float = 0.5  # straight-line carry speed before that scale
+    wait_in_fault: bool = False  # True under a supervisor (it sends resume/abort); else abort
+    time_limit_s: float | None = None  # cell time for the whole order; past it the run aborts
+    autonomy: AutonomyPolicy = field(default_factory=AutonomyPolicy)  # operator gates
+    return_height_m: float = 0.05  # recovery: food still held is let go this far above the source floor
+
+
+class Preempted(Exception):
+    """The cell left ``running`` (abort, estop, fault) while a state was working."""
+
+
+ARM_MOTIONS = frozenset(
+    {"move_joints", "move_to_pose", "move_linear", "guarded_move_linear", "force_move_linear"}
+)
+GRIPPER_MOTIONS = frozenset({"open", "close"})
+
+
+class CheckedDevice:
+    """A device as the skills get it: before every motion ``check`` runs (it raises Preempted
+    when the cell has left its working states), so a skill halfway through its sequence sends
+    nothing more once the cell is in fault, aborting or estopped."""
+
+    def __init__(self, device: Any, motions: frozenset[str], check: Callable[[], None]) -> None:
+        self._device, self._motions, self._check = device, motions, check
+
+    def __getattr__(self, name: str) -> Any:
+        attr = getattr(self._device, name)
+        if name not in self._motions:
+            return attr
+
+        def checked(*args: Any, **kwargs: Any) -> Any:
+            self._check()
+            return attr(*args, **kwargs)
+
+        return checked
+
+
+@dataclass
+class TrayReport:
+    """The outcome of a tray order as the controller saw it; the physics judge is separate."""
+
+    lines: list[LineProgress]
+    final_state: str
+    cycle_s: list[float] = field(default_factory=list)
+
+    @property
+    def done(self) -> bool:
+        """Every item of the order placed."""
+        return all(p.remaining == 0 and p.given_up == 0 for p in self.lines)
+
+
+class TrayAssembly:
+    """Runs a tray order on the cell machine (see module doc). ``run`` blocks until the
+    machine reaches ``done``, ``idle`` (aborted) or ``estopped``."""
+
+    def __init__(
+        self,
+        arm: Arm,
+        gripper: Gripper,
+        camera: Camera,
+        cell: TrayCell,
+        order: list[OrderLine],
+        controller: CellController,
+        settings: TraySettings | None = None,
+        on_event: EventSink | None = None,
+        clock: Callable[[], float] = time.monotonic,
+        progress: list[LineProgress] | None = None,
+        resuming: bool = False,
+        interrupted_state: str | None = None,
+        in_hand: int = 0,
+    ) -> None:
+        """``progress`` continues an order (what a crashed controller's log says was done);
+        ``resuming`` makes the first homing a recovery (food left in the scoops by the crash
+        goes back into its source, to be found again by the scan); ``interrupted_state`` and
+        ``in_hand`` say what the crashed controller was doing and with how many items."""
+        self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._check)  # type: ignore[assignment]
+        self.gripper: Gripper = CheckedDevice(gripper, GRIPPER_MOTIONS, self._check)  # type: ignore[assignment]
+        self.camera = camera
+        self.cell = cell
+        self.progress = progress if progress is not None else [LineProgress(line) for line in order]
+        self._resuming = resuming
+        self.ctl = controller
+        self.s = settings or TraySettings()
+        self._emit = on_event or (lambda name, data: None)
+        self._clock = clock
+        self._sightings: list[Sighting] = []
+        self._plan: GraspPlan | None = None
+        self._target: Sighting | None = None
+        self._in_hand = in_hand
+        self._interrupted = interrupted_state
+        self._cycle_t0: float | None = None
+        self.cycle_s: list[float] = []
+
+    # -- the loop -------------------------------------------------------------------------
+    def run(self) -> TrayReport:
+        """Drive the machine until it rests (done, idle after an abort, estopped)."""
+        self._t_start = self._clock()
+        if self.ctl.state == "idle":  # type: ignore[attr-defined]
+            self.ctl.command("start")
+        while True:
+            state = str(self.ctl.state)  # type: ignore[attr-defined]
+            if state in ("done", "idle") or (state == "estopped" and not self.s.wait_in_fault):
+                break
+            if state == "aborting":
+                self._safe_stop()
+                self.ctl.stopped()  # type: ignore[attr-defined]
+                continue
+            if state == "fault" and not self.s.wait_in_fault:
+                self._emit("aborted", {"reason": "fault with no supervisor to resume"})
+                self.ctl.command("abort")
+                continue
+            if state in ("paused", "fault", "estopped"):
+                time.sleep(self.s.poll_s)
+                continue
+            if self.s.time_limit_s is not None and self._clock() - self._t_start > self.s.time_limit_s:
+                self._emit("aborted", {"reason": f"the order took longer than {self.s.time_limit_s:.0f} s"})
+                self.ctl.command("abort")
+                continue
+            try:
+                if state == "homing":
+                    if self._resuming:
+                        self._recover()
+                        self._resuming = False
+                    else:
+                        self._go_home()
+                    self.ctl.homed()  # type: ignore[attr-defined]
+                elif state == "recovering":
+                    self._recover()
+                    self.ctl.recovered()  # type: ignore[attr-defined]
+                else:
+                    self._run_task_state(self.ctl.task_state or "home")
+            except Preempted as e:
+                # The state's fourth outcome: the cell left running under it (abort, estop).
+                self._emit("preempted", {"state": state, "by": str(e)})
+                continue
+            except DeviceError as e:
+                # A device lost or refusing a motion the task needs: the cell waits in fault.
+                self._emit("fault", {"state": state, "error": f"{type(e).__name__}: {e}"})
+                self.ctl.raise_fault(f"{type(e).__name__}: {e}")  # unless already there (or stopped)
+        return TrayReport(self.progress, str(self.ctl.state), self.cycle_s)  # type: ignore[attr-defined]
+
+    def _run_task_state(self, name: str) -> None:
+        if name in SAFE_STATES:
+            self.ctl.safe_point()  # type: ignore[attr-defined]
+            if not self.ctl.working:
+                return  # paused here
+        handler = getattr(self, f"_do_{name}")
+        try:
+            outcome = handler()
+        except DeviceTimeout as e:
+            self._emit("timed_out", {"state": name, "error": str(e)})
+            outcome = "timed_out"
+            if name in ("pick", "lift"):
+                self._count_failed_pick(f"timed out in {name}")
+        self._check()
+        outcome = self._gate(name, outcome)
+        if outcome == "finished":
+            self.ctl.finished()  # type: ignore[attr-defined]
+        else:
+            self.ctl.trigger(outcome)  # type: ignore[attr-defined]
+
+    def _gate(self, state: str, outcome: str) -> str:
+        """The outcome to take: ``outcome`` itself, unless the autonomy policy wants an
+        operator to confirm it — then wait for ``confirm`` (which may name another outcome)."""
+        if not self.s.autonomy.needs_confirmation(state, outcome):
+            return outcome
+        allowed = (outcome,) if state == "next" else outcomes_from(state)
+        request = GateRequest(state, outcome, allowed)
+        self.ctl.gate.open(request)
+        self._emit("gate_waiting", request.as_dict())
+        chosen = self.ctl.gate.wait()
+        self._check()
+        if chosen is None:
+            raise Preempted(str(self.ctl.state))  # type: ignore[attr-defined]
+        self._emit("gate_confirmed", {"state": state, "outcome": chosen, "override": chosen != outcome})
+        return chosen
+
+    def _check(self, result: MoveResult | None = None) -> None:
+        """Raise Preempted when the cell left running (or a motion was stopped under it)."""
+        st = str(self.ctl.state)  # type: ignore[attr-defined]
+        if not (st.startswith("running") or st in ("homing", "recovering")):
+            raise Preempted(st)
+        if result is not None and result.status == "stopped":
+            raise Preempted("motion stopped")
+        if result is not None and result.status == "blocked":
+            raise MotionBlocked(
+                f"the arm stopped {np.round(result.T_world_tcp[:3, 3], 3).tolist()} short of its goal"
+            )
+
+    # -- helpers ----------------------------------------------------------------------------
+    def _line(self) -> LineProgress | None:
+        return next((p for p in self.progress if p.remaining > 0), None)
+
+    def _go_home(self) -> None:
+        self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad)))
+
+    def _recover(self) -> None:
+        """Back to a safe home before anything else moves (after a fault, an estop, a crash):
+        clear whatever motion is left, lift clear where the arm is; food the scoops still
+        hold is carried level back over its source container and let go there, so the next
+        scan finds it; then home. If the cell stopped while placing and the scoops are empty,
+        the food went where it was being placed, and is counted so."""
+        with contextlib.suppress(DeviceError):
+            self.arm.stop()  # a motion a dead controller left running
+        interrupted = self._interrupted or self.ctl.last_task_state
+        self._interrupted = None
+        here = self.arm.tcp_pose()
+        up = here.copy()
+        up[2, 3] = min(here[2, 3] + 0.05, 1.0)
+        # Already clear, or no straight way up: the joint move below is checked itself.
+        with contextlib.suppress(MotionRejected):
+            self._check(self.arm.move_linear(up))
+        p = self._line()
+        held = p is not None and self._food_in_scoops(p.line.item)
+        if p is not None and interrupted == "place" and not held:
+            self._count_placed(p, max(self._in_hand, 1), "released before the interruption")
+        elif p is not None and held:
+            self._return_to_source(p)
+        self._go_home()
+        self._in_hand = 0
+        self._emit("recovered", {"interrupted": interrupted, "held": held})
+
+    def _food_in_scoops(self, item: str) -> bool:
+        """Whether the palm camera sees the item on closed scoops (open scoops hold nothing)."""
+        g = self.cell.gripper
+        if self.gripper.state().opening_m > 0.5 * 2.0 * g.tip_half_opening_m(g.max_open_rad):
+            return False
+        return self._in_hand_fraction(item) >= self.s.in_hand_min_fraction
+
+    def _return_to_source(self, p: LineProgress) -> None:
+        """Carry held food level over its source container and let it go just above the floor."""
+        src = self.cell.sources[p.line.source]
+        yaw = tool_yaw(self.arm.tcp_pose())
+        over = T_world_tcp_down((*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), yaw)
+        self._carry_to(over)
+        low = T_world_tcp_down((*src.centre_xy_m, src.floor_z_m + self.s.return_height_m), yaw)
+        with contextlib.suppress(MotionRejected):  # too low to reach: let go from above
+            self._check(self.arm.move_linear(low, self.s.carry_speed_scale * self.s.carry_tcp_speed_m_s))
+        self.gripper.open(self.s.place.open_opening_m)
+        self._check(self.arm.move_linear(over))
+        self._emit("returned_to_source", {"item": p.line.item, "source": src.name})
+
+    def _safe_stop(self) -> None:
+        """On abort: the machine stopped the arm; hold the gripper where it is."""
+        with contextlib.suppress(DeviceError):
+            self.gripper.stop()
+
+    def _carry_to(self, T_world_tcp: np.ndarray) -> None:
+        """Carry food to ``T_world_tcp`` keeping the scoops level: a straight line if there is
+        one; else swing the base joint alone to the target's bearing (a top-down tool turns
+        about the vertical and stays level) and go on in a straight line. A plain joint move
+        tilts the tool on the way and the food slides off; it is the last resort."""
+        carry = self.s.carry_speed_scale
+        v = carry * self.s.carry_tcp_speed_m_s
+        try:
+            self._check(self.arm.move_linear(T_world_tcp, v))
+            return
+        except MotionRejected:
+            pass
+        q = self.arm.joint_state().q_rad
+        here = self.arm.tcp_pose()[:2, 3] - self.cell.base_xy_m
+        there = np.asarray(T_world_tcp)[:2, 3] - self.cell.base_xy_m
+        turn = math.remainder(math.atan2(there[1], there[0]) - math.atan2(here[1], here[0]), 2 * math.pi)
+        for d in (turn, turn - math.copysign(2 * math.pi, turn)):
+            swung = q.copy()
+            swung[0] += d
+            try:
+                self._check(self.arm.move_joints(swung, carry))
+                self._check(self.arm.move_linear(T_world_tcp, v))
+                return
+            except MotionRejected:
+                continue
+        self._check(self._joint_move_via_home(T_world_tcp, carry))
+
+    def _joint_move_via_home(self, T_world_tcp: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
+        """A checked joint move to ``T_world_tcp``; when the direct one would sweep through an
+        obstacle, by way of the home configuration (collision-free by construction)."""
+        try:
+            return self.arm.move_to_pose(T_world_tcp, speed_scale)
+        except MotionRejected:
+            self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad), speed_scale))
+            return self.arm.move_to_pose(T_world_tcp, speed_scale)
+
+    def _count_failed_pick(self, why: str) -> None:
+        p = self._line()
+        if p is None:
+            return
+        p.failed_picks += 1
+        p.notes.append(why)
+        if p.failed_picks > self.s.max_retries:
+            n = p.remaining
+            p.given_up += n
+            p.notes.append(f"gave up on {n} after {p.failed_picks} failed picks")
+            self._emit(
+                "line_given_up",
+                {"line": self.progress.index(p), "item": p.line.item, "target": p.line.target, "not_done": n},
+            )
+            p.failed_picks = 0
+
+    # -- the states -------------------------------------------------------------------------
+    def _do_home(self) -> str:
+        self._go_home()
+        return "succeeded"
+
+    def _do_approach(self) -> str:
+        p = self._line()
+        if p is None:
+            return "succeeded"
+        src = self.cell.sources[p.line.source]
+        if self._cycle_t0 is None:
+            self._cycle_t0 = self._clock()
+        above = T_world_tcp_down(
+            (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
+        )
+        self._check(self._joint_move_via_home(above))
+        self.gripper.open(2.0 * self.cell.gripper.tip_half_opening_m(self.cell.gripper.max_open_rad))
+        self._check()
+        return "succeeded"
+
+    def _do_scan(self) -> str:
+        p = self._line()
+        if p is None:
+            return "failed"
+        src = self.cell.sources[p.line.source]
+        spec = self.cell.items.get(p.line.item)
+        self._sightings = scan_source(
+            self.camera, self.arm.tcp_pose(), self.cell.T_tcp_camera, src, spec.height_m
+        )
+        self._emit(
+            "scanned",
+            {
+                "source": src.name,
+                "seen": len(self._sightings),
+                "centres_m": [np.round(s.centre_m, 4).tolist() for s in self._sightings],
+            },
+        )
+        if not self._sightings:
+            n = p.remaining
+            p.given_up += n
+            p.notes.append(f"no {p.line.item} seen in {src.name}")
+            self._emit(
+                "line_given_up",
+                {"line": self.progress.index(p), "item": p.line.item, "target": p.line.target, "not_done": n},
+            )
+            return "failed"
+        return "succeeded"
+
+    def _do_choose(self) -> str:
+        p = self._line()
+        assert p is not None
+        src = self.cell.sources[p.line.source]
+        g = self.cell.gripper
+        spec = self.cell.items.get(p.line.item)
+        wanted = min(p.line.per_grasp, p.remaining)
+        max_open = 2.0 * g.tip_half_opening_m(g.max_open_rad)
+        try:
+            choice = choose_pick(
+                [s.detection for s in self._sightings],
+                wanted,
+                2 * src.half_size_m[0],
+                max_open,
+                spec.top_area_m2,
+                spec.footprint_box_m2,
+            )
+        except ValueError as e:
+            self._count_failed_pick(str(e))
+            return "failed"
+        chosen = [s for s in self._sightings if s.detection in choice.items]
+        ref = tool_yaw(self.arm.tcp_pose())
+        ps = self.s.pick
+        if choice.strategy == "free":
+            plan = plan_free(chosen[0], ref, g, ps)
+        elif choice.strategy == "wall":
+            plan = plan_wall(chosen[0], ref, g, ps)
+        elif choice.strategy == "target":
+            plan, target = best_target_plan(self._sightings, ref, g, ps, src)
+            chosen = [target]
+        else:
+            plan = plan_multi(chosen, ref, g, ps, src)
+        seen = sum(item_count(s.detection, spec.top_area_m2, spec.footprint_box_m2) for s in chosen)
+        self._in_hand = min(seen, wanted) if choice.strategy == "multi" else 1
+        self._plan = plan
+        self._target = chosen[0] if len(chosen) == 1 else None
+        self._emit(
+            "strategy",
+            {
+                "pick": choice.strategy,
+                "reason": choice.reason,
+                "centre_xy_m": [round(v, 4) for v in plan.centre_xy_m],
+                "yaw_rad": round(plan.yaw_rad, 4),
+                "opening_m": round(plan.opening_m, 4),
+                "expect_items": self._in_hand,
+            },
+        )
+        return "succeeded"
+
+    def _do_pick(self) -> str:
+        p = self._line()
+        assert p is not None and self._plan is not None
+        p.attempts += 1
+        src = self.cell.sources[p.line.source]
+        try:
+            try:
+                r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
+            except MotionRejected as e:
+                if self._plan.strategy in ("wall", "multi") or self._target is None:
+                    raise  # a wall grasp is for one item: a group stays a failed pick
+                # A top grasp whose open scoops would meet a wall: the wall grasp instead.
+                self._check()
+                self._emit("strategy", {"pick": "wall", "reason": f"top grasp refused ({e})"})
+                self._plan = plan_wall(
+                    self._target, tool_yaw(self.arm.tcp_pose()), self.cell.gripper, self.s.pick
+                )
+                r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
+        except MotionRejected as e:
+            self._check()
+            self._emit("pick_failed", {"reason": f"motion refused: {e}"})
+            self._count_failed_pick(f"motion refused: {e}")
+            return "failed"
+        self._check(r)
+        return "succeeded"
+
+    def _do_lift(self) -> str:
+        p = self._line()
+        assert p is not None and self._plan is not None
+        src = self.cell.sources[p.line.source]
+        self._check(lift(self.arm, src, self.s.pick))
+        carried_n = self._carried_weight_n()  # before levelling: in the tare's orientation
+        levelled = level_tool(self.arm)
+        if levelled is not None:
+            self._check(levelled)
+        fraction = self._in_hand_fraction(p.line.item)
+        weight_n = self.cell.items.get(p.line.item).mass_kg * 9.81
+        # Held when the palm camera sees the item on the scoops, or the wrist feels at least
+        # half its weight (the camera sees only the scoops' middle; the sensor sees all).
+        # A reading far above what the grasp can weigh is not food but a residual push (a
+        # scoop dragging on a wall after a wall grasp): it does not count as held.
+        weighed = 0.5 * weight_n <= carried_n <= 2.5 * weight_n * max(self._in_hand, 1)
+        held = fraction >= self.s.in_hand_min_fraction or weighed
+        self._emit(
+            "in_hand",
+            {
+                "item": p.line.item,
+                "held": held,
+                "pixel_fraction": round(fraction, 4),
+                "carried_n": round(carried_n, 3),
+            },
+        )
+        if not held:
+            self._count_failed_pick("nothing in the scoops after the lift")
+            self.gripper.open(self.s.place.open_opening_m)
+            return "failed"
+        if self._in_hand > 1 and weighed:
+            # A multi grasp: the weight tells how many came along; the rest stay in the order.
+            self._in_hand = min(max(round(carried_n / weight_n), 1), self._in_hand)
+        return "succeeded"
+
+    def _carried_weight_n(self) -> float:
+        """The downward force (N, world) the wrist feels beyond the tare of the last guarded
+        move, which every grasp starts in free air with the scoops empty, in the orientation
+        it still has."""
+        w = self.arm.wrench()
+        R = self.arm.tcp_pose()[:3, :3]  # the tool frame is the flange's, shifted along z
+        return -float((R @ np.asarray(w.force_n))[2])
+
+    def _in_hand_fraction(self, item: str) -> float:
+        """Fraction of the palm camera's pixels showing the item's colour (it looks down onto
+        the closed scoops)."""
+        frame = self.camera.read()
+        spec = self.cell.items.get(item)
+        rng = HsvRange.around_rgb(tuple(spec.colour_rgb))
+        hsv = cv2.cvtColor(frame.image_bgr, cv2.COLOR_BGR2HSV)
+        mask = cv2.inRange(hsv, np.array(rng.low, np.uint8), np.array(rng.high, np.uint8))
+        return float(np.count_nonzero(mask)) / mask.size
+
+    def _do_transfer(self) -> str:
+        p = self._line()
+        assert p is not None
+        dst = self.cell.targets[p.line.target]
+        ref = tool_yaw(self.arm.tcp_pose())
+        over = over_container(dst, ref, self.s.place)
+        # Carrying food: a straight line keeps the scoops level all the way; a joint move does
+        # not (food slides off a plate that tilts), so it is the fallback, then by way of home.
+        self._carry_to(over)
+        self._emit("over_target", {"target": dst.name, "xyz_m": np.round(over[:3, 3], 4).tolist()})
+        return "succeeded"
+
+    def _do_place(self) -> str:
+        p = self._line()
+        assert p is not None
+        dst = self.cell.targets[p.line.target]
+        strategy = self.cell.place_strategies[dst.name]
+        self._emit("placing", {"line": self.progress.index(p), "target": dst.name, "count": self._in_hand})
+        try:
+            place(self.arm, self.gripper, strategy, dst, self.cell.gripper, self.s.place)
+        except MotionRejected as e:
+            # Nothing moved for the refused motion: release from where the arm is, over the
+            # container, rather than carry the food back.
+            self._check()
+            self._emit("place_failed", {"target": dst.name, "reason": str(e)})
+            self.gripper.open(self.s.place.open_opening_m)
+            self._in_hand = 0
+            return "failed"
+        self._check()
+        self._count_placed(p, self._in_hand, strategy)
+        return "succeeded"
+
+    def _count_placed(self, p: LineProgress, count: int, strategy: str) -> None:
+        """Record ``count`` items of line ``p`` placed (the event a resumed run counts)."""
+        n = min(count, p.remaining)
+        p.placed += n
+        p.failed_picks = 0
+        if self._cycle_t0 is not None:
+            self.cycle_s.append(self._clock() - self._cycle_t0)
+            self._cycle_t0 = None
+        self._emit(
+            "placed",
+            {
+                "line": self.progress.index(p),
+                "item": p.line.item,
+                "target": p.line.target,
+                "strategy": strategy,
+                "count": n,
+            },
+        )
+        self._in_hand = 0
+
+    def _do_next(self) -> str:
+        return "more" if self._line() is not None else "finished"

@@ -1,0 +1,294 @@
+"""The Soft ScoopGripper's pre-grasp optimisation of thesis ch. 3.2 (Eq. 3.2): over
+x = [θR, θL, d, γ, α], maximise f_o1 = GII or f_o2 = GII + A_scoop/A_tot.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+from planners.genetic import GAResult, GASettings, maximise
+from planners.grasp_quality import gii_batch, grasp_matrix_batch
+from planners.grippers.ssg import SoftScoopGripperGeometry
+from planners.scoop_grasp.objects import GraspObject
+
+Objective = Literal["f_o1", "f_o2"]
+
+
+VARIABLES = ("theta_r_rad", "theta_l_rad", "d_m", "gamma_rad", "alpha_rad")
+
+
+@dataclass(frozen=True)
+class ScoopGraspBounds:
+    """Box bounds of x. d from the finger's reach; γ from the arm's workspace (the thesis's
+    trials used −60°…150°); the dovetails turn up to 120° each way; α ±20°."""
+
+    theta_rad: tuple[float, float] = (math.radians(-120), math.radians(120))
+    d_m: tuple[float, float] = (0.0, 0.06)
+    gamma_rad: tuple[float, float] = (math.radians(-60), math.radians(150))
+    alpha_rad: tuple[float, float] = (math.radians(-20), math.radians(20))
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) in the order of VARIABLES."""
+        lo = [self.theta_rad[0], self.theta_rad[0], self.d_m[0], self.gamma_rad[0], self.alpha_rad[0]]
+        hi = [self.theta_rad[1], self.theta_rad[1], self.d_m[1], self.gamma_rad[1], self.alpha_rad[1]]
+        return np.asarray(lo), np.asarray(hi)
+
+
+def _rot_x(a: np.ndarray) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1), np.stack([z, s, c], -1)], -2)
+
+
+def _rot_z(a: np.ndarray) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
+
+
+def _rodrigues(axis: np.ndarray, angle: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rotate v about unit ``axis`` by ``angle`` (broadcast over leading dims)."""
+    c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
+    return v * c + np.cross(axis, v) * s + axis * (axis * v).sum(-1, keepdims=True) * (1 - c)
+
+
+def _foot_polygon(
+    vertices: np.ndarray, height_m: float, step_m: float = 0.002
+) -> tuple[np.ndarray, np.ndarray]:
+    """The object's foot on the plane — the 2D hull of its vertices within ``height_m`` of
+    its lowest point: its outline sampled every ``step_m`` (K, 2) and its half-planes
+    (a x + b y + c ≤ 0 inside). Feet thinner than 5 mm (a sphere's point, a cylinder's line)
+    are widened by 2.5 mm all round."""
+    z = vertices[:, 2]
+    xy = vertices[z <= z.min() + height_m, :2]
+    if len(xy) < 3 or np.ptp(xy, axis=0).min() < 0.005:
+        a = np.arange(12) * np.pi / 6
+        xy = (xy[:, None] + 0.0025 * np.stack([np.cos(a), np.sin(a)], 1)).reshape(-1, 2)
+    hull = ConvexHull(xy)
+    corners = xy[hull.vertices]
+    outline = []
+    for a, b in zip(corners, np.roll(corners, -1, 0), strict=True):
+        n = max(int(np.ceil(np.linalg.norm(b - a) / step_m)), 1)
+        outline.append(a + (b - a) * (np.arange(n) / n)[:, None])
+    return np.vstack(outline), hull.equations
+
+
+@dataclass
+class ScoopGraspModel:
+    """The vectorised grasp evaluation of one object (see the module doc)."""
+
+    obj: GraspObject
+    geometry: SoftScoopGripperGeometry = field(default_factory=SoftScoopGripperGeometry)
+
+    def __post_init__(self) -> None:
+        hull = self.obj.mesh.convex_hull
+        planes = np.c_[
+            hull.face_normals, np.einsum("ij,ij->i", hull.face_normals, hull.vertices[hull.faces[:, 0]])
+        ]
+        planes = np.unique(np.round(planes, 6), axis=0)  # coplanar triangles: one plane
+        self._A, self._b = planes[:, :3], planes[:, 3]  # outward normals, offsets
+        self._centroid = np.asarray(hull.centroid)
+        self._radius_m = float(np.max(np.linalg.norm(hull.vertices - self._centroid, axis=1)))
+        shadow = ConvexHull(hull.vertices[:, :2])
+        self._shadow = shadow.equations  # a x + b y + c ≤ 0 inside
+        g = self.geometry
+        nx, ny = g.scoop_grid
+        xs = (np.arange(nx) + 0.5) / nx * g.scoop_length_m - g.scoop_length_m / 2
+        ys = (np.arange(ny) + 0.5) / ny * g.scoop_width_m - g.scoop_width_m / 2
+        self._grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), -1).reshape(-1, 2)
+        self._foot_outline, self._foot_eq = _foot_polygon(hull.vertices, g.foot_height_m)
+        self.evaluations = 0
+
+    # -- pieces ---------------------------------------------------------------------------
+    def finger_points(self, X: np.ndarray) -> np.ndarray:
+        """Phalanx sample points (P, 2 fingers, Q flex steps, K points, 3) in S."""
+        g = self.geometry
+        P = len(X)
+        q = np.linspace(0.0, g.max_flex_rad, g.flex_steps)
+        theta = np.stack([X[:, 0], X[:, 1]], 1)  # right (+y), left (−y)
+        side = np.array([1.0, -1.0])
+        axis0 = np.array([0.0, 1.0, 0.0])
+        # Flexion axis: ŷ turned by θ about the finger's own axis x̂, then the hand's roll α.
+        R_theta = _rot_x(theta)  # (P, 2, 3, 3)
+        R_alpha = _rot_x(X[:, 4])[:, None]  # (P, 1, 3, 3)
+        axis = np.einsum("pfij,j->pfi", R_alpha @ R_theta, axis0)
+        base = np.stack(
+            [np.full(2, -g.scoop_length_m / 2), side * g.finger_offset_m, np.full(2, g.palm_height_m)], 1
+        )
+        base = np.einsum("pfij,fj->pfi", np.broadcast_to(R_alpha, (P, 2, 3, 3)), base)
+        x_hat = np.einsum("pfij,j->pfi", np.broadcast_to(R_alpha, (P, 2, 3, 3)), np.array([1.0, 0.0, 0.0]))
+        t = np.linspace(0.0, 1.0, g.points_per_phalanx + 1)[1:]
+        pts = []
+        joint = np.broadcast_to(base[:, :, None], (P, 2, g.flex_steps, 3))
+        for k, length in enumerate(g.phalanx_lengths_m, start=1):
+            angle = np.broadcast_to(k * q, (P, 2, g.flex_steps))
+            d = _rodrigues(axis[:, :, None], angle, x_hat[:, :, None])
+            nxt = joint + length * d
+            pts.append(joint[..., None, :] + t[:, None] * (nxt - joint)[..., None, :])
+            joint = nxt
+        return np.concatenate(pts, axis=-2)
+
+    def to_object(self, X: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """Points of S (P, …, 3) in the object frame of each individual."""
+        R = _rot_z(X[:, 3])  # object turned by γ about z
+        shape = p.shape
+        flat = p.reshape(len(X), -1, 3) - np.stack([X[:, 2], np.zeros(len(X)), np.zeros(len(X))], 1)[:, None]
+        return np.einsum("pji,pkj->pki", R, flat).reshape(shape)  # Rᵀ (p − c)
+
+    def evaluate(self, X: np.ndarray) -> dict[str, np.ndarray]:
+        """GII, A_scoop/A_tot and feasibility of every row of X (P, 5)."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        P = len(X)
+        self.evaluations += P
+        g = self.geometry
+        pts_S = self.finger_points(X)
+        pts_O = self.to_object(X, pts_S)
+        depth = pts_O @ self._A.T - self._b  # (P, 2, Q, K, F): ≤ 0 on every facet = inside
+        inside = np.all(depth <= 0.0, axis=-1)  # (P, 2, Q, K)
+        below = pts_S[..., 2] < 0.0  # a phalanx that reaches the scoop first stops there
+        hit_q = inside.any(-1)  # (P, 2, Q)
+        blocked = below.any(-1)
+        first_hit = np.where(hit_q.any(-1), hit_q.argmax(-1), g.flex_steps)
+        first_block = np.where(blocked.any(-1), blocked.argmax(-1), g.flex_steps)
+        touches = first_hit < np.minimum(first_block, g.flex_steps)  # (P, 2)
+        qi = np.minimum(first_hit, g.flex_steps - 1)
+        pi, fi = np.meshgrid(np.arange(P), np.arange(2), indexing="ij")
+        ins_at = inside[pi, fi, qi]  # (P, 2, K)
+        ki = ins_at.argmax(-1)
+        contact_O = pts_O[pi, fi, qi, ki]  # (P, 2, 3)
+        crossed = depth[pi, fi, qi, ki].argmax(-1)  # the facet closest to the surface
+        normal_O = -self._A[crossed]  # inward
+        # The scoop: one contact under the centre, normal +z (into the object).
+        scoop_c = np.broadcast_to(np.array([0.0, 0.0, 0.0]), (P, 1, 3))
+        scoop_n = np.broadcast_to(np.array([0.0, 0.0, 1.0]), (P, 1, 3))
+        contacts = np.concatenate([scoop_c, contact_O], 1)
+        normals = np.concatenate([scoop_n, normal_O], 1)
+        valid = np.concatenate([np.ones((P, 1), bool), touches], 1)
+        Gs = grasp_matrix_batch(contacts, self._centroid, self._radius_m, valid)
+        g_ii = gii_batch(Gs)
+        # The object's shadow on the scoop grid.
+        grid_O = self.to_object(
+            X, np.broadcast_to(np.c_[self._grid, np.zeros(len(self._grid))], (P, len(self._grid), 3))
+        )
+        a, b, c = self._shadow[:, 0], self._shadow[:, 1], self._shadow[:, 2]
+        covered = np.all(grid_O[..., :1] * a + grid_O[..., 1:2] * b + c <= 0.0, axis=-1)
+        area_ratio = covered.mean(-1)
+        # The object must not cut into the palm (x = −L/2, up to the palm's height).
+        verts = self.obj.mesh.convex_hull.vertices
+        verts_S = (
+            np.einsum("pij,kj->pki", _rot_z(X[:, 3]), verts)
+            + np.stack([X[:, 2], np.zeros(P), np.zeros(P)], 1)[:, None]
+        )
+        feasible = (
+            (verts_S[..., 0].min(-1) >= -g.scoop_length_m / 2)
+            & self._tip_first(X)
+            & self._rests_on_scoop(X, grid_O)
+        )
+        n_contacts = valid.sum(1)
+        ok = feasible & (n_contacts >= 2)
+        return {
+            "gii": np.where(ok, g_ii, 0.0),
+            "area_ratio": np.where(feasible, area_ratio, 0.0),
+            "feasible": feasible,
+            "contacts": n_contacts,
+            "contact_points_m": contacts,  # object frame; row 0 the scoop
+            "contact_normals": normals,  # inward (a hard-finger G uses the points only)
+            "contact_valid": valid,
+        }
+
+    def _foot_in_S(self, X: np.ndarray) -> np.ndarray:
+        """The foot outline's points (P, K, 2) in S for every individual."""
+        R = _rot_z(X[:, 3])[:, :2, :2]
+        return np.einsum("pij,kj->pki", R, self._foot_outline) + np.c_[X[:, 2], np.zeros(len(X))][:, None]
+
+    def _tip_first(self, X: np.ndarray) -> np.ndarray:
+        """Whether the advancing scoop (moving along +x in S) meets the object's foot with
+        its wedge tip, not its blunt side edge: the foot's first point along x inside the
+        scoop's width is no more than ``tip_first_tolerance_m`` behind its first point
+        overall. A long object crossed obliquely is met by a corner and pushed aside."""
+        g = self.geometry
+        foot = self._foot_in_S(X)
+        x, y = foot[..., 0], foot[..., 1]
+        in_band = np.abs(y) <= g.scoop_width_m / 2 - g.edge_margin_m
+        first_band = np.where(in_band, x, np.inf).min(-1)
+        return first_band <= x.min(-1) + g.tip_first_tolerance_m
+
+    def _rests_on_scoop(self, X: np.ndarray, grid_O: np.ndarray) -> np.ndarray:
+        """Whether the object, once on the scoop, can rest there: its centre of mass lies
+        ``support_margin_m`` (at most a quarter of the box) inside the box of the scoop's grid
+        points under its foot (S, x-y). A long object taken end-on overhangs the tip with its centre beyond it and
+        tips off."""
+        eq = self._foot_eq
+        under = np.all(grid_O[..., :1] * eq[:, 0] + grid_O[..., 1:2] * eq[:, 1] + eq[:, 2] <= 0.0, axis=-1)
+        pts = np.broadcast_to(self._grid, (len(X), *self._grid.shape))
+        lo = np.where(under[..., None], pts, np.inf).min(1)
+        hi = np.where(under[..., None], pts, -np.inf).max(1)
+        com = (
+            np.einsum("pij,j->pi", _rot_z(X[:, 3]), self._centroid)[:, :2] + np.c_[X[:, 2], np.zeros(len(X))]
+        )
+        m = np.minimum(self.geometry.support_margin_m, 0.25 * (hi - lo))  # a narrow foot: a quarter of it
+        return np.all((com >= lo + m) & (com <= hi - m), axis=1)
+
+    def fitness(self, objective: Objective) -> Callable[[np.ndarray], np.ndarray]:
+        """The GA's fitness for ``objective``."""
+
+        def f(X: np.ndarray) -> np.ndarray:
+            e = self.evaluate(X)
+            return (
+                e["gii"] if objective == "f_o1" else np.where(e["feasible"], e["gii"] + e["area_ratio"], 0.0)
+            )
+
+        return f
+
+
+@dataclass(frozen=True)
+class ScoopGraspPlan:
+    """x* of one optimisation, with what it scores and what it cost."""
+
+    object: str
+    plane: str
+    objective: str
+    x: dict[str, float]
+    fitness: float
+    gii: float
+    area_ratio: float
+    generations: int
+    evaluations: int
+    time_s: float
+
+
+def plan_scoop_grasp(
+    obj: GraspObject,
+    objective: Objective = "f_o2",
+    plane: str = "table",
+    seed: int = 0,
+    geometry: SoftScoopGripperGeometry | None = None,
+    bounds: ScoopGraspBounds | None = None,
+    settings: GASettings | None = None,
+) -> ScoopGraspPlan:
+    """Run the GA for one object on one sliding plane (the model is in the plane's frame, so
+    the table and a wall differ only in how the plan is executed)."""
+    t0 = time.perf_counter()
+    model = ScoopGraspModel(obj, geometry or SoftScoopGripperGeometry())
+    lo, hi = (bounds or ScoopGraspBounds()).arrays()
+    result: GAResult = maximise(model.fitness(objective), lo, hi, seed=seed, settings=settings)
+    e = model.evaluate(result.x[None])
+    return ScoopGraspPlan(
+        object=obj.name,
+        plane=plane,
+        objective=objective,
+        x={k: round(float(v), 6) for k, v in zip(VARIABLES, result.x, strict=True)},
+        fitness=round(result.fitness, 6),
+        gii=round(float(e["gii"][0]), 6),
+        area_ratio=round(float(e["area_ratio"][0]), 6),
+        generations=result.generations,
+        evaluations=model.evaluations,
+        time_s=round(time.perf_counter() - t0, 4),
+    )

@@ -1,0 +1,1 @@
+"""The tray-assembly system's data: the tray cell and its food items."""

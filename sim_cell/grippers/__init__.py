@@ -1,0 +1,1 @@
+"""Simulated grippers: generated URDF models and their device backends (DSG, SSG)."""

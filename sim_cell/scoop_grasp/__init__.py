@@ -1,0 +1,1 @@
+"""The simulated SSG bench (thesis ch. 3): its world and composition."""

@@ -1,0 +1,60 @@
+"""Composition of the simulated SSG bench: the world and its device backends."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from planners.collision import CollisionChecker
+from planners.grippers.ssg_collision import SsgCollisionChecker
+from planners.kinematics import ArmKinematics
+from planners.robot_models import load_arm_model
+from planners.scoop_grasp.bench_spec import SsgCellSpec
+from sim_cell.backends import SimArm, SimForceTorque
+from sim_cell.depth_camera import SimDepthCamera
+from sim_cell.grippers.ssg_backend import SimScoopHand
+from sim_cell.scoop_grasp.world import SsgWorld
+
+
+@dataclass
+class SsgSimCell:
+    """The simulated SSG bench: physics world, arm, hand, RGB-D camera, wrist F/T."""
+
+    world: SsgWorld
+    arm: SimArm
+    hand: SimScoopHand
+    camera: SimDepthCamera
+    ft: SimForceTorque
+    kinematics: ArmKinematics
+    collision: CollisionChecker
+
+    def close(self) -> None:
+        """Release the physics client."""
+        self.world.close()
+
+
+def ssg_kinematics(cell: SsgCellSpec) -> ArmKinematics:
+    """Pinocchio kinematics of the bench's arm with the SSG's TCP (H), in the world frame."""
+    return ArmKinematics(
+        load_arm_model(cell.arm.model),
+        cell.arm.base_pose.matrix(),
+        cell.gripper.T_flange_tcp(),
+        np.asarray(cell.safety.joint_lower_rad),
+        np.asarray(cell.safety.joint_upper_rad),
+    )
+
+
+def build_ssg_sim_cell(
+    cell: SsgCellSpec, seed: int = 0, gui: bool = False, cache_dir: Path | None = None
+) -> SsgSimCell:
+    """Build the bench's world from the spec and attach the sim backends."""
+    world = SsgWorld(cell, seed=seed, gui=gui, cache_dir=cache_dir)
+    kin = ssg_kinematics(cell)
+    collision = SsgCollisionChecker(kin, cell)
+    ft = SimForceTorque(world)
+    arm = SimArm(world, kin, collision, cell.safety, ft)
+    hand = SimScoopHand(world, cell.gripper)
+    camera = SimDepthCamera(world, cell.depth_camera, seed=seed)
+    return SsgSimCell(world, arm, hand, camera, ft, kin, collision)

@@ -1,0 +1,226 @@
+"""The simulated Soft ScoopGripper bench (thesis ch. 3): the arm with the SSG on its flange,
+a table with a wall, a drop-off box, and the Table 3.3 objects as rigid bodies with their
+masses (convex collision hulls: PyBullet's dynamic meshes are convex)."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet
+from scipy.spatial.transform import Rotation
+
+from planners.robot_models import load_arm_model
+from planners.scoop_grasp.bench_spec import SsgCellSpec
+from planners.scoop_grasp.objects import GraspObject
+from sim_cell.furniture import add_box_obstacle, add_container, add_table
+from sim_cell.grippers import ssg_model
+from sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
+from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
+
+MESH_MARGIN_M = 1e-4
+
+
+@dataclass(frozen=True)
+class SsgRobotIndices:
+    """PyBullet joint and link indices of the arm-with-SSG body."""
+
+    arm_joints: tuple[int, ...]
+    arm_max_force_nm: tuple[float, ...]
+    flange_joint: int
+    tcp_link: int
+    dovetail_joints: tuple[int, int]
+    flex_joints_r: tuple[int, ...]
+    flex_joints_l: tuple[int, ...]
+    scoop_joint: int
+    scoop_link: int
+    palm_link: int
+    finger_links: tuple[int, ...]
+
+
+@dataclass
+class PlacedObject:
+    """A grasp object in the world: its body id and its Table 3.3 description."""
+
+    body: int
+    obj: GraspObject
+
+
+class SsgWorld(PhysicsWorld):
+    """A seeded PyBullet SSG bench built from an ``SsgCellSpec``."""
+
+    def __init__(
+        self, cell: SsgCellSpec, seed: int = 0, gui: bool = False, cache_dir: Path | None = None
+    ) -> None:
+        super().__init__(cell.sim, seed=seed, gui=gui)
+        self.cell = cell
+        self.cache_dir = cache_dir or Path.cwd() / ".cache" / "models"
+        bc = self.bc
+        self.table = add_table(bc, lateral_friction=cell.table_friction, thickness_m=0.3)
+        self.furniture = {f.name: add_box_obstacle(bc, f) for f in cell.furniture}
+        # The table and the wall are damped springs (a laminate top, a painted board): a rigid
+        # plate pressed on a rigid surface by a stiff position-controlled arm chatters, and the
+        # force loop would hold a train of impulses instead of a steady force.
+        for body in (self.table, *self.furniture.values()):
+            bc.changeDynamics(
+                body,
+                -1,
+                lateralFriction=cell.table_friction,
+                contactStiffness=cell.surface_stiffness_n_m,
+                contactDamping=cell.surface_damping_n_s_m,
+            )
+        self.containers = {c.name: add_container(bc, c) for c in cell.containers}
+        self.arm_model = load_arm_model(cell.arm.model)
+        urdf = build_arm_with_gripper_urdf(
+            self.arm_model,
+            "ssg",
+            cell.gripper.model_dump_json() + generator_key(ssg_model),
+            lambda mesh_dir: ssg_model.ssg_urdf_parts(cell.gripper, mesh_dir),
+            self.cache_dir,
+        )
+        self.robot = load_fixed_robot(bc, urdf, cell.arm.base_pose)
+        self.idx = self._index_robot()
+        self.objects: list[PlacedObject] = []
+        self._reset_arm(np.asarray(cell.arm.home_q_rad))
+
+    def _index_robot(self) -> SsgRobotIndices:
+        names = body_names(self.bc, self.robot)
+        by_joint, by_link, limits = names.joints, names.links, names.max_force_nm
+        g = self.cell.gripper
+        return SsgRobotIndices(
+            arm_joints=tuple(by_joint[n] for n in self.arm_model.joint_names),
+            arm_max_force_nm=tuple(limits[n] for n in self.arm_model.joint_names),
+            flange_joint=by_joint[FLANGE_JOINT],
+            tcp_link=by_link[ssg_model.TCP_LINK],
+            dovetail_joints=(by_joint[ssg_model.DOVETAIL_JOINTS[0]], by_joint[ssg_model.DOVETAIL_JOINTS[1]]),
+            flex_joints_r=tuple(by_joint[n] for n in ssg_model.flexion_joints("r", g)),
+            flex_joints_l=tuple(by_joint[n] for n in ssg_model.flexion_joints("l", g)),
+            scoop_joint=by_joint[ssg_model.SCOOP_JOINT],
+            scoop_link=by_link[ssg_model.SCOOP_LINK],
+            palm_link=by_link[ssg_model.PALM_LINK],
+            finger_links=tuple(
+                by_link[n] for side in ssg_model.FINGER_SIDES for n in ssg_model.phalanx_links(side, g)
+            ),
+        )
+
+    def _reset_arm(self, q: np.ndarray) -> None:
+        bc, idx = self.bc, self.idx
+        for j, qi in zip(idx.arm_joints, q, strict=True):
+            bc.resetJointState(self.robot, j, float(qi))
+        bc.setJointMotorControlArray(
+            self.robot,
+            list(idx.arm_joints),
+            pybullet.POSITION_CONTROL,
+            targetPositions=list(map(float, q)),
+            forces=list(idx.arm_max_force_nm),
+        )
+        bc.enableJointForceTorqueSensor(self.robot, idx.flange_joint, True)
+        g = self.cell.gripper
+        # Bullet pads convex meshes with a 1 mm collision margin, which would round the
+        # scoop's 0.2 mm wedge tip into a 2 mm bumper; the scoop and the objects get 0.1 mm.
+        bc.changeDynamics(
+            self.robot, idx.scoop_link, lateralFriction=g.scoop_friction, collisionMargin=MESH_MARGIN_M
+        )
+        for link in idx.finger_links:
+            bc.changeDynamics(self.robot, link, lateralFriction=g.finger_friction)
+
+    def _mesh_file(self, obj: GraspObject) -> Path:
+        d = self.cache_dir / "ssg_objects"
+        d.mkdir(parents=True, exist_ok=True)
+        digest = hashlib.sha1(np.ascontiguousarray(obj.mesh.vertices, dtype=np.float64).tobytes()).hexdigest()
+        path = d / f"{obj.name}-{digest[:10]}.obj"  # a changed shape is a new file, not a stale one
+        if not path.is_file():
+            tmp = d / f".{obj.name}.{os.getpid()}.obj"
+            centred = obj.mesh.copy()
+            centred.apply_translation(-np.asarray(obj.mesh.convex_hull.centroid))
+            centred.export(tmp)
+            tmp.replace(path)
+        return path
+
+    def place_object(
+        self,
+        obj: GraspObject,
+        xy_m: tuple[float, float],
+        yaw_rad: float,
+        lateral_friction: float = 0.5,
+        rgba: tuple[float, float, float, float] = (0.8, 0.2, 0.2, 1.0),
+    ) -> PlacedObject:
+        """Put ``obj`` resting on the table, its centre of mass (the hull's centroid) above
+        ``xy_m``, turned by ``yaw_rad``; the mass of Table 3.3. The body's frame is the mesh's
+        frame moved to the centroid."""
+        bc = self.bc
+        mesh = str(self._mesh_file(obj))
+        col = bc.createCollisionShape(pybullet.GEOM_MESH, fileName=mesh)
+        vis = bc.createVisualShape(pybullet.GEOM_MESH, fileName=mesh, rgbaColor=list(rgba))
+        com = np.asarray(obj.mesh.convex_hull.centroid)
+        q = Rotation.from_euler("z", yaw_rad).as_quat()
+        body = bc.createMultiBody(
+            obj.mass_kg,
+            col,
+            vis,
+            basePosition=[xy_m[0], xy_m[1], float(com[2]) + 1e-4],
+            baseOrientation=q.tolist(),
+        )
+        bc.changeDynamics(
+            body,
+            -1,
+            lateralFriction=lateral_friction,
+            rollingFriction=obj.rolling_friction_m,
+            spinningFriction=0.001,
+            linearDamping=0.04,
+            angularDamping=0.04,
+            collisionMargin=MESH_MARGIN_M,
+        )
+        placed = PlacedObject(body, obj)
+        self.objects.append(placed)
+        return placed
+
+    def remove_object(self, placed: PlacedObject) -> None:
+        """Take an object out of the world."""
+        self.bc.removeBody(placed.body)
+        self.objects.remove(placed)
+
+    def object_pose(self, placed: PlacedObject) -> np.ndarray:
+        """T_world_object (the mesh frame moved to the centroid), 4x4."""
+        p, q = self.bc.getBasePositionAndOrientation(placed.body)
+        T = np.eye(4)
+        T[:3, :3] = Rotation.from_quat(q).as_matrix()
+        T[:3, 3] = p
+        return T
+
+    def object_centre(self, placed: PlacedObject) -> np.ndarray:
+        """World position of the object's centre of mass (m)."""
+        return self.object_pose(placed)[:3, 3]
+
+    def touching_hand(self, placed: PlacedObject) -> set[str]:
+        """Which parts of the hand touch the object now: ``scoop``, ``finger``, ``palm``."""
+        parts = set()
+        for c in self.bc.getContactPoints(self.robot, placed.body):
+            link = c[3]
+            if link == self.idx.scoop_link:
+                parts.add("scoop")
+            elif link in self.idx.finger_links:
+                parts.add("finger")
+            elif link == self.idx.palm_link:
+                parts.add("palm")
+        return parts
+
+    def touching_world(self, placed: PlacedObject) -> bool:
+        """Whether the object touches the table, a furniture box or a container."""
+        others = [self.table, *self.furniture.values(), *self.containers.values()]
+        return any(self.bc.getContactPoints(placed.body, b) for b in others)
+
+    def held_in_hand(self, placed: PlacedObject, tcp_m: np.ndarray, floor_z_m: float) -> bool:
+        """The physics' verdict on a grasp at the drop-off: the object touches the hand and
+        nothing else, its centre within 20 cm of the TCP (``tcp_m``, world) and 5 cm above
+        ``floor_z_m`` (the drop-off's floor). Nothing joins object and hand but contacts."""
+        c = self.object_centre(placed)
+        return (
+            not self.touching_world(placed)
+            and bool(self.touching_hand(placed))
+            and float(np.linalg.norm(c - np.asarray(tcp_m))) < 0.2
+            and float(c[2]) > floor_z_m + 0.05
+        )

@@ -1,0 +1,66 @@
+"""Composition of a whole simulated cell: the world and its four device backends."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from planners.collision import CollisionChecker
+from planners.kinematics import ArmKinematics
+from planners.tray.cell_spec import CellSpec, ItemCatalogue
+from sim_cell.backends import SimArm, SimCamera, SimForceTorque
+from sim_cell.grippers.dsg_backend import SimGripper
+from sim_cell.tray.world import SimWorld
+
+
+@dataclass
+class SimCell:
+    """A simulated cell: the physics world and the devices behaviors talk to."""
+
+    world: SimWorld
+    arm: SimArm
+    gripper: SimGripper
+    camera: SimCamera
+    ft: SimForceTorque
+    kinematics: ArmKinematics
+
+    def close(self) -> None:
+        """Release the physics client."""
+        self.world.close()
+
+
+def make_kinematics(cell: CellSpec, arm_model=None) -> ArmKinematics:
+    """Pinocchio kinematics of the cell's arm with the gripper's TCP, in the world frame."""
+    from planners.robot_models import load_arm_model
+
+    model = arm_model or load_arm_model(cell.arm.model)
+    return ArmKinematics(
+        model,
+        cell.arm.base_pose.matrix(),
+        cell.gripper.T_flange_tcp(),
+        np.asarray(cell.safety.joint_lower_rad),
+        np.asarray(cell.safety.joint_upper_rad),
+    )
+
+
+def build_sim_cell(
+    cell: CellSpec, items: ItemCatalogue, seed: int = 0, gui: bool = False, cache_dir: Path | None = None
+) -> SimCell:
+    """Build the world from the specs and attach the sim backends."""
+    world = SimWorld(cell, items, seed=seed, gui=gui, cache_dir=cache_dir)
+    kin = make_kinematics(cell, world.arm_model)
+    collision = CollisionChecker(kin, cell)
+    ft = SimForceTorque(world)
+    fingers = list(world.idx.finger_joints)
+
+    def size_finger_envelope() -> None:
+        with world.lock:
+            states = world.bc.getJointStates(world.robot, fingers)
+        collision.set_finger_angle(max(s[0] for s in states))
+
+    arm = SimArm(world, kin, collision, cell.safety, ft, before_planning=size_finger_envelope)
+    gripper = SimGripper(world, cell.gripper)
+    camera = SimCamera(world, cell.camera)
+    return SimCell(world=world, arm=arm, gripper=gripper, camera=camera, ft=ft, kinematics=kin)

@@ -1,0 +1,113 @@
+"""Every physics judge behind a reported figure, on both sides, in the physics: a case it must
+accept and a real case it must refuse. Replacing a judge by a constant (always yes, always no,
+every force 0, no filter) fails one of these tests.
+
+- tray pick judge ``hold_report``: test_judge.py (airborne in the scoops, beside, below) and
+  the resting/pinched cases here;
+- damage monitor ``SqueezeMonitor``: a sustained squeeze versus a brief knock;
+- place judge ``item_in_container``: inside the plate versus on the plate's rim and beside it;
+- scoop-grasp ``SsgWorld.held_in_hand``: a carried bowl (test_scoop_grasp_behavior.py) versus
+  an object that slid off onto the drop-off floor.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from app.scoop_grasp.bench_file import load_ssg_cell
+from app.scoop_grasp.run import dropoff_pose
+from planners.scoop_grasp.objects import grasp_objects
+from sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+from sim_cell.tray.cell import SimCell
+from sim_cell.tray.judge import SqueezeMonitor, hold_report
+from sim_cell.tray.scenes import item_in_container
+
+ROOT = Path(__file__).resolve().parents[1]
+SSG_CELL = ROOT / "config" / "cells" / "ssg_iiwa.yaml"
+
+
+def _put(sim: SimCell, body: int, offset_tcp_m: tuple[float, float, float]) -> np.ndarray:
+    """Put ``body`` at ``offset_tcp_m`` in the TCP frame (its z points out of the plates)."""
+    T = sim.arm.tcp_pose()
+    p = T[:3, :3] @ np.asarray(offset_tcp_m) + T[:3, 3]
+    sim.world.bc.resetBasePositionAndOrientation(body, p.tolist(), [0.0, 0.0, 0.0, 1.0])
+    return T
+
+
+def test_a_sustained_squeeze_counts_and_a_brief_knock_does_not(sim: SimCell) -> None:
+    """A meatball resting on the closed scoops loads them with its weight for as long as it
+    lies there: the monitor's peak is that weight. A meatball thrown against a scoop wall
+    knocks it once and flies off: its raw contact force is far above the monitor's peak."""
+    world = sim.world
+    resting = world.spawn("meatball", (0.5, 0.15), 0.004, 0.0)
+    knocked = world.spawn("meatball", (0.5, -0.15), 0.004, 0.0)
+    monitor = SqueezeMonitor(world, [resting, knocked])
+    raw_peak_n = {resting.name: 0.0, knocked.name: 0.0}
+
+    def raw() -> None:
+        for it in (resting, knocked):
+            f = sum(float(c[9]) for c in world.bc.getContactPoints(bodyA=it.body, bodyB=world.robot))
+            raw_peak_n[it.name] = max(raw_peak_n[it.name], f)
+
+    world.add_step_hook(raw, period_s=world.cell.sim.control_period_s)
+    _put(sim, resting.body, (0.01, 0.0, -0.03))
+    world.advance(1.0)
+    weight_n = 0.015 * 9.81
+    assert hold_report(world, resting).held
+    assert 0.7 * weight_n <= monitor.peak_force_n[resting.name] <= 3.0 * weight_n
+
+    # The knock: from 6 cm beside the scoops, thrown at them at 2 m/s across their width.
+    T = _put(sim, knocked.body, (0.0, 0.06, -0.03))
+    v = T[:3, :3] @ np.array([0.0, -2.0, 0.0])
+    world.bc.resetBaseVelocity(knocked.body, v.tolist(), [0.0, 0.0, 0.0])
+    world.advance(0.4)
+    assert raw_peak_n[knocked.name] > 2.0 * weight_n, "the throw never hit the scoops"
+    assert monitor.peak_force_n[knocked.name] < 0.5 * raw_peak_n[knocked.name]
+
+
+def test_an_item_lying_on_a_plates_rim_or_beside_it_is_not_in_it(sim: SimCell) -> None:
+    """The place judge: a meatball on the plate's floor is in the plate; one balanced on its
+    rim, or on the table beside it, is not."""
+    world = sim.world
+    plate = world.cell.container("plate")
+    x, y, z = plate.pose.xyz_m
+    inside = world.spawn("meatball", (x, y), z + plate.floor_thickness_m, 0.0)
+    rim_r = (plate.top_diameter_m or plate.inner_diameter_m or 0.0) / 2 + plate.wall_thickness_m / 2
+    beside = world.spawn("meatball", (x, y + rim_r + 0.05), 0.0, 0.0)
+    world.advance(0.5)
+    assert item_in_container(world, inside, plate)
+    assert not item_in_container(world, beside, plate)
+    # On the rim: held there (the judge asks where it lies, not whether it could stay).
+    rim = world.spawn("meatball", (x - 0.3, y), 0.0, 0.0)
+    world.bc.resetBasePositionAndOrientation(
+        rim.body, [x + rim_r, y, z + plate.wall_height_m + 0.015], [0.0, 0.0, 0.0, 1.0]
+    )
+    world.bc.performCollisionDetection()
+    assert not item_in_container(world, rim, plate)
+
+
+def test_an_object_that_slid_off_onto_the_dropoff_floor_is_not_held(tmp_path: Path) -> None:
+    """``held_in_hand`` at the drop-off refuses an object lying on the drop-off's floor under
+    the hand (it touches the box, not only the hand), and one on the table far from it."""
+    cell = load_ssg_cell(SSG_CELL)
+    sim = build_ssg_sim_cell(cell, seed=1, cache_dir=tmp_path / "models")
+    try:
+        box = cell.container(cell.dropoff)
+        drop = box.pose.xyz_m
+        sim.arm.move_to_pose(dropoff_pose(cell))
+        tcp = sim.arm.tcp_pose()[:3, 3]
+        placed = sim.world.place_object(grasp_objects()["gelatin_box"], (0.58, 0.0), 0.0)
+        sim.world.advance(0.3)
+        assert not sim.world.held_in_hand(placed, tcp, drop[2])  # on the table, far away
+        # Slid off the scoop: lying on the drop-off box's floor, right under the hand.
+        floor_top = drop[2] + box.floor_thickness_m
+        sim.world.bc.resetBasePositionAndOrientation(
+            placed.body, [drop[0], drop[1], floor_top + 0.03], [0.0, 0.0, 0.0, 1.0]
+        )
+        sim.world.advance(0.5)
+        assert sim.world.touching_world(placed)
+        assert not sim.world.held_in_hand(placed, tcp, drop[2])
+    finally:
+        sim.close()
