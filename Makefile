@@ -5,8 +5,12 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
 CONFIG ?= config/tasks/tray_assembly.yaml
+ROOMS := app behaviors vision devices sim_cell planners
+# The suite takes a few minutes; past this it has hung: SIGUSR1 prints every thread's stack
+# (tests/leak_guard.py), and the run is killed a minute later.
+TEST_TIMEOUT_S ?= 2400
 
-.PHONY: run test lint bench clean
+.PHONY: run test typecheck lint bench clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -20,7 +24,15 @@ run: $(STAMP)
 test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
-	$(BIN)/python -m pytest
+	$(MAKE) --no-print-directory typecheck
+	timeout --signal=USR1 --kill-after=60 $(TEST_TIMEOUT_S) $(BIN)/python -m pytest
+
+# mypy reads the package through a link named scoopcell to the repository (the editable
+# install's import hook is invisible to it): strict on planners, vision, devices (pyproject.toml).
+typecheck: $(STAMP)
+	@d=$$(mktemp -d) && ln -s "$(CURDIR)" "$$d/scoopcell" && \
+	MYPYPATH="$$d" $(BIN)/mypy --cache-dir .cache/mypy $(addprefix -p scoopcell.,$(ROOMS)); \
+	rc=$$?; rm -rf "$$d"; exit $$rc
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/sim_motion.py

@@ -4,7 +4,7 @@ with the task's machine nested in ``running`` (transitions' hierarchical machine
 point, abort and estop are accepted from any working state, estop stops the arm at once, and a
 command that does not fit the current state is refused with the reason and changes nothing.
 
-The machine is the rulebook (``CELL_MACHINE``, a transitions config); ``CellController`` is the
+The machine is the rulebook (``cell_machine(task_machine)``, a transitions config); ``CellController`` is the
 model that holds the behaviour. It never blocks: the executor of the task reports ``homed``,
 ``safe_point``, ``finished``, ``fault`` and the task states' outcomes as its work progresses.
 """
@@ -18,17 +18,29 @@ from typing import Any
 from transitions import MachineError
 from transitions.extensions import LockedHierarchicalMachine
 
-from behaviors.autonomy import OperatorGate
-from behaviors.tray.machine import TRAY_MACHINE
+from scoopcell.behaviors.autonomy import OperatorGate
 
 EventSink = Callable[[dict[str, Any]], None]
 WORKING = ["homing", "running", "paused", "recovering"]
 
-CELL_MACHINE: dict[str, Any] = {
+TaskMachine = dict[str, Any]  # a system's machine as transitions config: states, initial, transitions
+
+
+def cell_machine(task_machine: TaskMachine) -> dict[str, Any]:
+    """The cell machine with ``task_machine`` (the system's) nested in ``running``."""
+    return {
+        **_CELL_MACHINE,
+        "states": [
+            {"name": "running", **task_machine} if s == "running" else s for s in _CELL_MACHINE["states"]
+        ],
+    }
+
+
+_CELL_MACHINE: dict[str, Any] = {
     "states": [
         "idle",
         "homing",
-        {"name": "running", **TRAY_MACHINE},
+        "running",
         "paused",
         "aborting",
         "recovering",
@@ -69,12 +81,15 @@ class CommandReply:
 
 
 class CellController:
-    """The model of ``CELL_MACHINE``: stops the arm on estop, abort and fault (the gripper keeps
+    """The model of ``cell_machine(task_machine)``: stops the arm on estop, abort and fault (the gripper keeps
     holding), and reports every transition as an event. Thread-safe: commands may come from
     any thread. ``gate`` is where a transition waits for an operator's ``confirm``;
     ``last_task_state`` the task state the cell was last in (what a fault interrupted)."""
 
-    def __init__(self, stop_arm: Callable[[], None], on_event: EventSink | None = None) -> None:
+    def __init__(
+        self, stop_arm: Callable[[], None], task_machine: TaskMachine, on_event: EventSink | None = None
+    ) -> None:
+        """``task_machine``: the system's machine (``TRAY_MACHINE``, …), nested in ``running``."""
         self._stop_arm = stop_arm
         self.on_event: EventSink = on_event or (lambda event: None)  # replaceable, e.g. per run
         self.pause_requested = False
@@ -84,7 +99,7 @@ class CellController:
         self._last_reported: str | None = None
         self.machine = LockedHierarchicalMachine(
             model=self,
-            **CELL_MACHINE,
+            **cell_machine(task_machine),
             auto_transitions=False,
             queued=True,
             after_state_change="_report",

@@ -25,10 +25,10 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from app.tray.run import run_tray_task  # noqa: E402
-from app.tray.task import load_task  # noqa: E402
-from sim_cell import backends  # noqa: E402
-from sim_cell.grippers import dsg_backend  # noqa: E402
+from scoopcell.app.tray.run import run_tray_task  # noqa: E402
+from scoopcell.app.tray.task import load_task  # noqa: E402
+from scoopcell.sim_cell import backends  # noqa: E402
+from scoopcell.sim_cell.grippers import dsg_backend  # noqa: E402
 
 TASK = ROOT / "config" / "tasks" / "single_pick.yaml"
 

@@ -22,8 +22,8 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from planners.scoop_grasp.objects import grasp_objects  # noqa: E402
-from planners.scoop_grasp.plan import plan_scoop_grasp  # noqa: E402
+from scoopcell.planners.scoop_grasp.objects import grasp_objects  # noqa: E402
+from scoopcell.planners.scoop_grasp.plan import plan_scoop_grasp  # noqa: E402
 
 
 def main() -> None:

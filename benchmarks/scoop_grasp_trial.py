@@ -21,11 +21,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from app.scoop_grasp.bench_file import load_ssg_cell  # noqa: E402
-from app.scoop_grasp.run import bench_grasp_settings  # noqa: E402
-from behaviors.scoop_grasp.executor import ScoopGrasp  # noqa: E402
-from planners.scoop_grasp.objects import grasp_objects  # noqa: E402
-from sim_cell.scoop_grasp.bench import build_ssg_sim_cell  # noqa: E402
+from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell  # noqa: E402
+from scoopcell.app.scoop_grasp.run import bench_grasp_settings  # noqa: E402
+from scoopcell.behaviors.scoop_grasp.executor import ScoopGrasp  # noqa: E402
+from scoopcell.planners.scoop_grasp.objects import grasp_objects  # noqa: E402
+from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell  # noqa: E402
 
 
 def one(name: str, seed: int) -> dict[str, float]:

@@ -29,12 +29,12 @@ import zenoh
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from app.services.cell_service import CellService  # noqa: E402
-from app.tray.run import fill_sources, items_report  # noqa: E402
-from app.tray.sim_service import serve_sim_cell  # noqa: E402
-from app.tray.task import load_task  # noqa: E402
-from devices.zenoh_config import ZenohSettings, make_zenoh_config  # noqa: E402
-from sim_cell.tray.cell import build_sim_cell  # noqa: E402
+from scoopcell.app.services.cell_service import CellService  # noqa: E402
+from scoopcell.app.tray.run import fill_sources, items_report  # noqa: E402
+from scoopcell.app.tray.sim_service import serve_sim_cell  # noqa: E402
+from scoopcell.app.tray.task import load_task  # noqa: E402
+from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config  # noqa: E402
+from scoopcell.sim_cell.tray.cell import build_sim_cell  # noqa: E402
 
 ORDER = [{"item": "meatball", "count": 1, "target": "plate"}]
 

@@ -28,10 +28,10 @@ from scipy.spatial.transform import Rotation
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from app.tray.run import run_tray_task  # noqa: E402
-from app.tray.task import load_task  # noqa: E402
-from planners.trajectory import MotionLimits, plan_joint_move  # noqa: E402
-from sim_cell.tray.cell import build_sim_cell  # noqa: E402
+from scoopcell.app.tray.run import run_tray_task  # noqa: E402
+from scoopcell.app.tray.task import load_task  # noqa: E402
+from scoopcell.planners.trajectory import MotionLimits, plan_joint_move  # noqa: E402
+from scoopcell.sim_cell.tray.cell import build_sim_cell  # noqa: E402
 
 TASK = ROOT / "config" / "tasks" / "single_pick.yaml"
 

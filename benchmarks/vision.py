@@ -21,8 +21,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vision.food_detection import ContainerView, detect_food  # noqa: E402
-from vision.hsv import HsvRange  # noqa: E402
+from scoopcell.vision.food_detection import ContainerView, detect_food  # noqa: E402
+from scoopcell.vision.hsv import HsvRange  # noqa: E402
 
 
 def frame() -> tuple[np.ndarray, np.ndarray, ContainerView]:

@@ -25,10 +25,10 @@ import zenoh
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from devices.interfaces import CameraIntrinsics, Frame  # noqa: E402
-from devices.zenoh_client import ArmClient, decode_frame  # noqa: E402
-from devices.zenoh_config import loopback_settings, make_zenoh_config  # noqa: E402
-from devices.zenoh_node import DeviceNode, encode_frame  # noqa: E402
+from scoopcell.devices.interfaces import CameraIntrinsics, Frame  # noqa: E402
+from scoopcell.devices.zenoh_client import ArmClient, decode_frame  # noqa: E402
+from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config  # noqa: E402
+from scoopcell.devices.zenoh_node import DeviceNode, encode_frame  # noqa: E402
 
 
 def free_port() -> int:

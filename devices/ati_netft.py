@@ -14,13 +14,14 @@ import socket
 import struct
 import threading
 import time
+from collections.abc import Callable
 from typing import Annotated
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from devices.errors import DeviceError, DeviceNotConnectedError
-from devices.interfaces import Wrench
+from scoopcell.devices.errors import DeviceError, DeviceNotConnectedError
+from scoopcell.devices.interfaces import Wrench
 
 RDT_HEADER = 0x1234
 CMD_STOP, CMD_START_STREAMING = 0x0000, 0x0002
@@ -47,7 +48,7 @@ class NetFtConfig(BaseModel):
 class AtiNetFt:
     """ForceTorqueSensor backend streaming RDT records."""
 
-    def __init__(self, config: NetFtConfig, clock=time.monotonic) -> None:
+    def __init__(self, config: NetFtConfig, clock: Callable[[], float] = time.monotonic) -> None:
         self.config, self._clock = config, clock
         self._sock: socket.socket | None = None
         self._latest: tuple[np.ndarray, float, int] | None = None

@@ -6,7 +6,14 @@ from typing import Any
 
 import numpy as np
 
-from devices.interfaces import CameraIntrinsics, GripperState, JointState, MoveResult, ScoopHandState, Wrench
+from scoopcell.devices.interfaces import (
+    CameraIntrinsics,
+    GripperState,
+    JointState,
+    MoveResult,
+    ScoopHandState,
+    Wrench,
+)
 
 
 def to_jsonable(obj: Any) -> Any:

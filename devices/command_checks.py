@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from devices.errors import MotionRejected
+from scoopcell.devices.errors import MotionRejected
 
 
 def check_opening(opening_m: float) -> float:
@@ -36,7 +36,7 @@ def check_contact_normal(normal_world: object) -> np.ndarray:
     n = np.asarray(normal_world, dtype=float)
     if n.shape != (3,) or not np.isfinite(n).all() or np.linalg.norm(n) < 1e-9:
         raise MotionRejected(f"normal_world must be a finite non-zero 3-vector, got {normal_world!r}")
-    return n / np.linalg.norm(n)
+    return np.asarray(n / np.linalg.norm(n))
 
 
 def check_dovetails(theta_r_rad: float, theta_l_rad: float, limit_rad: float) -> None:

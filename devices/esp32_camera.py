@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated
 
@@ -17,9 +18,9 @@ import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from devices.errors import DeviceError, DeviceNotConnectedError
-from devices.interfaces import CameraIntrinsics, Frame
-from vision.calibration import Calibration
+from scoopcell.devices.errors import DeviceError, DeviceNotConnectedError
+from scoopcell.devices.interfaces import CameraIntrinsics, Frame
+from scoopcell.vision.calibration import Calibration
 
 
 class StaleFrame(DeviceError):
@@ -44,7 +45,7 @@ class Esp32CameraConfig(BaseModel):
 class Esp32Camera:
     """Camera backend for an ESP32 camera stream."""
 
-    def __init__(self, config: Esp32CameraConfig, clock=time.monotonic) -> None:
+    def __init__(self, config: Esp32CameraConfig, clock: Callable[[], float] = time.monotonic) -> None:
         self.config, self._clock = config, clock
         self._lock = threading.Lock()
         self._latest: tuple[np.ndarray, float, int] | None = None

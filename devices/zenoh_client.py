@@ -19,7 +19,7 @@ import cv2
 import numpy as np
 import zenoh
 
-from devices.codec import (
+from scoopcell.devices.codec import (
     gripper_state_from,
     intrinsics_from,
     joint_state_from,
@@ -28,8 +28,8 @@ from devices.codec import (
     to_jsonable,
     wrench_from,
 )
-from devices.errors import DeviceError, DeviceLost, DeviceTimeout, error_from_reply
-from devices.interfaces import (
+from scoopcell.devices.errors import DeviceError, DeviceLost, DeviceTimeout, error_from_reply
+from scoopcell.devices.interfaces import (
     CameraIntrinsics,
     Frame,
     GripperState,
@@ -39,7 +39,7 @@ from devices.interfaces import (
     ScoopHandState,
     Wrench,
 )
-from devices.zenoh_node import device_prefix
+from scoopcell.devices.zenoh_node import device_prefix
 
 NO_ARGS = b'{"args":{}}'
 
@@ -177,7 +177,7 @@ class DeviceClient:
         reply = self.call("health")
         return None if reply.get("ok") else str(reply.get("error") or "unwell")
 
-    def subscribe_state(self, callback: Callable[[dict[str, Any]], None]) -> zenoh.Subscriber:
+    def subscribe_state(self, callback: Callable[[dict[str, Any]], None]) -> zenoh.Subscriber[None]:
         """Receive the node's periodic state messages (``{"seq", "stamp_s", "state"}``)."""
         return self.session.declare_subscriber(
             f"{self.prefix}/state", lambda s: callback(json.loads(s.payload.to_bytes()))
@@ -295,7 +295,7 @@ class CameraClient(DeviceClient):
     def read(self) -> Frame:
         return decode_frame(*self.binary_call("read"))
 
-    def subscribe(self, callback: Callable[[Frame], None]) -> zenoh.Subscriber:
+    def subscribe(self, callback: Callable[[Frame], None]) -> zenoh.Subscriber[None]:
         """Decode every streamed frame and hand it to ``callback`` (on a zenoh thread: be quick)."""
 
         def on_sample(s: zenoh.Sample) -> None:

@@ -22,6 +22,7 @@ import io
 import json
 import logging
 import threading
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
@@ -31,10 +32,10 @@ import numpy as np
 import zenoh
 from pydantic import ValidationError
 
-from devices.codec import to_jsonable
-from devices.errors import DeviceError
-from devices.interfaces import Frame, RgbdFrame
-from devices.rpc_schema import STATE_VERB, VERBS, DeviceKind, NoArgs
+from scoopcell.devices.codec import to_jsonable
+from scoopcell.devices.errors import DeviceError
+from scoopcell.devices.interfaces import Frame, RgbdFrame
+from scoopcell.devices.rpc_schema import STATE_VERB, VERBS, DeviceKind, NoArgs
 
 log = logging.getLogger(__name__)
 ARRAY_ARGS = {"q_rad", "T_world_tcp"}
@@ -236,7 +237,7 @@ class DeviceNode:
         assert verb is not None
         while not self._closing.wait(period_s):
             try:
-                if not self._state_pub.matching_status.matching:
+                if not self._state_pub.matching_status.matching:  # type: ignore[attr-defined]  # zenoh's stub says bool
                     continue  # nobody listens: do not read the device for nothing
                 state = getattr(self.backend, verb)()
                 self._seq += 1
@@ -256,14 +257,15 @@ class DeviceNode:
         if check is None:
             return None
         try:
-            return check()
+            problem: str | None = check()
+            return problem
         except Exception as e:  # a device that cannot even say how it is, is not well
             return f"health check failed: {type(e).__name__}: {e}"
 
     def _publish_health(self, period_s: float) -> None:
         while not self._closing.wait(period_s):
             try:
-                if not self._health_pub.matching_status.matching:
+                if not self._health_pub.matching_status.matching:  # type: ignore[attr-defined]  # zenoh's stub says bool
                     continue
                 problem = self.health()
                 self._health_seq += 1
@@ -276,7 +278,7 @@ class DeviceNode:
         assert self._frame_pub is not None
         while not self._closing.wait(period_s):
             try:
-                if not self._frame_pub.matching_status.matching:
+                if not self._frame_pub.matching_status.matching:  # type: ignore[attr-defined]  # zenoh's stub says bool
                     continue
                 jpeg, meta = encode_frame(self.backend.read())
                 self._frame_pub.put(jpeg, attachment=meta)
@@ -286,7 +288,8 @@ class DeviceNode:
     def close(self) -> None:
         """Withdraw the presence token first (clients see the device go), then everything else."""
         self._closing.set()
-        for undeclare in (self._token.undeclare, self._queryable.undeclare):
+        undeclares: tuple[Callable[[], object], ...] = (self._token.undeclare, self._queryable.undeclare)
+        for undeclare in undeclares:
             with contextlib.suppress(Exception):  # the session may already be closed
                 undeclare()
         for t in self._threads:  # the publishers' threads use their publishers until they stop

@@ -11,9 +11,9 @@ import argparse
 import numpy as np
 import zenoh
 
-from app.tray.sim_service import connect_cell
-from behaviors.top_down import T_world_tcp_down
-from devices.zenoh_config import ZenohSettings, make_zenoh_config
+from scoopcell.app.tray.sim_service import connect_cell
+from scoopcell.behaviors.top_down import T_world_tcp_down
+from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 
 
 def main() -> None:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from planners.specs import ContainerSpec
+from scoopcell.planners.specs import ContainerSpec
 
 
 def container_boxes(

@@ -1,23 +1,22 @@
 """Collision checking of arm configurations and planned paths against a cell's static
-obstacles, with pinocchio's geometry model and the coal library.
+obstacles, with pinocchio's geometry model and the coal library. The checker takes the tool's
+geometry (a gripper's ``ToolGeometry``) and the obstacles as data: it knows no gripper and no cell.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import coal
 import numpy as np
 import pinocchio as pin
 
-from planners.cell_geometry import container_boxes
-from planners.grippers.dsg import DoubleScoopGripperSpec, finger_half_width_m, finger_profile_m
-from planners.kinematics import ArmKinematics, se3_from_matrix
-from planners.trajectory import JointTrajectory
-from planners.tray.cell_spec import CellSpec
-
-SCOOP_FLOOR_CLEARANCE_M = 0.004
+from scoopcell.planners.cell_geometry import container_boxes
+from scoopcell.planners.kinematics import ArmKinematics, se3_from_matrix
+from scoopcell.planners.specs import BoxObstacleSpec, ContainerSpec
+from scoopcell.planners.trajectory import JointTrajectory
 
 
 class CollisionError(ValueError):
@@ -32,138 +31,156 @@ class Contact:
     obstacle: str
 
 
+@dataclass(frozen=True)
+class Obstacle:
+    """A static box of the cell: its name, pose ``T_world_obstacle`` and full size (m)."""
+
+    name: str
+    T_world_obstacle: np.ndarray
+    size_m: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class ToolPart:
+    """One collision shape of the tool, at ``T_flange_part`` in the flange frame (m)."""
+
+    name: str
+    shape: coal.CollisionGeometry
+    T_flange_part: np.ndarray
+
+
+class ToolGeometry(Protocol):
+    """A gripper's collision shapes on the flange. Every part's name starts with ``prefix``;
+    ``resized_part(open_rad)`` is the part whose shape follows the opening, with its shape
+    at that opening (None when no part changes)."""
+
+    @property
+    def prefix(self) -> str: ...
+
+    def parts(self) -> list[ToolPart]: ...
+
+    def resized_part(self, open_rad: float) -> tuple[str, coal.CollisionGeometry] | None: ...
+
+
+def cell_obstacles(
+    furniture: Sequence[BoxObstacleSpec], containers: Sequence[ContainerSpec]
+) -> list[Obstacle]:
+    """The static boxes of a cell (world frame): its furniture, each container's floor and wall
+    segments (named after the container), and the table top (z = 0) as a thin slab."""
+    out = [Obstacle(b.name, b.pose.matrix(), _xyz(b.size_m)) for b in furniture]
+    for c in containers:
+        Tc = c.pose.matrix()
+        for half, centre, quat in container_boxes(c):
+            Tp = np.eye(4)
+            Tp[:3, :3] = pin.Quaternion(quat[3], quat[0], quat[1], quat[2]).toRotationMatrix()
+            Tp[:3, 3] = centre
+            out.append(Obstacle(c.name, Tc @ Tp, _xyz(2 * np.asarray(half))))
+    T_table = np.eye(4)
+    T_table[2, 3] = -0.01
+    out.append(Obstacle("table", T_table, (4.0, 4.0, 0.02)))
+    return out
+
+
+def _xyz(v: Sequence[float] | np.ndarray) -> tuple[float, float, float]:
+    return float(v[0]), float(v[1]), float(v[2])
+
+
 class CollisionChecker:
     """Answers whether the arm, at a configuration or along a path, hits the static cell."""
 
-    def __init__(self, kin: ArmKinematics, cell: CellSpec) -> None:
+    def __init__(
+        self,
+        kin: ArmKinematics,
+        obstacles: Sequence[Obstacle],
+        tool: ToolGeometry,
+        home_q_rad: Sequence[float],
+    ) -> None:
+        """``home_q_rad``: a configuration at which the arm's base parts touching their mount
+        (pedestal, table) is by construction; those pairs are never checked."""
         self.kin = kin
-        model = kin.model
+        self.tool = tool
         arm = kin.arm
         self.geom = pin.buildGeomFromUrdf(
-            model, str(arm.urdf_path), pin.COLLISION, package_dirs=[str(d) for d in arm.package_dirs]
+            kin.model, str(arm.urdf_path), pin.COLLISION, package_dirs=[str(d) for d in arm.package_dirs]
         )
-        robot_ids = list(range(self.geom.ngeoms))
-        parent_frame = model.frames[model.getFrameId(arm.flange_parent_link)]
-        joint = parent_frame.parentJoint
-        T_joint_flange = parent_frame.placement.homogeneous @ arm.T_link_flange
-
-        def attach(name: str, shape: coal.CollisionGeometry, T_flange_part: np.ndarray) -> int:
-            placement = se3_from_matrix(T_joint_flange @ T_flange_part)
-            gid = self.geom.addGeometryObject(pin.GeometryObject(name, joint, placement, shape))
-            robot_ids.append(gid)
-            return gid
-
-        self._attach_gripper(attach, cell.gripper)
-
-        T_base_world = np.linalg.inv(kin.T_world_base)
-        self._obstacle_names: dict[int, str] = {}
-        universe = 0
-        for box in cell.furniture:
-            Tw = box.pose.matrix()
-            gid = self.geom.addGeometryObject(
-                pin.GeometryObject(
-                    f"{box.name}", universe, se3_from_matrix(T_base_world @ Tw), coal.Box(*box.size_m)
-                )
-            )
-            self._obstacle_names[gid] = box.name
-        for c in cell.containers:
-            Tc = c.pose.matrix()
-            for i, (half, centre, quat) in enumerate(container_boxes(c)):
-                Tp = np.eye(4)
-                Tp[:3, :3] = pin.Quaternion(quat[3], quat[0], quat[1], quat[2]).toRotationMatrix()
-                Tp[:3, 3] = centre
-                gid = self.geom.addGeometryObject(
-                    pin.GeometryObject(
-                        f"{c.name}#{i}",
-                        universe,
-                        se3_from_matrix(T_base_world @ Tc @ Tp),
-                        coal.Box(*(2 * half)),
-                    )
-                )
-                self._obstacle_names[gid] = c.name
-        # The table top (z = 0 in the world), as a thin slab.
-        Tt = np.eye(4)
-        Tt[2, 3] = -0.01
-        gid = self.geom.addGeometryObject(
-            pin.GeometryObject(
-                "table", universe, se3_from_matrix(T_base_world @ Tt), coal.Box(4.0, 4.0, 0.02)
-            )
-        )
-        self._obstacle_names[gid] = "table"
+        robot_ids = list(range(self.geom.ngeoms)) + self._attach_tool(tool)
+        self._obstacle_names = self._add_obstacles(obstacles)
         for r in robot_ids:
             for o in self._obstacle_names:
                 self.geom.addCollisionPair(pin.CollisionPair(r, o))
         self.gdata = pin.GeometryData(self.geom)
-        self._mdata = model.createData()
+        self._mdata = kin.model.createData()
         # Bounding spheres for a vectorised broad phase before coal's narrow phase.
-        radii = []
         for go in self.geom.geometryObjects:
             go.geometry.computeLocalAABB()
-            radii.append(go.geometry.aabb_radius)
-        self._radius = np.asarray(radii)
+        self._radius = np.asarray([go.geometry.aabb_radius for go in self.geom.geometryObjects])
         self._centre_local = np.array([go.geometry.aabb_center for go in self.geom.geometryObjects])
-        # The arm's base and first link stand on their mount (pedestal, table): those pairs touch
-        # at home by construction and are dropped; every other pair is checked.
-        home = np.asarray(cell.arm.home_q_rad, dtype=float)
-        pin.computeCollisions(model, self._mdata, self.geom, self.gdata, home, False)
+        self._pairs = self._pairs_to_check(np.asarray(home_q_rad, dtype=float))
+        self._pair_index = {(p.first, p.second): i for i, p in enumerate(self.geom.collisionPairs)}
+        self._robot_ids = np.array(robot_ids, dtype=int)
+        # Obstacles never move: their world centres are computed once.
+        pin.updateGeometryPlacements(kin.model, self._mdata, self.geom, self.gdata, pin.neutral(kin.model))
+        self._centres = np.array(
+            [m.rotation @ c + m.translation for m, c in zip(self.gdata.oMg, self._centre_local, strict=True)]
+        )
+
+    @property
+    def gripper_prefix(self) -> str:
+        """The start of every tool part's name."""
+        return self.tool.prefix
+
+    def _attach_tool(self, tool: ToolGeometry) -> list[int]:
+        """Add the tool's parts to the flange's parent joint; their geometry ids."""
+        model, arm = self.kin.model, self.kin.arm
+        parent_frame = model.frames[model.getFrameId(arm.flange_parent_link)]
+        T_joint_flange = parent_frame.placement.homogeneous @ arm.T_link_flange
+        self._part_ids: dict[str, int] = {}
+        for part in tool.parts():
+            placement = se3_from_matrix(T_joint_flange @ part.T_flange_part)
+            gid = self.geom.addGeometryObject(
+                pin.GeometryObject(part.name, parent_frame.parentJoint, placement, part.shape)
+            )
+            self._part_ids[part.name] = gid
+        return list(self._part_ids.values())
+
+    def _add_obstacles(self, obstacles: Sequence[Obstacle]) -> dict[int, str]:
+        """Add the obstacles (in the arm's base frame); geometry id → obstacle name."""
+        T_base_world = np.linalg.inv(self.kin.T_world_base)
+        names: dict[int, str] = {}
+        for i, ob in enumerate(obstacles):
+            gid = self.geom.addGeometryObject(
+                pin.GeometryObject(
+                    f"{ob.name}#{i}",
+                    0,
+                    se3_from_matrix(T_base_world @ ob.T_world_obstacle),
+                    coal.Box(*ob.size_m),
+                )
+            )
+            names[gid] = ob.name
+        return names
+
+    def _pairs_to_check(self, home_q_rad: np.ndarray) -> np.ndarray:
+        """Every robot–obstacle pair but those of the arm's base and first link that touch
+        their mount at home."""
+        pin.computeCollisions(self.kin.model, self._mdata, self.geom, self.gdata, home_q_rad, False)
         keep = []
         for k, pair in enumerate(self.geom.collisionPairs):
             base_part = self.geom.geometryObjects[pair.first].parentJoint <= 1
             if not (base_part and self.gdata.collisionResults[k].isCollision()):
                 keep.append([pair.first, pair.second])
-        self._pairs = np.array(keep, dtype=int)
-        self._pair_index = {(p.first, p.second): i for i, p in enumerate(self.geom.collisionPairs)}
-        self._robot_ids = np.array(robot_ids, dtype=int)
-        # Obstacles never move: their world centres are computed once.
-        pin.updateGeometryPlacements(model, self._mdata, self.geom, self.gdata, pin.neutral(model))
-        self._centres = np.array(
-            [m.rotation @ c + m.translation for m, c in zip(self.gdata.oMg, self._centre_local, strict=True)]
-        )
-
-    gripper_prefix = "dsg_"  # the names of the gripper's geometries start with this
-
-    def _attach_gripper(
-        self, attach: Callable[[str, coal.CollisionGeometry, np.ndarray], int], g: DoubleScoopGripperSpec
-    ) -> None:
-        """Add the Double-Scoop Gripper's pipe, palm and finger envelope (flange frame)."""
-        T = np.eye(4)
-        T[2, 3] = g.pipe_length_m / 2
-        attach("dsg_pipe", coal.Cylinder(g.pipe_radius_m, g.pipe_length_m), T.copy())
-        T[2, 3] = g.pipe_length_m + g.palm_thickness_m / 2
-        attach(
-            "dsg_palm",
-            coal.Box(2 * g.pivot_offset_m + 0.03, g.scoop_width_m + 0.02, g.palm_thickness_m),
-            T.copy(),
-        )
-        T[2, 3] = g.pipe_length_m + g.palm_thickness_m + g.finger_drop_m  # the TCP
-        self._fingers_id = attach("dsg_fingers", self._finger_envelope(g, 0.0), T.copy())
-        self._gripper = g
-
-    @staticmethod
-    def _finger_envelope(g: DoubleScoopGripperSpec, open_rad: float) -> coal.Convex:
-        """The convex hull of both fingers opened by ``open_rad`` (their outlines from
-        ``finger_profile_m`` across the scoop width), in the TCP frame (z toward the palm is
-        −z). Nothing of it lies lower than ``SCOOP_FLOOR_CLEARANCE_M`` above the tips, so
-        scoops resting on a container floor do not count as a collision."""
-        prof = finger_profile_m(g, open_rad)
-        floor = prof[1, 1] + SCOOP_FLOOR_CLEARANCE_M
-        half_y = finger_half_width_m(g)
-        pts = [
-            (side * x, y, -max(h, floor)) for side in (-1.0, 1.0) for x, h in prof for y in (-half_y, half_y)
-        ]
-        vertices = coal.StdVec_Vec3s()
-        for v in pts:
-            vertices.append(np.asarray(v, dtype=float))
-        hull = coal.Convex.convexHull(vertices, False, "Qt")
-        hull.computeLocalAABB()
-        return hull
+        return np.array(keep, dtype=int)
 
     def set_finger_angle(self, open_rad: float) -> None:
-        """Size the fingers' envelope for the gripper's current opening (rad)."""
-        hull = self._finger_envelope(self._gripper, max(open_rad, 0.0))
-        self.geom.geometryObjects[self._fingers_id].geometry = hull
-        self._radius[self._fingers_id] = hull.aabb_radius
-        self._centre_local[self._fingers_id] = hull.aabb_center
+        """Size the tool's opening-dependent part for the gripper's current opening (rad)."""
+        resized = self.tool.resized_part(open_rad)
+        if resized is None:
+            return
+        name, shape = resized
+        gid = self._part_ids[name]
+        shape.computeLocalAABB()
+        self.geom.geometryObjects[gid].geometry = shape
+        self._radius[gid] = shape.aabb_radius
+        self._centre_local[gid] = shape.aabb_center
 
     def contacts(self, q_rad: np.ndarray, allow: frozenset[str] = frozenset()) -> list[Contact]:
         """Every robot–obstacle pair in collision at ``q_rad``, except obstacles named in ``allow``."""

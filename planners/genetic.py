@@ -48,7 +48,7 @@ class GAResult:
 
 def _tournament(rng: np.random.Generator, f: np.ndarray, n: int, size: int) -> np.ndarray:
     entrants = rng.integers(0, len(f), size=(n, size))
-    return entrants[np.arange(n), np.argmax(f[entrants], axis=1)]
+    return np.asarray(entrants[np.arange(n), np.argmax(f[entrants], axis=1)])
 
 
 def maximise(

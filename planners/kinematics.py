@@ -13,7 +13,7 @@ import eigenpy
 import numpy as np
 import pinocchio as pin
 
-from planners.robot_models import ArmModel
+from scoopcell.planners.robot_models import ArmModel
 
 
 class UnreachableError(ValueError):
@@ -88,7 +88,7 @@ class ArmKinematics:
         """T_world_tcp for joint vector ``q_rad``."""
         pin.forwardKinematics(self.model, self.data, np.asarray(q_rad, dtype=float))
         oMf = pin.updateFramePlacement(self.model, self.data, self.tcp_frame)
-        return (self._base * oMf).homogeneous
+        return np.asarray((self._base * oMf).homogeneous)
 
     def within_limits(self, q_rad: np.ndarray) -> bool:
         """True when every joint is inside its limits."""

@@ -16,8 +16,8 @@ from ruckig import InputParameter, Result, Ruckig, Trajectory
 from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, Slerp
 
-from planners.kinematics import ArmKinematics
-from planners.specs import SafetyLimits
+from scoopcell.planners.kinematics import ArmKinematics
+from scoopcell.planners.specs import SafetyLimits
 
 
 class LimitViolation(ValueError):

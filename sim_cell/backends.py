@@ -11,21 +11,20 @@ import numpy as np
 import pybullet
 from scipy.spatial.transform import Rotation
 
-from devices.command_checks import check_contact_normal, check_force_threshold
-from devices.errors import MotionRejected
-from devices.interfaces import CameraIntrinsics, Frame, JointState, MoveResult, Wrench
-from planners.collision import CollisionChecker, CollisionError
-from planners.kinematics import ArmKinematics, UnreachableError
-from planners.specs import CameraSpec, SafetyLimits
-from planners.trajectory import (
+from scoopcell.devices.command_checks import check_contact_normal, check_force_threshold
+from scoopcell.devices.errors import MotionRejected
+from scoopcell.devices.interfaces import CameraIntrinsics, Frame, JointState, MoveResult, MoveStatus, Wrench
+from scoopcell.planners.collision import CollisionChecker, CollisionError
+from scoopcell.planners.kinematics import ArmKinematics, UnreachableError
+from scoopcell.planners.specs import CameraSpec, SafetyLimits
+from scoopcell.planners.trajectory import (
     JointTrajectory,
     LimitViolation,
     MotionLimits,
     plan_joint_move,
     plan_linear_move,
 )
-from sim_cell.physics_world import PhysicsWorld, pinhole_projection
-from sim_cell.tray.world import SimWorld
+from scoopcell.sim_cell.physics_world import PhysicsWorld, pinhole_projection
 
 
 class SimForceTorque:
@@ -135,7 +134,7 @@ class SimArm:
     def _execute(self, traj: JointTrajectory, guard: Callable[[], bool] | None = None) -> MoveResult:
         self._stop.clear()
         self._traj, self._t0 = traj, self.world.time_s
-        status = "done"
+        status: MoveStatus = "done"
         goal = traj.sample(traj.duration_s).q_rad
         deadline = self._t0 + traj.duration_s + 0.5
         while True:
@@ -273,7 +272,7 @@ class SimArm:
         travel = (p1 - p0) / length if length > 1e-9 else np.zeros(3)
         gain_m_s_per_n, compliance_speed, max_offset = 0.01, 0.05, 0.06
         offset, t = 0.0, 0.0
-        status = "done"
+        status: MoveStatus = "done"
         self._stop.clear()
         self.ft.streaming = True
         self.world.request_fine_steps("arm_force_move", True)
@@ -338,9 +337,11 @@ class SimCamera:
     """The palm camera: renders the scene from the camera link (OpenCV axes: z forward,
     x right, y down) with pybullet's CPU renderer, only when a frame is read."""
 
-    def __init__(self, world: SimWorld, spec: CameraSpec) -> None:
+    def __init__(self, world: PhysicsWorld, spec: CameraSpec, camera_link: int) -> None:
+        """``camera_link``: the robot link the camera is mounted on (OpenCV axes)."""
         self.world = world
         self.spec = spec
+        self._camera_link = camera_link
         self._seq = 0
         self._intr, self._proj = pinhole_projection(
             world.bc, spec.width_px, spec.height_px, spec.hfov_rad, spec.near_m, spec.far_m
@@ -352,9 +353,7 @@ class SimCamera:
 
     def T_world_camera(self) -> np.ndarray:
         """Pose of the camera (OpenCV axes) in the world."""
-        ls = self.world.bc.getLinkState(
-            self.world.robot, self.world.idx.camera_link, computeForwardKinematics=True
-        )
+        ls = self.world.bc.getLinkState(self.world.robot, self._camera_link, computeForwardKinematics=True)
         T = np.eye(4)
         T[:3, :3] = Rotation.from_quat(ls[5]).as_matrix()
         T[:3, 3] = ls[4]

@@ -5,17 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pybullet
 
-from devices.interfaces import CameraIntrinsics, RgbdFrame
-from planners.specs import DepthCameraSpec
-from sim_cell.physics_world import pinhole_projection
-from sim_cell.scoop_grasp.world import SsgWorld
+from scoopcell.devices.interfaces import CameraIntrinsics, RgbdFrame
+from scoopcell.planners.specs import DepthCameraSpec
+from scoopcell.sim_cell.physics_world import PhysicsWorld, pinhole_projection
 
 
 class SimDepthCamera:
     """The fixed RGB-D camera over the table: renders colour and depth (PyBullet's CPU
     renderer), depth linearised from the z-buffer plus seeded Gaussian noise."""
 
-    def __init__(self, world: SsgWorld, spec: DepthCameraSpec, seed: int = 0) -> None:
+    def __init__(self, world: PhysicsWorld, spec: DepthCameraSpec, seed: int = 0) -> None:
         self.world = world
         self.spec = spec
         self._rng = np.random.default_rng(seed)

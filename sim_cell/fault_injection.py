@@ -13,7 +13,7 @@ from __future__ import annotations
 import threading
 from typing import Any, Literal
 
-from devices.errors import DeviceError
+from scoopcell.devices.errors import DeviceError
 
 FaultKind = Literal["stale_frames", "motor_error"]
 

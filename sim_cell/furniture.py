@@ -9,8 +9,8 @@ from __future__ import annotations
 from pybullet_utils.bullet_client import BulletClient
 from scipy.spatial.transform import Rotation
 
-from planners.cell_geometry import container_boxes
-from planners.specs import BoxObstacleSpec, ContainerSpec
+from scoopcell.planners.cell_geometry import container_boxes
+from scoopcell.planners.specs import BoxObstacleSpec, ContainerSpec
 
 TABLE_SIZE_M = (1.6, 1.8, 0.04)
 

@@ -20,9 +20,9 @@ import numpy as np
 import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
-from devices.interfaces import CameraIntrinsics
-from planners.specs import Pose, SimSpec
-from sim_cell.quiet_stdout import c_stdout_to_stderr
+from scoopcell.devices.interfaces import CameraIntrinsics
+from scoopcell.planners.specs import Pose, SimSpec
+from scoopcell.sim_cell.quiet_stdout import c_stdout_to_stderr
 
 StepHook = Callable[[], None]
 
@@ -31,9 +31,12 @@ class ArmIndices(Protocol):
     """The PyBullet indices every arm backend needs: the arm's joints, their torque limits
     (N·m) and the fixed joint between flange and gripper (the wrist F/T sensor)."""
 
-    arm_joints: tuple[int, ...]
-    arm_max_force_nm: tuple[float, ...]
-    flange_joint: int
+    @property
+    def arm_joints(self) -> tuple[int, ...]: ...
+    @property
+    def arm_max_force_nm(self) -> tuple[float, ...]: ...
+    @property
+    def flange_joint(self) -> int: ...
 
 
 @dataclass(frozen=True)

@@ -15,8 +15,8 @@ from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 
-from planners.robot_models import ArmModel
-from sim_cell.grippers.dsg_model import GripperUrdfParts
+from scoopcell.planners.robot_models import ArmModel
+from scoopcell.sim_cell.grippers.dsg_model import GripperUrdfParts
 
 FLANGE_JOINT = "flange_to_gripper"
 

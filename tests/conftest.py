@@ -8,11 +8,11 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from leak_guard import _no_leaks, pytest_configure, pytest_sessionfinish, pytest_unconfigure
 
-from app.config.loading import load_cell, load_items
-from planners.tray.cell_spec import CellSpec, ItemCatalogue
-from sim_cell.tray.cell import SimCell, build_sim_cell
+from scoopcell.app.config.loading import load_cell, load_items
+from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
+from scoopcell.sim_cell.tray.cell import SimCell, build_sim_cell
+from tests.leak_guard import _no_leaks, pytest_configure, pytest_sessionfinish, pytest_unconfigure
 
 ROOT = Path(__file__).resolve().parents[1]
 CELL_FILE = ROOT / "config" / "cells" / "dsg_ur5.yaml"
@@ -40,7 +40,7 @@ def sim(cell: CellSpec, items: ItemCatalogue, tmp_path: Path) -> Iterator[SimCel
 def run_cli(*args: str, timeout_s: float = 120.0) -> subprocess.CompletedProcess[str]:
     """Run ``scoopcell ARGS`` in a fresh interpreter from the project root, capturing output."""
     return subprocess.run(
-        [sys.executable, "-m", "app.cli", *args],
+        [sys.executable, "-m", "scoopcell.app.cli", *args],
         cwd=ROOT,
         capture_output=True,
         text=True,

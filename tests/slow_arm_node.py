@@ -9,8 +9,8 @@ import time
 
 import numpy as np
 
-from devices.interfaces import JointState, MoveResult, Wrench
-from devices.zenoh_node import DeviceNode
+from scoopcell.devices.interfaces import JointState, MoveResult, Wrench
+from scoopcell.devices.zenoh_node import DeviceNode
 from tests.zenoh_helpers import listening_session
 
 

@@ -19,12 +19,12 @@ import numpy as np
 import yaml
 import zenoh
 
-from app.services.cell_service import CellService
-from app.tray.run import fill_sources, items_report
-from app.tray.sim_service import ServedSimCell, serve_sim_cell
-from app.tray.task import ResolvedTask, load_task
-from devices.zenoh_config import ZenohSettings, make_zenoh_config
-from sim_cell.tray.cell import SimCell, build_sim_cell
+from scoopcell.app.services.cell_service import CellService
+from scoopcell.app.tray.run import fill_sources, items_report
+from scoopcell.app.tray.sim_service import ServedSimCell, serve_sim_cell
+from scoopcell.app.tray.task import ResolvedTask, load_task
+from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
+from scoopcell.sim_cell.tray.cell import SimCell, build_sim_cell
 from tests.conftest import ROOT
 from tests.zenoh_helpers import free_port
 
@@ -178,7 +178,7 @@ def scoopcell(*args: str, log: Path) -> subprocess.Popen[bytes]:
     """Start ``scoopcell ARGS`` from the project root, its output into ``log``."""
     with log.open("wb") as f:  # the child keeps its own descriptor
         return subprocess.Popen(
-            [sys.executable, "-m", "app.cli", *args], cwd=ROOT, stdout=f, stderr=subprocess.STDOUT
+            [sys.executable, "-m", "scoopcell.app.cli", *args], cwd=ROOT, stdout=f, stderr=subprocess.STDOUT
         )
 
 

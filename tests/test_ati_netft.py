@@ -6,8 +6,8 @@ import time
 
 import pytest
 
-from devices.ati_netft import AtiNetFt, NetFtConfig, StaleReading
-from devices.errors import DeviceError
+from scoopcell.devices.ati_netft import AtiNetFt, NetFtConfig, StaleReading
+from scoopcell.devices.errors import DeviceError
 from tests.netft_emulator import NetFtEmulator
 
 

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from planners.cell_geometry import container_boxes
-from planners.tray.cell_spec import CellSpec
-from sim_cell.tray.cell import SimCell
+from scoopcell.planners.cell_geometry import container_boxes
+from scoopcell.planners.tray.cell_spec import CellSpec
+from scoopcell.sim_cell.tray.cell import SimCell
 
 
 def test_flared_walls_lean_outward_on_every_side(cell: CellSpec) -> None:

@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import pytest
 
-from behaviors.cell_machine import CELL_MACHINE, CellController
+from scoopcell.behaviors.cell_machine import CellController, cell_machine
+from scoopcell.behaviors.tray.machine import TRAY_MACHINE
+
+CELL_MACHINE = cell_machine(TRAY_MACHINE)
 
 
 @pytest.fixture()
 def cell():
     stops: list[str] = []
     events: list[dict] = []
-    c = CellController(stop_arm=lambda: stops.append("stop"), on_event=events.append)
+    c = CellController(
+        stop_arm=lambda: stops.append("stop"), task_machine=TRAY_MACHINE, on_event=events.append
+    )
     return c, stops, events
 
 
@@ -92,7 +97,7 @@ def test_diagram_command_writes_mermaid(tmp_path) -> None:
 
     out = tmp_path / "cell.md"
     r = subprocess.run(
-        [sys.executable, "-m", "app.cli", "diagram", "cell", "--markdown", "--out", str(out)],
+        [sys.executable, "-m", "scoopcell.app.cli", "diagram", "cell", "--markdown", "--out", str(out)],
         cwd=ROOT, capture_output=True, text=True, timeout=60,
     )  # fmt: skip
     assert r.returncode == 0, r.stderr

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from devices.errors import MotionRejected
-from planners.collision import CollisionError
-from planners.trajectory import MotionLimits, plan_joint_move
-from sim_cell.tray.cell import SimCell
+from scoopcell.devices.errors import MotionRejected
+from scoopcell.planners.collision import CollisionError
+from scoopcell.planners.trajectory import MotionLimits, plan_joint_move
+from scoopcell.sim_cell.tray.cell import SimCell
 
 
 def test_home_is_free_and_a_crash_is_named(sim: SimCell) -> None:
@@ -56,7 +56,7 @@ def test_sim_arm_refuses_target_outside_workspace(sim: SimCell) -> None:
 
 def test_finger_envelope_follows_the_opening(sim: SimCell) -> None:
     """Closed fingers fit 7 cm from a pan wall; wide open, their outer parts would hit it."""
-    from behaviors.top_down import T_world_tcp_down
+    from scoopcell.behaviors.top_down import T_world_tcp_down
 
     cell = sim.world.cell
     src = cell.container("bin_table")

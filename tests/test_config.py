@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from app.config.loading import ConfigError, load_cell, load_items
-from app.tray.task import load_task
-from sim_cell.tray.world import SimWorld
+from scoopcell.app.config.loading import ConfigError, load_cell, load_items
+from scoopcell.app.tray.task import load_task
+from scoopcell.sim_cell.tray.world import SimWorld
 from tests.conftest import CELL_FILE, ITEMS_FILE, ROOT, run_cli
 
 TASK_FILE = ROOT / "config" / "tasks" / "tray_assembly.yaml"

@@ -10,8 +10,8 @@ import time
 
 import pytest
 
-from devices.errors import DeviceLost
-from devices.zenoh_client import GripperClient
+from scoopcell.devices.errors import DeviceLost
+from scoopcell.devices.zenoh_client import GripperClient
 from tests.conftest import ROOT
 from tests.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
 from tests.zenoh_helpers import connecting_session, free_port
@@ -24,7 +24,7 @@ def test_gripper_driver_process_serves_over_zenoh() -> None:
     emu = DynamixelBusEmulator([EmulatedMotor(1, position=2048), EmulatedMotor(2, position=2048)])
     port = free_port()
     proc = subprocess.Popen(
-        [sys.executable, "-m", "app.cli", "device", "gripper", "--config", REAL_CELL, "--port", emu.port,
+        [sys.executable, "-m", "scoopcell.app.cli", "device", "gripper", "--config", REAL_CELL, "--port", emu.port,
          "--listen", f"tcp/127.0.0.1:{port}", "--cell-id", "dev1"],
         cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
@@ -60,7 +60,15 @@ def test_gripper_driver_process_serves_over_zenoh() -> None:
 
 def test_device_without_a_configured_backend_is_bad_input() -> None:
     r = subprocess.run(
-        [sys.executable, "-m", "app.cli", "device", "gripper", "--config", "config/cells/dsg_ur5.yaml"],
+        [
+            sys.executable,
+            "-m",
+            "scoopcell.app.cli",
+            "device",
+            "gripper",
+            "--config",
+            "config/cells/dsg_ur5.yaml",
+        ],
         cwd=ROOT,
         capture_output=True,
         text=True,

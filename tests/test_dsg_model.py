@@ -10,10 +10,10 @@ import pybullet
 import pytest
 from pybullet_utils.bullet_client import BulletClient
 
-from planners.robot_models import load_arm_model
-from planners.tray.cell_spec import CellSpec
-from sim_cell.grippers import dsg_model
-from sim_cell.robot_assembly import build_arm_with_gripper_urdf
+from scoopcell.planners.robot_models import load_arm_model
+from scoopcell.planners.tray.cell_spec import CellSpec
+from scoopcell.sim_cell.grippers import dsg_model
+from scoopcell.sim_cell.robot_assembly import build_arm_with_gripper_urdf
 
 
 def test_scoop_plate_is_a_thin_wedge(cell: CellSpec) -> None:

@@ -6,11 +6,15 @@ from collections.abc import Iterator
 
 import pytest
 
-from devices.dynamixel.bus import MotorHardwareError
-from devices.dynamixel.control_table import Register
-from devices.dynamixel.dsg_gripper import DynamixelGripperConfig, DynamixelScoopGripper, MotorCalibration
-from devices.errors import DeviceLost, MotionRejected
-from planners.tray.cell_spec import CellSpec
+from scoopcell.devices.dynamixel.bus import MotorHardwareError
+from scoopcell.devices.dynamixel.control_table import Register
+from scoopcell.devices.dynamixel.dsg_gripper import (
+    DynamixelGripperConfig,
+    DynamixelScoopGripper,
+    MotorCalibration,
+)
+from scoopcell.devices.errors import DeviceLost, MotionRejected
+from scoopcell.planners.tray.cell_spec import CellSpec
 from tests.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor, crc16, status_packet, stuff, unstuff
 
 CLOSED, OPEN = 2048, 2048 + 700

@@ -9,15 +9,15 @@ from collections.abc import Iterator
 
 import pytest
 
-from devices.dynamixel.ssg_hand import (
+from scoopcell.devices.dynamixel.ssg_hand import (
     XM430_MODEL_NUMBER,
     DynamixelScoopHand,
     DynamixelScoopHandConfig,
     JointMotor,
 )
-from devices.errors import DeviceError, MotionRejected
-from devices.interfaces import ScoopHand
-from planners.grippers.ssg import SoftScoopGripperSpec
+from scoopcell.devices.errors import DeviceError, MotionRejected
+from scoopcell.devices.interfaces import ScoopHand
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 from tests.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
 
 PER_RAD = 4096 / (2 * math.pi)

@@ -10,10 +10,10 @@ import cv2
 import numpy as np
 import pytest
 
-from devices.errors import DeviceNotConnectedError
-from devices.esp32_camera import Esp32Camera, Esp32CameraConfig, StaleFrame
+from scoopcell.devices.errors import DeviceNotConnectedError
+from scoopcell.devices.esp32_camera import Esp32Camera, Esp32CameraConfig, StaleFrame
+from scoopcell.vision.calibration import Calibration, calibrate
 from tests.mjpeg_server import MjpegServer
-from vision.calibration import Calibration, calibrate
 
 
 def _wait(cond, timeout_s: float = 10.0) -> bool:

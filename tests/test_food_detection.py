@@ -8,8 +8,8 @@ import cv2
 import numpy as np
 import pytest
 
-from vision.food_detection import ContainerView, detect_food
-from vision.hsv import HsvRange
+from scoopcell.vision.food_detection import ContainerView, detect_food
+from scoopcell.vision.hsv import HsvRange
 
 K = np.array([[500.0, 0, 320.0], [0, 500.0, 256.0], [0, 0, 1]])
 H = 0.3  # camera 30 cm above the floor: 0.6 mm per pixel, the whole pan in view
@@ -65,7 +65,7 @@ def test_empty_container_and_noise_give_nothing() -> None:
 
 def test_on_a_rendered_sim_frame(sim, cell) -> None:
     """Items in the simulated pan, seen by the palm camera: counted exactly, centres within 5 mm."""
-    from behaviors.top_down import T_world_tcp_down
+    from scoopcell.behaviors.top_down import T_world_tcp_down
 
     src = cell.container("bin_table")
     fx_, fy_, fz = src.pose.xyz_m

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_cell.tray.cell import SimCell
-from sim_cell.tray.judge import hold_report
+from scoopcell.sim_cell.tray.cell import SimCell
+from scoopcell.sim_cell.tray.judge import hold_report
 
 
 def _put(sim: SimCell, body: int, T_world_tcp: np.ndarray, offset_tcp_m: tuple[float, float, float]) -> None:

@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
-from app.scoop_grasp.bench_file import load_ssg_cell
-from app.scoop_grasp.run import dropoff_pose
-from planners.scoop_grasp.objects import grasp_objects
-from sim_cell.scoop_grasp.bench import build_ssg_sim_cell
-from sim_cell.tray.cell import SimCell
-from sim_cell.tray.judge import SqueezeMonitor, hold_report
-from sim_cell.tray.scenes import item_in_container
+from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.app.scoop_grasp.run import dropoff_pose
+from scoopcell.planners.scoop_grasp.objects import grasp_objects
+from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+from scoopcell.sim_cell.tray.cell import SimCell
+from scoopcell.sim_cell.tray.judge import SqueezeMonitor, hold_report
+from scoopcell.sim_cell.tray.scenes import item_in_container
 
 ROOT = Path(__file__).resolve().parents[1]
 SSG_CELL = ROOT / "config" / "cells" / "ssg_iiwa.yaml"

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from planners.kinematics import ArmKinematics, UnreachableError
-from planners.robot_models import load_arm_model
-from planners.tray.cell_spec import CellSpec
+from scoopcell.planners.kinematics import ArmKinematics, UnreachableError
+from scoopcell.planners.robot_models import load_arm_model
+from scoopcell.planners.tray.cell_spec import CellSpec
 
 
 def _kin(arm: str, cell: CellSpec) -> ArmKinematics:

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from behaviors.tray.pick_skills import (
+from scoopcell.behaviors.tray.pick_skills import (
     PickSettings,
     best_target_plan,
     lift,
@@ -16,11 +16,11 @@ from behaviors.tray.pick_skills import (
     plan_target,
     plate_sweep_half_m,
 )
-from behaviors.tray.scan import Sighting, SourceContainer
-from devices.errors import MotionRejected
-from planners.grippers.dsg import finger_profile_m, finger_reach_m
-from planners.tray.cell_spec import CellSpec
-from vision.food_detection import FoodDetection
+from scoopcell.behaviors.tray.scan import Sighting, SourceContainer
+from scoopcell.devices.errors import MotionRejected
+from scoopcell.planners.grippers.dsg import finger_profile_m, finger_reach_m
+from scoopcell.planners.tray.cell_spec import CellSpec
+from scoopcell.vision.food_detection import FoodDetection
 
 BIN = SourceContainer("bin", (0.0, 0.0), 0.0, (0.15, 0.12), 0.0, (0.9, 0.9, 0.9), 0.05)
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from vision.hsv import HsvRange
-from vision.projection import pixel_to_plane
+from scoopcell.vision.hsv import HsvRange
+from scoopcell.vision.projection import pixel_to_plane
 
 
 def test_pixel_to_plane_inverts_the_projection() -> None:

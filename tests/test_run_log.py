@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from app.runs.run_log import RunLog, read_events
+from scoopcell.app.runs.run_log import RunLog, read_events
 
 
 def test_events_are_on_disk_as_soon_as_written(tmp_path: Path) -> None:

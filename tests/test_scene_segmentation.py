@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from planners.scoop_grasp.objects import GraspObject
-from planners.scoop_grasp.plan import plan_scoop_grasp
-from vision.scene_segmentation import choose_plane, segment_scene
+from scoopcell.planners.scoop_grasp.objects import GraspObject
+from scoopcell.planners.scoop_grasp.plan import plan_scoop_grasp
+from scoopcell.vision.scene_segmentation import choose_plane, segment_scene
 
 BOX_M = np.array([0.085, 0.028, 0.073])  # gelatin box, its 28 mm side against the wall
 

@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from planners.genetic import maximise
-from planners.grasp_quality import gii, gii_batch, grasp_matrix, grasp_matrix_batch
-from planners.scoop_grasp.objects import grasp_objects
-from planners.scoop_grasp.plan import ScoopGraspModel, plan_scoop_grasp
+from scoopcell.planners.genetic import maximise
+from scoopcell.planners.grasp_quality import gii, gii_batch, grasp_matrix, grasp_matrix_batch
+from scoopcell.planners.scoop_grasp.objects import grasp_objects
+from scoopcell.planners.scoop_grasp.plan import ScoopGraspModel, plan_scoop_grasp
 from tests.conftest import run_cli
 
 

@@ -15,21 +15,21 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from app.scoop_grasp.bench_file import load_ssg_cell
-from app.scoop_grasp.run import against_wall_xy, dropoff_pose
-from app.scoop_grasp.sim_service import SsgBenchClients, connect_ssg_bench, serve_ssg_bench
-from app.scoop_grasp.trials import (
+from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.app.scoop_grasp.run import against_wall_xy, dropoff_pose
+from scoopcell.app.scoop_grasp.sim_service import SsgBenchClients, connect_ssg_bench, serve_ssg_bench
+from scoopcell.app.scoop_grasp.trials import (
     load_ssg_trials,
     plan_ssg_trials,
     run_ssg_trial,
     summarise_ssg,
     write_ssg_outputs,
 )
-from behaviors.scoop_grasp.executor import ScoopGrasp, ScoopGraspSettings
-from behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
-from devices.errors import DeviceError
-from planners.scoop_grasp.objects import grasp_objects
-from sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
+from scoopcell.behaviors.scoop_grasp.executor import ScoopGrasp, ScoopGraspSettings
+from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
+from scoopcell.devices.errors import DeviceError
+from scoopcell.planners.scoop_grasp.objects import grasp_objects
+from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
 from tests.zenoh_helpers import connecting_session, free_port, listening_session
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -151,7 +151,7 @@ def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path:
 
 
 def test_a_bad_trials_file_names_the_field(tmp_path: Path) -> None:
-    from app.config.loading import ConfigError
+    from scoopcell.app.config.loading import ConfigError
 
     bad = tmp_path / "bad.yaml"
     bad.write_text(f"kind: scoop_grasp\nexperiment: 1\ncell: {CELL}\nobjects: [teapot]\nconditions: []\n")

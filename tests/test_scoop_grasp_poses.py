@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from planners.grippers.ssg import SoftScoopGripperGeometry
-from planners.scoop_grasp.poses import grasp_poses, object_in_plane, sliding_frame
+from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
+from scoopcell.planners.scoop_grasp.poses import grasp_poses, object_in_plane, sliding_frame
 
 
 def box_on_table(centre_xy: tuple[float, float], yaw: float) -> trimesh.Trimesh:

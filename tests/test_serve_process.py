@@ -17,8 +17,8 @@ from pathlib import Path
 import pytest
 import zenoh.ext
 
-from app.runs.run_log import read_events
-from devices.zenoh_client import ArmClient
+from scoopcell.app.runs.run_log import read_events
+from scoopcell.devices.zenoh_client import ArmClient
 from tests.conftest import ROOT
 from tests.supervision import Supervisor, peer, scoopcell, stop, task_file, wait_for_text
 from tests.zenoh_helpers import free_port
@@ -81,7 +81,7 @@ def test_serve_driven_by_a_supervisor_over_zenoh(tmp_path: Path) -> None:
                 [
                     sys.executable,
                     "-m",
-                    "app.cli",
+                    "scoopcell.app.cli",
                     "ctl",
                     "status",
                     "--connect",
@@ -94,7 +94,15 @@ def test_serve_driven_by_a_supervisor_over_zenoh(tmp_path: Path) -> None:
             )
             assert r.returncode == 0 and "cell cell1: idle" in r.stdout, r.stdout + r.stderr
             r = subprocess.run(
-                [sys.executable, "-m", "app.cli", "ctl", "pause", "--connect", f"tcp/127.0.0.1:{p_srv}"],
+                [
+                    sys.executable,
+                    "-m",
+                    "scoopcell.app.cli",
+                    "ctl",
+                    "pause",
+                    "--connect",
+                    f"tcp/127.0.0.1:{p_srv}",
+                ],
                 cwd=ROOT,
                 capture_output=True,
                 text=True,

@@ -8,10 +8,10 @@ import time
 import numpy as np
 import pytest
 
-from behaviors.top_down import T_world_tcp_down
-from devices.errors import MotionRejected
-from devices.interfaces import Arm, Camera, ForceTorqueSensor, Gripper
-from sim_cell.tray.cell import SimCell
+from scoopcell.behaviors.top_down import T_world_tcp_down
+from scoopcell.devices.errors import MotionRejected
+from scoopcell.devices.interfaces import Arm, Camera, ForceTorqueSensor, Gripper
+from scoopcell.sim_cell.tray.cell import SimCell
 
 
 def _item_in_tcp(sim: SimCell, body: int) -> np.ndarray:
@@ -132,8 +132,8 @@ def test_camera_frame_has_intrinsics_and_sees_food(sim: SimCell, cell) -> None:
 
 def test_closed_scoops_carry_the_rated_payload(cell, items, tmp_path) -> None:
     """A 600 g weight (the DSG's payload is 650 g) rests on the closed scoops through a move."""
-    from planners.tray.cell_spec import ItemCatalogue, ItemSpec
-    from sim_cell.tray.cell import build_sim_cell
+    from scoopcell.planners.tray.cell_spec import ItemCatalogue, ItemSpec
+    from scoopcell.sim_cell.tray.cell import build_sim_cell
 
     weight = ItemSpec(
         shape="box",

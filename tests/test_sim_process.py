@@ -21,7 +21,7 @@ from tests.zenoh_helpers import free_port
 def sim_process(args: list[str], serving: str) -> Iterator[subprocess.Popen]:  # type: ignore[type-arg]
     """``scoopcell sim ARGS`` until it says it serves ``serving``; SIGTERM'd (exit 0) after."""
     sim = subprocess.Popen(
-        [sys.executable, "-m", "app.cli", "sim", *args],
+        [sys.executable, "-m", "scoopcell.app.cli", "sim", *args],
         cwd=ROOT,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
@@ -66,9 +66,9 @@ def test_sim_process_and_client_script() -> None:
 def test_a_task_file_fills_the_sources_it_names() -> None:
     import numpy as np
 
-    from app.tray.run import fill_sources
-    from app.tray.sim_process import load_sim_config
-    from sim_cell.tray.cell import build_sim_cell
+    from scoopcell.app.tray.run import fill_sources
+    from scoopcell.app.tray.sim_process import load_sim_config
+    from scoopcell.sim_cell.tray.cell import build_sim_cell
 
     cell, items, task, seed = load_sim_config(ROOT / "config" / "tasks" / "tray_assembly.yaml")
     assert task is not None and seed == task.seed
@@ -92,7 +92,7 @@ def test_ssg_bench_served_by_scoopcell_sim_is_grasped_from_another_process(tmp_p
             [
                 sys.executable,
                 "-m",
-                "app.cli",
+                "scoopcell.app.cli",
                 "grasp",
                 "config/cells/ssg_iiwa.yaml",
                 "--object",

@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.scoop_grasp.bench_file import load_ssg_cell
-from planners.scoop_grasp.objects import grasp_objects
-from sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
-from vision.point_cloud import crop_box, depth_to_points
-from vision.scene_segmentation import choose_plane, segment_scene
+from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.planners.scoop_grasp.objects import grasp_objects
+from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
+from scoopcell.vision.point_cloud import crop_box, depth_to_points
+from scoopcell.vision.scene_segmentation import choose_plane, segment_scene
 
 CELL = Path(__file__).resolve().parents[1] / "config" / "cells" / "ssg_iiwa.yaml"
 

@@ -10,8 +10,8 @@ import pybullet
 import pybullet_data
 from pybullet_utils.bullet_client import BulletClient
 
-from planners.grippers.ssg import SoftScoopGripperSpec
-from sim_cell.grippers.ssg_model import DOVETAIL_JOINTS, SCOOP_JOINT, flexion_joints, write_ssg_urdf
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
+from scoopcell.sim_cell.grippers.ssg_model import DOVETAIL_JOINTS, SCOOP_JOINT, flexion_joints, write_ssg_urdf
 
 
 def test_fingers_close_on_an_apple_lying_on_the_scoop(tmp_path: Path) -> None:

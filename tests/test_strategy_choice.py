@@ -6,15 +6,15 @@ import math
 
 import pytest
 
-from behaviors.tray.strategy_choice import (
+from scoopcell.behaviors.tray.strategy_choice import (
     choose_pick,
     choose_place,
     free_threshold_m,
     item_count,
     scoop_opening_m,
 )
-from planners.tray.cell_spec import CellSpec
-from vision.food_detection import FoodDetection
+from scoopcell.planners.tray.cell_spec import CellSpec
+from scoopcell.vision.food_detection import FoodDetection
 
 
 def _det(x: float, y: float, length: float = 0.03, width: float = 0.03) -> FoodDetection:

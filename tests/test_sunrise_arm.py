@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.config.loading import load_cell
-from behaviors.top_down import T_world_tcp_down
-from devices.errors import DeviceError, DeviceNotConnectedError, MotionRejected
-from devices.kuka.sunrise_arm import SunriseConfig, SunriseIiwaArm
-from planners.trajectory import MotionLimits
-from sim_cell.tray.cell import make_kinematics
+from scoopcell.app.config.loading import load_cell
+from scoopcell.behaviors.top_down import T_world_tcp_down
+from scoopcell.devices.errors import DeviceError, DeviceNotConnectedError, MotionRejected
+from scoopcell.devices.kuka.sunrise_arm import SunriseConfig, SunriseIiwaArm
+from scoopcell.planners.trajectory import MotionLimits
+from scoopcell.sim_cell.tray.cell import make_kinematics
 from tests.conftest import ROOT
 from tests.sunrise_peer import SunrisePeer
 

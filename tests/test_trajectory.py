@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from planners.kinematics import ArmKinematics
-from planners.robot_models import load_arm_model
-from planners.trajectory import LimitViolation, MotionLimits, plan_joint_move, plan_linear_move
-from planners.tray.cell_spec import CellSpec
+from scoopcell.planners.kinematics import ArmKinematics
+from scoopcell.planners.robot_models import load_arm_model
+from scoopcell.planners.trajectory import LimitViolation, MotionLimits, plan_joint_move, plan_linear_move
+from scoopcell.planners.tray.cell_spec import CellSpec
 
 
 @pytest.fixture()

@@ -11,11 +11,11 @@ from pathlib import Path
 import pytest
 import yaml
 
-from app.campaigns.engine import run_campaign
-from app.runs.run_log import read_events
-from app.tray.run import run_tray_task
-from app.tray.task import load_task
-from app.tray.trials import (
+from scoopcell.app.campaigns.engine import run_campaign
+from scoopcell.app.runs.run_log import read_events
+from scoopcell.app.tray.run import run_tray_task
+from scoopcell.app.tray.task import load_task
+from scoopcell.app.tray.trials import (
     PICK_CONDITIONS,
     load_trials,
     plan_trials,
@@ -24,7 +24,7 @@ from app.tray.trials import (
     tray_successes,
     write_outputs,
 )
-from behaviors.tray.machine import SAFE_STATES
+from scoopcell.behaviors.tray.machine import SAFE_STATES
 from tests.conftest import ROOT
 
 TASKS = ROOT / "config" / "tasks"
@@ -161,7 +161,7 @@ def test_abort_mid_motion_preempts_the_state_and_nothing_more_is_done(tmp_path: 
 
 @pytest.mark.integration
 def test_every_event_of_a_run_is_published_on_zenoh(tmp_path: Path) -> None:
-    from devices.zenoh_config import loopback_settings
+    from scoopcell.devices.zenoh_config import loopback_settings
     from tests.zenoh_helpers import free_port, listening_session
 
     port = free_port()

@@ -14,12 +14,12 @@ import time
 import numpy as np
 import pytest
 
-from behaviors.top_down import T_world_tcp_down
-from devices.errors import DeviceError, MotionRejected
-from devices.ur.rtde_arm import URConfig, URRtdeArm, pose_matrix, pose_vector
-from planners.trajectory import MotionLimits
-from planners.tray.cell_spec import CellSpec
-from sim_cell.tray.cell import make_kinematics
+from scoopcell.behaviors.top_down import T_world_tcp_down
+from scoopcell.devices.errors import DeviceError, MotionRejected
+from scoopcell.devices.ur.rtde_arm import URConfig, URRtdeArm, pose_matrix, pose_vector
+from scoopcell.planners.trajectory import MotionLimits
+from scoopcell.planners.tray.cell_spec import CellSpec
+from scoopcell.sim_cell.tray.cell import make_kinematics
 
 
 class StandInRobot:

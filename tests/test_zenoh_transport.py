@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 import zenoh
 
-from app.tray.sim_service import CellClients, ServedSimCell, connect_cell, serve_sim_cell
-from behaviors.top_down import T_world_tcp_down
-from devices.errors import BadRequest, DeviceLost, MotionRejected
-from devices.zenoh_client import ArmClient
-from sim_cell.tray.cell import SimCell
+from scoopcell.app.tray.sim_service import CellClients, ServedSimCell, connect_cell, serve_sim_cell
+from scoopcell.behaviors.top_down import T_world_tcp_down
+from scoopcell.devices.errors import BadRequest, DeviceLost, MotionRejected
+from scoopcell.devices.zenoh_client import ArmClient
+from scoopcell.sim_cell.tray.cell import SimCell
 from tests.conftest import ROOT
 from tests.zenoh_helpers import connecting_session, free_port, listening_session
 

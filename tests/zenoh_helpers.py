@@ -6,7 +6,7 @@ import socket
 
 import zenoh
 
-from devices.zenoh_config import loopback_settings, make_zenoh_config
+from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config
 
 
 def free_port() -> int:

@@ -43,8 +43,9 @@ def find_board(image_bgr: np.ndarray, board: tuple[int, int]) -> np.ndarray | No
     """Sub-pixel inner-corner positions of a chessboard with ``board`` = (columns, rows) inner
     corners, or None when the board is not seen."""
     gray = cv2.cvtColor(image_bgr, cv2.COLOR_BGR2GRAY)
+    # flags by keyword: the third positional argument is the corners' output array
     ok, corners = cv2.findChessboardCorners(
-        gray, board, cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE
+        gray, board, flags=cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE
     )
     if not ok:
         return None

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from vision.hsv import HsvRange
+from scoopcell.vision.hsv import HsvRange
 
 
 @dataclass(frozen=True)
@@ -64,24 +64,32 @@ def foreground_mask(image_bgr: np.ndarray, floor: HsvRange) -> np.ndarray:
     return cv2.bitwise_not(background)
 
 
-def detect_food(
-    image_bgr: np.ndarray,
-    K: np.ndarray,
-    view: ContainerView,
-    floor: HsvRange,
-    settings: DetectionSettings | None = None,
-) -> list[FoodDetection]:
-    """Every food item in the image, largest first."""
-    s = settings or DetectionSettings()
-    if image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.dtype != np.uint8:
-        raise ValueError(
-            f"expected an H×W×3 uint8 BGR image, got shape {image_bgr.shape} dtype {image_bgr.dtype}"
-        )
+@dataclass(frozen=True)
+class _FloorCrop:
+    """The region of the frame over the container's inner floor: its offset in the frame
+    (px), the pinhole intrinsics in the crop's pixels, the camera height (m) and the view."""
+
+    u_off: int
+    v_off: int
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+    view: ContainerView
+
+    @property
+    def m_per_px(self) -> float:
+        """Metres on the floor per pixel (at the floor's depth)."""
+        return self.view.camera_height_m / self.fx
+
+
+def _floor_crop(
+    image_bgr: np.ndarray, K: np.ndarray, view: ContainerView
+) -> tuple[np.ndarray, _FloorCrop] | None:
+    """Only the container's inner floor counts: its walls and whatever lies beyond are not
+    food. The crop of the frame over it, or None when it is under 3 px across."""
     fx, fy, cx, cy = float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2])
     h = view.camera_height_m
-    m_per_px = h / fx
-    # Only the container's inner floor counts: its walls and whatever lies beyond are not food.
-    # The whole pipeline runs on that region of the frame; (u_off, v_off) maps back to it.
     hx, hy = view.half_size_m
     ox, oy = view.camera_offset_m
     H_img, W_img = image_bgr.shape[:2]
@@ -90,60 +98,87 @@ def detect_food(
     v_off = min(max(math.ceil(cy + (-hy - oy) * fy / h), 0), H_img)
     v_end = min(max(int(cy + (hy - oy) * fy / h), v_off), H_img)
     if u_end - u_off < 3 or v_end - v_off < 3:
-        return []
+        return None
     crop = image_bgr[v_off:v_end, u_off:u_end]
-    fg = foreground_mask(crop, floor)
-    cx, cy = cx - u_off, cy - v_off  # the principal point in the crop's pixels
-    # Step 2: blur the masked image, Canny edges; close small gaps in the outlines.
+    return crop, _FloorCrop(u_off, v_off, fx, fy, cx - u_off, cy - v_off, view)
+
+
+def _closed_edges(crop: np.ndarray, fg: np.ndarray, s: DetectionSettings) -> np.ndarray:
+    """Step 2: blur the masked image, Canny edges; close small gaps in the outlines."""
     gray = cv2.cvtColor(cv2.bitwise_and(crop, crop, mask=fg), cv2.COLOR_BGR2GRAY)
     k = s.blur_kernel_px
     blurred = cv2.GaussianBlur(gray, (k, k), 0)
     edges = cv2.Canny(blurred, s.canny_low, s.canny_high)
-    edges = cv2.morphologyEx(
-        edges, cv2.MORPH_CLOSE, np.ones((s.close_kernel_px, s.close_kernel_px), np.uint8)
+    return cv2.morphologyEx(edges, cv2.MORPH_CLOSE, np.ones((s.close_kernel_px, s.close_kernel_px), np.uint8))
+
+
+def _measure(hull: np.ndarray, area_px: float, fg: np.ndarray, f: _FloorCrop) -> FoodDetection | None:
+    """Steps 4 and 5 for one hull: PCA of the object's own (foreground) pixels inside it gives
+    the axes of its minimum box (the edge outline itself lies a pixel or two outside the
+    object); pixels → metres on the floor plane, relative to the container centre."""
+    bx, by, bw, bh = cv2.boundingRect(hull)  # work in the hull's box, not the whole frame
+    blob = np.zeros((bh, bw), np.uint8)
+    cv2.fillConvexPoly(blob, hull - np.array([bx, by]), 255)
+    ys, xs = np.nonzero(cv2.bitwise_and(blob, fg[by : by + bh, bx : bx + bw]))
+    if len(xs) < 3:
+        return None
+    xs, ys = xs + bx, ys + by
+    pts = np.column_stack([xs, ys]).astype(float)
+    centre = pts.mean(axis=0)
+    _, vecs = np.linalg.eigh(np.cov((pts - centre).T))
+    major, minor = vecs[:, 1], vecs[:, 0]
+    length_px = float(np.ptp((pts - centre) @ major)) + 1.0  # + 1: pixel centres to edges
+    width_px = float(np.ptp((pts - centre) @ minor)) + 1.0
+    h, (hx, hy), (ox, oy) = f.view.camera_height_m, f.view.half_size_m, f.view.camera_offset_m
+    x_m = (centre[0] - f.cx) * h / f.fx + ox
+    y_m = (centre[1] - f.cy) * h / f.fy + oy
+    angle = math.atan2(major[1], major[0])
+    angle = (angle + math.pi / 2) % math.pi - math.pi / 2  # an axis: within ±90°
+    # Distance from the item's outermost pixels to the nearest of the four walls.
+    x_lo, x_hi = (xs.min() - 0.5 - f.cx) * h / f.fx + ox, (xs.max() + 0.5 - f.cx) * h / f.fx + ox
+    y_lo, y_hi = (ys.min() - 0.5 - f.cy) * h / f.fy + oy, (ys.max() + 0.5 - f.cy) * h / f.fy + oy
+    wall = min(hx - x_hi, x_lo + hx, hy - y_hi, y_lo + hy)
+    m_per_px = f.m_per_px
+    return FoodDetection(
+        centre_px=(float(centre[0] + f.u_off), float(centre[1] + f.v_off)),
+        centre_m=(float(x_m), float(y_m)),
+        length_m=length_px * m_per_px,
+        width_m=width_px * m_per_px,
+        angle_rad=float(angle),
+        wall_distance_m=float(wall),
+        area_m2=area_px * m_per_px * m_per_px,
     )
+
+
+def detect_food(
+    image_bgr: np.ndarray,
+    K: np.ndarray,
+    view: ContainerView,
+    floor: HsvRange,
+    settings: DetectionSettings | None = None,
+) -> list[FoodDetection]:
+    """Every food item in the image, largest first (positions in the container's frame, m)."""
+    s = settings or DetectionSettings()
+    if image_bgr.ndim != 3 or image_bgr.shape[2] != 3 or image_bgr.dtype != np.uint8:
+        raise ValueError(
+            f"expected an H×W×3 uint8 BGR image, got shape {image_bgr.shape} dtype {image_bgr.dtype}"
+        )
+    cropped = _floor_crop(image_bgr, K, view)
+    if cropped is None:
+        return []
+    crop, frame = cropped
+    fg = foreground_mask(crop, floor)
+    edges = _closed_edges(crop, fg, s)
     # Step 3: contours → convex hulls → area threshold.
     contours, _ = cv2.findContours(edges, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-    min_area_px = s.min_area_m2 / (m_per_px * m_per_px)
+    min_area_px = s.min_area_m2 / (frame.m_per_px * frame.m_per_px)
     out = []
     for c in contours:
         hull = cv2.convexHull(c)
         area_px = float(cv2.contourArea(hull))
         if area_px < min_area_px:
             continue
-        # Step 4: PCA of the object's own (foreground) pixels inside the hull gives the axes of
-        # its minimum box; the edge outline itself lies a pixel or two outside the object.
-        bx, by, bw, bh = cv2.boundingRect(hull)  # work in the hull's box, not the whole frame
-        blob = np.zeros((bh, bw), np.uint8)
-        cv2.fillConvexPoly(blob, hull - np.array([bx, by]), 255)
-        ys, xs = np.nonzero(cv2.bitwise_and(blob, fg[by : by + bh, bx : bx + bw]))
-        if len(xs) < 3:
-            continue
-        xs, ys = xs + bx, ys + by
-        pts = np.column_stack([xs, ys]).astype(float)
-        centre = pts.mean(axis=0)
-        _, vecs = np.linalg.eigh(np.cov((pts - centre).T))
-        major, minor = vecs[:, 1], vecs[:, 0]
-        length_px = float(np.ptp((pts - centre) @ major)) + 1.0  # + 1: pixel centres to edges
-        width_px = float(np.ptp((pts - centre) @ minor)) + 1.0
-        # Step 5: pixels → metres on the floor plane, relative to the container centre.
-        x_m = (centre[0] - cx) * h / fx + view.camera_offset_m[0]
-        y_m = (centre[1] - cy) * h / fy + view.camera_offset_m[1]
-        angle = math.atan2(major[1], major[0])
-        angle = (angle + math.pi / 2) % math.pi - math.pi / 2  # an axis: within ±90°
-        # Distance from the item's outermost pixels to the nearest of the four walls.
-        x_lo, x_hi = (xs.min() - 0.5 - cx) * h / fx + ox, (xs.max() + 0.5 - cx) * h / fx + ox
-        y_lo, y_hi = (ys.min() - 0.5 - cy) * h / fy + oy, (ys.max() + 0.5 - cy) * h / fy + oy
-        wall = min(hx - x_hi, x_lo + hx, hy - y_hi, y_lo + hy)
-        out.append(
-            FoodDetection(
-                centre_px=(float(centre[0] + u_off), float(centre[1] + v_off)),
-                centre_m=(float(x_m), float(y_m)),
-                length_m=length_px * m_per_px,
-                width_m=width_px * m_per_px,
-                angle_rad=float(angle),
-                wall_distance_m=float(wall),
-                area_m2=area_px * m_per_px * m_per_px,
-            )
-        )
+        found = _measure(hull, area_px, fg, frame)
+        if found is not None:
+            out.append(found)
     return sorted(out, key=lambda d: -d.area_m2)

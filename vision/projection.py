@@ -20,4 +20,4 @@ def pixel_to_plane(
     s = (plane_z_m - o[2]) / ray[2]
     if s <= 0:
         raise ValueError("the plane is behind the camera")
-    return o + s * ray
+    return np.asarray(o + s * ray)

@@ -47,7 +47,7 @@ class Plane:
 
     def distance_m(self, points: np.ndarray) -> np.ndarray:
         """Signed distances of points to the plane."""
-        return points @ self.normal - self.offset_m
+        return np.asarray(points @ self.normal - self.offset_m)
 
 
 @dataclass
@@ -101,7 +101,7 @@ def largest_cluster(points: np.ndarray, radius_m: float) -> np.ndarray:
     pairs = cKDTree(points).query_pairs(radius_m, output_type="ndarray")
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(points),) * 2)
     _, labels = connected_components(graph, directed=False)
-    return labels == np.bincount(labels).argmax()
+    return np.asarray(labels == np.bincount(labels).argmax())
 
 
 def segment_scene(

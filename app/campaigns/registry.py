@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import importlib
 
-from app.campaigns.engine import Campaign
-from app.config.kinds import SYSTEM_KINDS
+from scoopcell.app.campaigns.engine import Campaign
+from scoopcell.app.config.kinds import SYSTEM_KINDS
 
 CAMPAIGN_MODULES: dict[str, str] = {
-    "tray": "app.tray.trials",
-    "scoop_grasp": "app.scoop_grasp.trials",
+    "tray": "scoopcell.app.tray.trials",
+    "scoop_grasp": "scoopcell.app.scoop_grasp.trials",
 }
 
 

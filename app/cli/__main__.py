@@ -1,5 +1,5 @@
 """``python -m app.cli``: the command line."""
 
-from app.cli.main import main
+from scoopcell.app.cli.main import main
 
 raise SystemExit(main())

@@ -11,9 +11,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from app.cli.common import EXIT_BAD_INPUT, EXIT_OK, Subparsers, to_stderr
-from devices.esp32_camera import Esp32Camera, Esp32CameraConfig
-from vision.calibration import Calibration, calibrate
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_OK, Subparsers, to_stderr
+from scoopcell.devices.esp32_camera import Esp32Camera, Esp32CameraConfig
+from scoopcell.vision.calibration import Calibration, calibrate
 
 IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp"}
 

@@ -14,8 +14,8 @@ from typing import Any
 
 import zenoh
 
-from app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
-from app.config.loading import ConfigError, read_yaml
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
+from scoopcell.app.config.loading import ConfigError, read_yaml
 
 EXIT_OK, EXIT_REFUSED, EXIT_NO_ANSWER = 0, 1, 3
 
@@ -97,7 +97,7 @@ def register(sub: Subparsers) -> None:
 
 def ctl_command(args: argparse.Namespace) -> int:
     """Send one command and print the reply; 0 accepted, 1 refused, 3 no answer, 2 bad input."""
-    from devices.zenoh_config import ZenohSettings, make_zenoh_config
+    from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 
     body: dict[str, Any] | None = None
     if args.verb == "start":

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
-from app.config.kinds import find_config
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
+from scoopcell.app.config.kinds import find_config
 
 
 def register(sub: Subparsers) -> None:
@@ -27,8 +27,8 @@ def register(sub: Subparsers) -> None:
 
 def device_command(args: argparse.Namespace) -> int:
     """Connect the configured driver and serve it until signalled."""
-    from app.config.loading import load_cell
-    from app.services.device_process import NoSuchBackend, run_device_process
+    from scoopcell.app.config.loading import load_cell
+    from scoopcell.app.services.device_process import NoSuchBackend, run_device_process
 
     cell = load_cell(find_config(Path(args.config)))
     if args.cell_id:

@@ -8,10 +8,12 @@ from pathlib import Path
 
 from transitions.extensions import HierarchicalGraphMachine
 
-from app.cli.common import EXIT_OK, Subparsers
-from behaviors.cell_machine import CELL_MACHINE
+from scoopcell.app.cli.common import EXIT_OK, Subparsers
+from scoopcell.behaviors.cell_machine import cell_machine
+from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
+from scoopcell.behaviors.tray.machine import TRAY_MACHINE
 
-MACHINES = {"cell": CELL_MACHINE}
+MACHINES = {"cell": cell_machine(TRAY_MACHINE), "scoop_grasp": SCOOP_GRASP_MACHINE}
 
 
 class _Drawing:

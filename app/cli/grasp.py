@@ -7,8 +7,8 @@ import json
 import math
 from pathlib import Path
 
-from app.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
-from app.config.kinds import find_config
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.config.kinds import find_config
 
 
 def register(sub: Subparsers) -> None:
@@ -28,8 +28,8 @@ def register(sub: Subparsers) -> None:
 
 def grasp_command(args: argparse.Namespace) -> int:
     """Grasp once and print the outcome and the states it went through."""
-    from app.scoop_grasp.run import run_grasp
-    from planners.scoop_grasp.objects import grasp_objects
+    from scoopcell.app.scoop_grasp.run import run_grasp
+    from scoopcell.planners.scoop_grasp.objects import grasp_objects
 
     if args.object not in grasp_objects():
         to_stderr(f"scoopcell grasp: unknown object {args.object!r} (known: {', '.join(grasp_objects())})")

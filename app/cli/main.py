@@ -10,9 +10,9 @@ from __future__ import annotations
 import sys
 from importlib.metadata import PackageNotFoundError, version
 
-from app.cli import calibrate, ctl, device, diagram, grasp, plan, run, serve, sim, trials
-from app.cli.common import EXIT_BAD_INPUT, Parser
-from app.config.loading import ConfigError
+from scoopcell.app.cli import calibrate, ctl, device, diagram, grasp, plan, run, serve, sim, trials
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, Parser
+from scoopcell.app.config.loading import ConfigError
 
 VERBS = (run, serve, ctl, trials, plan, grasp, sim, device, diagram, calibrate)
 

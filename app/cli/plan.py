@@ -7,7 +7,7 @@ import json
 import math
 from dataclasses import asdict
 
-from app.cli.common import EXIT_BAD_INPUT, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_OK, Subparsers, to_stderr
 
 
 def register(sub: Subparsers) -> None:
@@ -26,8 +26,8 @@ def register(sub: Subparsers) -> None:
 
 def plan_command(args: argparse.Namespace) -> int:
     """Plan and print x*, the fitness and the GA's effort."""
-    from planners.scoop_grasp.objects import grasp_objects
-    from planners.scoop_grasp.plan import plan_scoop_grasp
+    from scoopcell.planners.scoop_grasp.objects import grasp_objects
+    from scoopcell.planners.scoop_grasp.plan import plan_scoop_grasp
 
     objects = grasp_objects()
     if args.object not in objects:

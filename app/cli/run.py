@@ -9,8 +9,8 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from app.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
-from app.config.kinds import find_config
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.config.kinds import find_config
 
 DEFAULT_TASK = Path("config/tasks/tray_assembly.yaml")
 
@@ -41,10 +41,10 @@ def register(sub: Subparsers) -> None:
 
 def run_command(args: argparse.Namespace) -> int:
     """Run (or resume) the order and print its summary."""
-    from app.services.presence import DevicesNotFound
-    from app.tray.resume import NothingToResume, read_resume_point
-    from app.tray.run import run_tray_task
-    from app.tray.task import load_task
+    from scoopcell.app.services.presence import DevicesNotFound
+    from scoopcell.app.tray.resume import NothingToResume, read_resume_point
+    from scoopcell.app.tray.run import run_tray_task
+    from scoopcell.app.tray.task import load_task
 
     say = to_stderr if not args.quiet else (lambda line: None)
     resume = None

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.cli.common import Subparsers, to_stderr
-from app.config.kinds import find_config
+from scoopcell.app.cli.common import Subparsers, to_stderr
+from scoopcell.app.config.kinds import find_config
 
 
 def register(sub: Subparsers) -> None:
@@ -26,7 +26,7 @@ def register(sub: Subparsers) -> None:
 
 def serve_command(args: argparse.Namespace) -> int:
     """Serve until signalled; 0 on a clean stop."""
-    from app.services.serve_process import run_service_process
+    from scoopcell.app.services.serve_process import run_service_process
 
     return run_service_process(
         find_config(Path(args.config)), args.cell_id, args.listen, args.connect, args.runs_dir, say=to_stderr

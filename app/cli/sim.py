@@ -6,8 +6,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
-from app.config.kinds import find_config, read_kind
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
+from scoopcell.app.config.kinds import find_config, read_kind
 
 
 def register(sub: Subparsers) -> None:
@@ -35,8 +35,8 @@ def sim_command(args: argparse.Namespace) -> int:
     """Serve the tray cell or the SSG bench, as the file's kind says."""
     path = find_config(Path(args.config))
     if read_kind(path) == "scoop_grasp":
-        from app.scoop_grasp.sim_process import run_ssg_sim_process
-        from planners.scoop_grasp.objects import grasp_objects
+        from scoopcell.app.scoop_grasp.sim_process import run_ssg_sim_process
+        from scoopcell.planners.scoop_grasp.objects import grasp_objects
 
         unknown = [o for o in args.object or [] if o not in grasp_objects()]
         if unknown:
@@ -50,6 +50,6 @@ def sim_command(args: argparse.Namespace) -> int:
             "scoopcell sim: --object places SSG bench objects; a tray cell's food comes from its task file"
         )
         return EXIT_BAD_INPUT
-    from app.tray.sim_process import run_sim_process
+    from scoopcell.app.tray.sim_process import run_sim_process
 
     return run_sim_process(path, args.cell_id, args.listen, args.gui, args.seed, say=to_stderr)

@@ -8,8 +8,8 @@ import argparse
 import json
 from pathlib import Path
 
-from app.cli.common import EXIT_FAILED, EXIT_OK, Subparsers, positive_int, to_stderr
-from app.config.kinds import find_config, read_kind
+from scoopcell.app.cli.common import EXIT_FAILED, EXIT_OK, Subparsers, positive_int, to_stderr
+from scoopcell.app.config.kinds import find_config, read_kind
 
 
 def register(sub: Subparsers) -> None:
@@ -43,8 +43,14 @@ def register(sub: Subparsers) -> None:
 
 def trials_command(args: argparse.Namespace) -> int:
     """Load, plan, run, summarise and write one campaign."""
-    from app.campaigns.engine import CampaignOptions, crashed, default_workers, print_progress, run_campaign
-    from app.campaigns.registry import campaign_for
+    from scoopcell.app.campaigns.engine import (
+        CampaignOptions,
+        crashed,
+        default_workers,
+        print_progress,
+        run_campaign,
+    )
+    from scoopcell.app.campaigns.registry import campaign_for
 
     path = find_config(Path(args.config))
     campaign = campaign_for(read_kind(path))

@@ -6,11 +6,11 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from devices.ati_netft import NetFtConfig
-from devices.dynamixel.dsg_gripper import DynamixelGripperConfig
-from devices.esp32_camera import Esp32CameraConfig
-from devices.kuka.sunrise_arm import SunriseConfig
-from devices.ur.rtde_arm import URConfig
+from scoopcell.devices.ati_netft import NetFtConfig
+from scoopcell.devices.dynamixel.dsg_gripper import DynamixelGripperConfig
+from scoopcell.devices.esp32_camera import Esp32CameraConfig
+from scoopcell.devices.kuka.sunrise_arm import SunriseConfig
+from scoopcell.devices.ur.rtde_arm import URConfig
 
 
 class URArmDevice(URConfig):

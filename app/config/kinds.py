@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal, get_args
 
-from app.config.loading import ConfigError, read_yaml
+from scoopcell.app.config.loading import ConfigError, read_yaml
 
 SystemKind = Literal["tray", "scoop_grasp"]
 SYSTEM_KINDS: tuple[str, ...] = get_args(SystemKind)

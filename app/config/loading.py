@@ -12,11 +12,11 @@ from typing import Annotated, Any, Literal, TypeVar
 import yaml
 from pydantic import BaseModel, Field, ValidationError, model_validator
 
-from app.config.devices import DevicesConfig
-from behaviors.autonomy import Autonomy, AutonomyPolicy
-from devices.zenoh_config import ZenohSettings
-from planners.specs import StrictModel
-from planners.tray.cell_spec import CellSpec, ItemCatalogue
+from scoopcell.app.config.devices import DevicesConfig
+from scoopcell.behaviors.autonomy import Autonomy, AutonomyPolicy
+from scoopcell.devices.zenoh_config import ZenohSettings
+from scoopcell.planners.specs import StrictModel
+from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -96,7 +96,7 @@ class AutonomyConfig(StrictModel):
 
     @model_validator(mode="after")
     def _known_transitions(self) -> AutonomyConfig:
-        from behaviors.tray.machine import TRAY_MACHINE, outcomes_from
+        from scoopcell.behaviors.tray.machine import TRAY_MACHINE, outcomes_from
 
         states = TRAY_MACHINE["states"]
         for key in self.require:

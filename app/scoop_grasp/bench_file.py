@@ -7,9 +7,9 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from app.config.loading import read_yaml, validate
-from devices.zenoh_config import ZenohSettings
-from planners.scoop_grasp.bench_spec import SsgCellSpec
+from scoopcell.app.config.loading import read_yaml, validate
+from scoopcell.devices.zenoh_config import ZenohSettings
+from scoopcell.planners.scoop_grasp.bench_spec import SsgCellSpec
 
 
 class SsgCellFile(SsgCellSpec):

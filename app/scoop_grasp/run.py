@@ -10,21 +10,26 @@ machine saw. Every state's outcome goes to ``runs/<run_id>/events.jsonl`` as it 
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import asdict
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import zenoh
 from scipy.spatial.transform import Rotation
 
-from app.runs.run_log import RunLog
-from app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
-from app.scoop_grasp.sim_service import connect_ssg_bench, serve_ssg_bench
-from behaviors.scoop_grasp.executor import PlaneName, ScoopGrasp, ScoopGraspSettings
-from devices.zenoh_config import loopback_settings, make_zenoh_config
-from planners.scoop_grasp.objects import GraspObject, grasp_objects
+from scoopcell.app.runs.run_log import RunLog
+from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
+from scoopcell.app.scoop_grasp.sim_service import connect_ssg_bench, serve_ssg_bench
+from scoopcell.behaviors.scoop_grasp.executor import PlaneName, ScoopGrasp, ScoopGraspSettings
+from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config
+from scoopcell.planners.scoop_grasp.objects import GraspObject, grasp_objects
+
+if TYPE_CHECKING:  # the simulation is imported only when a grasp runs in it
+    from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell
+    from scoopcell.sim_cell.scoop_grasp.world import PlacedObject
 
 
 def dropoff_pose(cell: SsgCellFile, height_m: float = 0.12) -> np.ndarray:
@@ -54,6 +59,10 @@ def against_wall_xy(
     return (cell.wall_face_x_m() - float(np.max(verts[:, 0])) - 0.001, xy_m[1])
 
 
+def _log_event(log: RunLog, name: str, data: dict[str, Any]) -> None:
+    log.event(name, **data)
+
+
 def run_grasp(
     cell_path: Path,
     object_name: str,
@@ -65,25 +74,21 @@ def run_grasp(
     connect: list[str] | None = None,
 ) -> dict[str, Any]:
     """Run one grasp; returns its summary (also written to the run folder)."""
-    from sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+    from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     cell = load_ssg_cell(cell_path)
     sim = None if connect else build_ssg_sim_cell(cell, seed=seed)
-    placed = None
-    if sim is not None:
-        obj = grasp_objects()[object_name]
-        xy = cell.object_area_xy_m
-        if against_wall:
-            xy = against_wall_xy(cell, obj, xy, yaw_rad)
-        placed = sim.world.place_object(obj, xy, yaw_rad)
-        sim.world.advance(0.5)
+    placed = _place_object(sim, cell, object_name, against_wall, yaw_rad) if sim is not None else None
     z = loopback_settings()
     if connect:
         z = z.model_copy(update={"connect": connect})
-    session = zenoh.open(make_zenoh_config(z))
-    served = serve_ssg_bench(session, cell.cell_id, sim, cell.zenoh.state_period_s) if sim else None
-    log = RunLog(runs_dir)
-    try:
+    with contextlib.ExitStack() as stack:  # unwound in reverse: clients, log, nodes, session, world
+        if sim is not None:
+            stack.callback(sim.close)
+        session = stack.enter_context(zenoh.open(make_zenoh_config(z)))
+        if sim is not None:
+            stack.callback(serve_ssg_bench(session, cell.cell_id, sim, cell.zenoh.state_period_s).close)
+        log = stack.enter_context(RunLog(runs_dir))
         log.write_config(
             {
                 "cell": str(cell_path.resolve()),
@@ -96,28 +101,26 @@ def run_grasp(
             }
         )
         clients = connect_ssg_bench(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
+        stack.callback(clients.disconnect)
         held = None
         if sim is not None and placed is not None:
+            floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
 
             def held() -> bool:
                 assert sim is not None and placed is not None
-                floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
                 return sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], floor_z)
 
-        try:
-            grasp = ScoopGrasp(
-                clients.arm,
-                clients.hand,
-                clients.camera,
-                cell.gripper.geometry(),
-                bench_grasp_settings(cell, plane=plane, seed=seed),
-                on_event=lambda name, data: log.event(name, **data),
-                held=held,
-                object_name=object_name,
-            )
-            report = grasp.run()
-        finally:
-            clients.disconnect()
+        grasp = ScoopGrasp(
+            clients.arm,
+            clients.hand,
+            clients.camera,
+            cell.gripper.geometry(),
+            bench_grasp_settings(cell, plane=plane, seed=seed),
+            on_event=lambda name, data: _log_event(log, name, data),
+            held=held,
+            object_name=object_name,
+        )
+        report = grasp.run()
         summary = {
             "run_id": log.run_id,
             "object": object_name,
@@ -133,10 +136,16 @@ def run_grasp(
         }
         log.write_summary(summary)
         return summary
-    finally:
-        log.close()
-        if served is not None:
-            served.close()
-        session.close()
-        if sim is not None:
-            sim.close()
+
+
+def _place_object(
+    sim: SsgSimCell, cell: SsgCellFile, object_name: str, against_wall: bool, yaw_rad: float
+) -> PlacedObject:
+    """Put the Table 3.3 object on the bench's table (against the wall if asked) and let it settle."""
+    obj = grasp_objects()[object_name]
+    xy = cell.object_area_xy_m
+    if against_wall:
+        xy = against_wall_xy(cell, obj, xy, yaw_rad)
+    placed = sim.world.place_object(obj, xy, yaw_rad)
+    sim.world.advance(0.5)
+    return placed

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import zenoh
 
-from app.scoop_grasp.bench_file import load_ssg_cell
-from app.services.sim_process import _serve_until_signalled
-from devices.zenoh_config import ZenohSettings, make_zenoh_config
+from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.app.services.sim_process import _serve_until_signalled
+from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 
 
 def run_ssg_sim_process(
@@ -22,9 +22,9 @@ def run_ssg_sim_process(
 ) -> int:
     """Serve an SSG bench (``gripper.model: ssg``) until SIGINT/SIGTERM, with the named
     Table 3.3 objects placed in a row across its object area."""
-    from app.scoop_grasp.sim_service import serve_ssg_bench
-    from planners.scoop_grasp.objects import grasp_objects
-    from sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+    from scoopcell.app.scoop_grasp.sim_service import serve_ssg_bench
+    from scoopcell.planners.scoop_grasp.objects import grasp_objects
+    from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     cell = load_ssg_cell(path)
     cid = cell_id or cell.cell_id
@@ -37,8 +37,8 @@ def run_ssg_sim_process(
     for k, name in enumerate(objects):
         sim.world.place_object(known[name], (x0, y0 + 0.2 * (k - (len(objects) - 1) / 2)), 0.0)
     sim.world.advance(0.5)
-    session = zenoh.open(make_zenoh_config(z))
-    served = serve_ssg_bench(session, cid, sim, z.state_period_s)
-    where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
-    say(f"scoopcell sim: SSG bench {cid!r} serving arm, hand, camera, ft on {where}")
-    return _serve_until_signalled(served, session, sim)
+    with zenoh.open(make_zenoh_config(z)) as session:
+        served = serve_ssg_bench(session, cid, sim, z.state_period_s)
+        where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
+        say(f"scoopcell sim: SSG bench {cid!r} serving arm, hand, camera, ft on {where}")
+        return _serve_until_signalled(served, sim)

@@ -9,11 +9,11 @@ from dataclasses import dataclass, field
 
 import zenoh
 
-from app.services.presence import require_present
-from devices.rpc_schema import DeviceKind
-from devices.zenoh_client import ArmClient, DepthCameraClient, ForceTorqueClient, ScoopHandClient
-from devices.zenoh_node import DeviceNode
-from sim_cell.scoop_grasp.bench import SsgSimCell
+from scoopcell.app.services.presence import require_present
+from scoopcell.devices.rpc_schema import DeviceKind
+from scoopcell.devices.zenoh_client import ArmClient, DepthCameraClient, ForceTorqueClient, ScoopHandClient
+from scoopcell.devices.zenoh_node import DeviceNode
+from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell
 
 SSG_DEVICES: dict[str, DeviceKind] = {
     "arm": "arm",

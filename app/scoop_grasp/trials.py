@@ -24,11 +24,11 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from app.campaigns.engine import Campaign, CampaignOptions
-from app.config.loading import ConfigError, read_yaml, validate
-from app.scoop_grasp.bench_file import load_ssg_cell
-from planners.scoop_grasp.objects import grasp_objects
-from planners.specs import StrictModel
+from scoopcell.app.campaigns.engine import Campaign, CampaignOptions
+from scoopcell.app.config.loading import ConfigError, read_yaml, validate
+from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.planners.scoop_grasp.objects import grasp_objects
+from scoopcell.planners.specs import StrictModel
 
 # Thesis Table 3.4: Exp. 1 and Exp. 2 (wall, table) successes, with Exp. 2's trial counts.
 THESIS_TABLE_3_4: dict[str, tuple[str, str, str]] = {
@@ -44,7 +44,7 @@ THESIS_TABLE_3_4: dict[str, tuple[str, str, str]] = {
     "chips_can": ("9/10", "9/9", "9/9"),
     "plastic_funnel": ("8/10", "7/9", "9/9"),
 }
-THESIS_TOTALS = {"exp1": "94/110", "wall": "56/99", "table": "85/99"}
+THESIS_TOTALS: dict[str, str] = {"exp1": "94/110", "wall": "56/99", "table": "85/99"}
 
 
 class SsgCondition(StrictModel):
@@ -162,7 +162,7 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
     cx, cy = bench.object_area_xy_m
     k = per_condition or cfg.trials_per_condition
     rng = np.random.default_rng(cfg.seed)
-    specs = []
+    specs: list[SsgTrialSpec] = []
     for cond in cfg.conditions:
         for name in cfg.objects:
             offset = rng.uniform(0.0, math.pi / k)
@@ -189,9 +189,9 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
 
 def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     """Build the bench, place the object, run the scoop grasp, judge by the physics."""
-    from app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
-    from behaviors.scoop_grasp.executor import ScoopGrasp
-    from sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+    from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
+    from scoopcell.behaviors.scoop_grasp.executor import ScoopGrasp
+    from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     t0 = time.perf_counter()
     cell = load_ssg_cell(Path(spec.cell_path))
@@ -328,8 +328,8 @@ def write_ssg_outputs(
     tot = []
     for c in conds:
         t = summary[c]
-        th = THESIS_TOTALS["exp1"] if cfg.experiment == 1 else THESIS_TOTALS.get(c, "–")
-        tot.append(f"**{t['success']}/{t['trials']}** | {th}")
+        thesis_total = THESIS_TOTALS["exp1"] if cfg.experiment == 1 else THESIS_TOTALS.get(c, "–")
+        tot.append(f"**{t['success']}/{t['trials']}** | {thesis_total}")
     rows.append("| | **TOTAL** | " + " | ".join(tot) + " |")
     md = (
         f"# Scoop-grasp trials, Experiment {cfg.experiment} (layout of thesis Table 3.4)\n\n"

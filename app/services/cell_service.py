@@ -32,11 +32,11 @@ import zenoh
 import zenoh.ext
 from pydantic import ValidationError
 
-from app.config.loading import ConfigError
-from app.runs.run_log import RunLog
-from app.services.device_watch import DeviceStatus, DeviceWatch
-from app.tray.resume import NothingToResume, ResumePoint, read_resume_point
-from app.tray.run import (
+from scoopcell.app.config.loading import ConfigError
+from scoopcell.app.runs.run_log import RunLog
+from scoopcell.app.services.device_watch import DeviceStatus, DeviceWatch
+from scoopcell.app.tray.resume import NothingToResume, ResumePoint, read_resume_point
+from scoopcell.app.tray.run import (
     begin_run,
     cell_event_logger,
     execute_order,
@@ -45,12 +45,13 @@ from app.tray.run import (
     remote_items_report,
     summarise_run,
 )
-from app.tray.sim_service import DEVICE_NAMES, CellClients
-from app.tray.task import OrderLineConfig, ResolvedTask, SourceFill, check_order
-from behaviors.cell_machine import CellController
-from behaviors.tray.executor import TrayReport, TraySettings
-from devices.errors import DeviceError
-from devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
+from scoopcell.app.tray.sim_service import DEVICE_NAMES, CellClients
+from scoopcell.app.tray.task import OrderLineConfig, ResolvedTask, SourceFill, check_order
+from scoopcell.behaviors.cell_machine import CellController
+from scoopcell.behaviors.tray.executor import TrayReport, TraySettings
+from scoopcell.behaviors.tray.machine import TRAY_MACHINE
+from scoopcell.devices.errors import DeviceError
+from scoopcell.devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
 
 Printer = Callable[[str], None]
 MAX_COMMAND_BYTES = 64 * 1024
@@ -107,7 +108,9 @@ class CellService:
             ft=ForceTorqueClient(session, cid, "ft", call_timeout_s),
         )
         self.controller = CellController(
-            stop_arm=ignoring_device_errors(self.devices.arm.stop), on_event=self._on_cell_event
+            stop_arm=ignoring_device_errors(self.devices.arm.stop),
+            task_machine=TRAY_MACHINE,
+            on_event=self._on_cell_event,
         )
         prefix = f"scoopcell/{cid}"
         self._events_pub = session.declare_publisher(

@@ -9,19 +9,20 @@ from __future__ import annotations
 import signal
 import threading
 from collections.abc import Callable
-from typing import Any
+from typing import Any, cast, get_args
 
 import zenoh
 
-from app.config.loading import CellFile
-from devices.zenoh_config import make_zenoh_config
-from devices.zenoh_node import DeviceNode
+from scoopcell.app.config.loading import CellFile
+from scoopcell.devices.rpc_schema import DeviceKind
+from scoopcell.devices.zenoh_config import make_zenoh_config
+from scoopcell.devices.zenoh_node import DeviceNode
 
 
 def _ur_arm(cell: CellFile, cfg: Any) -> Any:
-    from devices.ur.rtde_arm import URConfig, URRtdeArm
-    from planners.trajectory import MotionLimits
-    from sim_cell.tray.cell import make_kinematics
+    from scoopcell.devices.ur.rtde_arm import URConfig, URRtdeArm
+    from scoopcell.planners.trajectory import MotionLimits
+    from scoopcell.sim_cell.tray.cell import make_kinematics
 
     return URRtdeArm(
         URConfig(**cfg.model_dump(exclude={"backend"})),
@@ -32,9 +33,9 @@ def _ur_arm(cell: CellFile, cfg: Any) -> Any:
 
 
 def _sunrise_arm(cell: CellFile, cfg: Any) -> Any:
-    from devices.kuka.sunrise_arm import SunriseConfig, SunriseIiwaArm
-    from planners.trajectory import MotionLimits
-    from sim_cell.tray.cell import make_kinematics
+    from scoopcell.devices.kuka.sunrise_arm import SunriseConfig, SunriseIiwaArm
+    from scoopcell.planners.trajectory import MotionLimits
+    from scoopcell.sim_cell.tray.cell import make_kinematics
 
     return SunriseIiwaArm(
         SunriseConfig(**cfg.model_dump(exclude={"backend"})),
@@ -44,25 +45,25 @@ def _sunrise_arm(cell: CellFile, cfg: Any) -> Any:
 
 
 def _dxl_gripper(cell: CellFile, cfg: Any) -> Any:
-    from devices.dynamixel.dsg_gripper import DynamixelGripperConfig, DynamixelScoopGripper
+    from scoopcell.devices.dynamixel.dsg_gripper import DynamixelGripperConfig, DynamixelScoopGripper
 
     return DynamixelScoopGripper(DynamixelGripperConfig(**cfg.model_dump(exclude={"backend"})), cell.gripper)
 
 
 def _esp32(cell: CellFile, cfg: Any) -> Any:
-    from devices.esp32_camera import Esp32Camera, Esp32CameraConfig
+    from scoopcell.devices.esp32_camera import Esp32Camera, Esp32CameraConfig
 
     return Esp32Camera(Esp32CameraConfig(**cfg.model_dump(exclude={"backend"})))
 
 
 def _netft(cell: CellFile, cfg: Any) -> Any:
-    from devices.ati_netft import AtiNetFt, NetFtConfig
+    from scoopcell.devices.ati_netft import AtiNetFt, NetFtConfig
 
     return AtiNetFt(NetFtConfig(**cfg.model_dump(exclude={"backend"})))
 
 
 def _ur_tcp(cell: CellFile, cfg: Any) -> Any:
-    from devices.ur.tcp_force import URTcpForce
+    from scoopcell.devices.ur.tcp_force import URTcpForce
 
     return URTcpForce(cfg.host)
 
@@ -105,27 +106,28 @@ def run_device_process(
     cell: CellFile, kind: str, overrides: dict[str, Any], listen: list[str] | None, say=print
 ) -> int:
     """Connect the driver, serve it on zenoh until SIGINT/SIGTERM, then disconnect."""
+    if kind not in get_args(DeviceKind):
+        raise NoSuchBackend(f"no device kind {kind!r} (known: {', '.join(get_args(DeviceKind))})")
     backend = make_backend(cell, kind, overrides)
     z = cell.zenoh.model_copy(update={"listen": listen}) if listen else cell.zenoh
     backend.connect()
-    session = zenoh.open(make_zenoh_config(z))
-    node = DeviceNode(
-        session,
-        cell.cell_id,
-        kind,
-        kind,
-        backend,
-        state_period_s=z.state_period_s,
-        frame_period_s=z.frame_period_s,  # type: ignore[arg-type]
-    )
-    stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
-    say(f"scoopcell device: {kind} ({type(backend).__name__}) serving on cell {cell.cell_id!r}")
-    try:
-        stop.wait()
-    finally:
-        node.close()
-        session.close()
-        backend.disconnect()
-    return 0
+    with zenoh.open(make_zenoh_config(z)) as session:
+        node = DeviceNode(
+            session,
+            cell.cell_id,
+            kind,
+            cast(DeviceKind, kind),  # checked above
+            backend,
+            state_period_s=z.state_period_s,
+            frame_period_s=z.frame_period_s,
+        )
+        stop = threading.Event()
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda *_: stop.set())
+        say(f"scoopcell device: {kind} ({type(backend).__name__}) serving on cell {cell.cell_id!r}")
+        try:
+            stop.wait()
+        finally:
+            node.close()
+            backend.disconnect()
+        return 0

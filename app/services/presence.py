@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from devices.zenoh_client import DeviceClient
+from scoopcell.devices.zenoh_client import DeviceClient
 
 
 class DevicesNotFound(RuntimeError):

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import zenoh
 
-from app.services.cell_service import CellService
-from app.tray.task import load_task
-from devices.zenoh_config import make_zenoh_config
+from scoopcell.app.services.cell_service import CellService
+from scoopcell.app.tray.task import load_task
+from scoopcell.devices.zenoh_config import make_zenoh_config
 
 
 def run_service_process(
@@ -36,20 +36,19 @@ def run_service_process(
         z = z.model_copy(update={"connect": connect})
     cell = cell.model_copy(update={"zenoh": z})
     resolved = dataclasses.replace(resolved, cell=cell)
-    session = zenoh.open(make_zenoh_config(z))
-    service = CellService(
-        resolved, session, Path(runs_dir or resolved.task.runs_dir), say=say, connect=list(z.connect)
-    )
-    stop = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.set())
-    where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
-    say(f"scoopcell serve: cell {cell.cell_id!r} on {where}; commands on scoopcell/{cell.cell_id}/cmd/*")
-    sys.stdout.flush()
-    try:
-        stop.wait()
-    finally:
-        service.close()
-        service.wait_idle(5.0)
-        session.close()
-    return 0
+    with zenoh.open(make_zenoh_config(z)) as session:
+        service = CellService(
+            resolved, session, Path(runs_dir or resolved.task.runs_dir), say=say, connect=list(z.connect)
+        )
+        stop = threading.Event()
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda *_: stop.set())
+        where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
+        say(f"scoopcell serve: cell {cell.cell_id!r} on {where}; commands on scoopcell/{cell.cell_id}/cmd/*")
+        sys.stdout.flush()
+        try:
+            stop.wait()
+        finally:
+            service.close()
+            service.wait_idle(5.0)
+        return 0

@@ -5,12 +5,12 @@ from __future__ import annotations
 import signal
 import sys
 import threading
+from typing import Any
 
-import zenoh
 
-
-def _serve_until_signalled(served, session: zenoh.Session, sim) -> int:  # type: ignore[no-untyped-def]
-    """Wait for SIGINT/SIGTERM, then withdraw the nodes, close the session and the world."""
+def _serve_until_signalled(served: Any, sim: Any) -> int:
+    """Wait for SIGINT/SIGTERM, then withdraw the nodes and close the world (the caller's
+    ``with`` closes the session)."""
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
@@ -19,6 +19,5 @@ def _serve_until_signalled(served, session: zenoh.Session, sim) -> int:  # type:
         stop.wait()
     finally:
         served.close()
-        session.close()
         sim.close()
     return 0

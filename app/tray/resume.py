@@ -14,11 +14,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from app.config.loading import CellFile, ConfigError
-from app.runs.run_log import read_events
-from app.tray.task import ResolvedTask, TrayTask
-from behaviors.tray.executor import LineProgress, OrderLine
-from planners.tray.cell_spec import ItemCatalogue
+from scoopcell.app.config.loading import CellFile, ConfigError
+from scoopcell.app.runs.run_log import read_events
+from scoopcell.app.tray.task import ResolvedTask, TrayTask
+from scoopcell.behaviors.tray.executor import LineProgress, OrderLine
+from scoopcell.planners.tray.cell_spec import ItemCatalogue
 
 
 class NothingToResume(ValueError):

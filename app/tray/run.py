@@ -16,22 +16,36 @@ from typing import Any
 import numpy as np
 import zenoh
 
-from app.runs.run_log import RunLog
-from app.tray.resume import ResumePoint
-from app.tray.sim_service import CellClients, connect_cell, serve_sim_cell
-from app.tray.task import SIM_LAYOUTS, ResolvedTask, TrayTask
-from behaviors.cell_machine import CellController
-from behaviors.tray.executor import LineProgress, OrderLine, TrayAssembly, TrayCell, TrayReport, TraySettings
-from behaviors.tray.place_skills import TargetContainer
-from behaviors.tray.scan import SourceContainer
-from behaviors.tray.strategy_choice import choose_place
-from devices.errors import DeviceError
-from devices.zenoh_config import ZenohSettings, loopback_settings, make_zenoh_config
-from planners.specs import ContainerSpec
-from planners.tray.cell_spec import CellSpec, ItemCatalogue
-from sim_cell.tray.cell import build_sim_cell
-from sim_cell.tray.scenes import item_in_container, item_is_resting, spawn_pick_condition, spawn_scattered
-from sim_cell.tray.world import SimWorld, SpawnedItem
+from scoopcell.app.config.loading import CellFile
+from scoopcell.app.runs.run_log import RunLog
+from scoopcell.app.tray.resume import ResumePoint
+from scoopcell.app.tray.sim_service import CellClients, connect_cell, serve_sim_cell
+from scoopcell.app.tray.task import SIM_LAYOUTS, ResolvedTask, TrayTask
+from scoopcell.behaviors.cell_machine import CellController
+from scoopcell.behaviors.tray.executor import (
+    LineProgress,
+    OrderLine,
+    TrayAssembly,
+    TrayCell,
+    TrayReport,
+    TraySettings,
+)
+from scoopcell.behaviors.tray.machine import TRAY_MACHINE
+from scoopcell.behaviors.tray.place_skills import TargetContainer
+from scoopcell.behaviors.tray.scan import SourceContainer
+from scoopcell.behaviors.tray.strategy_choice import choose_place
+from scoopcell.devices.errors import DeviceError
+from scoopcell.devices.zenoh_config import ZenohSettings, loopback_settings, make_zenoh_config
+from scoopcell.planners.specs import ContainerSpec
+from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
+from scoopcell.sim_cell.tray.cell import SimCell, build_sim_cell
+from scoopcell.sim_cell.tray.scenes import (
+    item_in_container,
+    item_is_resting,
+    spawn_pick_condition,
+    spawn_scattered,
+)
+from scoopcell.sim_cell.tray.world import SimWorld, SpawnedItem
 
 Printer = Callable[[str], None]
 
@@ -245,87 +259,75 @@ def run_tray_task(
     if resume is not None:
         resolved = resume.resolved
         connect = connect or list(resume.devices.get("connect", []))
-    task, cell = resolved.task, resolved.cell
-    if camera_resolution is not None:  # benchmarks: the cost of a bigger palm-camera frame
-        cam = cell.camera.model_copy(
-            update={"width_px": camera_resolution[0], "height_px": camera_resolution[1]}
-        )
-        cell = cell.model_copy(update={"camera": cam})
+    task, cell = resolved.task, _with_camera_resolution(resolved.cell, camera_resolution)
     sim = None if connect else build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
     z = zenoh_settings or loopback_settings()
     if connect:
         z = z.model_copy(update={"connect": connect})
-    session = zenoh.open(make_zenoh_config(z))
-    served = (
-        serve_sim_cell(session, cell.cell_id, sim, state_period_s=cell.zenoh.state_period_s)
-        if sim is not None
-        else None
-    )
-    summary: TrayRunSummary
-    events_pub = session.declare_publisher(f"scoopcell/{cell.cell_id}/events")
-    log = RunLog.reopen(resume.run_dir) if resume is not None else RunLog(runs_dir)
-    try:
-        clients = connect_cell(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
-    except Exception:
-        log.close()
-        events_pub.undeclare()
-        session.close()
+    with contextlib.ExitStack() as stack:  # unwound in reverse: clients, log, nodes, session, world
         if sim is not None:
-            sim.close()
-        raise
-    devices = clients
-    if sim is not None and not via_zenoh:
-        devices = CellClients(sim.arm, sim.gripper, sim.camera, sim.ft)  # type: ignore[arg-type]
-    with log:
+            stack.callback(sim.close)
+        session = stack.enter_context(zenoh.open(make_zenoh_config(z)))
+        if sim is not None:
+            served = serve_sim_cell(session, cell.cell_id, sim, state_period_s=cell.zenoh.state_period_s)
+            stack.callback(served.close)
+        events_pub = session.declare_publisher(f"scoopcell/{cell.cell_id}/events")
+        stack.callback(events_pub.undeclare)
+        log = stack.enter_context(RunLog.reopen(resume.run_dir) if resume is not None else RunLog(runs_dir))
+        clients = connect_cell(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
+        stack.callback(clients.disconnect)
+        devices = clients
+        if sim is not None and not via_zenoh:
+            devices = CellClients(sim.arm, sim.gripper, sim.camera, sim.ft)  # type: ignore[arg-type]
         log.listeners.append(lambda line: events_pub.put(line.encode()))
         lines = resume.lines if resume is not None else order_lines(resolved)
         begin_run(log, resolved, lines, {"in_process": sim is not None, "connect": connect or []}, resume)
-        try:
-            spawned: list[SpawnedItem] = []
-            if sim is not None:
-                for name, got in fill_sources(
-                    sim.world, task, cell, np.random.default_rng(task.seed)
-                ).items():
-                    spawned += got
-                    log.event(
-                        "scene",
-                        source=name,
-                        item=task.sources[name].item,
-                        xyz_m=[np.round(sim.world.item_position(i), 4).tolist() for i in got],
-                    )
-            clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
-            t_start, t_wall = clock(), time.perf_counter()
-            controller = CellController(
-                stop_arm=ignoring_device_errors(devices.arm.stop), on_event=cell_event_logger(log, clock, say)
-            )
-            if on_controller is not None:
-                on_controller(controller)
-            settings = TraySettings(
-                max_retries=task.retries, time_limit_s=600.0, autonomy=task.autonomy.policy()
-            )
-            report = execute_order(resolved, lines, devices, log, controller, settings, clock, say, resume)
-            if sim is not None:
-                sim.world.run_until(lambda: all(item_is_resting(sim.world, i) for i in spawned), 2.0)
-                where = items_report(sim.world, spawned, cell)
-            else:
-                where = remote_items_report(session, cell.cell_id)
-            summary = summarise_run(log.run_id, resolved, where, report, lines)
-            summary.sim_time_s = round(clock() - t_start, 3)
-            summary.wall_time_s = round(time.perf_counter() - t_wall, 3)
-            summary.realtime_factor = round(summary.sim_time_s / max(summary.wall_time_s, 1e-9), 2)
-            log.event(
-                "run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done
-            )
-            log.write_summary(asdict(summary))
-        finally:
-            events_pub.undeclare()
-            clients.disconnect()
-            if served is not None:
-                served.close()
-            session.close()
-            if sim is not None:
-                sim.close()
+        spawned = _spawn_scene(sim, task, cell, log) if sim is not None else []
+        clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
+        t_start, t_wall = clock(), time.perf_counter()
+        controller = CellController(
+            stop_arm=ignoring_device_errors(devices.arm.stop),
+            task_machine=TRAY_MACHINE,
+            on_event=cell_event_logger(log, clock, say),
+        )
+        if on_controller is not None:
+            on_controller(controller)
+        settings = TraySettings(max_retries=task.retries, time_limit_s=600.0, autonomy=task.autonomy.policy())
+        report = execute_order(resolved, lines, devices, log, controller, settings, clock, say, resume)
+        if sim is not None:
+            sim.world.run_until(lambda: all(item_is_resting(sim.world, i) for i in spawned), 2.0)
+            where: dict[str, Any] | None = items_report(sim.world, spawned, cell)
+        else:
+            where = remote_items_report(session, cell.cell_id)
+        summary = summarise_run(log.run_id, resolved, where, report, lines)
+        summary.sim_time_s = round(clock() - t_start, 3)
+        summary.wall_time_s = round(time.perf_counter() - t_wall, 3)
+        summary.realtime_factor = round(summary.sim_time_s / max(summary.wall_time_s, 1e-9), 2)
+        log.event("run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done)
+        log.write_summary(asdict(summary))
     return summary
+
+
+def _with_camera_resolution(cell: CellFile, resolution: tuple[int, int] | None) -> CellFile:
+    """The cell with its palm camera at ``resolution`` (px; benchmarks: the cost of a bigger frame)."""
+    if resolution is None:
+        return cell
+    cam = cell.camera.model_copy(update={"width_px": resolution[0], "height_px": resolution[1]})
+    return cell.model_copy(update={"camera": cam})
+
+
+def _spawn_scene(sim: SimCell, task: TrayTask, cell: CellFile, log: RunLog) -> list[SpawnedItem]:
+    """Fill the sources as the task says (seeded), logging where each item lies."""
+    spawned: list[SpawnedItem] = []
+    for name, got in fill_sources(sim.world, task, cell, np.random.default_rng(task.seed)).items():
+        spawned += got
+        log.event(
+            "scene",
+            source=name,
+            item=task.sources[name].item,
+            xyz_m=[np.round(sim.world.item_position(i), 4).tolist() for i in got],
+        )
+    return spawned
 
 
 def items_report(world: SimWorld, spawned: list[SpawnedItem], cell: CellSpec) -> dict[str, Any]:

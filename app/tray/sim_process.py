@@ -7,15 +7,15 @@ from pathlib import Path
 import numpy as np
 import zenoh
 
-from app.config.kinds import PACKAGE_ROOT
-from app.config.loading import CellFile, load_cell, load_items, read_yaml
-from app.services.sim_process import _serve_until_signalled
-from app.tray.run import fill_sources, items_report
-from app.tray.sim_service import serve_sim_cell
-from app.tray.task import TrayTask, load_task
-from devices.zenoh_config import ZenohSettings, make_zenoh_config
-from planners.tray.cell_spec import ItemCatalogue
-from sim_cell.tray.cell import build_sim_cell
+from scoopcell.app.config.kinds import PACKAGE_ROOT
+from scoopcell.app.config.loading import CellFile, load_cell, load_items, read_yaml
+from scoopcell.app.services.sim_process import _serve_until_signalled
+from scoopcell.app.tray.run import fill_sources, items_report
+from scoopcell.app.tray.sim_service import serve_sim_cell
+from scoopcell.app.tray.task import TrayTask, load_task
+from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
+from scoopcell.planners.tray.cell_spec import ItemCatalogue
+from scoopcell.sim_cell.tray.cell import build_sim_cell
 
 
 def load_sim_config(path: Path) -> tuple[CellFile, ItemCatalogue, TrayTask | None, int]:
@@ -44,12 +44,12 @@ def run_sim_process(
     if task is not None:
         for got in fill_sources(sim.world, task, cell, np.random.default_rng(seed)).values():
             spawned += got
-    session = zenoh.open(make_zenoh_config(z))
-    served = serve_sim_cell(
-        session, cid, sim, state_period_s=z.state_period_s, frame_period_s=z.frame_period_s
-    )
-    served.serve_control(lambda: items_report(sim.world, spawned, cell))
-    where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
-    say(f"scoopcell sim: cell {cid!r} serving arm, gripper, camera, ft on {where}")
-    say(f"  fault injection on scoopcell/{cid}/sim/fault, item locations on scoopcell/{cid}/sim/items")
-    return _serve_until_signalled(served, session, sim)
+    with zenoh.open(make_zenoh_config(z)) as session:
+        served = serve_sim_cell(
+            session, cid, sim, state_period_s=z.state_period_s, frame_period_s=z.frame_period_s
+        )
+        served.serve_control(lambda: items_report(sim.world, spawned, cell))
+        where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
+        say(f"scoopcell sim: cell {cid!r} serving arm, gripper, camera, ft on {where}")
+        say(f"  fault injection on scoopcell/{cid}/sim/fault, item locations on scoopcell/{cid}/sim/items")
+        return _serve_until_signalled(served, sim)

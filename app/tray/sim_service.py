@@ -11,11 +11,11 @@ from typing import Any
 
 import zenoh
 
-from app.services.presence import require_present
-from devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
-from devices.zenoh_node import DeviceNode
-from sim_cell.fault_injection import BROKEN_BY, Faultable
-from sim_cell.tray.cell import SimCell
+from scoopcell.app.services.presence import require_present
+from scoopcell.devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
+from scoopcell.devices.zenoh_node import DeviceNode
+from scoopcell.sim_cell.fault_injection import BROKEN_BY, Faultable
+from scoopcell.sim_cell.tray.cell import SimCell
 
 DEVICE_NAMES = ("arm", "gripper", "camera", "ft")
 

@@ -8,7 +8,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
-from app.config.loading import (
+from scoopcell.app.config.loading import (
     AutonomyConfig,
     CellFile,
     ConfigError,
@@ -17,8 +17,8 @@ from app.config.loading import (
     read_yaml,
     validate,
 )
-from planners.specs import StrictModel
-from planners.tray.cell_spec import CellSpec, ItemCatalogue
+from scoopcell.planners.specs import StrictModel
+from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
 
 SIM_LAYOUTS = {
     "free": ("free_n1", 1),

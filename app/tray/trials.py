@@ -14,15 +14,16 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from app.campaigns.engine import Campaign, CampaignOptions, _Watchdog
-from app.config.loading import ConfigError, load_cell, load_items, read_yaml, validate
-from app.tray.run import tray_cell, where_is
-from behaviors.cell_machine import CellController
-from behaviors.tray.executor import OrderLine, TrayAssembly, TraySettings
-from planners.specs import StrictModel
-from sim_cell.tray.cell import build_sim_cell
-from sim_cell.tray.judge import SqueezeMonitor, hold_report
-from sim_cell.tray.scenes import item_is_resting, spawn_pick_condition
+from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, _Watchdog
+from scoopcell.app.config.loading import ConfigError, load_cell, load_items, read_yaml, validate
+from scoopcell.app.tray.run import tray_cell, where_is
+from scoopcell.behaviors.cell_machine import CellController
+from scoopcell.behaviors.tray.executor import OrderLine, TrayAssembly, TraySettings
+from scoopcell.behaviors.tray.machine import TRAY_MACHINE
+from scoopcell.planners.specs import StrictModel
+from scoopcell.sim_cell.tray.cell import build_sim_cell
+from scoopcell.sim_cell.tray.judge import SqueezeMonitor, hold_report
+from scoopcell.sim_cell.tray.scenes import item_is_resting, spawn_pick_condition
 
 PICK_CONDITIONS = ("free_n1", "constrained_n1", "target_n1", "free_n3")
 
@@ -126,7 +127,7 @@ def run_trial(spec: TrialSpec) -> TrialResult:
         )
         monitor = SqueezeMonitor(sim.world, spawned)
         judged: dict[str, Any] = {}
-        ctl = CellController(stop_arm=sim.arm.stop)
+        ctl = CellController(stop_arm=sim.arm.stop, task_machine=TRAY_MACHINE)
 
         def on_event(name: str, data: dict[str, Any]) -> None:
             if name == "over_target" and "reports" not in judged:
@@ -213,7 +214,7 @@ def plan_trials(cfg: TrialsConfig, cfg_path: Path, per_condition: int | None = N
     return out
 
 
-def _spec(i, phase, cond, item, cfg, rng, src, target, n, cell_path, items_path) -> TrialSpec:  # type: ignore[no-untyped-def]
+def _spec(i, phase, cond, item, cfg, rng, src, target, n, cell_path, items_path) -> TrialSpec:
     return TrialSpec(
         i, phase, cond, item, int(rng.integers(2**31)), src, target, n, cell_path, items_path,
         cfg.damage_force_scale, cfg.score.time_limit_per_tray_s,

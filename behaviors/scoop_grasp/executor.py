@@ -16,16 +16,16 @@ import trimesh
 from scipy.spatial.transform import Rotation
 from transitions import Machine
 
-from behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
-from devices.errors import DeviceError, DeviceTimeout, MotionRejected
-from devices.interfaces import Arm, DepthCamera, ScoopHand
-from planners.genetic import GASettings
-from planners.grippers.ssg import SoftScoopGripperGeometry
-from planners.scoop_grasp.objects import GraspObject
-from planners.scoop_grasp.plan import ScoopGraspBounds, ScoopGraspPlan, plan_scoop_grasp
-from planners.scoop_grasp.poses import ScoopGraspPoses, grasp_poses, object_in_plane, sliding_frame
-from vision.point_cloud import crop_box, depth_to_points
-from vision.scene_segmentation import Scene, choose_plane, complete_on_planes, segment_scene
+from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
+from scoopcell.devices.errors import DeviceError, DeviceTimeout, MotionRejected
+from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
+from scoopcell.planners.genetic import GASettings
+from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
+from scoopcell.planners.scoop_grasp.objects import GraspObject
+from scoopcell.planners.scoop_grasp.plan import ScoopGraspBounds, ScoopGraspPlan, plan_scoop_grasp
+from scoopcell.planners.scoop_grasp.poses import ScoopGraspPoses, grasp_poses, object_in_plane, sliding_frame
+from scoopcell.vision.point_cloud import crop_box, depth_to_points
+from scoopcell.vision.scene_segmentation import Scene, choose_plane, complete_on_planes, segment_scene
 
 EventSink = Callable[[str, dict[str, Any]], None]
 

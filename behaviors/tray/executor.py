@@ -20,11 +20,11 @@ from typing import Any
 import cv2
 import numpy as np
 
-from behaviors.autonomy import AutonomyPolicy, GateRequest
-from behaviors.cell_machine import CellController
-from behaviors.top_down import T_world_tcp_down, tool_yaw
-from behaviors.tray.machine import SAFE_STATES, outcomes_from
-from behaviors.tray.pick_skills import (
+from scoopcell.behaviors.autonomy import AutonomyPolicy, GateRequest
+from scoopcell.behaviors.cell_machine import CellController
+from scoopcell.behaviors.top_down import T_world_tcp_down, tool_yaw
+from scoopcell.behaviors.tray.machine import SAFE_STATES, outcomes_from
+from scoopcell.behaviors.tray.pick_skills import (
     GraspPlan,
     PickSettings,
     best_target_plan,
@@ -35,14 +35,14 @@ from behaviors.tray.pick_skills import (
     plan_multi,
     plan_wall,
 )
-from behaviors.tray.place_skills import PlaceSettings, TargetContainer, over_container, place
-from behaviors.tray.scan import Sighting, SourceContainer, scan_source
-from behaviors.tray.strategy_choice import PlaceStrategy, choose_pick, item_count
-from devices.errors import DeviceError, DeviceTimeout, MotionBlocked, MotionRejected
-from devices.interfaces import Arm, Camera, Gripper, MoveResult
-from planners.grippers.dsg import DoubleScoopGripperSpec
-from planners.tray.cell_spec import ItemCatalogue
-from vision.hsv import HsvRange
+from scoopcell.behaviors.tray.place_skills import PlaceSettings, TargetContainer, over_container, place
+from scoopcell.behaviors.tray.scan import Sighting, SourceContainer, scan_source
+from scoopcell.behaviors.tray.strategy_choice import PlaceStrategy, choose_pick, item_count
+from scoopcell.devices.errors import DeviceError, DeviceTimeout, MotionBlocked, MotionRejected
+from scoopcell.devices.interfaces import Arm, Camera, Gripper, MoveResult
+from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
+from scoopcell.planners.tray.cell_spec import ItemCatalogue
+from scoopcell.vision.hsv import HsvRange
 
 EventSink = Callable[[str, dict[str, Any]], None]
 
@@ -177,8 +177,8 @@ class TrayAssembly:
         ``resuming`` makes the first homing a recovery (food left in the scoops by the crash
         goes back into its source, to be found again by the scan); ``interrupted_state`` and
         ``in_hand`` say what the crashed controller was doing and with how many items."""
-        self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._check)  # type: ignore[assignment]
-        self.gripper: Gripper = CheckedDevice(gripper, GRIPPER_MOTIONS, self._check)  # type: ignore[assignment]
+        self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._check)
+        self.gripper: Gripper = CheckedDevice(gripper, GRIPPER_MOTIONS, self._check)
         self.camera = camera
         self.cell = cell
         self.progress = progress if progress is not None else [LineProgress(line) for line in order]
@@ -572,7 +572,8 @@ class TrayAssembly:
         the closed scoops)."""
         frame = self.camera.read()
         spec = self.cell.items.get(item)
-        rng = HsvRange.around_rgb(tuple(spec.colour_rgb))
+        r, g, b = spec.colour_rgb
+        rng = HsvRange.around_rgb((r, g, b))
         hsv = cv2.cvtColor(frame.image_bgr, cv2.COLOR_BGR2HSV)
         mask = cv2.inRange(hsv, np.array(rng.low, np.uint8), np.array(rng.high, np.uint8))
         return float(np.count_nonzero(mask)) / mask.size

@@ -25,12 +25,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from behaviors.top_down import T_world_tcp_down, nearest_equivalent_yaw, tool_yaw
-from behaviors.tray.scan import Sighting, SourceContainer
-from behaviors.tray.strategy_choice import PickStrategy
-from devices.errors import MotionRejected
-from devices.interfaces import Arm, Gripper, MoveResult
-from planners.grippers.dsg import (
+from scoopcell.behaviors.top_down import T_world_tcp_down, nearest_equivalent_yaw, tool_yaw
+from scoopcell.behaviors.tray.scan import Sighting, SourceContainer
+from scoopcell.behaviors.tray.strategy_choice import PickStrategy
+from scoopcell.devices.errors import MotionRejected
+from scoopcell.devices.interfaces import Arm, Gripper, MoveResult
+from scoopcell.planners.grippers.dsg import (
     DoubleScoopGripperSpec,
     finger_half_width_m,
     finger_profile_m,

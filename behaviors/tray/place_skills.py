@@ -19,11 +19,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from behaviors.top_down import T_world_tcp_down, tool_yaw
-from behaviors.tray.strategy_choice import PlaceStrategy
-from devices.interfaces import Arm, Gripper
-from planners.grippers.dsg import DoubleScoopGripperSpec
-from planners.specs import ContainerSpec
+from scoopcell.behaviors.top_down import T_world_tcp_down, tool_yaw
+from scoopcell.behaviors.tray.strategy_choice import PlaceStrategy
+from scoopcell.devices.interfaces import Arm, Gripper
+from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
+from scoopcell.planners.specs import ContainerSpec
 
 _DOWN = np.array([0.0, 0.0, -1.0])
 
@@ -59,9 +59,18 @@ class TargetContainer:
         """From a container of the cell config (a box counts by its smaller side)."""
         if c.kind == "box":
             d = min(c.inner_size_m or (0.0, 0.0))
-            return cls(c.name, c.kind, tuple(c.pose.xyz_m), d, d, c.wall_height_m)
+            return cls(
+                c.name, c.kind, (c.pose.xyz_m[0], c.pose.xyz_m[1], c.pose.xyz_m[2]), d, d, c.wall_height_m
+            )
         d0 = float(c.inner_diameter_m or 0.0)
-        return cls(c.name, c.kind, tuple(c.pose.xyz_m), d0, float(c.top_diameter_m or d0), c.wall_height_m)
+        return cls(
+            c.name,
+            c.kind,
+            (c.pose.xyz_m[0], c.pose.xyz_m[1], c.pose.xyz_m[2]),
+            d0,
+            float(c.top_diameter_m or d0),
+            c.wall_height_m,
+        )
 
     def diameter_at_m(self, height_m: float) -> float:
         """Inner diameter at ``height_m`` above the floor (linear flare)."""

@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from devices.interfaces import Camera
-from vision.food_detection import ContainerView, FoodDetection, detect_food
-from vision.hsv import HsvRange
-from vision.projection import pixel_to_plane
+from scoopcell.devices.interfaces import Camera
+from scoopcell.vision.food_detection import ContainerView, FoodDetection, detect_food
+from scoopcell.vision.hsv import HsvRange
+from scoopcell.vision.projection import pixel_to_plane
 
 
 @dataclass(frozen=True)

@@ -16,9 +16,9 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-from planners.grippers.dsg import DoubleScoopGripperSpec
-from planners.specs import ContainerSpec
-from vision.food_detection import FoodDetection
+from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
+from scoopcell.planners.specs import ContainerSpec
+from scoopcell.vision.food_detection import FoodDetection
 
 PickStrategy = Literal["free", "wall", "target", "multi"]
 PlaceStrategy = Literal["floor", "both_walls", "over_rim"]

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 from dynamixel_sdk import COMM_SUCCESS, PacketHandler, PortHandler
 
-from devices.dynamixel.control_table import Register, describe_hardware_error
-from devices.errors import DeviceError, DeviceLost, DeviceNotConnectedError
+from scoopcell.devices.dynamixel.control_table import Register, describe_hardware_error
+from scoopcell.devices.errors import DeviceError, DeviceLost, DeviceNotConnectedError
 
 ALERT_BIT = 0x80
 

@@ -11,16 +11,23 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from devices.command_checks import check_effort, check_opening
-from devices.dynamixel.bus import MotorHardwareError
-from devices.dynamixel.control_table import LOAD_UNIT, MX28_MODEL_NUMBER, PWM_LIMIT, TICKS_PER_REV, Register
-from devices.dynamixel.motors import DynamixelBusSettings, DynamixelDevice, DynamixelMotors
-from devices.interfaces import GripperState
-from planners.grippers.dsg import DoubleScoopGripperSpec
+from scoopcell.devices.command_checks import check_effort, check_opening
+from scoopcell.devices.dynamixel.bus import MotorHardwareError
+from scoopcell.devices.dynamixel.control_table import (
+    LOAD_UNIT,
+    MX28_MODEL_NUMBER,
+    PWM_LIMIT,
+    TICKS_PER_REV,
+    Register,
+)
+from scoopcell.devices.dynamixel.motors import DynamixelBusSettings, DynamixelDevice, DynamixelMotors
+from scoopcell.devices.interfaces import GripperState
+from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
 
 
 class MotorCalibration(BaseModel):
@@ -44,7 +51,10 @@ class DynamixelScoopGripper(DynamixelDevice):
     """Gripper backend for the DSG's two MX-28 motors (Protocol 2.0, dynamixel-sdk)."""
 
     def __init__(
-        self, config: DynamixelGripperConfig, spec: DoubleScoopGripperSpec, clock=time.monotonic
+        self,
+        config: DynamixelGripperConfig,
+        spec: DoubleScoopGripperSpec,
+        clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.config, self.spec, self._clock = config, spec, clock
         self.motors = DynamixelMotors.from_settings(

@@ -10,9 +10,9 @@ from typing import Annotated, Self
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from devices.dynamixel.bus import BusConfig, DynamixelBus, MotorHardwareError
-from devices.dynamixel.control_table import Register, describe_hardware_error
-from devices.errors import DeviceError
+from scoopcell.devices.dynamixel.bus import BusConfig, DynamixelBus, MotorHardwareError
+from scoopcell.devices.dynamixel.control_table import Register, describe_hardware_error
+from scoopcell.devices.errors import DeviceError
 
 
 class DynamixelBusSettings(BaseModel):
@@ -90,10 +90,10 @@ class DynamixelMotors:
     ) -> DynamixelMotors:
         """The motors ``ids`` on the bus ``settings`` names (register addresses overridden by
         name)."""
-        overrides = {Register[name]: tuple(v) for name, v in settings.registers.items()}
+        overrides = {Register[name]: (int(v[0]), int(v[1])) for name, v in settings.registers.items()}
         bus = DynamixelBus(BusConfig(settings.port, settings.baud_rate, settings.protocol), overrides)
         return cls(
-            bus,  # type: ignore[arg-type]
+            bus,
             ids,
             model_number,
             model_name,

@@ -12,16 +12,17 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from devices.command_checks import check_dovetails, check_effort
-from devices.dynamixel.bus import MotorHardwareError
-from devices.dynamixel.control_table import LOAD_UNIT, Register
-from devices.dynamixel.motors import DynamixelBusSettings, DynamixelDevice, DynamixelMotors
-from devices.interfaces import ScoopHandState
-from planners.grippers.ssg import SoftScoopGripperSpec
+from scoopcell.devices.command_checks import check_dovetails, check_effort
+from scoopcell.devices.dynamixel.bus import MotorHardwareError
+from scoopcell.devices.dynamixel.control_table import LOAD_UNIT, Register
+from scoopcell.devices.dynamixel.motors import DynamixelBusSettings, DynamixelDevice, DynamixelMotors
+from scoopcell.devices.interfaces import ScoopHandState
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 
 XM430_MODEL_NUMBER = 1020  # XM430-W350 (the SSG's motors); an MX-28 (2.0 firmware) is 30
 XM430_PWM_LIMIT = 885
@@ -59,7 +60,10 @@ class DynamixelScoopHand(DynamixelDevice):
     """ScoopHand backend for the SSG's four motors."""
 
     def __init__(
-        self, config: DynamixelScoopHandConfig, spec: SoftScoopGripperSpec, clock=time.monotonic
+        self,
+        config: DynamixelScoopHandConfig,
+        spec: SoftScoopGripperSpec,
+        clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.config, self.spec, self._clock = config, spec, clock
         self._joints = [config.dovetail_r, config.dovetail_l, config.fingers, config.scoop]

@@ -33,11 +33,11 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 from scipy.spatial.transform import Rotation
 
-from devices.command_checks import check_contact_normal, check_force_threshold
-from devices.errors import DeviceError, DeviceLost, DeviceNotConnectedError, MotionRejected
-from devices.interfaces import JointState, MoveResult, Wrench
-from planners.kinematics import ArmKinematics, UnreachableError
-from planners.trajectory import LimitViolation, MotionLimits
+from scoopcell.devices.command_checks import check_contact_normal, check_force_threshold
+from scoopcell.devices.errors import DeviceError, DeviceLost, DeviceNotConnectedError, MotionRejected
+from scoopcell.devices.interfaces import JointState, MoveResult, MoveStatus, Wrench
+from scoopcell.planners.kinematics import ArmKinematics, UnreachableError
+from scoopcell.planners.trajectory import LimitViolation, MotionLimits
 
 
 class SunriseConfig(BaseModel):
@@ -101,7 +101,7 @@ class SunriseIiwaArm:
             ) from e
         except OSError as e:
             raise DeviceLost(f"iiwa at {self.config.host}: {e}") from e
-        reply = json.loads(buf)
+        reply: dict[str, Any] = json.loads(buf)
         if not reply.get("ok"):
             raise DeviceError(f"iiwa refused {msg['cmd']}: {reply.get('error', '?')}")
         return reply
@@ -120,7 +120,7 @@ class SunriseIiwaArm:
         )
 
     def tcp_pose(self) -> np.ndarray:
-        return self.kin.T_world_base @ _matrix7(self._state()["tcp_pose"])
+        return np.asarray(self.kin.T_world_base @ _matrix7(self._state()["tcp_pose"]))
 
     def wrench(self) -> Wrench:
         st = self._state()
@@ -128,14 +128,14 @@ class SunriseIiwaArm:
         R = _matrix7(st["tcp_pose"])[:3, :3]
         return Wrench(R.T @ f[:3], R.T @ f[3:], time.monotonic())
 
-    def _result(self, status: str, t0: float) -> MoveResult:
+    def _result(self, status: MoveStatus, t0: float) -> MoveResult:
         st = self._state()
         return MoveResult(
             status,
             time.monotonic() - t0,
             np.asarray(st["q_rad"]),
             self.kin.T_world_base @ _matrix7(st["tcp_pose"]),
-        )  # type: ignore[arg-type]
+        )
 
     def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         q = np.asarray(q_rad, float)

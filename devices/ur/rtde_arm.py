@@ -20,11 +20,11 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 from scipy.spatial.transform import Rotation
 
-from devices.command_checks import check_contact_normal, check_force_threshold
-from devices.errors import DeviceError, DeviceNotConnectedError, MotionRejected
-from devices.interfaces import JointState, MoveResult, Wrench
-from planners.kinematics import ArmKinematics, UnreachableError
-from planners.trajectory import LimitViolation, MotionLimits, plan_joint_move
+from scoopcell.devices.command_checks import check_contact_normal, check_force_threshold
+from scoopcell.devices.errors import DeviceError, DeviceNotConnectedError, MotionRejected
+from scoopcell.devices.interfaces import JointState, MoveResult, MoveStatus, Wrench
+from scoopcell.planners.kinematics import ArmKinematics, UnreachableError
+from scoopcell.planners.trajectory import LimitViolation, MotionLimits, plan_joint_move
 
 
 class URConfig(BaseModel):
@@ -149,7 +149,7 @@ class URRtdeArm:
         )
 
     def tcp_pose(self) -> np.ndarray:
-        return self.T_world_base @ pose_matrix(list(self._rx().getActualTCPPose()))
+        return np.asarray(self.T_world_base @ pose_matrix(list(self._rx().getActualTCPPose())))
 
     def _base_force(self) -> np.ndarray:
         """The force on the tool (N) in the robot base frame, as the controller reports it."""
@@ -162,10 +162,10 @@ class URRtdeArm:
         return Wrench(R_base_tcp.T @ f[:3], R_base_tcp.T @ f[3:], time.monotonic())
 
     # -- motions ------------------------------------------------------------------------
-    def _result(self, status: str, t0: float) -> MoveResult:
+    def _result(self, status: MoveStatus, t0: float) -> MoveResult:
         return MoveResult(
             status, time.monotonic() - t0, self.joint_state().q_rad, self.tcp_pose(), self.wrench()
-        )  # type: ignore[arg-type]
+        )
 
     def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         """Stream a ruckig trajectory with servoJ; refused beyond the joint limits."""
@@ -178,7 +178,7 @@ class URRtdeArm:
         c, cfg = self.control, self.config
         self._stop.clear()
         t0 = time.monotonic()
-        status = "done"
+        status: MoveStatus = "done"
         n = int(np.ceil(traj.duration_s / cfg.servo_period_s))
         for k in range(n + 1):
             t_start = c.initPeriod()
@@ -217,7 +217,7 @@ class URRtdeArm:
         self._stop.clear()
         t0 = time.monotonic()
         c.moveL(pose_vector(self.T_base_world @ T_world_tcp), speed, self.config.linear_acc_m_s2, True)
-        status = "done"
+        status: MoveStatus = "done"
         while c.getAsyncOperationProgress() >= 0:  # < 0: the asynchronous move has finished
             if self._stop.is_set():
                 status = "stopped"
@@ -274,7 +274,7 @@ class URRtdeArm:
         t0 = time.monotonic()
         c.forceMode(task, selection, wrench, 2, limits)
         c.moveL(pose_vector(self.T_base_world @ T_world_tcp), speed, self.config.linear_acc_m_s2, True)
-        status = "done"
+        status: MoveStatus = "done"
         resisting0: float | None = None
         try:
             while c.getAsyncOperationProgress() >= 0:

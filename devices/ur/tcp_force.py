@@ -8,9 +8,9 @@ from typing import Any
 
 import numpy as np
 
-from devices.errors import DeviceNotConnectedError
-from devices.interfaces import Wrench
-from devices.ur.rtde_arm import _default_receive, pose_matrix
+from scoopcell.devices.errors import DeviceNotConnectedError
+from scoopcell.devices.interfaces import Wrench
+from scoopcell.devices.ur.rtde_arm import _default_receive, pose_matrix
 
 
 class URTcpForce:

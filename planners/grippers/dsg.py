@@ -6,12 +6,15 @@ from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import dataclass
 from typing import Annotated, Literal
 
+import coal
 import numpy as np
 from pydantic import Field
 
-from planners.specs import NonNegFloat, PositiveFloat, ServoSpec, StrictModel
+from scoopcell.planners.collision import ToolPart
+from scoopcell.planners.specs import NonNegFloat, PositiveFloat, ServoSpec, StrictModel
 
 
 class DoubleScoopGripperSpec(StrictModel):
@@ -130,3 +133,54 @@ def finger_half_width_m(g: DoubleScoopGripperSpec) -> float:
     """Half the fingers' extent across the closing direction (m): the scoop width and the
     yokes' side bars beside it (4 mm bars 2 mm out, ``sim_cell.grippers.dsg_model``)."""
     return g.scoop_width_m / 2 + 0.006
+
+
+SCOOP_FLOOR_CLEARANCE_M = 0.004  # the finger envelope starts this far above the scoop tips
+
+
+@dataclass(frozen=True)
+class DsgToolGeometry:
+    """The Double-Scoop Gripper's collision shapes on the flange (a ``ToolGeometry``): the
+    pipe, the palm and the fingers' envelope, whose shape follows the opening."""
+
+    g: DoubleScoopGripperSpec
+    prefix: str = "dsg_"
+
+    def _T_flange_tcp(self) -> np.ndarray:
+        T = np.eye(4)
+        T[2, 3] = self.g.pipe_length_m + self.g.palm_thickness_m + self.g.finger_drop_m
+        return T
+
+    def parts(self) -> list[ToolPart]:
+        """Pipe, palm and the closed fingers' envelope, flange frame (z along the pipe)."""
+        g = self.g
+        T_pipe, T_palm = np.eye(4), np.eye(4)
+        T_pipe[2, 3] = g.pipe_length_m / 2
+        T_palm[2, 3] = g.pipe_length_m + g.palm_thickness_m / 2
+        palm = coal.Box(2 * g.pivot_offset_m + 0.03, g.scoop_width_m + 0.02, g.palm_thickness_m)
+        return [
+            ToolPart("dsg_pipe", coal.Cylinder(g.pipe_radius_m, g.pipe_length_m), T_pipe),
+            ToolPart("dsg_palm", palm, T_palm),
+            ToolPart("dsg_fingers", finger_envelope(g, 0.0), self._T_flange_tcp()),
+        ]
+
+    def resized_part(self, open_rad: float) -> tuple[str, coal.CollisionGeometry] | None:
+        """The fingers' envelope at ``open_rad``."""
+        return "dsg_fingers", finger_envelope(self.g, max(open_rad, 0.0))
+
+
+def finger_envelope(g: DoubleScoopGripperSpec, open_rad: float) -> coal.Convex:
+    """The convex hull of both fingers opened by ``open_rad`` (their outlines from
+    ``finger_profile_m`` across the scoop width), in the TCP frame (z toward the palm is
+    −z). Nothing of it lies lower than ``SCOOP_FLOOR_CLEARANCE_M`` above the tips, so
+    scoops resting on a container floor do not count as a collision."""
+    prof = finger_profile_m(g, open_rad)
+    floor = prof[1, 1] + SCOOP_FLOOR_CLEARANCE_M
+    half_y = finger_half_width_m(g)
+    pts = [(side * x, y, -max(h, floor)) for side in (-1.0, 1.0) for x, h in prof for y in (-half_y, half_y)]
+    vertices = coal.StdVec_Vec3s()
+    for v in pts:
+        vertices.append(np.asarray(v, dtype=float))
+    hull = coal.Convex.convexHull(vertices, False, "Qt")
+    hull.computeLocalAABB()
+    return hull

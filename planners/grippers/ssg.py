@@ -8,10 +8,12 @@ import math
 from dataclasses import dataclass
 from typing import Annotated, Literal
 
+import coal
 import numpy as np
 from pydantic import Field
 
-from planners.specs import (
+from scoopcell.planners.collision import ToolPart
+from scoopcell.planners.specs import (
     NonNegFloat,
     PositiveFloat,
     ServoSpec,
@@ -115,3 +117,37 @@ class SoftScoopGripperGeometry:
     def finger_length_m(self) -> float:
         """The length of one finger."""
         return float(sum(self.phalanx_lengths_m))
+
+
+@dataclass(frozen=True)
+class SsgToolGeometry:
+    """The Soft ScoopGripper's collision shapes on the flange (a ``ToolGeometry``): its palm and
+    a box around its extended fingers. The scoop plate itself is left out on purpose: the scoop
+    grasp slides it on the table or a wall (a contact move, bounded by force, not by geometry).
+    Its envelope does not depend on an opening."""
+
+    g: SoftScoopGripperSpec
+    prefix: str = "ssg_"
+
+    def parts(self) -> list[ToolPart]:
+        """The palm (1 cm above the scoop) and the fingers' box, flange frame."""
+        g = self.g
+        T_fh = g.T_flange_hand()
+        L, W = g.scoop_length_m, g.scoop_width_m
+        hb = g.palm_block_height_m
+        T_palm, T_fingers = np.eye(4), np.eye(4)
+        T_palm[:3, 3] = (-L / 2 - PALM_DEPTH_M / 2, 0.0, hb / 2 + 0.01)
+        finger = sum(g.phalanx_lengths_m)
+        T_fingers[:3, 3] = (-L / 2 + finger / 2, 0.0, g.finger_axis_height_m)
+        return [
+            ToolPart("ssg_palm", coal.Box(PALM_DEPTH_M, W + 0.02, hb - 0.02), T_fh @ T_palm),
+            ToolPart(
+                "ssg_fingers",
+                coal.Box(finger, 2 * g.finger_offset_m + g.finger_width_m, g.finger_width_m),
+                T_fh @ T_fingers,
+            ),
+        ]
+
+    def resized_part(self, open_rad: float) -> tuple[str, coal.CollisionGeometry] | None:
+        """Nothing of the SSG's envelope follows an opening."""
+        return None

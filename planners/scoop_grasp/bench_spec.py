@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
-from planners.grippers.ssg import SoftScoopGripperSpec
-from planners.specs import (
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
+from scoopcell.planners.specs import (
     ArmSpec,
     BoxObstacleSpec,
     ContainerSpec,

@@ -42,7 +42,8 @@ def _frustum(r_bottom_m: float, r_top_m: float, h_m: float, sections: int = 20) 
     pts = np.vstack(
         [np.c_[ring * r_bottom_m, np.zeros(sections)], np.c_[ring * r_top_m, np.full(sections, h_m)]]
     )
-    return trimesh.convex.convex_hull(pts)
+    hull: trimesh.Trimesh = trimesh.convex.convex_hull(pts)
+    return hull
 
 
 def _rest(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
@@ -55,7 +56,10 @@ def _rest(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
 
 def _lying(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     """A shape built along z, laid along x."""
-    return mesh.copy().apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    laid: trimesh.Trimesh = mesh.copy().apply_transform(
+        trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0])
+    )
+    return laid
 
 
 @cache

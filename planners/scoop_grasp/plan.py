@@ -13,10 +13,10 @@ from typing import Literal
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from planners.genetic import GAResult, GASettings, maximise
-from planners.grasp_quality import gii_batch, grasp_matrix_batch
-from planners.grippers.ssg import SoftScoopGripperGeometry
-from planners.scoop_grasp.objects import GraspObject
+from scoopcell.planners.genetic import GAResult, GASettings, maximise
+from scoopcell.planners.grasp_quality import gii_batch, grasp_matrix_batch
+from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
+from scoopcell.planners.scoop_grasp.objects import GraspObject
 
 Objective = Literal["f_o1", "f_o2"]
 
@@ -56,7 +56,7 @@ def _rot_z(a: np.ndarray) -> np.ndarray:
 def _rodrigues(axis: np.ndarray, angle: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Rotate v about unit ``axis`` by ``angle`` (broadcast over leading dims)."""
     c, s = np.cos(angle)[..., None], np.sin(angle)[..., None]
-    return v * c + np.cross(axis, v) * s + axis * (axis * v).sum(-1, keepdims=True) * (1 - c)
+    return np.asarray(v * c + np.cross(axis, v) * s + axis * (axis * v).sum(-1, keepdims=True) * (1 - c))
 
 
 def _foot_polygon(
@@ -140,7 +140,7 @@ class ScoopGraspModel:
         R = _rot_z(X[:, 3])  # object turned by γ about z
         shape = p.shape
         flat = p.reshape(len(X), -1, 3) - np.stack([X[:, 2], np.zeros(len(X)), np.zeros(len(X))], 1)[:, None]
-        return np.einsum("pji,pkj->pki", R, flat).reshape(shape)  # Rᵀ (p − c)
+        return np.asarray(np.einsum("pji,pkj->pki", R, flat).reshape(shape))  # Rᵀ (p − c)
 
     def evaluate(self, X: np.ndarray) -> dict[str, np.ndarray]:
         """GII, A_scoop/A_tot and feasibility of every row of X (P, 5)."""
@@ -206,7 +206,9 @@ class ScoopGraspModel:
     def _foot_in_S(self, X: np.ndarray) -> np.ndarray:
         """The foot outline's points (P, K, 2) in S for every individual."""
         R = _rot_z(X[:, 3])[:, :2, :2]
-        return np.einsum("pij,kj->pki", R, self._foot_outline) + np.c_[X[:, 2], np.zeros(len(X))][:, None]
+        return np.asarray(
+            np.einsum("pij,kj->pki", R, self._foot_outline) + np.c_[X[:, 2], np.zeros(len(X))][:, None]
+        )
 
     def _tip_first(self, X: np.ndarray) -> np.ndarray:
         """Whether the advancing scoop (moving along +x in S) meets the object's foot with
@@ -218,7 +220,7 @@ class ScoopGraspModel:
         x, y = foot[..., 0], foot[..., 1]
         in_band = np.abs(y) <= g.scoop_width_m / 2 - g.edge_margin_m
         first_band = np.where(in_band, x, np.inf).min(-1)
-        return first_band <= x.min(-1) + g.tip_first_tolerance_m
+        return np.asarray(first_band <= x.min(-1) + g.tip_first_tolerance_m)
 
     def _rests_on_scoop(self, X: np.ndarray, grid_O: np.ndarray) -> np.ndarray:
         """Whether the object, once on the scoop, can rest there: its centre of mass lies
@@ -234,7 +236,7 @@ class ScoopGraspModel:
             np.einsum("pij,j->pi", _rot_z(X[:, 3]), self._centroid)[:, :2] + np.c_[X[:, 2], np.zeros(len(X))]
         )
         m = np.minimum(self.geometry.support_margin_m, 0.25 * (hi - lo))  # a narrow foot: a quarter of it
-        return np.all((com >= lo + m) & (com <= hi - m), axis=1)
+        return np.asarray(np.all((com >= lo + m) & (com <= hi - m), axis=1))
 
     def fitness(self, objective: Objective) -> Callable[[np.ndarray], np.ndarray]:
         """The GA's fitness for ``objective``."""

@@ -19,8 +19,8 @@ import numpy as np
 import trimesh
 from scipy.spatial.transform import Rotation
 
-from planners.grippers.ssg import SoftScoopGripperGeometry
-from planners.scoop_grasp.objects import GraspObject
+from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
+from scoopcell.planners.scoop_grasp.objects import GraspObject
 
 
 def plane_frame(normal: np.ndarray, point_m: np.ndarray, slide_hint: np.ndarray) -> np.ndarray:

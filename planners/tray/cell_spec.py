@@ -10,8 +10,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from planners.grippers.dsg import DoubleScoopGripperSpec
-from planners.specs import (
+from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
+from scoopcell.planners.specs import (
     ArmSpec,
     BoxObstacleSpec,
     CameraSpec,

@@ -4,25 +4,43 @@ position-controlled joints with an effort limit.
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import numpy as np
 import pybullet
 
-from devices.command_checks import check_effort, check_opening
-from devices.interfaces import GripperState
-from planners.grippers.dsg import DoubleScoopGripperSpec
-from sim_cell.tray.world import SimWorld
+from scoopcell.devices.command_checks import check_effort, check_opening
+from scoopcell.devices.interfaces import GripperState
+from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
+from scoopcell.sim_cell.physics_world import PhysicsWorld
+
+
+class DsgJointIndices(Protocol):
+    """The Double-Scoop Gripper's joints in the robot body: its two tendon-driven fingers and
+    the spring hinges of its scoops."""
+
+    @property
+    def finger_joints(self) -> tuple[int, ...]: ...
+    @property
+    def hinge_joints(self) -> tuple[int, ...]: ...
 
 
 class SimGripper:
     """The Double-Scoop Gripper's two tendon motors (MX-28-like position servos with speed and
     torque limits) and the passive spring hinges of its scoops."""
 
-    def __init__(self, world: SimWorld, spec: DoubleScoopGripperSpec, wait_timeout_s: float = 3.0) -> None:
+    def __init__(
+        self,
+        world: PhysicsWorld,
+        spec: DoubleScoopGripperSpec,
+        joints: DsgJointIndices,
+        wait_timeout_s: float = 3.0,
+    ) -> None:
         self.world = world
         self.spec = spec
         self.wait_timeout_s = wait_timeout_s
-        self._fingers = list(world.idx.finger_joints)
-        self._hinges = list(world.idx.hinge_joints)
+        self._fingers = list(joints.finger_joints)
+        self._hinges = list(joints.hinge_joints)
         self._target = 0.0
         self._moving_since_command = False
         self._command_time_s = 0.0

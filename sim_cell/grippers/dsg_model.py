@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from planners.grippers.dsg import DoubleScoopGripperSpec
+from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
 
 CAMERA_LINK = "dsg_camera"
 TCP_LINK = "dsg_tcp"

@@ -4,13 +4,29 @@ the finger tendon and the scoop) as position-controlled joints.
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import numpy as np
 import pybullet
 
-from devices.command_checks import check_dovetails, check_effort
-from devices.interfaces import ScoopHandState
-from planners.grippers.ssg import SoftScoopGripperSpec
-from sim_cell.scoop_grasp.world import SsgWorld
+from scoopcell.devices.command_checks import check_dovetails, check_effort
+from scoopcell.devices.interfaces import ScoopHandState
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
+from scoopcell.sim_cell.physics_world import PhysicsWorld
+
+
+class SsgJointIndices(Protocol):
+    """The Soft ScoopGripper's joints in the robot body: the two dovetails, the flexion joints
+    of the right and left fingers (the finger tendon) and the scoop's hinge (the scoop tendon)."""
+
+    @property
+    def dovetail_joints(self) -> tuple[int, int]: ...
+    @property
+    def flex_joints_r(self) -> tuple[int, ...]: ...
+    @property
+    def flex_joints_l(self) -> tuple[int, ...]: ...
+    @property
+    def scoop_joint(self) -> int: ...
 
 
 class SimScoopHand:
@@ -19,13 +35,19 @@ class SimScoopHand:
     with a per-joint torque limit (so each phalanx stops where it touches); the scoop tendon
     drives the hinge with a torque limit. ``wait`` steps the world until nothing moves."""
 
-    def __init__(self, world: SsgWorld, spec: SoftScoopGripperSpec, wait_timeout_s: float = 2.0) -> None:
+    def __init__(
+        self,
+        world: PhysicsWorld,
+        spec: SoftScoopGripperSpec,
+        idx: SsgJointIndices,
+        wait_timeout_s: float = 2.0,
+    ) -> None:
         self.world = world
         self.spec = spec
         self.wait_timeout_s = wait_timeout_s
-        idx = world.idx
         self._dovetails = list(idx.dovetail_joints)
         self._flex = [*idx.flex_joints_r, *idx.flex_joints_l]
+        self._n_flex_r = len(idx.flex_joints_r)
         self._scoop = idx.scoop_joint
         self._flex_force = 0.0
         self._scoop_force = spec.scoop_effort_nm
@@ -125,7 +147,7 @@ class SimScoopHand:
             st = self.world.bc.getJointStates(self.world.robot, self._all)
         q = [s[0] for s in st]
         tau = [s[3] for s in st]
-        n = len(self.world.idx.flex_joints_r)
+        n = self._n_flex_r
         flex_r, flex_l = q[2 : 2 + n], q[2 + n : 2 + 2 * n]
         servo = self.spec.servo.stall_torque_nm
         flex_tau = float(np.mean(np.abs(tau[2 : 2 + 2 * n])))

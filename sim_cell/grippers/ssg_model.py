@@ -21,8 +21,8 @@ import numpy as np
 import trimesh
 from scipy.spatial.transform import Rotation
 
-from planners.grippers.ssg import PALM_DEPTH_M, SoftScoopGripperSpec
-from sim_cell.grippers.dsg_model import GripperUrdfParts
+from scoopcell.planners.grippers.ssg import PALM_DEPTH_M, SoftScoopGripperSpec
+from scoopcell.sim_cell.grippers.dsg_model import GripperUrdfParts
 
 DOVETAIL_JOINTS = ("ssg_dovetail_r", "ssg_dovetail_l")
 SCOOP_JOINT = "ssg_scoop_hinge"

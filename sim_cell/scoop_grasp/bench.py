@@ -7,15 +7,15 @@ from pathlib import Path
 
 import numpy as np
 
-from planners.collision import CollisionChecker
-from planners.grippers.ssg_collision import SsgCollisionChecker
-from planners.kinematics import ArmKinematics
-from planners.robot_models import load_arm_model
-from planners.scoop_grasp.bench_spec import SsgCellSpec
-from sim_cell.backends import SimArm, SimForceTorque
-from sim_cell.depth_camera import SimDepthCamera
-from sim_cell.grippers.ssg_backend import SimScoopHand
-from sim_cell.scoop_grasp.world import SsgWorld
+from scoopcell.planners.collision import CollisionChecker, cell_obstacles
+from scoopcell.planners.grippers.ssg import SsgToolGeometry
+from scoopcell.planners.kinematics import ArmKinematics
+from scoopcell.planners.robot_models import load_arm_model
+from scoopcell.planners.scoop_grasp.bench_spec import SsgCellSpec
+from scoopcell.sim_cell.backends import SimArm, SimForceTorque
+from scoopcell.sim_cell.depth_camera import SimDepthCamera
+from scoopcell.sim_cell.grippers.ssg_backend import SimScoopHand
+from scoopcell.sim_cell.scoop_grasp.world import SsgWorld
 
 
 @dataclass
@@ -52,9 +52,14 @@ def build_ssg_sim_cell(
     """Build the bench's world from the spec and attach the sim backends."""
     world = SsgWorld(cell, seed=seed, gui=gui, cache_dir=cache_dir)
     kin = ssg_kinematics(cell)
-    collision = SsgCollisionChecker(kin, cell)
+    collision = CollisionChecker(
+        kin,
+        cell_obstacles(cell.furniture, cell.containers),
+        SsgToolGeometry(cell.gripper),
+        cell.arm.home_q_rad,
+    )
     ft = SimForceTorque(world)
     arm = SimArm(world, kin, collision, cell.safety, ft)
-    hand = SimScoopHand(world, cell.gripper)
+    hand = SimScoopHand(world, cell.gripper, world.idx)
     camera = SimDepthCamera(world, cell.depth_camera, seed=seed)
     return SsgSimCell(world, arm, hand, camera, ft, kin, collision)

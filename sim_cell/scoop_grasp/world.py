@@ -13,13 +13,13 @@ import numpy as np
 import pybullet
 from scipy.spatial.transform import Rotation
 
-from planners.robot_models import load_arm_model
-from planners.scoop_grasp.bench_spec import SsgCellSpec
-from planners.scoop_grasp.objects import GraspObject
-from sim_cell.furniture import add_box_obstacle, add_container, add_table
-from sim_cell.grippers import ssg_model
-from sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
-from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
+from scoopcell.planners.robot_models import load_arm_model
+from scoopcell.planners.scoop_grasp.bench_spec import SsgCellSpec
+from scoopcell.planners.scoop_grasp.objects import GraspObject
+from scoopcell.sim_cell.furniture import add_box_obstacle, add_container, add_table
+from scoopcell.sim_cell.grippers import ssg_model
+from scoopcell.sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
+from scoopcell.sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
 
 MESH_MARGIN_M = 1e-4
 
@@ -82,7 +82,7 @@ class SsgWorld(PhysicsWorld):
             self.cache_dir,
         )
         self.robot = load_fixed_robot(bc, urdf, cell.arm.base_pose)
-        self.idx = self._index_robot()
+        self.idx: SsgRobotIndices = self._index_robot()
         self.objects: list[PlacedObject] = []
         self._reset_arm(np.asarray(cell.arm.home_q_rad))
 

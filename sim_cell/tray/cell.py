@@ -7,12 +7,13 @@ from pathlib import Path
 
 import numpy as np
 
-from planners.collision import CollisionChecker
-from planners.kinematics import ArmKinematics
-from planners.tray.cell_spec import CellSpec, ItemCatalogue
-from sim_cell.backends import SimArm, SimCamera, SimForceTorque
-from sim_cell.grippers.dsg_backend import SimGripper
-from sim_cell.tray.world import SimWorld
+from scoopcell.planners.collision import CollisionChecker, cell_obstacles
+from scoopcell.planners.grippers.dsg import DsgToolGeometry
+from scoopcell.planners.kinematics import ArmKinematics
+from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
+from scoopcell.sim_cell.backends import SimArm, SimCamera, SimForceTorque
+from scoopcell.sim_cell.grippers.dsg_backend import SimGripper
+from scoopcell.sim_cell.tray.world import SimWorld
 
 
 @dataclass
@@ -33,7 +34,7 @@ class SimCell:
 
 def make_kinematics(cell: CellSpec, arm_model=None) -> ArmKinematics:
     """Pinocchio kinematics of the cell's arm with the gripper's TCP, in the world frame."""
-    from planners.robot_models import load_arm_model
+    from scoopcell.planners.robot_models import load_arm_model
 
     model = arm_model or load_arm_model(cell.arm.model)
     return ArmKinematics(
@@ -51,7 +52,12 @@ def build_sim_cell(
     """Build the world from the specs and attach the sim backends."""
     world = SimWorld(cell, items, seed=seed, gui=gui, cache_dir=cache_dir)
     kin = make_kinematics(cell, world.arm_model)
-    collision = CollisionChecker(kin, cell)
+    collision = CollisionChecker(
+        kin,
+        cell_obstacles(cell.furniture, cell.containers),
+        DsgToolGeometry(cell.gripper),
+        cell.arm.home_q_rad,
+    )
     ft = SimForceTorque(world)
     fingers = list(world.idx.finger_joints)
 
@@ -61,6 +67,6 @@ def build_sim_cell(
         collision.set_finger_angle(max(s[0] for s in states))
 
     arm = SimArm(world, kin, collision, cell.safety, ft, before_planning=size_finger_envelope)
-    gripper = SimGripper(world, cell.gripper)
-    camera = SimCamera(world, cell.camera)
+    gripper = SimGripper(world, cell.gripper, world.idx)
+    camera = SimCamera(world, cell.camera, world.idx.camera_link)
     return SimCell(world=world, arm=arm, gripper=gripper, camera=camera, ft=ft, kinematics=kin)

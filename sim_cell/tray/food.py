@@ -13,7 +13,7 @@ import numpy as np
 from pybullet_utils.bullet_client import BulletClient
 from scipy.spatial.transform import Rotation
 
-from planners.tray.cell_spec import ItemSpec
+from scoopcell.planners.tray.cell_spec import ItemSpec
 
 
 def rounded_disc_vertices(

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sim_cell.tray.world import SimWorld, SpawnedItem
+from scoopcell.sim_cell.tray.world import SimWorld, SpawnedItem
 
 
 @dataclass(frozen=True)

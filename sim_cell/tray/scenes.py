@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 
-from planners.grippers.dsg import DoubleScoopGripperSpec
-from planners.specs import ContainerSpec
-from planners.tray.cell_spec import ItemSpec
-from sim_cell.tray.world import SimWorld, SpawnedItem
+from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
+from scoopcell.planners.specs import ContainerSpec
+from scoopcell.planners.tray.cell_spec import ItemSpec
+from scoopcell.sim_cell.tray.world import SimWorld, SpawnedItem
 
 PickCondition = str  # "free_n1" | "constrained_n1" | "target_n1" | "free_n3"
 

@@ -9,13 +9,13 @@ from pathlib import Path
 import numpy as np
 import pybullet
 
-from planners.robot_models import load_arm_model
-from planners.tray.cell_spec import CellSpec, ItemCatalogue
-from sim_cell.furniture import add_box_obstacle, add_container, add_table
-from sim_cell.grippers import dsg_model
-from sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
-from sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
-from sim_cell.tray.food import spawn_item
+from scoopcell.planners.robot_models import load_arm_model
+from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
+from scoopcell.sim_cell.furniture import add_box_obstacle, add_container, add_table
+from scoopcell.sim_cell.grippers import dsg_model
+from scoopcell.sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
+from scoopcell.sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
+from scoopcell.sim_cell.tray.food import spawn_item
 
 
 @dataclass(frozen=True)
@@ -74,7 +74,7 @@ class SimWorld(PhysicsWorld):
             cache_dir or default_cache_dir(),
         )
         self.robot = load_fixed_robot(bc, urdf, cell.arm.base_pose)
-        self.idx = self._index_robot()
+        self.idx: RobotIndices = self._index_robot()
         for link in (-1, *self.idx.arm_joints):  # the arm's links are drawn with collision meshes
             bc.changeVisualShape(self.robot, link, rgbaColor=[0.62, 0.66, 0.72, 1.0])
         self.items_in_world: list[SpawnedItem] = []
