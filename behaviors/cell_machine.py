@@ -86,6 +86,10 @@ class CellController:
     any thread. ``gate`` is where a transition waits for an operator's ``confirm``;
     ``last_task_state`` the task state the cell was last in (what a fault interrupted)."""
 
+    # Set on the model by transitions' machine (declared for the type checker only).
+    state: str
+    trigger: Callable[[str], bool]
+
     def __init__(
         self, stop_arm: Callable[[], None], task_machine: TaskMachine, on_event: EventSink | None = None
     ) -> None:
@@ -123,10 +127,10 @@ class CellController:
 
     def _request_pause(self, *args: Any, **kwargs: Any) -> None:
         self.pause_requested = True
-        self.on_event({"kind": "pause_requested", "state": self.state})  # type: ignore[attr-defined]
+        self.on_event({"kind": "pause_requested", "state": self.state_name})
 
     def _report(self, *args: Any, **kwargs: Any) -> None:
-        state = str(self.state)  # type: ignore[attr-defined]
+        state = self.state_name
         if state.startswith("running_"):
             self.last_task_state = state.split("_", 1)[1]
         elif state not in ("paused",):
@@ -135,28 +139,39 @@ class CellController:
             self._last_reported = state
             self.on_event({"kind": "transition", "state": state})
 
+    # -- the typed face of transitions' dynamic attributes --------------------------------
+    @property
+    def state_name(self) -> str:
+        """The current state's full name (``running_scan`` inside the task's ``scan``)."""
+        return str(self.state)
+
+    def fire(self, trigger: str) -> bool:
+        """Fire one of the machine's triggers (a task outcome, ``homed``, ``stopped``, …);
+        False or MachineError when it does not fit the state."""
+        return bool(self.trigger(trigger))
+
     # -- queries ------------------------------------------------------------------------
     @property
     def working(self) -> bool:
         """True while the task's machine runs (``running`` or one of its states)."""
-        return str(self.state).startswith("running")  # type: ignore[attr-defined]
+        return self.state_name.startswith("running")
 
     @property
     def task_state(self) -> str | None:
         """The nested task state (``scan`` of ``running_scan``), None outside ``running``."""
-        s = str(self.state)  # type: ignore[attr-defined]
+        s = self.state_name
         return s.split("_", 1)[1] if s.startswith("running_") else None
 
     # -- the supervisor's entry point -------------------------------------------------------
     def raise_fault(self, reason: str) -> bool:
         """Put the cell in fault (the arm stops) from any working state; False if it was not
         working (a fault while idle or estopped changes nothing)."""
-        st = str(self.state)  # type: ignore[attr-defined]
+        st = self.state_name
         if not (st.startswith("running") or st in ("homing", "paused", "recovering")):
             return False
         self.fault_reason = reason
         try:
-            return bool(self.fault())  # type: ignore[attr-defined]
+            return self.fire("fault")
         except MachineError:
             return False
 
@@ -164,7 +179,7 @@ class CellController:
         """Apply a supervisor verb; refused (ok False, reason, state unchanged) when it does
         not fit the current state or is not a supervisor verb. ``confirm`` answers the
         transition waiting at the operator gate (``override``: take that outcome instead)."""
-        before = self.state  # type: ignore[attr-defined]
+        before = self.state_name
         if verb not in SUPERVISOR_VERBS:
             return CommandReply(
                 False, f"unknown command {verb!r} (known: {', '.join(SUPERVISOR_VERBS)})", before
@@ -178,12 +193,12 @@ class CellController:
         if verb == "pause" and self.pause_requested:
             return CommandReply(False, "a pause is already requested", before)
         try:
-            ok = self.trigger(verb)  # type: ignore[attr-defined]
+            ok = self.fire(verb)
         except MachineError:
             return CommandReply(False, f"cannot {verb} while {_plain(before)}", before)
         if ok is False:
             return CommandReply(False, f"cannot {verb} while {_plain(before)}", before)
-        return CommandReply(True, None, self.state)  # type: ignore[attr-defined]
+        return CommandReply(True, None, self.state_name)
 
 
 def _plain(state: str) -> str:

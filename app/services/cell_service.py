@@ -138,7 +138,7 @@ class CellService:
             return {
                 "cell_id": self.cell_id,
                 "seq": self._seq,
-                "state": str(self.controller.state),  # type: ignore[attr-defined]
+                "state": self.controller.state_name,
                 "task_state": self.controller.task_state,
                 "pause_requested": self.controller.pause_requested,
                 "waiting": gate.as_dict() if gate is not None else None,
@@ -277,7 +277,7 @@ class CellService:
                 raise Refused("override must be an outcome name (a string)")
             reply = ctl.command("confirm", override)
         elif verb == "resume":
-            state = str(ctl.state)  # type: ignore[attr-defined]
+            state = ctl.state_name
             if state in ("fault", "estopped"):
                 if not self._order_running():
                     raise Refused(f"no order to resume while {state}; send reset")
@@ -307,7 +307,7 @@ class CellService:
         return self._runner is not None and self._runner.is_alive()
 
     def _start(self, body: dict[str, Any]) -> dict[str, Any]:
-        state = str(self.controller.state)  # type: ignore[attr-defined]
+        state = self.controller.state_name
         if state not in ("idle", "done") or self._order_running():
             raise Refused(f"cannot start while {state if not state.startswith('running') else 'running'}")
         problems = self.watch.problems()
@@ -401,8 +401,8 @@ class CellService:
             except Exception as e:  # a controller bug must leave the cell stopped, not running
                 log.event("controller_error", error=f"{type(e).__name__}: {e}")
                 self.controller.command("abort")
-                if str(self.controller.state) == "aborting":  # type: ignore[attr-defined]
-                    self.controller.stopped()  # type: ignore[attr-defined]
+                if self.controller.state_name == "aborting":
+                    self.controller.fire("stopped")
             finally:
                 self._finish(resolved, lines, log, report)
 
@@ -473,7 +473,7 @@ class CellService:
 
     def close(self) -> None:
         """Estop a working cell, then withdraw every key."""
-        if self.controller.working or str(self.controller.state) in ("homing", "recovering"):  # type: ignore[attr-defined]
+        if self.controller.working or self.controller.state_name in ("homing", "recovering"):
             self.controller.command("estop")
         self.watch.close()
         self._outbox.put(None)  # the publisher drains what is queued, then ends

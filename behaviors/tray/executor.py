@@ -20,8 +20,9 @@ from typing import Any
 import cv2
 import numpy as np
 
-from scoopcell.behaviors.autonomy import AutonomyPolicy, GateRequest
+from scoopcell.behaviors.autonomy import AutonomyPolicy
 from scoopcell.behaviors.cell_machine import CellController
+from scoopcell.behaviors.engine import CheckedDevice, RunnerSettings, StateRunner
 from scoopcell.behaviors.top_down import T_world_tcp_down, tool_yaw
 from scoopcell.behaviors.tray.machine import SAFE_STATES, outcomes_from
 from scoopcell.behaviors.tray.pick_skills import (
@@ -38,7 +39,7 @@ from scoopcell.behaviors.tray.pick_skills import (
 from scoopcell.behaviors.tray.place_skills import PlaceSettings, TargetContainer, over_container, place
 from scoopcell.behaviors.tray.scan import Sighting, SourceContainer, scan_source
 from scoopcell.behaviors.tray.strategy_choice import PlaceStrategy, choose_pick, item_count
-from scoopcell.devices.errors import DeviceError, DeviceTimeout, MotionBlocked, MotionRejected
+from scoopcell.devices.errors import DeviceError, DeviceTimeout, MotionRejected
 from scoopcell.devices.interfaces import Arm, Camera, Gripper, MoveResult
 from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
 from scoopcell.planners.tray.cell_spec import ItemCatalogue
@@ -109,34 +110,10 @@ class TraySettings:
     return_height_m: float = 0.05  # recovery: food still held is let go this far above the source floor
 
 
-class Preempted(Exception):
-    """The cell left ``running`` (abort, estop, fault) while a state was working."""
-
-
 ARM_MOTIONS = frozenset(
     {"move_joints", "move_to_pose", "move_linear", "guarded_move_linear", "force_move_linear"}
 )
 GRIPPER_MOTIONS = frozenset({"open", "close"})
-
-
-class CheckedDevice:
-    """A device as the skills get it: before every motion ``check`` runs (it raises Preempted
-    when the cell has left its working states), so a skill halfway through its sequence sends
-    nothing more once the cell is in fault, aborting or estopped."""
-
-    def __init__(self, device: Any, motions: frozenset[str], check: Callable[[], None]) -> None:
-        self._device, self._motions, self._check = device, motions, check
-
-    def __getattr__(self, name: str) -> Any:
-        attr = getattr(self._device, name)
-        if name not in self._motions:
-            return attr
-
-        def checked(*args: Any, **kwargs: Any) -> Any:
-            self._check()
-            return attr(*args, **kwargs)
-
-        return checked
 
 
 @dataclass
@@ -177,6 +154,7 @@ class TrayAssembly:
         ``resuming`` makes the first homing a recovery (food left in the scoops by the crash
         goes back into its source, to be found again by the scan); ``interrupted_state`` and
         ``in_hand`` say what the crashed controller was doing and with how many items."""
+        self._runner = StateRunner(controller, self, RunnerSettings(), outcomes_from)  # replaced in run
         self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._check)
         self.gripper: Gripper = CheckedDevice(gripper, GRIPPER_MOTIONS, self._check)
         self.camera = camera
@@ -195,101 +173,67 @@ class TrayAssembly:
         self._cycle_t0: float | None = None
         self.cycle_s: list[float] = []
 
-    # -- the loop -------------------------------------------------------------------------
+    # -- the runner's contract (behaviors.engine.TaskExecutor) --------------------------
     def run(self) -> TrayReport:
         """Drive the machine until it rests (done, idle after an abort, estopped)."""
-        self._t_start = self._clock()
-        if self.ctl.state == "idle":  # type: ignore[attr-defined]
-            self.ctl.command("start")
-        while True:
-            state = str(self.ctl.state)  # type: ignore[attr-defined]
-            if state in ("done", "idle") or (state == "estopped" and not self.s.wait_in_fault):
-                break
-            if state == "aborting":
-                self._safe_stop()
-                self.ctl.stopped()  # type: ignore[attr-defined]
-                continue
-            if state == "fault" and not self.s.wait_in_fault:
-                self._emit("aborted", {"reason": "fault with no supervisor to resume"})
-                self.ctl.command("abort")
-                continue
-            if state in ("paused", "fault", "estopped"):
-                time.sleep(self.s.poll_s)
-                continue
-            if self.s.time_limit_s is not None and self._clock() - self._t_start > self.s.time_limit_s:
-                self._emit("aborted", {"reason": f"the order took longer than {self.s.time_limit_s:.0f} s"})
-                self.ctl.command("abort")
-                continue
-            try:
-                if state == "homing":
-                    if self._resuming:
-                        self._recover()
-                        self._resuming = False
-                    else:
-                        self._go_home()
-                    self.ctl.homed()  # type: ignore[attr-defined]
-                elif state == "recovering":
-                    self._recover()
-                    self.ctl.recovered()  # type: ignore[attr-defined]
-                else:
-                    self._run_task_state(self.ctl.task_state or "home")
-            except Preempted as e:
-                # The state's fourth outcome: the cell left running under it (abort, estop).
-                self._emit("preempted", {"state": state, "by": str(e)})
-                continue
-            except DeviceError as e:
-                # A device lost or refusing a motion the task needs: the cell waits in fault.
-                self._emit("fault", {"state": state, "error": f"{type(e).__name__}: {e}"})
-                self.ctl.raise_fault(f"{type(e).__name__}: {e}")  # unless already there (or stopped)
-        return TrayReport(self.progress, str(self.ctl.state), self.cycle_s)  # type: ignore[attr-defined]
+        runner = StateRunner(
+            self.ctl,
+            self,
+            RunnerSettings(
+                safe_states=frozenset(SAFE_STATES),
+                wait_in_fault=self.s.wait_in_fault,
+                time_limit_s=self.s.time_limit_s,
+                autonomy=self.s.autonomy,
+                poll_s=self.s.poll_s,
+            ),
+            outcomes_from,
+            self._emit,
+            self._clock,
+        )
+        self._runner = runner
+        final = runner.run()
+        return TrayReport(self.progress, final, self.cycle_s)
 
-    def _run_task_state(self, name: str) -> None:
-        if name in SAFE_STATES:
-            self.ctl.safe_point()  # type: ignore[attr-defined]
-            if not self.ctl.working:
-                return  # paused here
-        handler = getattr(self, f"_do_{name}")
-        try:
-            outcome = handler()
-        except DeviceTimeout as e:
-            self._emit("timed_out", {"state": name, "error": str(e)})
-            outcome = "timed_out"
-            if name in ("pick", "lift"):
-                self._count_failed_pick(f"timed out in {name}")
-        self._check()
-        outcome = self._gate(name, outcome)
-        if outcome == "finished":
-            self.ctl.finished()  # type: ignore[attr-defined]
+    def handlers(self) -> dict[str, Callable[[], str]]:
+        """Each tray state's handler (the tray machine's states)."""
+        return {
+            "home": self._do_home,
+            "approach": self._do_approach,
+            "scan": self._do_scan,
+            "choose": self._do_choose,
+            "pick": self._do_pick,
+            "lift": self._do_lift,
+            "transfer": self._do_transfer,
+            "place": self._do_place,
+            "next": self._do_next,
+        }
+
+    def go_home(self) -> None:
+        """Homing; after a crash (``resuming``) a recovery first."""
+        if self._resuming:
+            self._recover()
+            self._resuming = False
         else:
-            self.ctl.trigger(outcome)  # type: ignore[attr-defined]
+            self._go_home()
 
-    def _gate(self, state: str, outcome: str) -> str:
-        """The outcome to take: ``outcome`` itself, unless the autonomy policy wants an
-        operator to confirm it — then wait for ``confirm`` (which may name another outcome)."""
-        if not self.s.autonomy.needs_confirmation(state, outcome):
-            return outcome
-        allowed = (outcome,) if state == "next" else outcomes_from(state)
-        request = GateRequest(state, outcome, allowed)
-        self.ctl.gate.open(request)
-        self._emit("gate_waiting", request.as_dict())
-        chosen = self.ctl.gate.wait()
-        self._check()
-        if chosen is None:
-            raise Preempted(str(self.ctl.state))  # type: ignore[attr-defined]
-        self._emit("gate_confirmed", {"state": state, "outcome": chosen, "override": chosen != outcome})
-        return chosen
+    def recover(self) -> None:
+        """After a fault or an estop: see ``_recover``."""
+        self._recover()
+
+    def safe_stop(self) -> None:
+        """On abort: the machine stopped the arm; hold the gripper where it is."""
+        with contextlib.suppress(DeviceError):
+            self.gripper.stop()
+
+    def timed_out(self, state: str, error: DeviceTimeout) -> str:
+        """A timed-out pick or lift counts as a failed pick."""
+        if state in ("pick", "lift"):
+            self._count_failed_pick(f"timed out in {state}")
+        return "timed_out"
 
     def _check(self, result: MoveResult | None = None) -> None:
         """Raise Preempted when the cell left running (or a motion was stopped under it)."""
-        st = str(self.ctl.state)  # type: ignore[attr-defined]
-        if not (st.startswith("running") or st in ("homing", "recovering")):
-            raise Preempted(st)
-        if result is not None and result.status == "stopped":
-            raise Preempted("motion stopped")
-        if result is not None and result.status == "blocked":
-            raise MotionBlocked(
-                f"the arm stopped {np.round(result.T_world_tcp[:3, 3], 3).tolist()} short of its goal"
-            )
+        self._runner.check(result)
 
     # -- helpers ----------------------------------------------------------------------------
     def _line(self) -> LineProgress | None:
@@ -343,11 +287,6 @@ class TrayAssembly:
         self.gripper.open(self.s.place.open_opening_m)
         self._check(self.arm.move_linear(over))
         self._emit("returned_to_source", {"item": p.line.item, "source": src.name})
-
-    def _safe_stop(self) -> None:
-        """On abort: the machine stopped the arm; hold the gripper where it is."""
-        with contextlib.suppress(DeviceError):
-            self.gripper.stop()
 
     def _carry_to(self, T_world_tcp: np.ndarray) -> None:
         """Carry food to ``T_world_tcp`` keeping the scoops level: a straight line if there is
