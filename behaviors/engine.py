@@ -112,7 +112,7 @@ class StateRunner:
         self._outcomes_from = outcomes_from
         self._emit = on_event or (lambda name, data: None)
         self._clock = clock
-        self._handlers = dict(task.handlers())
+        self._handlers: dict[str, Handler] = {}
 
     def check(self, result: MoveResult | None = None) -> None:
         """Raise Preempted when the cell left running (or a motion was stopped under it);
@@ -130,6 +130,7 @@ class StateRunner:
     def run(self) -> str:
         """Drive the machine until it rests; the cell's final state."""
         t_start = self._clock()
+        self._handlers = dict(self.task.handlers())
         if self.ctl.state_name == "idle":
             self.ctl.command("start")
         while True:

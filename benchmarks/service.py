@@ -29,8 +29,8 @@ import zenoh
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from scoopcell.app.services.cell_service import CellService  # noqa: E402
 from scoopcell.app.tray.run import fill_sources, items_report  # noqa: E402
+from scoopcell.app.tray.service import TrayCellService as CellService  # noqa: E402
 from scoopcell.app.tray.sim_service import serve_sim_cell  # noqa: E402
 from scoopcell.app.tray.task import load_task  # noqa: E402
 from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config  # noqa: E402

@@ -19,8 +19,8 @@ import numpy as np
 import yaml
 import zenoh
 
-from scoopcell.app.services.cell_service import CellService
 from scoopcell.app.tray.run import fill_sources, items_report
+from scoopcell.app.tray.service import TrayCellService as CellService
 from scoopcell.app.tray.sim_service import ServedSimCell, serve_sim_cell
 from scoopcell.app.tray.task import ResolvedTask, load_task
 from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config

@@ -1,19 +1,24 @@
-"""``scoopcell serve``: the cell controller as a long-running zenoh service.
+"""``scoopcell serve``: the cell controller of any system as a long-running zenoh service.
+
+This is the part every system shares; a system's service (``app.tray.service``,
+``app.scoop_grasp.service``) says what ``start`` carries, runs the order on its executor
+(over the shared state runner) and summarises it.
 
 Keys (under ``scoopcell/<cell_id>/``):
 - ``cmd/{start,pause,resume,abort,estop,status,confirm,reset}`` — queryables, JSON in,
-  ``{"ok": bool, "error": str|null, "state": {...}}`` out. ``start`` carries a tray order
-  (``{"order": [{"item", "count", "target", "per_grasp"?}], "sources"?: {...}}``) or
-  ``{"resume": "runs/<run_id>"}``; ``confirm`` may carry ``{"override": OUTCOME}``.
+  ``{"ok": bool, "error": str|null, "state": {...}}`` out. ``start`` carries the system's
+  order (the tray: ``{"order": [{"item", "count", "target", "per_grasp"?}], "sources"?: …}``
+  or ``{"resume": "runs/<run_id>"}``; the scoop grasp: ``{"order": [{"object", "plane"?}]}``);
+  ``confirm`` may carry ``{"override": OUTCOME}``.
 - ``state`` — the cell's state, published on every change by an advanced publisher with a
   cache (a supervisor joining late gets the current state at once), and answered on a query.
-- ``events`` — every transition, pick, place and fault of the order in progress, as written
-  to its ``runs/<run_id>/events.jsonl``.
+- ``events`` — every transition and event of the order in progress, as written to its
+  ``runs/<run_id>/events.jsonl``.
 
 A command that does not fit the state, a malformed payload or an order the cell cannot do is
 refused with the reason and changes nothing. Estop is accepted in every state. A device that
-vanishes or reports a fault puts a working cell in fault (the arm stopped, the gripper
-holding); ``resume`` is refused until every device is back and well.
+vanishes or reports a fault puts a working cell in fault (the arm stopped, the hand holding);
+``resume`` is refused until every device is back and well.
 """
 
 from __future__ import annotations
@@ -22,70 +27,86 @@ import contextlib
 import json
 import queue
 import threading
-import time
 from collections.abc import Callable
-from dataclasses import asdict
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import zenoh
 import zenoh.ext
-from pydantic import ValidationError
 
-from scoopcell.app.config.loading import ConfigError
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.services.device_watch import DeviceStatus, DeviceWatch
-from scoopcell.app.tray.resume import NothingToResume, ResumePoint, read_resume_point
-from scoopcell.app.tray.run import (
-    begin_run,
-    cell_event_logger,
-    execute_order,
-    ignoring_device_errors,
-    order_lines,
-    remote_items_report,
-    summarise_run,
-)
-from scoopcell.app.tray.sim_service import DEVICE_NAMES, CellClients
-from scoopcell.app.tray.task import OrderLineConfig, ResolvedTask, SourceFill, check_order
-from scoopcell.behaviors.cell_machine import CellController
-from scoopcell.behaviors.tray.executor import TrayReport, TraySettings
-from scoopcell.behaviors.tray.machine import TRAY_MACHINE
+from scoopcell.behaviors.cell_machine import CellController, TaskMachine
 from scoopcell.devices.errors import DeviceError
-from scoopcell.devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
 
 Printer = Callable[[str], None]
 MAX_COMMAND_BYTES = 64 * 1024
 COMMANDS = ("start", "pause", "resume", "abort", "estop", "status", "confirm", "reset")
-# The fields each command takes (all optional except what ``start`` checks itself).
-COMMAND_FIELDS: dict[str, frozenset[str]] = {
-    "start": frozenset({"order", "sources", "resume"}),
-    "confirm": frozenset({"override"}),
-}
 
 
 class Refused(ValueError):
     """A command the cell will not carry out; the message says why."""
 
 
-class CellService:
-    """The controller of one cell on zenoh (see the module doc). ``close`` withdraws it."""
+class ServedDevices(Protocol):
+    """The zenoh clients of a cell's devices, as a service holds them: the arm (stopped on
+    abort, estop and fault), each device by its name (``health()``), and a disconnect."""
+
+    @property
+    def arm(self) -> Any: ...
+
+    def disconnect(self) -> None: ...
+
+
+def ignoring_device_errors(call: Callable[[], None]) -> Callable[[], None]:
+    """``call`` with device errors swallowed: stopping a vanished arm must not raise."""
+
+    def run() -> None:
+        with contextlib.suppress(DeviceError):
+            call()
+
+    return run
+
+
+def cell_event_logger(
+    log: RunLog, clock: Callable[[], float], say: Printer
+) -> Callable[[dict[str, Any]], None]:
+    """The cell controller's event sink: transitions into the log and on the terminal."""
+    t0 = clock()
+
+    def on_cell_event(e: dict[str, Any]) -> None:
+        t = round(clock() - t0, 3)
+        log.event(e["kind"], state=e["state"], sim_time_s=t)
+        if e["kind"] == "transition":
+            say(f"[{t:7.2f} s] {e['state']}")
+
+    return on_cell_event
+
+
+class CellServiceBase:
+    """The controller of one cell on zenoh (see the module doc); a system's service subclasses
+    it with ``start_fields``, ``_start_order`` and ``_order_view``. ``close`` withdraws it."""
+
+    start_fields: frozenset[str] = frozenset({"order"})
 
     def __init__(
         self,
-        resolved: ResolvedTask,
+        cell_id: str,
         session: zenoh.Session,
         runs_dir: Path,
+        devices: ServedDevices,
+        device_names: tuple[str, ...],
+        task_machine: TaskMachine,
+        autonomy_level: str,
         say: Printer | None = None,
-        connect: list[str] | None = None,
     ) -> None:
-        """``connect``: the endpoints the devices were reached at (written into each run's
-        config, so a later ``--resume`` finds them)."""
-        self.resolved = resolved
-        self._connect = list(connect or [])
-        self.cell_id = resolved.cell.cell_id
+        self.cell_id = cell_id
         self.session = session
         self.runs_dir = runs_dir
         self.say = say or (lambda line: None)
+        self.devices = devices
+        self.device_names = device_names
+        self._autonomy_level = autonomy_level
         self._lock = threading.RLock()  # the service's own fields; never held across a zenoh call
         self._command_lock = threading.Lock()  # one supervisor command at a time
         # Everything this service puts on zenoh goes through one publisher thread: no zenoh
@@ -95,24 +116,13 @@ class CellService:
         self._seq = 0
         self._log: RunLog | None = None
         self._runner: threading.Thread | None = None
-        self._progress: list[Any] = []
         self._last_summary: dict[str, Any] | None = None
-        # What the sources hold, as far as this service knows (the config, less what it placed).
-        self._sources: dict[str, SourceFill] = dict(resolved.task.sources)
-        call_timeout_s = resolved.cell.zenoh.call_timeout_s
-        cid = self.cell_id
-        self.devices = CellClients(
-            arm=ArmClient(session, cid, "arm", call_timeout_s),
-            gripper=GripperClient(session, cid, "gripper", call_timeout_s),
-            camera=CameraClient(session, cid, "camera", call_timeout_s),
-            ft=ForceTorqueClient(session, cid, "ft", call_timeout_s),
-        )
         self.controller = CellController(
-            stop_arm=ignoring_device_errors(self.devices.arm.stop),
-            task_machine=TRAY_MACHINE,
+            stop_arm=ignoring_device_errors(devices.arm.stop),
+            task_machine=task_machine,
             on_event=self._on_cell_event,
         )
-        prefix = f"scoopcell/{cid}"
+        prefix = f"scoopcell/{cell_id}"
         self._events_pub = session.declare_publisher(
             f"{prefix}/events", encoding=zenoh.Encoding.APPLICATION_JSON
         )
@@ -125,10 +135,20 @@ class CellService:
         )
         self._state_q = session.declare_queryable(f"{prefix}/state", self._on_state_query)
         self._cmd_q = session.declare_queryable(f"{prefix}/cmd/*", self._on_command)
-        self.watch = DeviceWatch(session, cid, DEVICE_NAMES, self._on_device)
+        self.watch = DeviceWatch(session, cell_id, device_names, self._on_device)
         self._publisher_thread = threading.Thread(target=self._publisher, name="publisher", daemon=True)
         self._publisher_thread.start()
         self.publish_state()
+
+    # -- what a system's service says ----------------------------------------------------------
+    def _start_order(self, body: dict[str, Any]) -> dict[str, Any]:
+        """Check the ``start`` payload (Refused with the reason), begin a run folder and
+        ``_launch`` the order; the reply's extra fields (``run_id``)."""
+        raise NotImplementedError
+
+    def _order_view(self) -> list[dict[str, Any]]:
+        """The order in progress, line by line, as the state snapshot shows it."""
+        raise NotImplementedError
 
     # -- state --------------------------------------------------------------------------
     def snapshot(self) -> dict[str, Any]:
@@ -144,18 +164,9 @@ class CellService:
                 "waiting": gate.as_dict() if gate is not None else None,
                 "fault": self.controller.fault_reason,
                 "run_id": self._log.run_id if self._log is not None else None,
-                "order": [
-                    {
-                        "item": p.line.item,
-                        "target": p.line.target,
-                        "count": p.line.count,
-                        "placed": p.placed,
-                        "not_done": p.given_up,
-                    }
-                    for p in self._progress
-                ],
+                "order": self._order_view(),
                 "devices": {n: s.as_dict() for n, s in self.watch.status().items()},
-                "autonomy": self.resolved.task.autonomy.level,
+                "autonomy": self._autonomy_level,
                 "last_summary": self._last_summary,
             }
 
@@ -214,7 +225,7 @@ class CellService:
 
     def _log_or_publish(self, kind: str, **data: Any) -> None:
         log = self._log
-        if log is not None and self._runner is not None and self._runner.is_alive():
+        if log is not None and self._order_running():
             log.event(kind, **data)
         else:
             self._event(kind, **data)
@@ -254,9 +265,10 @@ class CellService:
             raise Refused(f"payload is not JSON: {e}") from None
         if not isinstance(body, dict):
             raise Refused(f"payload must be a JSON object, not {type(body).__name__}")
-        unknown = set(body) - COMMAND_FIELDS.get(verb, frozenset())
+        fields = {"start": self.start_fields, "confirm": frozenset({"override"})}.get(verb, frozenset())
+        unknown = set(body) - fields
         if unknown:
-            allowed = sorted(COMMAND_FIELDS.get(verb, frozenset())) or ["none"]
+            allowed = sorted(fields) or ["none"]
             raise Refused(
                 f"{verb} takes no field {', '.join(sorted(map(str, unknown)))} (fields: {', '.join(allowed)})"
             )
@@ -266,11 +278,17 @@ class CellService:
         ctl = self.controller
         if verb == "status":
             return {}
+        if verb == "start":
+            state = ctl.state_name
+            if state not in ("idle", "done") or self._order_running():
+                raise Refused(f"cannot start while {state if not state.startswith('running') else 'running'}")
+            problems = self.watch.problems()
+            if problems:
+                raise Refused(f"cannot start: {'; '.join(problems)}")
+            return self._start_order(body)
         if verb == "estop":
             reply = ctl.command("estop")
             self.say("ESTOP")
-        elif verb == "start":
-            return self._start(body)
         elif verb == "confirm":
             override = body.get("override")
             if override is not None and not isinstance(override, str):
@@ -294,7 +312,7 @@ class CellService:
     def _ask_health(self) -> list[str]:
         """Ask every device now (the health topic may not have caught up with a fault)."""
         out = []
-        for name in DEVICE_NAMES:
+        for name in self.device_names:
             try:
                 problem = getattr(self.devices, name).health()
             except DeviceError as e:
@@ -306,74 +324,7 @@ class CellService:
     def _order_running(self) -> bool:
         return self._runner is not None and self._runner.is_alive()
 
-    def _start(self, body: dict[str, Any]) -> dict[str, Any]:
-        state = self.controller.state_name
-        if state not in ("idle", "done") or self._order_running():
-            raise Refused(f"cannot start while {state if not state.startswith('running') else 'running'}")
-        problems = self.watch.problems()
-        if problems:
-            raise Refused(f"cannot start: {'; '.join(problems)}")
-        if "resume" in body:
-            if set(body) != {"resume"}:
-                raise Refused("start with resume takes no order: the run folder has it")
-            return self._start_resume(body["resume"])
-        if "order" not in body:
-            raise Refused('start needs an order: {"order": [{"item", "count", "target"}, ...]}')
-        task = self._task_for(body)
-        resolved = ResolvedTask(
-            path=self.resolved.path,
-            task=task,
-            cell=self.resolved.cell,
-            items=self.resolved.items,
-            cell_path=self.resolved.cell_path,
-            items_path=self.resolved.items_path,
-        )
-        log = self._attach(RunLog(self.runs_dir))
-        lines = order_lines(resolved)
-        begin_run(log, resolved, lines, {"in_process": False, "connect": self._connect})
-        self._launch(resolved, lines, log, None)
-        return {"run_id": log.run_id}
-
-    def _task_for(self, body: dict[str, Any]) -> Any:
-        if not isinstance(body["order"], list) or not body["order"]:
-            raise Refused("order must be a non-empty list of lines")
-        try:
-            sources = (
-                {str(k): SourceFill.model_validate(v) for k, v in body["sources"].items()}
-                if isinstance(body.get("sources"), dict)
-                else self._sources
-            )
-            if "sources" in body and not isinstance(body["sources"], dict):
-                raise Refused("sources must be a mapping of container → {item, count}")
-            order = [OrderLineConfig.model_validate(line) for line in body["order"]]
-            task = self.resolved.task.model_copy(update={"order": order, "sources": sources})
-            type(task).model_validate(task.model_dump())  # the task's own limits (50 lines, …)
-            check_order(task, self.resolved.cell, self.resolved.items, "start")
-        except ValidationError as e:
-            first = e.errors()[0]
-            where = ".".join(str(p) for p in first["loc"]) or "payload"
-            raise Refused(f"bad order: {where}: {first['msg']}") from None
-        except ConfigError as e:
-            raise Refused(str(e)) from None
-        return task
-
-    def _start_resume(self, run_dir: Any) -> dict[str, Any]:
-        if not isinstance(run_dir, str):
-            raise Refused("resume must be a run folder path (a string)")
-        path = Path(run_dir)
-        if not path.is_absolute() and not path.exists():
-            path = self.runs_dir / path.name
-        try:
-            point = read_resume_point(path)
-        except (NothingToResume, ConfigError, OSError, ValueError) as e:
-            raise Refused(f"cannot resume: {e}") from None
-        if point.resolved.cell.cell_id != self.cell_id:
-            raise Refused(f"cannot resume: {path} ran on cell {point.resolved.cell.cell_id!r}")
-        log = self._attach(RunLog.reopen(point.run_dir))
-        begin_run(log, point.resolved, point.lines, {}, point)
-        self._launch(point.resolved, point.lines, log, point)
-        return {"run_id": log.run_id}
-
+    # -- running an order -----------------------------------------------------------------
     def _attach(self, log: RunLog) -> RunLog:
         """Every event of the run also goes out on ``events`` and refreshes ``state``."""
         log.listeners.append(lambda line: self._outbox.put(("events", line.encode())))
@@ -381,87 +332,43 @@ class CellService:
         return log
 
     def _launch(
-        self, resolved: ResolvedTask, lines: list[Any], log: RunLog, resume: ResumePoint | None
+        self,
+        log: RunLog,
+        clock: Callable[[], float],
+        execute: Callable[[], Any],
+        finish: Callable[[Any], dict[str, Any] | None],
     ) -> None:
+        """Start the cell and run ``execute()`` (the system's executor, blocking until the cell
+        rests) on a thread of its own; ``finish(report)`` then writes the summary (its return
+        is the state's ``last_summary``). A controller bug leaves the cell stopped, not running."""
         self._log = log
-        clock = time.monotonic
         self.controller.on_event = _chain(cell_event_logger(log, clock, self.say), self._on_cell_event)
-        settings = TraySettings(
-            max_retries=resolved.task.retries, wait_in_fault=True, autonomy=resolved.task.autonomy.policy()
-        )
         reply = self.controller.command("start")
         if not reply.ok:
             log.close()
             raise Refused(reply.error or "cannot start")
 
         def work() -> None:
-            report: TrayReport | None = None
+            report: Any = None
             try:
-                report = self._execute(resolved, lines, log, settings, clock, resume)
-            except Exception as e:  # a controller bug must leave the cell stopped, not running
+                report = execute()
+            except Exception as e:
                 log.event("controller_error", error=f"{type(e).__name__}: {e}")
                 self.controller.command("abort")
                 if self.controller.state_name == "aborting":
                     self.controller.fire("stopped")
             finally:
-                self._finish(resolved, lines, log, report)
+                try:
+                    if report is not None:
+                        last = finish(report)
+                        with self._lock:
+                            self._last_summary = last
+                finally:
+                    log.close()
+                    self.publish_state()
 
         self._runner = threading.Thread(target=work, name="order", daemon=True)
         self._runner.start()
-
-    def _execute(
-        self,
-        resolved: ResolvedTask,
-        lines: list[Any],
-        log: RunLog,
-        settings: TraySettings,
-        clock: Callable[[], float],
-        resume: ResumePoint | None,
-    ) -> TrayReport:
-        def on_progress(progress: list[Any]) -> None:
-            with self._lock:
-                self._progress = progress  # the state snapshot shows the live progress
-
-        return execute_order(
-            resolved,
-            lines,
-            self.devices,
-            log,
-            self.controller,
-            settings,
-            clock,
-            self.say,
-            resume,
-            on_progress,
-        )
-
-    def _finish(
-        self, resolved: ResolvedTask, lines: list[Any], log: RunLog, report: TrayReport | None
-    ) -> None:
-        try:
-            if report is not None:
-                where = remote_items_report(self.session, self.cell_id, timeout_s=2.0)
-                summary = summarise_run(log.run_id, resolved, where, report, lines)
-                log.event(
-                    "run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done
-                )
-                log.write_summary(asdict(summary))
-                with self._lock:
-                    self._last_summary = {
-                        "run_id": log.run_id,
-                        "success": summary.success,
-                        "final_state": summary.final_state,
-                        "not_done": summary.not_done,
-                    }
-                    for p in report.lines:  # what is left in the sources for the next order
-                        fill = self._sources.get(p.line.source)
-                        if fill is not None:
-                            self._sources[p.line.source] = fill.model_copy(
-                                update={"count": max(0, fill.count - p.placed), "layout": "scattered"}
-                            )
-        finally:
-            log.close()
-            self.publish_state()
 
     def wait_idle(self, timeout_s: float) -> bool:
         """Block until no order runs (tests, shutdown)."""

@@ -1,4 +1,4 @@
-"""``scoopcell serve``: run the cell service until SIGINT/SIGTERM."""
+"""``scoopcell serve``: run the cell service of the task file's system until SIGINT/SIGTERM."""
 
 from __future__ import annotations
 
@@ -6,13 +6,56 @@ import dataclasses
 import signal
 import sys
 import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import zenoh
 
-from scoopcell.app.services.cell_service import CellService
-from scoopcell.app.tray.task import load_task
-from scoopcell.devices.zenoh_config import make_zenoh_config
+from scoopcell.app.config.kinds import read_kind
+from scoopcell.app.services.cell_service import CellServiceBase, Printer
+from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
+
+# What serving a system needs: its cell id and zenoh settings, and how to build its service.
+ServicePlan = tuple[str, ZenohSettings, Callable[[zenoh.Session, Printer], CellServiceBase]]
+
+
+def _zenoh(z: ZenohSettings, listen: list[str] | None, connect: list[str] | None) -> ZenohSettings:
+    if listen:
+        z = z.model_copy(update={"listen": listen})
+    if connect:
+        z = z.model_copy(update={"connect": connect})
+    return z
+
+
+def _tray(
+    path: Path, cell_id: str | None, listen: list[str] | None, connect: list[str] | None, runs_dir: str | None
+) -> ServicePlan:
+    from scoopcell.app.tray.service import TrayCellService
+    from scoopcell.app.tray.task import load_task
+
+    resolved = load_task(path)
+    z = _zenoh(resolved.cell.zenoh, listen, connect)
+    cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
+    resolved = dataclasses.replace(resolved, cell=cell)
+    out = Path(runs_dir or resolved.task.runs_dir)
+    return cell.cell_id, z, lambda s, say: TrayCellService(resolved, s, out, say=say, connect=list(z.connect))
+
+
+def _scoop_grasp(
+    path: Path, cell_id: str | None, listen: list[str] | None, connect: list[str] | None, runs_dir: str | None
+) -> ServicePlan:
+    from scoopcell.app.scoop_grasp.service import ScoopGraspService
+    from scoopcell.app.scoop_grasp.task import load_grasp_task
+
+    resolved = load_grasp_task(path)
+    z = _zenoh(resolved.cell.zenoh, listen, connect)
+    cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
+    resolved = dataclasses.replace(resolved, cell=cell)
+    out = Path(runs_dir or resolved.task.runs_dir)
+    return cell.cell_id, z, lambda s, say: ScoopGraspService(resolved, s, out, say=say)
+
+
+SERVICES: dict[str, Callable[..., ServicePlan]] = {"tray": _tray, "scoop_grasp": _scoop_grasp}
 
 
 def run_service_process(
@@ -21,30 +64,18 @@ def run_service_process(
     listen: list[str] | None,
     connect: list[str] | None,
     runs_dir: str | None,
-    say=print,
+    say: Printer = print,
 ) -> int:
-    """Serve the cell controller of the task file ``path`` (its cell, items and what the
-    sources hold; orders come with ``start``); the options override the cell file's."""
-    resolved = load_task(path)
-    cell = resolved.cell
-    if cell_id:
-        cell = cell.model_copy(update={"cell_id": cell_id})
-    z = cell.zenoh
-    if listen:
-        z = z.model_copy(update={"listen": listen})
-    if connect:
-        z = z.model_copy(update={"connect": connect})
-    cell = cell.model_copy(update={"zenoh": z})
-    resolved = dataclasses.replace(resolved, cell=cell)
+    """Serve the cell controller of the task file ``path`` (its system by ``kind:``; orders
+    come with ``start``); the options override the cell file's."""
+    cid, z, make_service = SERVICES[read_kind(path)](path, cell_id, listen, connect, runs_dir)
     with zenoh.open(make_zenoh_config(z)) as session:
-        service = CellService(
-            resolved, session, Path(runs_dir or resolved.task.runs_dir), say=say, connect=list(z.connect)
-        )
+        service = make_service(session, say)
         stop = threading.Event()
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: stop.set())
         where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
-        say(f"scoopcell serve: cell {cell.cell_id!r} on {where}; commands on scoopcell/{cell.cell_id}/cmd/*")
+        say(f"scoopcell serve: cell {cid!r} on {where}; commands on scoopcell/{cid}/cmd/*")
         sys.stdout.flush()
         try:
             stop.wait()

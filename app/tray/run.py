@@ -18,6 +18,7 @@ import zenoh
 
 from scoopcell.app.config.loading import CellFile
 from scoopcell.app.runs.run_log import RunLog
+from scoopcell.app.services.cell_service import cell_event_logger, ignoring_device_errors
 from scoopcell.app.tray.resume import ResumePoint
 from scoopcell.app.tray.sim_service import CellClients, connect_cell, serve_sim_cell
 from scoopcell.app.tray.task import SIM_LAYOUTS, ResolvedTask, TrayTask
@@ -34,7 +35,6 @@ from scoopcell.behaviors.tray.machine import TRAY_MACHINE
 from scoopcell.behaviors.tray.place_skills import TargetContainer
 from scoopcell.behaviors.tray.scan import SourceContainer
 from scoopcell.behaviors.tray.strategy_choice import choose_place
-from scoopcell.devices.errors import DeviceError
 from scoopcell.devices.zenoh_config import ZenohSettings, loopback_settings, make_zenoh_config
 from scoopcell.planners.specs import ContainerSpec
 from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
@@ -159,16 +159,6 @@ def begin_run(
         )
 
 
-def ignoring_device_errors(call: Callable[[], None]) -> Callable[[], None]:
-    """``call`` with device errors swallowed: stopping a vanished arm must not raise."""
-
-    def run() -> None:
-        with contextlib.suppress(DeviceError):
-            call()
-
-    return run
-
-
 def execute_order(
     resolved: ResolvedTask,
     lines: list[OrderLine],
@@ -214,21 +204,6 @@ def execute_order(
     if on_progress is not None:
         on_progress(executor.progress)
     return executor.run()
-
-
-def cell_event_logger(
-    log: RunLog, clock: Callable[[], float], say: Printer
-) -> Callable[[dict[str, Any]], None]:
-    """The cell controller's event sink: transitions into the log and on the terminal."""
-    t0 = clock()
-
-    def on_cell_event(e: dict[str, Any]) -> None:
-        t = round(clock() - t0, 3)
-        log.event(e["kind"], state=e["state"], sim_time_s=t)
-        if e["kind"] == "transition":
-            say(f"[{t:7.2f} s] {e['state']}")
-
-    return on_cell_event
 
 
 def run_tray_task(

@@ -113,6 +113,10 @@ class ScoopGrasp:
     — the palm-less SSG has no in-hand sensor, so a caller that knows (the simulation's
     judge, an operator) may answer; without it the report leaves it unknown."""
 
+    # Set on the model by transitions' machine (declared for the type checker only).
+    state: str
+    trigger: Callable[[str], bool]
+
     def __init__(
         self,
         arm: Arm,
@@ -143,10 +147,10 @@ class ScoopGrasp:
     def run(self) -> ScoopGraspReport:
         """Drive the machine to ``done`` or ``failed``."""
         t0 = self._clock()
-        while self.state not in ("done", "failed"):  # type: ignore[attr-defined]
-            state = str(self.state)  # type: ignore[attr-defined]
+        while self.state not in ("done", "failed"):
+            state = str(self.state)
             try:
-                outcome, why = getattr(self, f"_do_{state}")()
+                outcome, why = self.handlers()[state]()
             except DeviceTimeout as e:
                 outcome, why = "timed_out", f"{type(e).__name__}: {e}"
             except DeviceError as e:
@@ -155,10 +159,27 @@ class ScoopGrasp:
             self._emit("scoop_grasp_state", {"state": state, "outcome": outcome, "why": why})
             if outcome != "succeeded" and state != "retreat" and self.report.failed_in is None:
                 self.report.failed_in, self.report.reason = state, why
-            self.trigger(outcome)  # type: ignore[attr-defined]
-        self.report.outcome = str(self.state)  # type: ignore[attr-defined]
+            self.trigger(outcome)
+        self.report.outcome = str(self.state)
         self.report.duration_s = self._clock() - t0
         return self.report
+
+    def handlers(self) -> dict[str, Callable[[], tuple[str, str | None]]]:
+        """Each state's handler: it returns the outcome and, when not ``succeeded``, why."""
+        return {
+            "perceive": self._do_perceive,
+            "plan": self._do_plan,
+            "set_fingers": self._do_set_fingers,
+            "orient": self._do_orient,
+            "approach": self._do_approach,
+            "slide": self._do_slide,
+            "flex": self._do_flex,
+            "cage": self._do_cage,
+            "lift": self._do_lift,
+            "carry": self._do_carry,
+            "release": self._do_release,
+            "retreat": self._do_retreat,
+        }
 
     # -- states ---------------------------------------------------------------------------
     def _do_perceive(self) -> tuple[str, str | None]:
