@@ -3,7 +3,8 @@ accept and a real case it must refuse. Replacing a judge by a constant (always y
 every force 0, no filter) fails one of these tests.
 
 - tray pick judge ``hold_report``: test_judge.py (airborne in the scoops, beside, below) and
-  the resting/pinched cases here;
+  here a meatball resting on the closed scoops (held, on the scoops) and a sausage pinched
+  across the seam by the closing scoops (held, not on the scoops);
 - damage monitor ``SqueezeMonitor``: a sustained squeeze versus a brief knock;
 - place judge ``item_in_container``: inside the plate versus on the plate's rim and beside it;
 - scoop-grasp ``SsgWorld.held_in_hand``: a carried bowl (test_scoop_grasp_behavior.py) versus
@@ -15,6 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.run import dropoff_pose
@@ -65,6 +67,31 @@ def test_a_sustained_squeeze_counts_and_a_brief_knock_does_not(sim: SimCell) -> 
     world.advance(0.4)
     assert raw_peak_n[knocked.name] > 2.0 * weight_n, "the throw never hit the scoops"
     assert monitor.peak_force_n[knocked.name] < 0.5 * raw_peak_n[knocked.name]
+
+
+def test_an_item_resting_on_the_scoops_is_on_them_and_one_clamped_between_them_is_pinched(
+    sim: SimCell,
+) -> None:
+    world = sim.world
+    resting = world.spawn("meatball", (0.5, 0.15), 0.004, 0.0)
+    _put(sim, resting.body, (0.01, 0.0, -0.03))
+    world.advance(0.5)
+    r = hold_report(world, resting)
+    assert r.held and r.on_scoops, r
+    world.bc.removeBody(resting.body)
+    world.items_in_world.remove(resting)
+    # A sausage standing across the seam of the open scoops: closing, their tips clamp it.
+    sim.gripper.open(0.10)
+    sausage = world.spawn("sausage", (0.5, -0.15), 0.004, 0.0)
+    T = sim.arm.tcp_pose()
+    p = T[:3, :3] @ np.array([0.0, 0.0, -0.035]) + T[:3, 3]
+    upright = Rotation.from_euler("y", 90, degrees=True).as_quat().tolist()
+    world.bc.resetBasePositionAndOrientation(sausage.body, p.tolist(), upright)
+    sim.gripper.close(1.0)
+    world.advance(0.5)
+    r = hold_report(world, sausage)
+    assert r.held and not r.on_scoops, r
+    assert r.side_force_n > 2.0 * r.weight_n
 
 
 def test_an_item_lying_on_a_plates_rim_or_beside_it_is_not_in_it(sim: SimCell) -> None:

@@ -124,6 +124,7 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             )
             assert sup.cmd("abort")["ok"]
             st = sup.wait_for(lambda s: s["last_summary"] is not None and s["state"] == "idle", 60, "aborted")
+            assert st["last_summary"]["run_id"] == st["run_id"]
             assert not st["last_summary"]["success"] and st["last_summary"]["final_state"] == "idle"
             assert _still(arm)
 
@@ -148,6 +149,7 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             # is grasped and carried to the drop-off.
             r = sup.cmd("start", BOWL)
             assert r["ok"], r["error"]
+            run_id = r["run_id"]
             sup.wait_for(lambda s: s["task_state"] in ("plan", "set_fingers", "orient"), 90, "planning")
             stop(bench)
             st = sup.wait_state("fault", 30)
@@ -157,7 +159,11 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             bench = _bench(p_sim, tmp_path / "sim2.log")
             sup.wait_for(lambda s: all(d["present"] for d in s["devices"].values()), 30, "devices back")
             assert sup.cmd("resume")["ok"]
-            st = sup.wait_for(lambda s: s["last_summary"] is not None and s["state"] == "done", 180, "done")
+            st = sup.wait_for(  # the summary comes just after the cell reaches done
+                lambda s: s["state"] == "done" and (s["last_summary"] or {}).get("run_id") == run_id,
+                180,
+                "done",
+            )
             assert st["last_summary"]["success"], (st["order"], st["last_summary"])
             assert [line["outcome"] for line in st["order"]] == ["done"]
             kinds = [e["kind"] for e in sup.events]

@@ -1,5 +1,6 @@
-"""``scoopcell diagram``: the cell's state machines as mermaid, drawn by transitions'
-HierarchicalGraphMachine (the tray machine appears nested in ``running``)."""
+"""``scoopcell diagram``: the cell machine with each system's task machine nested in ``running``
+(``cell``: the tray's, ``scoop_grasp``: an order of scoop grasps) as mermaid, drawn by
+transitions' HierarchicalGraphMachine."""
 
 from __future__ import annotations
 
@@ -10,10 +11,10 @@ from transitions.extensions import HierarchicalGraphMachine
 
 from scoopcell.app.cli.common import EXIT_OK, Subparsers
 from scoopcell.behaviors.cell_machine import cell_machine
-from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
+from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_ORDER_MACHINE
 from scoopcell.behaviors.tray.machine import TRAY_MACHINE
 
-MACHINES = {"cell": cell_machine(TRAY_MACHINE), "scoop_grasp": SCOOP_GRASP_MACHINE}
+MACHINES = {"cell": cell_machine(TRAY_MACHINE), "scoop_grasp": cell_machine(SCOOP_GRASP_ORDER_MACHINE)}
 
 
 class _Drawing:
