@@ -23,7 +23,7 @@ sys.path.insert(0, str(ROOT))
 
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell  # noqa: E402
 from scoopcell.app.scoop_grasp.run import bench_grasp_settings  # noqa: E402
-from scoopcell.behaviors.scoop_grasp.executor import ScoopGrasp  # noqa: E402
+from scoopcell.behaviors.scoop_grasp.order import run_single_grasp  # noqa: E402
 from scoopcell.planners.scoop_grasp.objects import grasp_objects  # noqa: E402
 from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell  # noqa: E402
 
@@ -43,19 +43,19 @@ def one(name: str, seed: int) -> dict[str, float]:
                 marks[data["state"]] = time.perf_counter()
 
         start = time.perf_counter()
-        grasp = ScoopGrasp(
+        run_single_grasp(
             sim.arm,
             sim.hand,
             sim.camera,
             cell.gripper.geometry(),
             bench_grasp_settings(cell),
+            tuple(cell.arm.home_q_rad),
             on_event=note,
             held=lambda: sim.world.held_in_hand(
                 placed, sim.arm.tcp_pose()[:3, 3], cell.container(cell.dropoff).pose.xyz_m[2]
             ),
             object_name=name,
         )
-        grasp.run()
         wall = time.perf_counter() - t0
         return {
             "wall_s": wall,

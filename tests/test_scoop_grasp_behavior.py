@@ -25,8 +25,9 @@ from scoopcell.app.scoop_grasp.trials import (
     summarise_ssg,
     write_ssg_outputs,
 )
-from scoopcell.behaviors.scoop_grasp.executor import ScoopGrasp, ScoopGraspSettings
+from scoopcell.behaviors.scoop_grasp.executor import ScoopGraspSettings
 from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
+from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.devices.errors import DeviceError
 from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
@@ -66,17 +67,17 @@ def test_a_metal_bowl_is_scooped_off_the_table_and_carried_through_zenoh(tmp_pat
             return sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], drop[2])
 
         events: list[str] = []
-        grasp = ScoopGrasp(
+        report = run_single_grasp(
             clients.arm,
             clients.hand,
             clients.camera,
             cell.gripper.geometry(),
             ScoopGraspSettings(arm_base_xy_m=(-0.2, 0.0), dropoff_pose=T_drop),
+            tuple(cell.arm.home_q_rad),
             on_event=lambda name, data: events.append(f"{name}:{data.get('state', '')}"),
             held=held,
             object_name="metal_bowl",
         )
-        report = grasp.run()
         assert report.outcome == "done", report
         assert report.held_at_dropoff is True
         assert [s for s, _ in report.trace] == [t["source"] for t in SCOOP_GRASP_MACHINE["transitions"][:11]]

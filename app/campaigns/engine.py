@@ -91,7 +91,10 @@ def _ray_results(
     and shuts it down afterwards; any other address joins that cluster."""
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
     os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
-    import ray
+    try:
+        import ray
+    except ImportError:
+        raise RuntimeError("--ray needs Ray: pip install 'scoopcell[ray]' (or run on --workers)") from None
 
     local = address == "local"
     if local:

@@ -23,7 +23,8 @@ from scipy.spatial.transform import Rotation
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
 from scoopcell.app.scoop_grasp.sim_service import connect_ssg_bench, serve_ssg_bench
-from scoopcell.behaviors.scoop_grasp.executor import PlaneName, ScoopGrasp, ScoopGraspSettings
+from scoopcell.behaviors.scoop_grasp.executor import PlaneName, ScoopGraspSettings
+from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config
 from scoopcell.planners.scoop_grasp.objects import GraspObject, grasp_objects
 
@@ -110,17 +111,17 @@ def run_grasp(
                 assert sim is not None and placed is not None
                 return sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], floor_z)
 
-        grasp = ScoopGrasp(
+        report = run_single_grasp(
             clients.arm,
             clients.hand,
             clients.camera,
             cell.gripper.geometry(),
             bench_grasp_settings(cell, plane=plane, seed=seed),
+            tuple(cell.arm.home_q_rad),
             on_event=lambda name, data: _log_event(log, name, data),
             held=held,
             object_name=object_name,
         )
-        report = grasp.run()
         summary = {
             "run_id": log.run_id,
             "object": object_name,

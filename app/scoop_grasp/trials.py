@@ -27,6 +27,7 @@ from pydantic import Field
 from scoopcell.app.campaigns.engine import Campaign, CampaignOptions
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.planners.specs import StrictModel
 
@@ -190,7 +191,6 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
 def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     """Build the bench, place the object, run the scoop grasp, judge by the physics."""
     from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
-    from scoopcell.behaviors.scoop_grasp.executor import ScoopGrasp
     from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     t0 = time.perf_counter()
@@ -220,18 +220,18 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
                     f"{data['state']}:{parts}{'' if sim.world.touching_world(placed) else '(off)'}"
                 )
 
-        grasp = ScoopGrasp(
+        rep = run_single_grasp(
             sim.arm,
             sim.hand,
             sim.camera,
             cell.gripper.geometry(),
             settings,
+            tuple(cell.arm.home_q_rad),
             on_event=note,
             held=held,
             clock=lambda: sim.world.time_s,
             object_name=spec.object,
         )
-        rep = grasp.run()
         return SsgTrialResult(
             index=spec.index,
             object=spec.object,

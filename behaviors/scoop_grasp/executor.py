@@ -14,10 +14,8 @@ from typing import Any, Literal
 import numpy as np
 import trimesh
 from scipy.spatial.transform import Rotation
-from transitions import Machine
 
-from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
-from scoopcell.devices.errors import DeviceError, DeviceTimeout, MotionRejected
+from scoopcell.devices.errors import DeviceError, MotionRejected
 from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
 from scoopcell.planners.genetic import GASettings
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
@@ -108,14 +106,12 @@ class ScoopGraspReport:
 
 
 class ScoopGrasp:
-    """Runs one scoop grasp with an arm (with wrist force sensing), the SSG and a fixed RGB-D
-    camera. ``held`` (optional) says whether the object is still in the hand at the drop-off
+    """The states of one scoop grasp with an arm (with wrist force sensing), the SSG and a
+    fixed RGB-D camera, as handlers (``handlers()``) the state runner calls: the grasp runs
+    nested in the cell machine (``behaviors.scoop_grasp.order``: ``run_single_grasp`` for one,
+    ``ScoopGraspOrder`` for an order). ``held`` (optional) says whether the object is still in the hand at the drop-off
     — the palm-less SSG has no in-hand sensor, so a caller that knows (the simulation's
     judge, an operator) may answer; without it the report leaves it unknown."""
-
-    # Set on the model by transitions' machine (declared for the type checker only).
-    state: str
-    trigger: Callable[[str], bool]
 
     def __init__(
         self,
@@ -142,27 +138,6 @@ class ScoopGrasp:
         self._poses: ScoopGraspPoses | None = None
         self._tall = False
         self._slender = False
-        self.machine = Machine(model=self, **SCOOP_GRASP_MACHINE, auto_transitions=False)
-
-    def run(self) -> ScoopGraspReport:
-        """Drive the machine to ``done`` or ``failed``."""
-        t0 = self._clock()
-        while self.state not in ("done", "failed"):
-            state = str(self.state)
-            try:
-                outcome, why = self.handlers()[state]()
-            except DeviceTimeout as e:
-                outcome, why = "timed_out", f"{type(e).__name__}: {e}"
-            except DeviceError as e:
-                outcome, why = "failed", f"{type(e).__name__}: {e}"
-            self.report.trace.append((state, outcome))
-            self._emit("scoop_grasp_state", {"state": state, "outcome": outcome, "why": why})
-            if outcome != "succeeded" and state != "retreat" and self.report.failed_in is None:
-                self.report.failed_in, self.report.reason = state, why
-            self.trigger(outcome)
-        self.report.outcome = str(self.state)
-        self.report.duration_s = self._clock() - t0
-        return self.report
 
     def handlers(self) -> dict[str, Callable[[], tuple[str, str | None]]]:
         """Each state's handler: it returns the outcome and, when not ``succeeded``, why."""

@@ -17,9 +17,14 @@ import numpy as np
 
 from scoopcell.behaviors.cell_machine import CellController
 from scoopcell.behaviors.engine import CheckedDevice, EventSink, RunnerSettings, StateRunner
-from scoopcell.behaviors.scoop_grasp.executor import PlaneName, ScoopGrasp, ScoopGraspSettings
-from scoopcell.behaviors.scoop_grasp.machine import SAFE_STATES, outcomes_from
-from scoopcell.devices.errors import DeviceError, DeviceTimeout
+from scoopcell.behaviors.scoop_grasp.executor import (
+    PlaneName,
+    ScoopGrasp,
+    ScoopGraspReport,
+    ScoopGraspSettings,
+)
+from scoopcell.behaviors.scoop_grasp.machine import SAFE_STATES, SCOOP_GRASP_ORDER_MACHINE, outcomes_from
+from scoopcell.devices.errors import DeviceError, DeviceLost, DeviceTimeout
 from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
 
@@ -41,13 +46,15 @@ class GraspLine:
 @dataclass
 class GraspLineResult:
     """How one line went: ``done`` or ``failed`` (None while it runs), where and why it
-    failed, and the states it went through with their outcomes."""
+    failed, the states it went through with their outcomes, and the grasp's own report (the
+    plan, the plane, whether the object was in the hand at the drop-off, the time taken)."""
 
     line: GraspLine
     outcome: str | None = None
     failed_in: str | None = None
     reason: str | None = None
     trace: list[tuple[str, str]] = field(default_factory=list)
+    report: ScoopGraspReport = field(default_factory=ScoopGraspReport)
 
     def as_dict(self) -> dict[str, Any]:
         """As a run log and the state snapshot show it."""
@@ -87,8 +94,12 @@ class ScoopGraspOrder:
         on_event: EventSink | None = None,
         clock: Callable[[], float] = time.monotonic,
         on_progress: Callable[[list[GraspLineResult]], None] | None = None,
+        held: Callable[[], bool] | None = None,
     ) -> None:
+        """``held``: whether the object is in the hand at the drop-off (the SSG has no in-hand
+        sensor: the simulation's judge, or an operator, may answer)."""
         self.ctl = controller
+        self._held = held
         self.s = settings
         self._emit = on_event or (lambda name, data: None)
         self._clock = clock
@@ -112,6 +123,7 @@ class ScoopGraspOrder:
         self.g = geometry
         self.results = [GraspLineResult(line) for line in lines]
         self._index = 0
+        self._t_line = clock()
         self._grasp = self._new_grasp()
 
     def run(self) -> list[GraspLineResult]:
@@ -128,6 +140,7 @@ class ScoopGraspOrder:
             self.g,
             dataclasses.replace(self.s.grasp, plane=line.plane),
             on_event=self._emit,
+            held=self._held,
             clock=self._clock,
             object_name=line.object,
         )
@@ -143,7 +156,14 @@ class ScoopGraspOrder:
         return lambda: self._grasp_state(state)
 
     def _grasp_state(self, state: str) -> str:
-        outcome, why = self._grasp.handlers()[state]()  # a DeviceTimeout: the runner's timed_out
+        try:
+            outcome, why = self._grasp.handlers()[state]()
+        except DeviceTimeout:
+            raise  # the runner's timed_out: the state times out
+        except DeviceLost:
+            raise  # a device gone: the cell faults, a supervisor resumes
+        except DeviceError as e:  # a refused or blocked motion fails the state (to retreat)
+            outcome, why = "failed", f"{type(e).__name__}: {e}"
         result = self.results[self._index]
         result.trace.append((state, outcome))
         self._emit("scoop_grasp_state", {"line": self._index, "state": state, "outcome": outcome, "why": why})
@@ -157,19 +177,31 @@ class ScoopGraspOrder:
         result = self.results[self._index]
         if result.outcome is None:
             result.outcome = "failed"
+        result.report = self._grasp.report
+        rep = result.report
+        rep.outcome, rep.failed_in, rep.reason, rep.trace = (
+            result.outcome,
+            result.failed_in,
+            result.reason,
+            result.trace,
+        )
+        rep.duration_s = self._clock() - self._t_line
         self._emit("grasp_line_finished", {"line": self._index, **result.as_dict()})
         self._index += 1
         self._on_progress(self.results)
         if self._index >= len(self.results):
             return "finished"
         self._grasp = self._new_grasp()
+        self._t_line = self._clock()
         return "more"
 
     def go_home(self) -> None:
-        """To the arm's home configuration, the hand open."""
-        self.hand.open_scoop()
-        self.hand.extend_fingers()
-        self.arm.move_joints(np.asarray(self.s.home_q_rad))
+        """To the arm's home configuration (nothing moves when it is there already; the hand is
+        set by each grasp's ``set_fingers``)."""
+        home = np.asarray(self.s.home_q_rad)
+        if float(np.max(np.abs(self.arm.joint_state().q_rad - home))) > 1e-3:
+            self.arm.move_joints(home)
+        self._t_line = self._clock()
 
     def recover(self) -> None:
         """After a fault or an estop: stop what is left, open the hand, lift clear (8 cm, where
@@ -199,3 +231,40 @@ class ScoopGraspOrder:
         if result.failed_in is None:
             result.failed_in, result.reason = state, f"{type(error).__name__}: {error}"
         return "timed_out"
+
+
+def run_single_grasp(
+    arm: Arm,
+    hand: ScoopHand,
+    camera: DepthCamera,
+    geometry: SoftScoopGripperGeometry,
+    settings: ScoopGraspSettings,
+    home_q_rad: tuple[float, ...],
+    object_name: str = "object",
+    on_event: EventSink | None = None,
+    held: Callable[[], bool] | None = None,
+    clock: Callable[[], float] = time.monotonic,
+) -> ScoopGraspReport:
+    """One scoop grasp (``settings.plane``) as an order of one line under a cell controller of
+    its own, without a supervisor (a fault aborts): ``scoopcell grasp`` and the campaigns of
+    Experiments 1 and 2. The report says ``done`` or ``failed``, where and why."""
+    ctl = CellController(stop_arm=arm.stop, task_machine=SCOOP_GRASP_ORDER_MACHINE)
+    order = ScoopGraspOrder(
+        arm,
+        hand,
+        camera,
+        geometry,
+        [GraspLine(object_name, settings.plane)],
+        ctl,
+        GraspOrderSettings(settings, home_q_rad, wait_in_fault=False),
+        on_event=on_event,
+        clock=clock,
+        held=held,
+    )
+    result = order.run()[0]
+    if result.outcome is None:  # aborted before the line ended (a device lost)
+        result.report.outcome = "failed"
+        result.report.failed_in = result.failed_in or ctl.last_task_state
+        result.report.reason = result.reason or f"the cell ended {ctl.state_name}"
+        result.report.trace = result.trace
+    return result.report
