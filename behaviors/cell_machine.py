@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Any
 
 from transitions import MachineError
@@ -22,6 +23,21 @@ from scoopcell.behaviors.autonomy import OperatorGate
 
 EventSink = Callable[[dict[str, Any]], None]
 WORKING = ["homing", "running", "paused", "recovering"]
+
+
+class CellState(StrEnum):
+    """The cell machine's own states (a task's states are nested in ``RUNNING``: ``running_scan``)."""
+
+    IDLE = "idle"
+    HOMING = "homing"
+    RUNNING = "running"
+    PAUSED = "paused"
+    ABORTING = "aborting"
+    RECOVERING = "recovering"
+    FAULT = "fault"
+    ESTOPPED = "estopped"
+    DONE = "done"
+
 
 TaskMachine = dict[str, Any]  # a system's machine as transitions config: states, initial, transitions
 

@@ -22,7 +22,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from scoopcell.behaviors.autonomy import AutonomyPolicy, GateRequest
-from scoopcell.behaviors.cell_machine import CellController
+from scoopcell.behaviors.cell_machine import CellController, CellState
 from scoopcell.devices.errors import DeviceError, DeviceTimeout, MotionBlocked
 from scoopcell.devices.interfaces import MoveResult
 
@@ -118,7 +118,7 @@ class StateRunner:
         """Raise Preempted when the cell left running (or a motion was stopped under it);
         MotionBlocked when a motion ended short of its goal."""
         st = self.ctl.state_name
-        if not (st.startswith("running") or st in ("homing", "recovering")):
+        if not (st.startswith(CellState.RUNNING) or st in (CellState.HOMING, CellState.RECOVERING)):
             raise Preempted(st)
         if result is not None and result.status == "stopped":
             raise Preempted("motion stopped")
@@ -131,11 +131,13 @@ class StateRunner:
         """Drive the machine until it rests; the cell's final state."""
         t_start = self._clock()
         self._handlers = dict(self.task.handlers())
-        if self.ctl.state_name == "idle":
+        if self.ctl.state_name == CellState.IDLE:
             self.ctl.command("start")
         while True:
             state = self.ctl.state_name
-            if state in ("done", "idle") or (state == "estopped" and not self.s.wait_in_fault):
+            if state in (CellState.DONE, CellState.IDLE) or (
+                state == CellState.ESTOPPED and not self.s.wait_in_fault
+            ):
                 return state
             if self._not_working(state, t_start):
                 continue
@@ -151,13 +153,13 @@ class StateRunner:
 
     def _not_working(self, state: str, t_start: float) -> bool:
         """Handle the states where no task work runs; True when this turn is spent."""
-        if state == "aborting":
+        if state == CellState.ABORTING:
             self.task.safe_stop()
             self.ctl.fire("stopped")
-        elif state == "fault" and not self.s.wait_in_fault:
+        elif state == CellState.FAULT and not self.s.wait_in_fault:
             self._emit("aborted", {"reason": "fault with no supervisor to resume"})
             self.ctl.command("abort")
-        elif state in ("paused", "fault", "estopped"):
+        elif state in (CellState.PAUSED, CellState.FAULT, CellState.ESTOPPED):
             time.sleep(self.s.poll_s)
         elif self.s.time_limit_s is not None and self._clock() - t_start > self.s.time_limit_s:
             self._emit("aborted", {"reason": f"the task took longer than {self.s.time_limit_s:.0f} s"})
@@ -167,10 +169,10 @@ class StateRunner:
         return True
 
     def _step(self, state: str) -> None:
-        if state == "homing":
+        if state == CellState.HOMING:
             self.task.go_home()
             self.ctl.fire("homed")
-        elif state == "recovering":
+        elif state == CellState.RECOVERING:
             self.task.recover()
             self.ctl.fire("recovered")
         else:

@@ -36,7 +36,7 @@ import zenoh.ext
 
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.services.device_watch import DeviceStatus, DeviceWatch
-from scoopcell.behaviors.cell_machine import CellController, TaskMachine
+from scoopcell.behaviors.cell_machine import CellController, CellState, TaskMachine
 from scoopcell.devices.errors import DeviceError
 
 Printer = Callable[[str], None]
@@ -280,7 +280,7 @@ class CellServiceBase:
             return {}
         if verb == "start":
             state = ctl.state_name
-            if state not in ("idle", "done") or self._order_running():
+            if state not in (CellState.IDLE, CellState.DONE) or self._order_running():
                 raise Refused(f"cannot start while {state if not state.startswith('running') else 'running'}")
             problems = self.watch.problems()
             if problems:
@@ -296,7 +296,7 @@ class CellServiceBase:
             reply = ctl.command("confirm", override)
         elif verb == "resume":
             state = ctl.state_name
-            if state in ("fault", "estopped"):
+            if state in (CellState.FAULT, CellState.ESTOPPED):
                 if not self._order_running():
                     raise Refused(f"no order to resume while {state}; send reset")
                 problems = self.watch.problems() or self._ask_health()
@@ -355,7 +355,7 @@ class CellServiceBase:
             except Exception as e:
                 log.event("controller_error", error=f"{type(e).__name__}: {e}")
                 self.controller.command("abort")
-                if self.controller.state_name == "aborting":
+                if self.controller.state_name == CellState.ABORTING:
                     self.controller.fire("stopped")
             finally:
                 try:
@@ -380,7 +380,7 @@ class CellServiceBase:
 
     def close(self) -> None:
         """Estop a working cell, then withdraw every key."""
-        if self.controller.working or self.controller.state_name in ("homing", "recovering"):
+        if self.controller.working or self.controller.state_name in (CellState.HOMING, CellState.RECOVERING):
             self.controller.command("estop")
         self.watch.close()
         self._outbox.put(None)  # the publisher drains what is queued, then ends

@@ -157,13 +157,24 @@ class DynamixelMotors:
             pos = self.positions(ids)
             if all(abs(pos[i] - self.goal[i]) <= self.tolerance for i in ids):
                 return
-            if not last or any(abs(pos[i] - last[i]) > 1 for i in ids):
+            short = [i for i in ids if abs(pos[i] - self.goal[i]) > self.tolerance]
+            # Moving: the motor says so (its Moving flag), or its position changed since the
+            # last poll. A loaded machine can poll faster than a slow motor ticks.
+            if not last or any(abs(pos[i] - last[i]) > 1 for i in ids) or self._moving(short):
                 moved_at = self._clock()
             elif self._clock() - moved_at >= self.stall_s:
                 return  # stalled on what the hand holds: the effort limit holds it
             last = pos
             time.sleep(0.01)
         raise DeviceError(f"{what} did not settle within {self.wait_timeout_s:.1f} s")
+
+    def _moving(self, ids: Iterable[int]) -> bool:
+        """Whether any of the motors reports itself moving (the Moving register)."""
+        try:
+            return any(self.bus.read(i, Register.MOVING) for i in ids)
+        except MotorHardwareError as e:
+            self.recover(e)
+            raise
 
     def positions(self, ids: Iterable[int] | None = None) -> dict[int, int]:
         """Present positions (ticks)."""

@@ -1,0 +1,1 @@
+"""Run folders: the append-only event log, the resolved config and the summary."""
