@@ -141,6 +141,12 @@ class CellController:
     def on_enter_paused(self, *args: Any, **kwargs: Any) -> None:
         self.pause_requested = False
 
+    def on_enter_done(self, *args: Any, **kwargs: Any) -> None:
+        self.pause_requested = False  # the task ended before a safe point came: nothing to pause
+
+    def on_enter_idle(self, *args: Any, **kwargs: Any) -> None:
+        self.pause_requested = False
+
     def _request_pause(self, *args: Any, **kwargs: Any) -> None:
         self.pause_requested = True
         self.on_event({"kind": "pause_requested", "state": self.state_name})

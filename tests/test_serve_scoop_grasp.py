@@ -113,16 +113,18 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             _refused_and_unchanged(sup, "resume", None, "cannot resume while idle")
 
             # Start, pause at a safe point (perceive or plan), resume, then abort: the arm stops.
+            # (start and pause from the supervisor's session: the simulated bench runs faster than
+            # the clock, and its safe points, perceive and plan, pass within a second)
             assert sup.cmd("start", BOWL)["ok"]
             assert sup.cmd("pause")["ok"]
             _refused_and_unchanged(sup, "start", BOWL, "cannot start while")
             sup.wait_state("paused", 60)
             assert _still(arm)
-            assert sup.cmd("resume")["ok"]
+            assert _ctl(p_srv, "resume").returncode == 0
             sup.wait_for(
                 lambda s: s["task_state"] in ("orient", "approach", "slide", "flex"), 90, "the grasp"
             )
-            assert sup.cmd("abort")["ok"]
+            assert _ctl(p_srv, "abort").returncode == 0
             st = sup.wait_for(lambda s: s["last_summary"] is not None and s["state"] == "idle", 60, "aborted")
             assert st["last_summary"]["run_id"] == st["run_id"]
             assert not st["last_summary"]["success"] and st["last_summary"]["final_state"] == "idle"
@@ -131,12 +133,12 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             # Estop mid-grasp stops the arm at once; only reset leaves it.
             assert sup.cmd("start", BOWL)["ok"]
             sup.wait_for(lambda s: s["task_state"] in ("plan", "set_fingers", "orient"), 90, "planning")
-            assert sup.cmd("estop")["ok"]
+            assert _ctl(p_srv, "estop").returncode == 0
             sup.wait_state("estopped", 10)
             assert _still(arm)
             _refused_and_unchanged(sup, "start", BOWL, "cannot start while estopped")
             estopped_run = sup.state()["run_id"]
-            assert sup.cmd("reset")["ok"]
+            assert _ctl(p_srv, "reset").returncode == 0
             sup.wait_for(
                 lambda s: s["state"] == "idle" and (s["last_summary"] or {}).get("run_id") == estopped_run,
                 30,
@@ -158,7 +160,7 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             assert not r["ok"] and "cannot resume" in r["error"]
             bench = _bench(p_sim, tmp_path / "sim2.log")
             sup.wait_for(lambda s: all(d["present"] for d in s["devices"].values()), 30, "devices back")
-            assert sup.cmd("resume")["ok"]
+            assert _ctl(p_srv, "resume").returncode == 0
             st = sup.wait_for(  # the summary comes just after the cell reaches done
                 lambda s: s["state"] == "done" and (s["last_summary"] or {}).get("run_id") == run_id,
                 180,
@@ -168,9 +170,17 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             assert [line["outcome"] for line in st["order"]] == ["done"]
             kinds = [e["kind"] for e in sup.events]
             assert {"run_started", "recovered", "grasp_line_finished", "run_finished"} <= set(kinds)
+            # ctl start from the order file: the bowl is in the drop-off now, so the line fails
+            # in perceive and the order still ends done, as ctl status says.
+            r = _ctl(p_srv, "start", "config/orders/ssg_bowl.yaml")
+            assert r.returncode == 0 and "ok: start (run run-" in r.stdout, r.stdout + r.stderr
+            last = r.stdout.split("(run ")[1].split(")")[0]
+            sup.wait_for(lambda s: (s["last_summary"] or {}).get("run_id") == last, 120, "the last order")
+            r = _ctl(p_srv, "status")
+            assert "metal_bowl on the table: failed in perceive" in r.stdout, r.stdout
             runs = sorted((tmp_path / "runs").glob("run-*"))
-            assert len(runs) == 3
-            summary = json.loads((runs[-1] / "summary.json").read_text())
+            assert len(runs) == 4
+            summary = json.loads((runs[-2] / "summary.json").read_text())
             assert summary["success"] and summary["lines"][0]["outcome"] == "done"
         finally:
             sup.close()

@@ -43,6 +43,19 @@ def send(
     return None
 
 
+def _order_line(line: dict[str, Any]) -> str:
+    """One line of the order in progress: a tray line (items placed of the count) or a grasp
+    line (the object, the plane, how it went)."""
+    if "item" in line:
+        return f"{line['placed']}/{line['count']} {line['item']} → {line['target']}" + (
+            f" ({line['not_done']} not done)" if line["not_done"] else ""
+        )
+    how = line.get("outcome") or "to do"
+    if line.get("failed_in"):
+        how += f" in {line['failed_in']}: {line.get('reason')}"
+    return f"{line.get('object')} on the {line.get('plane')}: {how}"
+
+
 def describe(state: dict[str, Any]) -> list[str]:
     """Readable lines of a state snapshot."""
     out = [
@@ -58,11 +71,7 @@ def describe(state: dict[str, Any]) -> list[str]:
         )
     if state.get("run_id"):
         out.append(f"  run {state['run_id']}")
-    for line in state.get("order") or []:
-        out.append(
-            f"  {line['placed']}/{line['count']} {line['item']} → {line['target']}"
-            + (f" ({line['not_done']} not done)" if line["not_done"] else "")
-        )
+    out += [f"  {_order_line(line)}" for line in state.get("order") or []]
     bad = {n: d for n, d in (state.get("devices") or {}).items() if not d["present"] or d["error"]}
     for n, d in bad.items():
         out.append(f"  device {n}: {'not present' if not d['present'] else d['error']}")

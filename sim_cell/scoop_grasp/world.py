@@ -216,7 +216,11 @@ class SsgWorld(PhysicsWorld):
     def held_in_hand(self, placed: PlacedObject, tcp_m: np.ndarray, floor_z_m: float) -> bool:
         """The physics' verdict on a grasp at the drop-off: the object touches the hand and
         nothing else, its centre within 20 cm of the TCP (``tcp_m``, world) and 5 cm above
-        ``floor_z_m`` (the drop-off's floor). Nothing joins object and hand but contacts."""
+        ``floor_z_m`` (the drop-off's floor). Nothing joins object and hand but contacts.
+
+        Pinned on both sides: a metal bowl scooped and carried is held at the drop-off
+        (tests/test_scoop_grasp_behavior.py); an object that slid off onto the drop-off's
+        floor, or one left on the table, is not (tests/test_judges.py)."""
         c = self.object_centre(placed)
         return (
             not self.touching_world(placed)

@@ -31,7 +31,12 @@ class HoldReport:
 
 def hold_report(world: SimWorld, item: SpawnedItem, gravity_m_s2: float = 9.81) -> HoldReport:
     """Judge how ``item`` is held right now, from the contact points of the last physics step
-    (the judge never steps the world: looking must not change the outcome)."""
+    (the judge never steps the world: looking must not change the outcome).
+
+    Pinned on both sides: held — airborne inside the closed scoops, resting on them
+    (tests/test_judge.py, tests/test_judges.py); not held — falling beside or below the scoops,
+    resting on a plate (tests/test_judge.py); on the scoops versus pinched — a meatball resting
+    on them, a sausage clamped across the seam (tests/test_judges.py)."""
     bc = world.bc
     mass = float(bc.getDynamicsInfo(item.body, -1)[0])
     up = side = 0.0
@@ -76,7 +81,11 @@ class SqueezeMonitor:
     """Records, per watched item, the largest squeeze by the robot (N): the total contact force
     between item and gripper, low-pass filtered with ``time_constant_s`` every control period.
     Food is damaged by pressure that lasts, not by the one-step force spikes a rigid-contact
-    solver produces when a plate touches down; the filter keeps the first and drops the second."""
+    solver produces when a plate touches down; the filter keeps the first and drops the second.
+
+    Pinned on both sides by tests/test_judges.py: a meatball resting on the scoops for a second
+    peaks at its weight (the forces are counted); one thrown against a scoop wall peaks far
+    below its raw contact force (the filter)."""
 
     world: SimWorld
     items: list[SpawnedItem]

@@ -15,7 +15,10 @@ PickCondition = str  # "free_n1" | "constrained_n1" | "target_n1" | "free_n3"
 
 
 def item_in_container(world: SimWorld, item: SpawnedItem, container: ContainerSpec) -> bool:
-    """True when the item's centre lies inside the container's inner volume (floor to rim)."""
+    """True when the item's centre lies inside the container's inner volume (floor to rim).
+
+    Pinned on both sides by tests/test_judges.py: a meatball on the plate's floor is in it; one
+    on the plate's rim, or on the table beside it, is not."""
     p = world.item_position(item)
     c = np.asarray(container.pose.xyz_m)
     d = p - c
