@@ -163,6 +163,17 @@ class Campaign:
     describe: Callable[[Any, int], str]
 
 
+def with_options(cfg: Any, options: CampaignOptions) -> Any:
+    """A trials config (a pydantic model with ``seed`` and ``trials_per_condition``) with the
+    command line's seed and trials per condition, where given."""
+    upd: dict[str, Any] = {}
+    if options.seed is not None:
+        upd["seed"] = options.seed
+    if options.trials_per_condition is not None:
+        upd["trials_per_condition"] = options.trials_per_condition
+    return cfg.model_copy(update=upd)
+
+
 def crashed(results: list[Any]) -> list[Any]:
     """The results whose trial raised (their ``error`` is set): the campaign did not run whole."""
     return [r for r in results if getattr(r, "error", None)]

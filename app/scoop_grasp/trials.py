@@ -19,12 +19,12 @@ import time
 import traceback
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, cast
 
 import numpy as np
 from pydantic import Field
 
-from scoopcell.app.campaigns.engine import Campaign, CampaignOptions
+from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_options
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
@@ -350,12 +350,7 @@ def load_campaign(path: Path, options: CampaignOptions) -> SsgTrialsConfig:
     if options.items is not None:
         raise ConfigError(f"{path}: a scoop-grasp campaign takes objects, not an items file (--items)")
     cfg = load_ssg_trials(path, options.cell)
-    upd: dict[str, Any] = {}
-    if options.seed is not None:
-        upd["seed"] = options.seed
-    if options.trials_per_condition is not None:
-        upd["trials_per_condition"] = options.trials_per_condition
-    return cfg.model_copy(update=upd)
+    return cast(SsgTrialsConfig, with_options(cfg, options))
 
 
 CAMPAIGN = Campaign(

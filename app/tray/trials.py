@@ -9,12 +9,12 @@ import csv
 import json
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, cast
 
 import numpy as np
 from pydantic import Field
 
-from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, _Watchdog
+from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, _Watchdog, with_options
 from scoopcell.app.config.loading import ConfigError, load_cell, load_items, read_yaml, validate
 from scoopcell.app.tray.run import tray_cell, where_is
 from scoopcell.behaviors.cell_machine import CellController
@@ -381,12 +381,7 @@ def load_trials(path: Path, cell: str | None, items: str | None) -> tuple[Trials
 def load_campaign(path: Path, options: CampaignOptions) -> TrialsConfig:
     """A tray trials file with the command line's options applied."""
     cfg, _ = load_trials(path, options.cell, options.items)
-    upd: dict[str, Any] = {}
-    if options.seed is not None:
-        upd["seed"] = options.seed
-    if options.trials_per_condition is not None:
-        upd["trials_per_condition"] = options.trials_per_condition
-    return cfg.model_copy(update=upd)
+    return cast(TrialsConfig, with_options(cfg, options))
 
 
 def tray_successes(r: TrialResult) -> int:
