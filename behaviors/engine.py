@@ -14,12 +14,14 @@ a supervisor's resume or abort (or aborts at once without a supervisor).
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
+from transitions import MachineError
 
 from scoopcell.behaviors.autonomy import AutonomyPolicy, GateRequest
 from scoopcell.behaviors.cell_machine import CellController, CellState
@@ -155,7 +157,8 @@ class StateRunner:
         """Handle the states where no task work runs; True when this turn is spent."""
         if state == CellState.ABORTING:
             self.task.safe_stop()
-            self.ctl.fire("stopped")
+            with contextlib.suppress(MachineError):  # an estop came first: it stays there
+                self.ctl.fire("stopped")
         elif state == CellState.FAULT and not self.s.wait_in_fault:
             self._emit("aborted", {"reason": "fault with no supervisor to resume"})
             self.ctl.command("abort")
@@ -168,19 +171,28 @@ class StateRunner:
             return False
         return True
 
+    def _fire(self, trigger: str) -> None:
+        """Fire ``trigger``; Preempted when a supervisor's command moved the cell out from
+        under it (an abort between this state's work and its outcome), not a controller error."""
+        try:
+            self.ctl.fire(trigger)
+        except MachineError:
+            self.check()  # raises Preempted when the cell has left its working states
+            raise
+
     def _step(self, state: str) -> None:
         if state == CellState.HOMING:
             self.task.go_home()
-            self.ctl.fire("homed")
+            self._fire("homed")
         elif state == CellState.RECOVERING:
             self.task.recover()
-            self.ctl.fire("recovered")
+            self._fire("recovered")
         else:
             self._run_task_state(self.ctl.task_state or "")
 
     def _run_task_state(self, name: str) -> None:
         if name in self.s.safe_states:
-            self.ctl.fire("safe_point")
+            self._fire("safe_point")
             if not self.ctl.working:
                 return  # paused here
         handler = self._handlers.get(name)
@@ -193,7 +205,7 @@ class StateRunner:
             outcome = self.task.timed_out(name, e)
         self.check()
         outcome = self._gate(name, outcome)
-        self.ctl.fire(outcome)
+        self._fire(outcome)
 
     def _gate(self, state: str, outcome: str) -> str:
         """The outcome to take: ``outcome`` itself, unless the autonomy policy wants an

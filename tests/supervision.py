@@ -26,7 +26,7 @@ from scoopcell.app.tray.task import ResolvedTask, load_task
 from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 from scoopcell.sim_cell.tray.cell import SimCell, build_sim_cell
 from tests.conftest import ROOT
-from tests.zenoh_helpers import free_port
+from tests.peers.zenoh_helpers import free_port
 
 
 def task_file(tmp_path: Path, sources: dict, order: list, seed: int = 1, **extra: Any) -> Path:

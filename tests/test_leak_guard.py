@@ -16,7 +16,7 @@ import threading
 import zenoh
 
 from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config
-from tests.zenoh_helpers import free_port
+from tests.peers.zenoh_helpers import free_port
 
 
 def test_closes_its_session():

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import ROOT
-from tests.zenoh_helpers import free_port
+from tests.peers.zenoh_helpers import free_port
 
 
 @contextlib.contextmanager

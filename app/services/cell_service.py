@@ -363,6 +363,8 @@ class CellServiceBase:
                         last = finish(report)
                         with self._lock:
                             self._last_summary = last
+                except Exception as e:  # the order ended; its summary could not be made
+                    log.event("controller_error", error=f"summary: {type(e).__name__}: {e}")
                 finally:
                     log.close()
                     self.publish_state()

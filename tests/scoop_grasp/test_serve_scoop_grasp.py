@@ -16,8 +16,8 @@ import pytest
 
 from scoopcell.devices.zenoh_client import ArmClient
 from tests.conftest import ROOT
+from tests.peers.zenoh_helpers import free_port
 from tests.supervision import Supervisor, peer, scoopcell, stop, wait_for_text
-from tests.zenoh_helpers import free_port
 
 CELL_ID = "ssgt"
 BOWL = {"order": [{"object": "metal_bowl", "plane": "table"}]}
@@ -117,7 +117,8 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             # the clock, and its safe points, perceive and plan, pass within a second)
             assert sup.cmd("start", BOWL)["ok"]
             assert sup.cmd("pause")["ok"]
-            _refused_and_unchanged(sup, "start", BOWL, "cannot start while")
+            r = sup.cmd("start", BOWL)  # the cell moves on while it is refused: its state is not compared
+            assert not r["ok"] and "cannot start while" in r["error"], r
             sup.wait_state("paused", 60)
             assert _still(arm)
             assert _ctl(p_srv, "resume").returncode == 0

@@ -13,7 +13,7 @@ import pytest
 from scoopcell.devices.errors import DeviceNotConnectedError
 from scoopcell.devices.esp32_camera import Esp32Camera, Esp32CameraConfig, StaleFrame
 from scoopcell.vision.calibration import Calibration, calibrate
-from tests.mjpeg_server import MjpegServer
+from tests.peers.mjpeg_server import MjpegServer
 
 
 def _wait(cond, timeout_s: float = 10.0) -> bool:

@@ -15,7 +15,14 @@ from scoopcell.devices.dynamixel.dsg_gripper import (
 )
 from scoopcell.devices.errors import DeviceLost, MotionRejected
 from scoopcell.planners.tray.cell_spec import CellSpec
-from tests.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor, crc16, status_packet, stuff, unstuff
+from tests.peers.dxl_bus_emulator import (
+    DynamixelBusEmulator,
+    EmulatedMotor,
+    crc16,
+    status_packet,
+    stuff,
+    unstuff,
+)
 
 CLOSED, OPEN = 2048, 2048 + 700
 

@@ -162,7 +162,7 @@ def test_abort_mid_motion_preempts_the_state_and_nothing_more_is_done(tmp_path: 
 @pytest.mark.integration
 def test_every_event_of_a_run_is_published_on_zenoh(tmp_path: Path) -> None:
     from scoopcell.devices.zenoh_config import loopback_settings
-    from tests.zenoh_helpers import free_port, listening_session
+    from tests.peers.zenoh_helpers import free_port, listening_session
 
     port = free_port()
     watcher = listening_session(port)

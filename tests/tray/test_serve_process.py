@@ -20,8 +20,8 @@ import zenoh.ext
 from scoopcell.app.runs.run_log import read_events
 from scoopcell.devices.zenoh_client import ArmClient
 from tests.conftest import ROOT
+from tests.peers.zenoh_helpers import free_port
 from tests.supervision import Supervisor, peer, scoopcell, stop, task_file, wait_for_text
-from tests.zenoh_helpers import free_port
 
 THREE = [{"item": "meatball", "count": 1, "target": t} for t in ("plate", "bowl", "glass")]
 
@@ -60,10 +60,11 @@ def test_serve_driven_by_a_supervisor_over_zenoh(tmp_path: Path) -> None:
         s_sup, s_lab = peer(None, [p_srv]), peer(None, [p_sim])
         sup = Supervisor(s_sup, "cell1", s_lab)
         arm = ArmClient(s_lab, "cell1", "arm")
+        late = peer(None, [p_srv])  # a supervisor joining late
+        sub = None
         try:
             sup.wait_for(lambda s: all(d["present"] for d in s["devices"].values()), 30, "devices")
             # A supervisor joining late gets the current state at once, from the cache.
-            late = peer(None, [p_srv])
             got: list[dict] = []
             sub = zenoh.ext.declare_advanced_subscriber(
                 late,
@@ -139,9 +140,10 @@ def test_serve_driven_by_a_supervisor_over_zenoh(tmp_path: Path) -> None:
             sup.wait_state("idle", 30)
             kinds = {e["kind"] for e in sup.events}
             assert {"transition", "placed", "run_started", "run_finished"} <= kinds
-            sub.undeclare()
-            late.close()
         finally:
+            if sub is not None:
+                sub.undeclare()
+            late.close()
             sup.close()
             arm.disconnect()
             s_sup.close()

@@ -31,9 +31,9 @@ from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.devices.errors import DeviceError
 from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
-from tests.zenoh_helpers import connecting_session, free_port, listening_session
+from tests.peers.zenoh_helpers import connecting_session, free_port, listening_session
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CELL = ROOT / "config" / "cells" / "ssg_iiwa.yaml"
 
 

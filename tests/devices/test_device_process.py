@@ -13,8 +13,8 @@ import pytest
 from scoopcell.devices.errors import DeviceLost
 from scoopcell.devices.zenoh_client import GripperClient
 from tests.conftest import ROOT
-from tests.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
-from tests.zenoh_helpers import connecting_session, free_port
+from tests.peers.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
+from tests.peers.zenoh_helpers import connecting_session, free_port
 
 REAL_CELL = "config/cells/dsg_ur5_real.yaml"
 

@@ -12,7 +12,7 @@ from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_ORDER_MACHINE, o
 from scoopcell.behaviors.scoop_grasp.order import GraspLine, GraspOrderSettings, ScoopGraspOrder
 from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
-from tests.test_scoop_grasp_behavior import CELL, served_bench
+from tests.scoop_grasp.test_scoop_grasp_behavior import CELL, served_bench
 
 
 def test_the_order_machine_ends_every_grasp_in_next() -> None:

@@ -8,7 +8,7 @@ import pytest
 
 from scoopcell.devices.ati_netft import AtiNetFt, NetFtConfig, StaleReading
 from scoopcell.devices.errors import DeviceError
-from tests.netft_emulator import NetFtEmulator
+from tests.peers.netft_emulator import NetFtEmulator
 
 
 def _until(cond, timeout_s: float = 3.0) -> None:

@@ -1,5 +1,5 @@
 """A separate process serving an arm node whose motions take long (as real ones do), so a test
-can kill it mid-call. Run: python -m tests.slow_arm_node PORT CELL_ID"""
+can kill it mid-call. Run: python -m tests.peers.slow_arm_node PORT CELL_ID"""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import numpy as np
 
 from scoopcell.devices.interfaces import JointState, MoveResult, Wrench
 from scoopcell.devices.zenoh_node import DeviceNode
-from tests.zenoh_helpers import listening_session
+from tests.peers.zenoh_helpers import listening_session
 
 
 class SlowArm:

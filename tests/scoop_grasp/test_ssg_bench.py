@@ -15,7 +15,7 @@ from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
 from scoopcell.vision.point_cloud import crop_box, depth_to_points
 from scoopcell.vision.scene_segmentation import choose_plane, segment_scene
 
-CELL = Path(__file__).resolve().parents[1] / "config" / "cells" / "ssg_iiwa.yaml"
+CELL = Path(__file__).resolve().parents[2] / "config" / "cells" / "ssg_iiwa.yaml"
 
 
 def hand_pose(p: list[float], x: list[float], z: list[float]) -> np.ndarray:

@@ -18,7 +18,7 @@ from scoopcell.devices.dynamixel.ssg_hand import (
 from scoopcell.devices.errors import DeviceError, MotionRejected
 from scoopcell.devices.interfaces import ScoopHand
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
-from tests.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
+from tests.peers.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
 
 PER_RAD = 4096 / (2 * math.pi)
 ZERO = {1: 2048, 2: 2048, 3: 3000, 4: 3000}

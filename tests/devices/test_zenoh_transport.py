@@ -20,7 +20,7 @@ from scoopcell.devices.errors import BadRequest, DeviceLost, MotionRejected
 from scoopcell.devices.zenoh_client import ArmClient
 from scoopcell.sim_cell.tray.cell import SimCell
 from tests.conftest import ROOT
-from tests.zenoh_helpers import connecting_session, free_port, listening_session
+from tests.peers.zenoh_helpers import connecting_session, free_port, listening_session
 
 
 @pytest.fixture()
@@ -160,7 +160,7 @@ def test_hundreds_of_malformed_requests_are_refused_and_nothing_moves(served) ->
 
 def test_client_raises_device_lost_when_the_node_is_killed_mid_call() -> None:
     port = free_port()
-    cmd = [sys.executable, "-m", "tests.slow_arm_node", str(port), "lost1"]
+    cmd = [sys.executable, "-m", "tests.peers.slow_arm_node", str(port), "lost1"]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     session = connecting_session(port)
     try:

@@ -17,7 +17,7 @@ from scoopcell.devices.kuka.sunrise_arm import SunriseConfig, SunriseIiwaArm
 from scoopcell.planners.trajectory import MotionLimits
 from scoopcell.sim_cell.tray.cell import make_kinematics
 from tests.conftest import ROOT
-from tests.sunrise_peer import SunrisePeer
+from tests.peers.sunrise_peer import SunrisePeer
 
 
 @pytest.fixture()
