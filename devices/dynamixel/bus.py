@@ -29,11 +29,13 @@ class MotorHardwareError(DeviceError):
 
 @dataclass(frozen=True)
 class BusConfig:
-    """Where the motors are: serial port, baud rate, protocol version."""
+    """Where the motors are: serial port, baud rate, protocol version; how often a read whose
+    answer was lost is asked again."""
 
     port: str
     baud_rate: int = 57600
     protocol: float = 2.0
+    read_retries: int = 2
 
 
 class DynamixelBus:
@@ -84,7 +86,13 @@ class DynamixelBus:
                 2: self._packets.read2ByteTxRx,
                 4: self._packets.read4ByteTxRx,
             }[size]
-            value, comm, error = fn(self._port, motor_id, addr)
+            # A read is asked again when its status packet was lost or garbled (a busy host, a
+            # noisy bus); a motor that answers none of the tries is lost.
+            for _ in range(1 + self.config.read_retries):
+                value, comm, error = fn(self._port, motor_id, addr)
+                if comm == COMM_SUCCESS:
+                    break
+                self._port.clearPort()
         if check_alert:
             self._check(motor_id, f"read {reg.name}", comm, error)
         elif comm != COMM_SUCCESS:
