@@ -30,6 +30,18 @@ class ZenohSettings(BaseModel):
     frame_period_s: Annotated[float, Field(gt=0.0, le=10.0)] = 0.1
     call_timeout_s: Annotated[float, Field(gt=0.0, le=60.0)] = 5.0
 
+    def with_endpoints(
+        self, listen: list[str] | None = None, connect: list[str] | None = None
+    ) -> ZenohSettings:
+        """These settings with the command line's endpoints (each list, where given, replaces
+        the file's)."""
+        update: dict[str, list[str]] = {}
+        if listen:
+            update["listen"] = list(listen)
+        if connect:
+            update["connect"] = list(connect)
+        return self.model_copy(update=update)
+
 
 def make_zenoh_config(s: ZenohSettings) -> zenoh.Config:
     """A zenoh.Config from the settings."""

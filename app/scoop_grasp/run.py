@@ -80,9 +80,7 @@ def run_grasp(
     cell = load_ssg_cell(cell_path)
     sim = None if connect else build_ssg_sim_cell(cell, seed=seed)
     placed = _place_object(sim, cell, object_name, against_wall, yaw_rad) if sim is not None else None
-    z = loopback_settings()
-    if connect:
-        z = z.model_copy(update={"connect": connect})
+    z = loopback_settings().with_endpoints(connect=connect)
     with contextlib.ExitStack() as stack:  # unwound in reverse: clients, log, nodes, session, world
         if sim is not None:
             stack.callback(sim.close)

@@ -8,7 +8,7 @@ import zenoh
 
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.services.sim_process import _serve_until_signalled
-from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
+from scoopcell.devices.zenoh_config import make_zenoh_config
 
 
 def run_ssg_sim_process(
@@ -28,9 +28,7 @@ def run_ssg_sim_process(
 
     cell = load_ssg_cell(path)
     cid = cell_id or cell.cell_id
-    z: ZenohSettings = cell.zenoh
-    if listen:
-        z = z.model_copy(update={"listen": listen})
+    z = cell.zenoh.with_endpoints(listen)
     sim = build_ssg_sim_cell(cell, seed=seed or 0, gui=gui)
     known = grasp_objects()
     x0, y0 = cell.object_area_xy_m

@@ -109,7 +109,7 @@ def run_device_process(
     if kind not in get_args(DeviceKind):
         raise NoSuchBackend(f"no device kind {kind!r} (known: {', '.join(get_args(DeviceKind))})")
     backend = make_backend(cell, kind, overrides)
-    z = cell.zenoh.model_copy(update={"listen": listen}) if listen else cell.zenoh
+    z = cell.zenoh.with_endpoints(listen)
     backend.connect()
     with zenoh.open(make_zenoh_config(z)) as session:
         node = DeviceNode(

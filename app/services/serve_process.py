@@ -19,14 +19,6 @@ from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 ServicePlan = tuple[str, ZenohSettings, Callable[[zenoh.Session, Printer], CellServiceBase]]
 
 
-def _zenoh(z: ZenohSettings, listen: list[str] | None, connect: list[str] | None) -> ZenohSettings:
-    if listen:
-        z = z.model_copy(update={"listen": listen})
-    if connect:
-        z = z.model_copy(update={"connect": connect})
-    return z
-
-
 def _tray(
     path: Path, cell_id: str | None, listen: list[str] | None, connect: list[str] | None, runs_dir: str | None
 ) -> ServicePlan:
@@ -34,7 +26,7 @@ def _tray(
     from scoopcell.app.tray.task import load_task
 
     resolved = load_task(path)
-    z = _zenoh(resolved.cell.zenoh, listen, connect)
+    z = resolved.cell.zenoh.with_endpoints(listen, connect)
     cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
     resolved = dataclasses.replace(resolved, cell=cell)
     out = Path(runs_dir or resolved.task.runs_dir)
@@ -48,7 +40,7 @@ def _scoop_grasp(
     from scoopcell.app.scoop_grasp.task import load_grasp_task
 
     resolved = load_grasp_task(path)
-    z = _zenoh(resolved.cell.zenoh, listen, connect)
+    z = resolved.cell.zenoh.with_endpoints(listen, connect)
     cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
     resolved = dataclasses.replace(resolved, cell=cell)
     out = Path(runs_dir or resolved.task.runs_dir)

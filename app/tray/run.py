@@ -236,9 +236,7 @@ def run_tray_task(
         connect = connect or list(resume.devices.get("connect", []))
     task, cell = resolved.task, _with_camera_resolution(resolved.cell, camera_resolution)
     sim = None if connect else build_sim_cell(cell, resolved.items, seed=task.seed, gui=gui)
-    z = zenoh_settings or loopback_settings()
-    if connect:
-        z = z.model_copy(update={"connect": connect})
+    z = (zenoh_settings or loopback_settings()).with_endpoints(connect=connect)
     with contextlib.ExitStack() as stack:  # unwound in reverse: clients, log, nodes, session, world
         if sim is not None:
             stack.callback(sim.close)

@@ -13,7 +13,7 @@ from scoopcell.app.services.sim_process import _serve_until_signalled
 from scoopcell.app.tray.run import fill_sources, items_report
 from scoopcell.app.tray.sim_service import serve_sim_cell
 from scoopcell.app.tray.task import TrayTask, load_task
-from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
+from scoopcell.devices.zenoh_config import make_zenoh_config
 from scoopcell.planners.tray.cell_spec import ItemCatalogue
 from scoopcell.sim_cell.tray.cell import build_sim_cell
 
@@ -35,9 +35,7 @@ def run_sim_process(
     """Serve the sim cell until SIGINT/SIGTERM; returns the exit code."""
     cell, items, task, task_seed = load_sim_config(path)
     cid = cell_id or cell.cell_id
-    z: ZenohSettings = cell.zenoh
-    if listen:
-        z = z.model_copy(update={"listen": listen})
+    z = cell.zenoh.with_endpoints(listen)
     seed = task_seed if seed is None else seed
     sim = build_sim_cell(cell, items, seed=seed, gui=gui)
     spawned = []
