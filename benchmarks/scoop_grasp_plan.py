@@ -22,7 +22,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from scoopcell.planners.scoop_grasp.objects import grasp_objects  # noqa: E402
+from scoopcell.app.config.objects import load_object_set  # noqa: E402
 from scoopcell.planners.scoop_grasp.plan import plan_scoop_grasp  # noqa: E402
 
 
@@ -30,7 +30,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
-    plans = [plan_scoop_grasp(o, "f_o2", seed=args.seed) for o in grasp_objects().values()]
+    plans = [plan_scoop_grasp(o, "f_o2", seed=args.seed) for o in load_object_set().values()]
     times = [p.time_s for p in plans]
     print(
         json.dumps(

@@ -21,10 +21,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from scoopcell.app.config.objects import load_object_set  # noqa: E402
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell  # noqa: E402
 from scoopcell.app.scoop_grasp.run import bench_grasp_settings  # noqa: E402
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp  # noqa: E402
-from scoopcell.planners.scoop_grasp.objects import grasp_objects  # noqa: E402
 from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell  # noqa: E402
 
 
@@ -33,7 +33,7 @@ def one(name: str, seed: int) -> dict[str, float]:
     t0 = time.perf_counter()
     sim = build_ssg_sim_cell(cell, seed=seed)
     try:
-        placed = sim.world.place_object(grasp_objects()[name], cell.object_area_xy_m, 0.3)
+        placed = sim.world.place_object(load_object_set()[name], cell.object_area_xy_m, 0.3)
         sim.world.advance(0.5)
         sim_t0 = sim.world.time_s
         marks: dict[str, float] = {}

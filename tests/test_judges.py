@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.run import dropoff_pose
-from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 from scoopcell.sim_cell.tray.cell import SimCell
 from scoopcell.sim_cell.tray.judge import SqueezeMonitor, hold_report
@@ -125,7 +125,7 @@ def test_an_object_that_slid_off_onto_the_dropoff_floor_is_not_held(tmp_path: Pa
         drop = box.pose.xyz_m
         sim.arm.move_to_pose(dropoff_pose(cell))
         tcp = sim.arm.tcp_pose()[:3, 3]
-        placed = sim.world.place_object(grasp_objects()["gelatin_box"], (0.58, 0.0), 0.0)
+        placed = sim.world.place_object(load_object_set()["gelatin_box"], (0.58, 0.0), 0.0)
         sim.world.advance(0.3)
         assert not sim.world.held_in_hand(placed, tcp, drop[2])  # on the table, far away
         # Slid off the scoop: lying on the drop-off box's floor, right under the hand.

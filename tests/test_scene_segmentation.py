@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from scoopcell.planners.scoop_grasp.objects import GraspObject
+from scoopcell.planners.objects import GraspObject
 from scoopcell.planners.scoop_grasp.plan import plan_scoop_grasp
 from scoopcell.vision.scene_segmentation import choose_plane, segment_scene
 

@@ -136,13 +136,16 @@ def print_progress(done: int, total: int, ok: int, eta_s: float) -> None:
 
 @dataclass(frozen=True)
 class CampaignOptions:
-    """What the command line may change in a trials file: its cell or items file (paths from
-    the working directory), its seed and the trials per condition (≥ 1)."""
+    """What the command line may change in a trials file: its cell, items or objects file
+    (paths from the working directory), which of the objects, its seed and the trials per
+    condition (≥ 1). A system refuses an option it has no use for."""
 
     cell: str | None = None
     items: str | None = None
     seed: int | None = None
     trials_per_condition: int | None = None
+    objects: str | None = None
+    object_names: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)

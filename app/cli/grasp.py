@@ -15,7 +15,12 @@ def register(sub: Subparsers) -> None:
     """Add ``grasp`` to the command line."""
     gr = sub.add_parser("grasp", help="one Soft ScoopGripper scoop grasp on the SSG bench (thesis ch. 3)")
     gr.add_argument("config", help="SSG bench file, e.g. config/cells/ssg_iiwa.yaml")
-    gr.add_argument("--object", required=True, help="a Table 3.3 object, e.g. spring_clamp")
+    gr.add_argument("--object", required=True, help="an object of the objects file, e.g. spring_clamp")
+    gr.add_argument(
+        "--objects",
+        default=None,
+        help="objects file (default config/objects/table_3_3.yaml, thesis Table 3.3)",
+    )
     gr.add_argument("--plane", choices=["table", "wall", "auto"], default="table")
     gr.add_argument("--against-wall", action="store_true", help="put the object against the wall")
     gr.add_argument("--yaw-deg", type=float, default=0.0, help="the object's yaw on the table")
@@ -28,15 +33,18 @@ def register(sub: Subparsers) -> None:
 
 def grasp_command(args: argparse.Namespace) -> int:
     """Grasp once and print the outcome and the states it went through."""
+    from scoopcell.app.config.loading import ConfigError
+    from scoopcell.app.config.objects import load_object_set, pick_objects
     from scoopcell.app.scoop_grasp.run import run_grasp
-    from scoopcell.planners.scoop_grasp.objects import grasp_objects
 
-    if args.object not in grasp_objects():
-        to_stderr(f"scoopcell grasp: unknown object {args.object!r} (known: {', '.join(grasp_objects())})")
+    try:
+        pick_objects(load_object_set(args.objects), [args.object], "scoopcell grasp: --object")
+    except ConfigError as e:
+        to_stderr(str(e))
         return EXIT_BAD_INPUT
     s = run_grasp(
         find_config(Path(args.config)),
-        args.object,
+        load_object_set(args.objects)[args.object],
         args.plane,
         args.against_wall,
         math.radians(args.yaw_deg),

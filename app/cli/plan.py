@@ -14,7 +14,12 @@ def register(sub: Subparsers) -> None:
     """Add ``plan`` to the command line."""
     plan = sub.add_parser("plan", help="run a planner and print its plan")
     plan.add_argument("what", choices=["scoop-grasp"])
-    plan.add_argument("--object", required=True, help="a Table 3.3 object, e.g. apple, chips_can")
+    plan.add_argument("--object", required=True, help="an object of the objects file, e.g. apple")
+    plan.add_argument(
+        "--objects",
+        default=None,
+        help="objects file (default config/objects/table_3_3.yaml, thesis Table 3.3)",
+    )
     plan.add_argument(
         "--plane", choices=["table", "wall"], default="table", help="the plane the scoop slides on"
     )
@@ -26,12 +31,15 @@ def register(sub: Subparsers) -> None:
 
 def plan_command(args: argparse.Namespace) -> int:
     """Plan and print x*, the fitness and the GA's effort."""
-    from scoopcell.planners.scoop_grasp.objects import grasp_objects
+    from scoopcell.app.config.loading import ConfigError
+    from scoopcell.app.config.objects import load_object_set, pick_objects
     from scoopcell.planners.scoop_grasp.plan import plan_scoop_grasp
 
-    objects = grasp_objects()
-    if args.object not in objects:
-        to_stderr(f"scoopcell plan: unknown object {args.object!r} (known: {', '.join(objects)})")
+    try:
+        objects = load_object_set(args.objects)
+        pick_objects(objects, [args.object], "scoopcell plan: --object")
+    except ConfigError as e:
+        to_stderr(str(e))
         return EXIT_BAD_INPUT
     plan = plan_scoop_grasp(objects[args.object], args.objective, args.plane, seed=args.seed)
     if args.json:

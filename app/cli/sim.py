@@ -26,8 +26,9 @@ def register(sub: Subparsers) -> None:
         "--object",
         action="append",
         default=None,
-        help="SSG bench: a Table 3.3 object to put on the table (repeatable)",
+        help="SSG bench: an object of the objects file to put on the table (repeatable)",
     )
+    sim.add_argument("--objects", default=None, help="SSG bench: objects file (default: Table 3.3's)")
     sim.set_defaults(func=sim_command)
 
 
@@ -35,15 +36,18 @@ def sim_command(args: argparse.Namespace) -> int:
     """Serve the tray cell or the SSG bench, as the file's kind says."""
     path = find_config(Path(args.config))
     if read_kind(path) == "scoop_grasp":
+        from scoopcell.app.config.loading import ConfigError
+        from scoopcell.app.config.objects import load_object_set, pick_objects
         from scoopcell.app.scoop_grasp.sim_process import run_ssg_sim_process
-        from scoopcell.planners.scoop_grasp.objects import grasp_objects
 
-        unknown = [o for o in args.object or [] if o not in grasp_objects()]
-        if unknown:
-            to_stderr(f"scoopcell sim: unknown object {unknown[0]!r} (known: {', '.join(grasp_objects())})")
+        try:
+            known = load_object_set(args.objects)
+            names = pick_objects(known, args.object, "scoopcell sim: --object") if args.object else []
+        except ConfigError as e:
+            to_stderr(str(e))
             return EXIT_BAD_INPUT
         return run_ssg_sim_process(
-            path, args.cell_id, args.listen, args.gui, args.seed, args.object or [], say=to_stderr
+            path, args.cell_id, args.listen, args.gui, args.seed, [known[n] for n in names], say=to_stderr
         )
     if args.object:
         to_stderr(

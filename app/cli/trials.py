@@ -19,6 +19,14 @@ def register(sub: Subparsers) -> None:
     )
     tri.add_argument("config", help="trials YAML file, e.g. config/trials/competition.yaml")
     tri.add_argument("--items", default=None, help="tray: items file to use instead of the config's")
+    tri.add_argument(
+        "--objects",
+        default=None,
+        help="scoop grasp: objects file to use instead of the config's (all its objects)",
+    )
+    tri.add_argument(
+        "--object", action="append", default=None, help="scoop grasp: only this object (repeatable)"
+    )
     tri.add_argument("--cell", default=None, help="cell file to use instead of the config's")
     tri.add_argument(
         "--trials-per-condition", type=positive_int, default=None, help="shorten (or lengthen) the protocol"
@@ -54,7 +62,14 @@ def trials_command(args: argparse.Namespace) -> int:
 
     path = find_config(Path(args.config))
     campaign = campaign_for(read_kind(path))
-    options = CampaignOptions(args.cell, args.items, args.seed, args.trials_per_condition)
+    options = CampaignOptions(
+        args.cell,
+        args.items,
+        args.seed,
+        args.trials_per_condition,
+        args.objects,
+        tuple(args.object) if args.object else None,
+    )
     cfg = campaign.load(path, options)
     specs = campaign.plan(cfg, path, None)
     workers = args.workers or default_workers()

@@ -26,7 +26,7 @@ from scoopcell.app.scoop_grasp.sim_service import connect_ssg_bench, serve_ssg_b
 from scoopcell.behaviors.scoop_grasp.executor import PlaneName, ScoopGraspSettings
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config
-from scoopcell.planners.scoop_grasp.objects import GraspObject, grasp_objects
+from scoopcell.planners.objects import GraspObject
 
 if TYPE_CHECKING:  # the simulation is imported only when a grasp runs in it
     from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell
@@ -56,7 +56,7 @@ def against_wall_xy(
 ) -> tuple[float, float]:
     """Where ``obj`` turned by ``yaw_rad`` touches the wall's face (1 mm gap), at ``xy_m``'s y."""
     hull = obj.mesh.convex_hull
-    verts = (hull.vertices - hull.centroid)[:, :2] @ Rotation.from_euler("z", yaw_rad).as_matrix()[:2, :2].T
+    verts = (hull.vertices - obj.com_m)[:, :2] @ Rotation.from_euler("z", yaw_rad).as_matrix()[:2, :2].T
     return (cell.wall_face_x_m() - float(np.max(verts[:, 0])) - 0.001, xy_m[1])
 
 
@@ -66,7 +66,7 @@ def _log_event(log: RunLog, name: str, data: dict[str, Any]) -> None:
 
 def run_grasp(
     cell_path: Path,
-    object_name: str,
+    obj: GraspObject,
     plane: PlaneName = "table",
     against_wall: bool = False,
     yaw_rad: float = 0.0,
@@ -74,12 +74,14 @@ def run_grasp(
     runs_dir: Path = Path("runs"),
     connect: list[str] | None = None,
 ) -> dict[str, Any]:
-    """Run one grasp; returns its summary (also written to the run folder)."""
+    """Run one grasp of ``obj`` (an objects file's); returns its summary (also written to the
+    run folder)."""
     from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     cell = load_ssg_cell(cell_path)
     sim = None if connect else build_ssg_sim_cell(cell, seed=seed)
-    placed = _place_object(sim, cell, object_name, against_wall, yaw_rad) if sim is not None else None
+    object_name = obj.name
+    placed = _place_object(sim, cell, obj, against_wall, yaw_rad) if sim is not None else None
     z = loopback_settings().with_endpoints(connect=connect)
     with contextlib.ExitStack() as stack:  # unwound in reverse: clients, log, nodes, session, world
         if sim is not None:
@@ -138,10 +140,9 @@ def run_grasp(
 
 
 def _place_object(
-    sim: SsgSimCell, cell: SsgCellFile, object_name: str, against_wall: bool, yaw_rad: float
+    sim: SsgSimCell, cell: SsgCellFile, obj: GraspObject, against_wall: bool, yaw_rad: float
 ) -> PlacedObject:
-    """Put the Table 3.3 object on the bench's table (against the wall if asked) and let it settle."""
-    obj = grasp_objects()[object_name]
+    """Put ``obj`` on the bench's table (against the wall if asked) and let it settle."""
     xy = cell.object_area_xy_m
     if against_wall:
         xy = against_wall_xy(cell, obj, xy, yaw_rad)

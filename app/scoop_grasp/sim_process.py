@@ -9,6 +9,7 @@ import zenoh
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.services.sim_process import _serve_until_signalled
 from scoopcell.devices.zenoh_config import make_zenoh_config
+from scoopcell.planners.objects import GraspObject
 
 
 def run_ssg_sim_process(
@@ -17,23 +18,21 @@ def run_ssg_sim_process(
     listen: list[str] | None,
     gui: bool,
     seed: int | None,
-    objects: list[str],
+    objects: list[GraspObject],
     say=print,
 ) -> int:
-    """Serve an SSG bench (``gripper.model: ssg``) until SIGINT/SIGTERM, with the named
-    Table 3.3 objects placed in a row across its object area."""
+    """Serve an SSG bench (``gripper.model: ssg``) until SIGINT/SIGTERM, with ``objects``
+    placed in a row across its object area."""
     from scoopcell.app.scoop_grasp.sim_service import serve_ssg_bench
-    from scoopcell.planners.scoop_grasp.objects import grasp_objects
     from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     cell = load_ssg_cell(path)
     cid = cell_id or cell.cell_id
     z = cell.zenoh.with_endpoints(listen)
     sim = build_ssg_sim_cell(cell, seed=seed or 0, gui=gui)
-    known = grasp_objects()
     x0, y0 = cell.object_area_xy_m
-    for k, name in enumerate(objects):
-        sim.world.place_object(known[name], (x0, y0 + 0.2 * (k - (len(objects) - 1) / 2)), 0.0)
+    for k, obj in enumerate(objects):
+        sim.world.place_object(obj, (x0, y0 + 0.2 * (k - (len(objects) - 1) / 2)), 0.0)
     sim.world.advance(0.5)
     with zenoh.open(make_zenoh_config(z)) as session:
         served = serve_ssg_bench(session, cid, sim, z.state_period_s)

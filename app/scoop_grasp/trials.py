@@ -25,10 +25,11 @@ import numpy as np
 from pydantic import Field
 
 from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_options
+from scoopcell.app.config.kinds import find_config
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
+from scoopcell.app.config.objects import DEFAULT_OBJECTS_FILE, load_object_set, pick_objects
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
-from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.planners.specs import StrictModel
 
 # Thesis Table 3.4: Exp. 1 and Exp. 2 (wall, table) successes, with Exp. 2's trial counts.
@@ -93,12 +94,19 @@ class SsgTrialsConfig(StrictModel):
     cell: str
     seed: int = 0
     trials_per_condition: Annotated[int, Field(ge=1, le=100)] = 10
-    objects: list[str]
+    objects_file: str | None = None  # relative to the trials file; default: Table 3.3's objects
+    objects: list[str] | None = None  # of the objects file; all of them when absent
     conditions: list[SsgCondition]
     objective: Literal["f_o1", "f_o2"] = "f_o2"
     xy_jitter_m: Annotated[float, Field(ge=0.0, le=0.1)] = 0.02
     object_friction: Annotated[float, Field(ge=0.0, le=2.0)] = 0.5
     grasp: GraspOverrides = GraspOverrides()
+
+    def object_names(self) -> list[str]:
+        """The objects the trials run on (``load_ssg_trials`` fills the list in)."""
+        if self.objects is None:
+            raise ValueError("the trials' objects are filled in by load_ssg_trials")
+        return self.objects
 
 
 @dataclass(frozen=True)
@@ -116,6 +124,7 @@ class SsgTrialSpec:
     yaw_rad: float
     cell_path: str
     object_friction: float
+    objects_path: str
     grasp: tuple[tuple[str, float], ...] = ()
 
 
@@ -139,20 +148,38 @@ class SsgTrialResult:
     contacts: str | None = None  # what of the hand touched the object after each state (physics)
 
 
-def load_ssg_trials(path: Path, cell: str | None = None) -> SsgTrialsConfig:
-    """Load and check a scoop-grasp trials file (``cell`` replaces its bench file)."""
+def load_ssg_trials(
+    path: Path, cell: str | None = None, objects_file: str | None = None, pick: list[str] | None = None
+) -> SsgTrialsConfig:
+    """Load and check a scoop-grasp trials file: ``cell`` replaces its bench file,
+    ``objects_file`` its objects (then all of that file's objects, unless ``pick`` names some;
+    paths from the working directory). The objects list is filled in from the file."""
     cfg = validate(SsgTrialsConfig, read_yaml(path), path)
+    upd: dict[str, Any] = {}
     if cell:
-        cfg = cfg.model_copy(update={"cell": str(Path(cell).resolve())})
-    known = grasp_objects()
-    for name in cfg.objects:
-        if name not in known:
-            raise ConfigError(f"{path}: field objects: unknown object {name!r} (known: {sorted(known)})")
+        upd["cell"] = str(Path(cell).resolve())
+    if objects_file:
+        upd["objects_file"] = str(find_config(Path(objects_file)).resolve())
+        upd["objects"] = None
+    cfg = cfg.model_copy(update=upd)
+    known = load_object_set(objects_path(cfg, path))
+    names = pick_objects(known, cfg.objects, f"{path}: field objects")
+    if pick:
+        names = pick_objects(known, pick, f"--object (objects of {objects_path(cfg, path)})")
+    cfg = cfg.model_copy(update={"objects": names})
     names = [c.name for c in cfg.conditions]
     if len(set(names)) != len(names):
         raise ConfigError(f"{path}: field conditions: names repeat: {names}")
     load_ssg_cell((path.parent / cfg.cell).resolve())  # a bad bench file fails here, not in a worker
     return cfg
+
+
+def objects_path(cfg: SsgTrialsConfig, path: Path) -> Path:
+    """The trials' objects file (relative to the trials file ``path``; the packaged Table 3.3
+    file when the trials file names none)."""
+    if cfg.objects_file is None:
+        return find_config(DEFAULT_OBJECTS_FILE).resolve()
+    return (path.parent / cfg.objects_file).resolve()
 
 
 def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None = None) -> list[SsgTrialSpec]:
@@ -162,10 +189,11 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
     bench = load_ssg_cell(Path(cell_path))
     cx, cy = bench.object_area_xy_m
     k = per_condition or cfg.trials_per_condition
+    objects = str(objects_path(cfg, path))
     rng = np.random.default_rng(cfg.seed)
     specs: list[SsgTrialSpec] = []
     for cond in cfg.conditions:
-        for name in cfg.objects:
+        for name in cfg.object_names():
             offset = rng.uniform(0.0, math.pi / k)
             for t in range(k):
                 jitter = rng.uniform(-cfg.xy_jitter_m, cfg.xy_jitter_m, 2)
@@ -182,6 +210,7 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
                         yaw_rad=float(offset + t * math.pi / k),
                         cell_path=cell_path,
                         object_friction=cfg.object_friction,
+                        objects_path=objects,
                         grasp=tuple(sorted(cfg.grasp.values().items())),
                     )
                 )
@@ -197,7 +226,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     cell = load_ssg_cell(Path(spec.cell_path))
     sim = build_ssg_sim_cell(cell, seed=spec.seed)
     try:
-        obj = grasp_objects()[spec.object]
+        obj = load_object_set(spec.objects_path)[spec.object]
         xy = spec.xy_m
         if spec.placement == "against_wall":
             xy = against_wall_xy(cell, obj, xy, spec.yaw_rad)
@@ -276,14 +305,14 @@ def summarise_ssg(results: list[SsgTrialResult], cfg: SsgTrialsConfig) -> dict[s
 
     out: dict[str, Any] = {
         "experiment": cfg.experiment,
-        "per_object": {o: count([r for r in results if r.object == o]) for o in cfg.objects},
+        "per_object": {o: count([r for r in results if r.object == o]) for o in cfg.object_names()},
         "total": count(results),
     }
     for c in cfg.conditions:
         rs = [r for r in results if r.condition == c.name]
         out[c.name] = count(rs)
         out.setdefault("per_condition_object", {})[c.name] = {
-            o: count([r for r in rs if r.object == o]) for o in cfg.objects
+            o: count([r for r in rs if r.object == o]) for o in cfg.object_names()
         }
     fails: dict[str, int] = {}
     for r in results:
@@ -317,7 +346,7 @@ def write_ssg_outputs(
     )
     head += "|---|---|" + "---|---|" * len(conds) + "\n"
     rows = []
-    for i, o in enumerate(cfg.objects, start=1):
+    for i, o in enumerate(cfg.object_names(), start=1):
         cells = []
         for c in conds:
             ours = summary["per_condition_object"][c][o]
@@ -349,7 +378,9 @@ def load_campaign(path: Path, options: CampaignOptions) -> SsgTrialsConfig:
     file: ``--items`` is refused)."""
     if options.items is not None:
         raise ConfigError(f"{path}: a scoop-grasp campaign takes objects, not an items file (--items)")
-    cfg = load_ssg_trials(path, options.cell)
+    cfg = load_ssg_trials(
+        path, options.cell, options.objects, list(options.object_names) if options.object_names else None
+    )
     return cast(SsgTrialsConfig, with_options(cfg, options))
 
 

@@ -379,7 +379,10 @@ def load_trials(path: Path, cell: str | None, items: str | None) -> tuple[Trials
 
 
 def load_campaign(path: Path, options: CampaignOptions) -> TrialsConfig:
-    """A tray trials file with the command line's options applied."""
+    """A tray trials file with the command line's options applied (it has items, not grasp
+    objects: ``--objects`` and ``--object`` are refused)."""
+    if options.objects is not None or options.object_names:
+        raise ConfigError(f"{path}: a tray campaign takes an items file (--items), not objects (--objects)")
     cfg, _ = load_trials(path, options.cell, options.items)
     return cast(TrialsConfig, with_options(cfg, options))
 

@@ -19,7 +19,7 @@ from scoopcell.devices.errors import DeviceError, MotionRejected
 from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
 from scoopcell.planners.genetic import GASettings
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
-from scoopcell.planners.scoop_grasp.objects import GraspObject
+from scoopcell.planners.objects import GraspObject
 from scoopcell.planners.scoop_grasp.plan import ScoopGraspBounds, ScoopGraspPlan, plan_scoop_grasp
 from scoopcell.planners.scoop_grasp.poses import ScoopGraspPoses, grasp_poses, object_in_plane, sliding_frame
 from scoopcell.vision.point_cloud import crop_box, depth_to_points
@@ -358,7 +358,10 @@ class ScoopGrasp:
                 self.arm.move_linear(T, 0.02)
         T = self.arm.tcp_pose()
         T[2, 3] += self.s.lift_m
-        r = self.arm.move_linear(T, 0.1)
+        try:
+            r = self.arm.move_linear(T, 0.1)
+        except MotionRejected:  # the line passes near a singularity: the same lift in joint space, slowly
+            r = self.arm.move_to_pose(T, 0.1)
         return ("succeeded", None) if r.status == "done" else ("failed", f"lift ended {r.status}")
 
     def _do_carry(self) -> tuple[str, str | None]:

@@ -7,6 +7,7 @@ experiment: 1
 cell: ../cells/ssg_iiwa.yaml
 seed: 3301
 trials_per_condition: 10
+objects_file: ../objects/table_3_3.yaml
 objects: [banana, apple, toy_dolphin, spring_clamp, pasta_pack, metal_mug, metal_bowl, gelatin_box,
           screwdriver, chips_can, plastic_funnel]
 conditions:

@@ -16,7 +16,7 @@ from scipy.spatial import ConvexHull
 from scoopcell.planners.genetic import GAResult, GASettings, maximise
 from scoopcell.planners.grasp_quality import gii_batch, grasp_matrix_batch
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
-from scoopcell.planners.scoop_grasp.objects import GraspObject
+from scoopcell.planners.objects import GraspObject
 
 Objective = Literal["f_o1", "f_o2"]
 

@@ -20,7 +20,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
-from scoopcell.planners.scoop_grasp.objects import GraspObject
+from scoopcell.planners.objects import GraspObject
 
 
 def plane_frame(normal: np.ndarray, point_m: np.ndarray, slide_hint: np.ndarray) -> np.ndarray:

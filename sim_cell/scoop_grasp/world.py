@@ -1,11 +1,9 @@
 """The simulated Soft ScoopGripper bench (thesis ch. 3): the arm with the SSG on its flange,
-a table with a wall, a drop-off box, and the Table 3.3 objects as rigid bodies with their
-masses (convex collision hulls: PyBullet's dynamic meshes are convex)."""
+a table with a wall, a drop-off box, and grasp objects (an objects file's) as rigid bodies
+with their masses (convex pieces: PyBullet's dynamic meshes are convex)."""
 
 from __future__ import annotations
 
-import hashlib
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -13,15 +11,14 @@ import numpy as np
 import pybullet
 from scipy.spatial.transform import Rotation
 
+from scoopcell.planners.objects import GraspObject
 from scoopcell.planners.robot_models import load_arm_model
 from scoopcell.planners.scoop_grasp.bench_spec import SsgCellSpec
-from scoopcell.planners.scoop_grasp.objects import GraspObject
 from scoopcell.sim_cell.furniture import add_box_obstacle, add_container, add_table
 from scoopcell.sim_cell.grippers import ssg_model
+from scoopcell.sim_cell.object_bodies import COLLISION_MARGIN_M, create_object_body
 from scoopcell.sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
 from scoopcell.sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
-
-MESH_MARGIN_M = 1e-4
 
 
 @dataclass(frozen=True)
@@ -122,23 +119,10 @@ class SsgWorld(PhysicsWorld):
         # Bullet pads convex meshes with a 1 mm collision margin, which would round the
         # scoop's 0.2 mm wedge tip into a 2 mm bumper; the scoop and the objects get 0.1 mm.
         bc.changeDynamics(
-            self.robot, idx.scoop_link, lateralFriction=g.scoop_friction, collisionMargin=MESH_MARGIN_M
+            self.robot, idx.scoop_link, lateralFriction=g.scoop_friction, collisionMargin=COLLISION_MARGIN_M
         )
         for link in idx.finger_links:
             bc.changeDynamics(self.robot, link, lateralFriction=g.finger_friction)
-
-    def _mesh_file(self, obj: GraspObject) -> Path:
-        d = self.cache_dir / "ssg_objects"
-        d.mkdir(parents=True, exist_ok=True)
-        digest = hashlib.sha1(np.ascontiguousarray(obj.mesh.vertices, dtype=np.float64).tobytes()).hexdigest()
-        path = d / f"{obj.name}-{digest[:10]}.obj"  # a changed shape is a new file, not a stale one
-        if not path.is_file():
-            tmp = d / f".{obj.name}.{os.getpid()}.obj"
-            centred = obj.mesh.copy()
-            centred.apply_translation(-np.asarray(obj.mesh.convex_hull.centroid))
-            centred.export(tmp)
-            tmp.replace(path)
-        return path
 
     def place_object(
         self,
@@ -146,33 +130,20 @@ class SsgWorld(PhysicsWorld):
         xy_m: tuple[float, float],
         yaw_rad: float,
         lateral_friction: float = 0.5,
-        rgba: tuple[float, float, float, float] = (0.8, 0.2, 0.2, 1.0),
     ) -> PlacedObject:
-        """Put ``obj`` resting on the table, its centre of mass (the hull's centroid) above
-        ``xy_m``, turned by ``yaw_rad``; the mass of Table 3.3. The body's frame is the mesh's
-        frame moved to the centroid."""
-        bc = self.bc
-        mesh = str(self._mesh_file(obj))
-        col = bc.createCollisionShape(pybullet.GEOM_MESH, fileName=mesh)
-        vis = bc.createVisualShape(pybullet.GEOM_MESH, fileName=mesh, rgbaColor=list(rgba))
-        com = np.asarray(obj.mesh.convex_hull.centroid)
+        """Put ``obj`` resting on the table, its centre of mass above ``xy_m``, turned by
+        ``yaw_rad``, with its mass; ``lateral_friction`` unless the object gives its own.
+        The body's frame is the object frame moved to its centre of mass; a non-convex object
+        collides as its convex pieces (``sim_cell.object_bodies``)."""
         q = Rotation.from_euler("z", yaw_rad).as_quat()
-        body = bc.createMultiBody(
-            obj.mass_kg,
-            col,
-            vis,
-            basePosition=[xy_m[0], xy_m[1], float(com[2]) + 1e-4],
-            baseOrientation=q.tolist(),
-        )
-        bc.changeDynamics(
-            body,
-            -1,
-            lateralFriction=lateral_friction,
-            rollingFriction=obj.rolling_friction_m,
-            spinningFriction=0.001,
-            linearDamping=0.04,
-            angularDamping=0.04,
-            collisionMargin=MESH_MARGIN_M,
+        com = obj.com_m
+        body = create_object_body(
+            self.bc,
+            obj,
+            (xy_m[0], xy_m[1], float(com[2]) + 1e-4),
+            (float(q[0]), float(q[1]), float(q[2]), float(q[3])),
+            self.cache_dir,
+            lateral_friction,
         )
         placed = PlacedObject(body, obj)
         self.objects.append(placed)

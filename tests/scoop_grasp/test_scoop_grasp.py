@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
+from scoopcell.app.config.objects import load_object_set
 from scoopcell.planners.genetic import maximise
 from scoopcell.planners.grasp_quality import gii, gii_batch, grasp_matrix, grasp_matrix_batch
-from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.planners.scoop_grasp.plan import ScoopGraspModel, plan_scoop_grasp
 from tests.conftest import run_cli
 
@@ -60,7 +60,7 @@ def test_ga_is_reproducible_and_finds_a_known_maximum() -> None:
 
 
 def test_closure_touches_the_object_and_scores_a_centred_box() -> None:
-    model = ScoopGraspModel(grasp_objects()["gelatin_box"])
+    model = ScoopGraspModel(load_object_set()["gelatin_box"])
     x = np.array([[0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0]])
     x[1, 3] = np.pi / 2  # the same box turned a quarter: its 85 mm side along the scoop
     e = model.evaluate(x)
@@ -74,19 +74,19 @@ def test_poses_that_push_the_object_aside_or_leave_it_overhanging_are_infeasible
     """A long object (the 215 mm screwdriver, lying along its x) is scooped across its length;
     crossed obliquely, the scoop's blunt side edge meets it first; taken end-on, its centre
     lies beyond the tip (it would tip off); a box pushed out to the tip likewise."""
-    screwdriver = ScoopGraspModel(grasp_objects()["screwdriver"])
+    screwdriver = ScoopGraspModel(load_object_set()["screwdriver"])
     across, oblique, end_on = (np.array([0.0, 0.0, 0.01, g, 0.0]) for g in (np.pi / 2, np.pi / 4, 0.0))
     end_on[2] = 0.06  # as near as the palm lets it come
     e = screwdriver.evaluate(np.stack([across, oblique, end_on]))
     assert e["feasible"].tolist() == [True, False, False]
     assert e["gii"][1] == e["gii"][2] == 0.0
-    box = ScoopGraspModel(grasp_objects()["gelatin_box"])
+    box = ScoopGraspModel(load_object_set()["gelatin_box"])
     assert box.evaluate(np.array([[0.0, 0.0, 0.06, 0.0, 0.0]]))["feasible"].tolist() == [False]
 
 
 @pytest.mark.parametrize("name", ["apple", "chips_can", "gelatin_box"])
 def test_f_o2_gives_smaller_and_more_repeatable_d_than_f_o1(name: str) -> None:
-    obj = grasp_objects()[name]
+    obj = load_object_set()[name]
     d = {o: [plan_scoop_grasp(obj, o, seed=s).x["d_m"] for s in range(5)] for o in ("f_o1", "f_o2")}
     assert np.mean(d["f_o2"]) < np.mean(d["f_o1"]), d
     assert np.std(d["f_o2"]) < np.std(d["f_o1"]), d

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.run import against_wall_xy, dropoff_pose
 from scoopcell.app.scoop_grasp.sim_service import SsgBenchClients, connect_ssg_bench, serve_ssg_bench
@@ -29,7 +30,6 @@ from scoopcell.behaviors.scoop_grasp.executor import ScoopGraspSettings
 from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_MACHINE
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.devices.errors import DeviceError
-from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
 from tests.peers.zenoh_helpers import connecting_session, free_port, listening_session
 
@@ -57,7 +57,7 @@ def served_bench(sim: SsgSimCell, cell_id: str) -> Iterator[SsgBenchClients]:
 def test_a_metal_bowl_is_scooped_off_the_table_and_carried_through_zenoh(tmp_path: Path) -> None:
     cell = load_ssg_cell(CELL)
     sim = build_ssg_sim_cell(cell, seed=5, cache_dir=tmp_path / "models")
-    placed = sim.world.place_object(grasp_objects()["metal_bowl"], (0.58, 0.01), 0.4)
+    placed = sim.world.place_object(load_object_set()["metal_bowl"], (0.58, 0.01), 0.4)
     sim.world.advance(0.5)
     with served_bench(sim, "t1") as clients:
         drop = cell.container(cell.dropoff).pose.xyz_m
@@ -113,9 +113,11 @@ def test_the_hand_and_depth_camera_nodes_refuse_bad_calls_and_send_exact_depth(t
 
 def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path: Path) -> None:
     src = (ROOT / "config" / "trials" / "ssg_exp2.yaml").read_text()
+    objects_file = ROOT / "config" / "objects" / "table_3_3.yaml"
     src = src.replace("../cells/ssg_iiwa.yaml", str(CELL)).replace(
-        "trials_per_condition: 9", "trials_per_condition: 1"
+        "../objects/table_3_3.yaml", str(objects_file)
     )
+    src = src.replace("trials_per_condition: 9", "trials_per_condition: 1")
     src = (
         src.split("objects:")[0]
         + "objects: [metal_bowl, gelatin_box]\n"
@@ -134,10 +136,10 @@ def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path:
     # Against the wall: the object's hull, turned by the trial's yaw, ends 1 mm from the wall.
     cell = load_ssg_cell(CELL)
     for s in specs:
-        obj = grasp_objects()[s.object]
+        obj = load_object_set()[s.object]
         x, _ = against_wall_xy(cell, obj, s.xy_m, s.yaw_rad)
         hull = obj.mesh.convex_hull
-        verts = (hull.vertices - hull.centroid) @ Rotation.from_euler("z", s.yaw_rad).as_matrix().T
+        verts = (hull.vertices - obj.com_m) @ Rotation.from_euler("z", s.yaw_rad).as_matrix().T
         assert x + verts[:, 0].max() == pytest.approx(cell.wall_face_x_m() - 0.001, abs=1e-9)
     results = [run_ssg_trial(s) for s in specs]
     assert all(r.error is None for r in results), [r.error for r in results]
@@ -179,3 +181,19 @@ def test_chips_cans_ride_the_open_scoop_and_a_screwdriver_is_taken_across_its_le
         assert r.error is None and r.failed_in != "plan" and r.x is not None, r.reason
         assert abs(json.loads(r.x)["gamma_rad"]) > math.radians(60)
     assert any(r.success for r in drivers), [(r.failed_in, r.contacts) for r in drivers]
+
+
+def test_experiment_1_runs_on_an_objects_file_of_meshes() -> None:
+    """``--objects`` and ``--object``: the Exp. 1 protocol on two of our own mesh objects (a
+    hollow cup, an L bracket: non-convex, colliding as their convex pieces), judged by the
+    same physics; most of them reach the drop-off."""
+    path = ROOT / "config" / "trials" / "ssg_exp1.yaml"
+    cfg = load_ssg_trials(
+        path, objects_file=str(ROOT / "config" / "objects" / "own_meshes.yaml"), pick=["cup", "l_bracket"]
+    )
+    assert cfg.objects == ["cup", "l_bracket"]
+    specs = plan_ssg_trials(cfg, path, per_condition=3)
+    assert [s.object for s in specs] == ["cup"] * 3 + ["l_bracket"] * 3
+    results = [run_ssg_trial(s) for s in specs]
+    assert all(r.error is None for r in results), [r.error for r in results]
+    assert sum(r.success for r in results) >= 4, [(r.object, r.failed_in, r.contacts) for r in results]

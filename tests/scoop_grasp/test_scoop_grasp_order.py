@@ -5,12 +5,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.run import bench_grasp_settings
 from scoopcell.behaviors.cell_machine import CellController
 from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_ORDER_MACHINE, outcomes_from
 from scoopcell.behaviors.scoop_grasp.order import GraspLine, GraspOrderSettings, ScoopGraspOrder
-from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 from tests.scoop_grasp.test_scoop_grasp_behavior import CELL, served_bench
 
@@ -32,7 +32,7 @@ def test_an_order_of_two_lines_grasps_the_bowl_and_then_fails_cleanly_on_an_empt
     table (the bowl is in the box): it fails in perceive and the order still ends ``done``."""
     cell = load_ssg_cell(CELL)
     sim = build_ssg_sim_cell(cell, seed=5, cache_dir=tmp_path / "models")
-    placed = sim.world.place_object(grasp_objects()["metal_bowl"], (0.58, 0.01), 0.4)
+    placed = sim.world.place_object(load_object_set()["metal_bowl"], (0.58, 0.01), 0.4)
     sim.world.advance(0.5)
     with served_bench(sim, "o1") as clients:
         events: list[tuple[str, dict]] = []

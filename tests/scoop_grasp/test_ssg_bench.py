@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
-from scoopcell.planners.scoop_grasp.objects import grasp_objects
 from scoopcell.sim_cell.scoop_grasp.bench import SsgSimCell, build_ssg_sim_cell
 from scoopcell.vision.point_cloud import crop_box, depth_to_points
 from scoopcell.vision.scene_segmentation import choose_plane, segment_scene
@@ -77,7 +77,7 @@ def test_a_force_move_with_the_rotated_hand_keeps_the_set_force_on_the_table(ben
 
 
 def test_rendered_depth_gives_the_table_and_the_object_hull(bench: SsgSimCell) -> None:
-    obj = grasp_objects()["metal_mug"]  # Ø80 × 82 mm
+    obj = load_object_set()["metal_mug"]  # Ø80 × 82 mm
     placed = bench.world.place_object(obj, (0.66, 0.0), 0.3)
     bench.world.advance(0.3)
     frame = bench.camera.read_rgbd()
