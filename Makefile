@@ -10,7 +10,7 @@ ROOMS := app behaviors vision devices sim_cell planners
 # (tests/leak_guard.py), and the run is killed a minute later.
 TEST_TIMEOUT_S ?= 2400
 
-.PHONY: run test typecheck lint bench clean
+.PHONY: run test typecheck lint bench clean system-deps
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -21,7 +21,17 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(BIN)/scoopcell run $(CONFIG)
 
-test: $(STAMP)
+# pyrealsense2 (the RealSense driver and its tests) loads libusb-1.0 from the system: installed
+# here when missing and apt-get can (as root), otherwise named.
+system-deps:
+	@ldconfig -p | grep -q 'libusb-1.0.so.0' || { \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    echo "installing libusb-1.0-0 (for pyrealsense2)"; \
+	    apt-get install -y -qq libusb-1.0-0 >/dev/null 2>&1 || \
+	      { apt-get update -qq >/dev/null && apt-get install -y -qq libusb-1.0-0 >/dev/null; }; \
+	  else echo "make test needs libusb-1.0 for pyrealsense2: install it (Debian/Ubuntu: sudo apt-get install libusb-1.0-0)"; exit 1; fi; }
+
+test: $(STAMP) system-deps
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(MAKE) --no-print-directory typecheck

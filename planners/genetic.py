@@ -3,7 +3,10 @@ MATLAB's ``ga`` (ch. 3.2.2): a population of 50, tournament selection, scattered
 (each variable from one parent or the other by a random binary mask), adaptive mutation
 (random directions whose step grows after a generation that improved the best fitness and
 shrinks after one that did not), elitism, and a stop when the average relative change of the
-best fitness over the last generations falls below δ = 0.05.
+best fitness over the last generations falls below δ = 0.05 — after at least ten
+generations, from a first generation that is the fittest 50 of 300 random draws (with the δ
+rule alone the search stopped after ~6 generations and its best varied by seed: an apple's
+from 1.01 to 1.28 over ten seeds; now 1.23–1.29, ``benchmarks/scoop_grasp_plan.py``).
 
 The fitness is evaluated for the whole population at once (``fitness(X) -> f``, X of shape
 (population, dim)), so a vectorised fitness costs one call per generation. Seeded: the same
@@ -30,9 +33,10 @@ class GASettings:
     elite: int = 2
     delta: float = 0.05  # stop: average relative change of the best fitness below this …
     window: int = 5  # … over this many generations
-    min_generations: int = 5
+    min_generations: int = 10  # the δ rule alone stopped after ~6, the best fitness then varied by seed
     max_generations: int = 60
     step0: float = 0.1  # initial mutation step, as a fraction of each variable's range
+    initial_samples: int = 300  # the first generation: the fittest ``population`` of this many
 
 
 @dataclass
@@ -64,9 +68,11 @@ def maximise(
     lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     span = hi - lo
     dim = len(lo)
-    X = lo + rng.random((s.population, dim)) * span
+    X = lo + rng.random((max(s.initial_samples, s.population), dim)) * span
     f = np.asarray(fitness(X), dtype=float)
     evaluations = len(X)
+    keep = np.argsort(-f)[: s.population]
+    X, f = X[keep], f[keep]
     step = s.step0
     history = [float(f.max())]
     generation = 0

@@ -1,4 +1,6 @@
-"""``scoopcell plan scoop-grasp --object NAME``: the GA's pre-grasp plan (thesis Eq. 3.2)."""
+"""``scoopcell plan scoop-grasp --object NAME``: the GA's pre-grasp plan (thesis Eq. 3.2)
+within the bounds the bench's grasp plans in (``BenchBounds``): the pose printed is the one
+``scoopcell grasp`` would take for the object in the plane's frame."""
 
 from __future__ import annotations
 
@@ -23,6 +25,9 @@ def register(sub: Subparsers) -> None:
     plan.add_argument(
         "--plane", choices=["table", "wall"], default="table", help="the plane the scoop slides on"
     )
+    plan.add_argument(
+        "--at-wall", action="store_true", help="on the table, toward a wall the object leans on"
+    )
     plan.add_argument("--objective", choices=["f_o1", "f_o2"], default="f_o2")
     plan.add_argument("--seed", type=int, default=0)
     plan.add_argument("--json", action="store_true")
@@ -33,7 +38,7 @@ def plan_command(args: argparse.Namespace) -> int:
     """Plan and print x*, the fitness and the GA's effort."""
     from scoopcell.app.config.loading import ConfigError
     from scoopcell.app.config.objects import load_object_set, pick_objects
-    from scoopcell.planners.scoop_grasp.plan import plan_scoop_grasp
+    from scoopcell.planners.scoop_grasp.plan import plan_on_bench
 
     try:
         objects = load_object_set(args.objects)
@@ -41,7 +46,7 @@ def plan_command(args: argparse.Namespace) -> int:
     except ConfigError as e:
         to_stderr(str(e))
         return EXIT_BAD_INPUT
-    plan = plan_scoop_grasp(objects[args.object], args.objective, args.plane, seed=args.seed)
+    plan = plan_on_bench(objects[args.object], args.objective, args.plane, args.at_wall, args.seed)
     if args.json:
         print(json.dumps(asdict(plan)))
         return EXIT_OK

@@ -9,17 +9,30 @@ from __future__ import annotations
 import signal
 import threading
 from collections.abc import Callable
-from typing import Any, cast, get_args
+from typing import Any, Protocol
 
 import zenoh
 
-from scoopcell.app.config.loading import CellFile
+from scoopcell.app.config.devices import DevicesConfig
 from scoopcell.devices.rpc_schema import DeviceKind
-from scoopcell.devices.zenoh_config import make_zenoh_config
+from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 from scoopcell.devices.zenoh_node import DeviceNode
+from scoopcell.planners.specs import SafetyLimits
 
 
-def _ur_arm(cell: CellFile, cfg: Any) -> Any:
+class DriverCell(Protocol):
+    """What a driver factory reads of a cell or bench file (the tray cell's ``CellFile`` and
+    the SSG bench's ``SsgCellFile`` both are one)."""
+
+    cell_id: str
+    devices: DevicesConfig
+    safety: SafetyLimits
+
+    @property
+    def zenoh(self) -> ZenohSettings: ...
+
+
+def _ur_arm(cell: Any, cfg: Any) -> Any:
     from scoopcell.devices.ur.rtde_arm import URConfig, URRtdeArm
     from scoopcell.planners.trajectory import MotionLimits
     from scoopcell.sim_cell.tray.cell import make_kinematics
@@ -32,7 +45,7 @@ def _ur_arm(cell: CellFile, cfg: Any) -> Any:
     )
 
 
-def _sunrise_arm(cell: CellFile, cfg: Any) -> Any:
+def _sunrise_arm(cell: Any, cfg: Any) -> Any:
     from scoopcell.devices.kuka.sunrise_arm import SunriseConfig, SunriseIiwaArm
     from scoopcell.planners.trajectory import MotionLimits
     from scoopcell.sim_cell.tray.cell import make_kinematics
@@ -44,46 +57,64 @@ def _sunrise_arm(cell: CellFile, cfg: Any) -> Any:
     )
 
 
-def _dxl_gripper(cell: CellFile, cfg: Any) -> Any:
+def _dxl_gripper(cell: Any, cfg: Any) -> Any:
     from scoopcell.devices.dynamixel.dsg_gripper import DynamixelGripperConfig, DynamixelScoopGripper
 
     return DynamixelScoopGripper(DynamixelGripperConfig(**cfg.model_dump(exclude={"backend"})), cell.gripper)
 
 
-def _esp32(cell: CellFile, cfg: Any) -> Any:
+def _dxl_hand(cell: Any, cfg: Any) -> Any:
+    from scoopcell.devices.dynamixel.ssg_hand import DynamixelScoopHand, DynamixelScoopHandConfig
+
+    return DynamixelScoopHand(DynamixelScoopHandConfig(**cfg.model_dump(exclude={"backend"})), cell.gripper)
+
+
+def _realsense(cell: Any, cfg: Any) -> Any:
+    from scoopcell.devices.realsense_camera import RealSenseConfig, RealSenseDepthCamera
+
+    return RealSenseDepthCamera(RealSenseConfig(**cfg.model_dump(exclude={"backend"})))
+
+
+def _esp32(cell: Any, cfg: Any) -> Any:
     from scoopcell.devices.esp32_camera import Esp32Camera, Esp32CameraConfig
 
     return Esp32Camera(Esp32CameraConfig(**cfg.model_dump(exclude={"backend"})))
 
 
-def _netft(cell: CellFile, cfg: Any) -> Any:
+def _netft(cell: Any, cfg: Any) -> Any:
     from scoopcell.devices.ati_netft import AtiNetFt, NetFtConfig
 
     return AtiNetFt(NetFtConfig(**cfg.model_dump(exclude={"backend"})))
 
 
-def _ur_tcp(cell: CellFile, cfg: Any) -> Any:
+def _ur_tcp(cell: Any, cfg: Any) -> Any:
     from scoopcell.devices.ur.tcp_force import URTcpForce
 
     return URTcpForce(cfg.host)
 
 
-BACKENDS: dict[tuple[str, str], Callable[[CellFile, Any], Any]] = {
-    ("arm", "ur_rtde"): _ur_arm,
-    ("arm", "sunrise"): _sunrise_arm,
-    ("gripper", "dynamixel"): _dxl_gripper,
-    ("camera", "esp32"): _esp32,
-    ("ft", "ati_netft"): _netft,
-    ("ft", "ur_tcp"): _ur_tcp,
+Factory = Callable[[Any, Any], Any]
+# (device name in the cell file, backend) → (the node's interface, the driver's factory).
+BACKENDS: dict[tuple[str, str], tuple[DeviceKind, Factory]] = {
+    ("arm", "ur_rtde"): ("arm", _ur_arm),
+    ("arm", "sunrise"): ("arm", _sunrise_arm),
+    ("gripper", "dynamixel"): ("gripper", _dxl_gripper),
+    ("hand", "dynamixel"): ("scoop_hand", _dxl_hand),
+    ("camera", "esp32"): ("camera", _esp32),
+    ("camera", "realsense"): ("depth_camera", _realsense),
+    ("ft", "ati_netft"): ("ft", _netft),
+    ("ft", "ur_tcp"): ("ft", _ur_tcp),
 }
+DEVICE_NAMES: tuple[str, ...] = tuple(dict.fromkeys(name for name, _ in BACKENDS))
 
 
 class NoSuchBackend(ValueError):
     """The cell file names no driver for that device, or one scoopcell does not have."""
 
 
-def make_backend(cell: CellFile, kind: str, overrides: dict[str, Any]) -> Any:
-    """The configured backend of device ``kind`` with command-line ``overrides`` applied."""
+def make_backend(cell: Any, kind: str, overrides: dict[str, Any]) -> tuple[DeviceKind, Any]:
+    """The configured backend of device ``kind`` (its name in the cell file) with
+    command-line ``overrides`` applied, and the interface its node serves."""
     cfg = getattr(cell.devices, kind)
     if overrides.get("backend") and (cfg is None or cfg.backend != overrides["backend"]):
         raise NoSuchBackend(
@@ -94,21 +125,22 @@ def make_backend(cell: CellFile, kind: str, overrides: dict[str, Any]) -> Any:
     patch = {k: v for k, v in overrides.items() if v is not None and k != "backend"}
     if patch:
         cfg = type(cfg).model_validate({**cfg.model_dump(), **patch})
-    factory = BACKENDS.get((kind, cfg.backend))
-    if factory is None:
+    entry = BACKENDS.get((kind, cfg.backend))
+    if entry is None:
         raise NoSuchBackend(
             f"no {cfg.backend!r} backend for a {kind} (known: {sorted(b for k, b in BACKENDS if k == kind)})"
         )
-    return factory(cell, cfg)
+    interface, factory = entry
+    return interface, factory(cell, cfg)
 
 
 def run_device_process(
-    cell: CellFile, kind: str, overrides: dict[str, Any], listen: list[str] | None, say=print
+    cell: DriverCell, kind: str, overrides: dict[str, Any], listen: list[str] | None, say=print
 ) -> int:
     """Connect the driver, serve it on zenoh until SIGINT/SIGTERM, then disconnect."""
-    if kind not in get_args(DeviceKind):
-        raise NoSuchBackend(f"no device kind {kind!r} (known: {', '.join(get_args(DeviceKind))})")
-    backend = make_backend(cell, kind, overrides)
+    if kind not in DEVICE_NAMES:
+        raise NoSuchBackend(f"no device {kind!r} (known: {', '.join(DEVICE_NAMES)})")
+    interface, backend = make_backend(cell, kind, overrides)
     z = cell.zenoh.with_endpoints(listen)
     backend.connect()
     with zenoh.open(make_zenoh_config(z)) as session:
@@ -116,9 +148,9 @@ def run_device_process(
             session,
             cell.cell_id,
             kind,
-            cast(DeviceKind, kind),  # checked above
+            interface,
             backend,
-            state_period_s=z.state_period_s,
+            state_period_s=None if interface == "depth_camera" else z.state_period_s,  # frames on request
             frame_period_s=z.frame_period_s,
         )
         stop = threading.Event()

@@ -20,7 +20,7 @@ from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
 from scoopcell.planners.genetic import GASettings
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
 from scoopcell.planners.objects import GraspObject
-from scoopcell.planners.scoop_grasp.plan import ScoopGraspBounds, ScoopGraspPlan, plan_scoop_grasp
+from scoopcell.planners.scoop_grasp.plan import BenchBounds, ScoopGraspPlan, plan_on_bench, plan_scoop_grasp
 from scoopcell.planners.scoop_grasp.poses import ScoopGraspPoses, grasp_poses, object_in_plane, sliding_frame
 from scoopcell.vision.point_cloud import crop_box, depth_to_points
 from scoopcell.vision.scene_segmentation import Scene, choose_plane, complete_on_planes, segment_scene
@@ -44,26 +44,7 @@ class ScoopGraspSettings:
     min_plane_extent_m: float = 0.2  # a bowl's rim (16 cm) is not a plane of the scene
     support_gap_m: float = 0.08  # a bowl seen from above shows its rim only, 5 cm up
     arm_base_xy_m: tuple[float, float] = (0.0, 0.0)
-    table_bounds: ScoopGraspBounds = field(
-        default_factory=lambda: ScoopGraspBounds(
-            gamma_rad=(-math.pi / 3, math.pi / 3), alpha_rad=(-0.17, 0.17)
-        )
-    )
-    table_bounds_wide: ScoopGraspBounds = field(  # tried when nothing within table_bounds is feasible
-        default_factory=lambda: ScoopGraspBounds(
-            gamma_rad=(-math.pi / 2, math.pi / 2), alpha_rad=(-0.17, 0.17)
-        )
-    )
-    table_at_wall_bounds: ScoopGraspBounds = field(  # on the table toward a wall the object touches
-        default_factory=lambda: ScoopGraspBounds(
-            gamma_rad=(-math.pi / 9, math.pi / 9), alpha_rad=(-0.17, 0.17)
-        )
-    )
-    wall_bounds: ScoopGraspBounds = field(
-        default_factory=lambda: ScoopGraspBounds(
-            gamma_rad=(-math.pi / 6, math.pi / 6), alpha_rad=(-0.17, 0.17)
-        )
-    )
+    bounds: BenchBounds = field(default_factory=BenchBounds)
     ga: GASettings = field(default_factory=GASettings)
     approach_height_m: float = 0.05
     contact_force_n: float = 3.0
@@ -197,25 +178,22 @@ class ScoopGrasp:
         assert self._scene is not None and self._plane_index is not None
         plane = self._scene.planes[self._plane_index]
         hull = self._scene.object_mesh
+        at_wall = False
         if plane.kind == "wall":
-            hint, bounds = np.array([0.0, 0.0, -1.0]), self.s.wall_bounds
+            hint = np.array([0.0, 0.0, -1.0])
         else:
             c = np.asarray(hull.centroid)
-            hint, bounds = np.r_[c[:2] - np.asarray(self.s.arm_base_xy_m), 0.0], self.s.table_bounds
+            hint = np.r_[c[:2] - np.asarray(self.s.arm_base_xy_m), 0.0]
             walls = [
                 self._scene.planes[i] for i in self._scene.touched if self._scene.planes[i].kind == "wall"
             ]
             if walls:  # straight at the wall it leans on: the wall holds it while the wedge gets under
-                hint, bounds = -walls[0].normal, self.s.table_at_wall_bounds
+                hint, at_wall = -walls[0].normal, True
         T_wp = sliding_frame(plane.normal, plane.offset_m, hull, hint)
         obj = object_in_plane(self._name, hull, T_wp)
-        # On the table, where nothing within easy reach is feasible: turn further.
-        for b in (bounds, self.s.table_bounds_wide) if plane.kind == "table" else (bounds,):
-            plan = plan_scoop_grasp(
-                obj, self.s.objective, plane.kind, self.s.seed, self.g, bounds=b, settings=self.s.ga
-            )
-            if plan.fitness > 0.0:
-                break
+        plan = plan_on_bench(
+            obj, self.s.objective, plane.kind, at_wall, self.s.seed, self.g, self.s.bounds, self.s.ga
+        )
         self.report.plan = plan
         if plan.fitness <= 0.0:
             return "failed", "no feasible pre-grasp pose"

@@ -26,19 +26,41 @@ VARIABLES = ("theta_r_rad", "theta_l_rad", "d_m", "gamma_rad", "alpha_rad")
 
 @dataclass(frozen=True)
 class ScoopGraspBounds:
-    """Box bounds of x. d from the finger's reach; γ from the arm's workspace (the thesis's
-    trials used −60°…150°); the dovetails turn up to 120° each way; α ±20°."""
+    """Box bounds of x. d from the finger's reach; the dovetails turn up to 120° each way; γ
+    and α as the bench takes them on the table (``BenchBounds.table``: the thesis's trials
+    allowed γ −60°…150° and α ±20° on their arm; this bench's wrist and cable take ±60° and
+    ±0.17 rad)."""
 
     theta_rad: tuple[float, float] = (math.radians(-120), math.radians(120))
     d_m: tuple[float, float] = (0.0, 0.06)
-    gamma_rad: tuple[float, float] = (math.radians(-60), math.radians(150))
-    alpha_rad: tuple[float, float] = (math.radians(-20), math.radians(20))
+    gamma_rad: tuple[float, float] = (-math.pi / 3, math.pi / 3)
+    alpha_rad: tuple[float, float] = (-0.17, 0.17)
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) in the order of VARIABLES."""
         lo = [self.theta_rad[0], self.theta_rad[0], self.d_m[0], self.gamma_rad[0], self.alpha_rad[0]]
         hi = [self.theta_rad[1], self.theta_rad[1], self.d_m[1], self.gamma_rad[1], self.alpha_rad[1]]
         return np.asarray(lo), np.asarray(hi)
+
+
+@dataclass(frozen=True)
+class BenchBounds:
+    """The bounds the bench plans within, by where the scoop slides: on the table γ ±60°, then
+    ±90° where nothing within is feasible (a long object lying along the slide is taken across
+    it); on the table toward a wall the object leans on, ±20° (straight at the wall, which
+    holds it while the wedge gets under); down a wall ±30°. One set for ``scoopcell plan`` and
+    the grasp: the pose ``plan`` prints is the one the bench takes."""
+
+    table: ScoopGraspBounds = ScoopGraspBounds()
+    table_wide: ScoopGraspBounds = ScoopGraspBounds(gamma_rad=(-math.pi / 2, math.pi / 2))
+    table_at_wall: ScoopGraspBounds = ScoopGraspBounds(gamma_rad=(-math.pi / 9, math.pi / 9))
+    wall: ScoopGraspBounds = ScoopGraspBounds(gamma_rad=(-math.pi / 6, math.pi / 6))
+
+    def candidates(self, plane: str, at_wall: bool = False) -> tuple[ScoopGraspBounds, ...]:
+        """The bounds to try in turn for a slide on ``plane`` (``table`` or ``wall``)."""
+        if plane == "wall":
+            return (self.wall,)
+        return (self.table_at_wall if at_wall else self.table, self.table_wide)
 
 
 def _rot_x(a: np.ndarray) -> np.ndarray:
@@ -94,6 +116,7 @@ class ScoopGraspModel:
         ]
         planes = np.unique(np.round(planes, 6), axis=0)  # coplanar triangles: one plane
         self._A, self._b = planes[:, :3], planes[:, 3]  # outward normals, offsets
+        self._box = np.asarray(hull.bounds)
         self._centroid = np.asarray(hull.centroid)
         self._radius_m = float(np.max(np.linalg.norm(hull.vertices - self._centroid, axis=1)))
         shadow = ConvexHull(hull.vertices[:, :2])
@@ -150,8 +173,7 @@ class ScoopGraspModel:
         g = self.geometry
         pts_S = self.finger_points(X)
         pts_O = self.to_object(X, pts_S)
-        depth = pts_O @ self._A.T - self._b  # (P, 2, Q, K, F): ≤ 0 on every facet = inside
-        inside = np.all(depth <= 0.0, axis=-1)  # (P, 2, Q, K)
+        inside = self._inside_hull(pts_O)  # (P, 2, Q, K)
         below = pts_S[..., 2] < 0.0  # a phalanx that reaches the scoop first stops there
         hit_q = inside.any(-1)  # (P, 2, Q)
         blocked = below.any(-1)
@@ -163,7 +185,8 @@ class ScoopGraspModel:
         ins_at = inside[pi, fi, qi]  # (P, 2, K)
         ki = ins_at.argmax(-1)
         contact_O = pts_O[pi, fi, qi, ki]  # (P, 2, 3)
-        crossed = depth[pi, fi, qi, ki].argmax(-1)  # the facet closest to the surface
+        depth = contact_O @ self._A.T - self._b  # (P, 2, F): ≤ 0 on every facet = inside
+        crossed = depth.argmax(-1)  # the facet closest to the surface
         normal_O = -self._A[crossed]  # inward
         # The scoop: one contact under the centre, normal +z (into the object).
         scoop_c = np.broadcast_to(np.array([0.0, 0.0, 0.0]), (P, 1, 3))
@@ -203,6 +226,21 @@ class ScoopGraspModel:
             "contact_valid": valid,
         }
 
+    def _inside_hull(self, pts: np.ndarray) -> np.ndarray:
+        """Whether each point (…, 3, object frame) is inside the hull (on the inner side of
+        every facet plane): the hull's box first, then the planes for the points in the box,
+        in blocks (one matrix product each; a single product over every point and facet
+        would need gigabytes)."""
+        flat = pts.reshape(-1, 3)
+        lo, hi = self._box
+        near = np.flatnonzero(np.all((flat >= lo) & (flat <= hi), axis=1))
+        inside = np.zeros(len(flat), dtype=bool)
+        block = 8192
+        for k in range(0, len(near), block):
+            idx = near[k : k + block]
+            inside[idx] = (flat[idx] @ self._A.T - self._b).max(axis=1) <= 0.0
+        return inside.reshape(pts.shape[:-1])
+
     def _foot_in_S(self, X: np.ndarray) -> np.ndarray:
         """The foot outline's points (P, K, 2) in S for every individual."""
         R = _rot_z(X[:, 3])[:, :2, :2]
@@ -235,8 +273,10 @@ class ScoopGraspModel:
         com = (
             np.einsum("pij,j->pi", _rot_z(X[:, 3]), self._centroid)[:, :2] + np.c_[X[:, 2], np.zeros(len(X))]
         )
+        some = under.any(-1)  # no grid point under the foot: it cannot rest there
+        lo, hi = np.where(some[:, None], lo, 0.0), np.where(some[:, None], hi, 0.0)
         m = np.minimum(self.geometry.support_margin_m, 0.25 * (hi - lo))  # a narrow foot: a quarter of it
-        return np.asarray(np.all((com >= lo + m) & (com <= hi - m), axis=1))
+        return np.asarray(some & np.all((com >= lo + m) & (com <= hi - m), axis=1))
 
     def fitness(self, objective: Objective) -> Callable[[np.ndarray], np.ndarray]:
         """The GA's fitness for ``objective``."""
@@ -275,8 +315,9 @@ def plan_scoop_grasp(
     bounds: ScoopGraspBounds | None = None,
     settings: GASettings | None = None,
 ) -> ScoopGraspPlan:
-    """Run the GA for one object on one sliding plane (the model is in the plane's frame, so
-    the table and a wall differ only in how the plan is executed)."""
+    """Run the GA for one object on one sliding plane within ``bounds`` (default: the bench's
+    table bounds). The model is in the plane's frame, so the table and a wall differ only in
+    the bounds and in how the plan is executed."""
     t0 = time.perf_counter()
     model = ScoopGraspModel(obj, geometry or SoftScoopGripperGeometry())
     lo, hi = (bounds or ScoopGraspBounds()).arrays()
@@ -294,3 +335,25 @@ def plan_scoop_grasp(
         evaluations=model.evaluations,
         time_s=round(time.perf_counter() - t0, 4),
     )
+
+
+def plan_on_bench(
+    obj: GraspObject,
+    objective: Objective = "f_o2",
+    plane: str = "table",
+    at_wall: bool = False,
+    seed: int = 0,
+    geometry: SoftScoopGripperGeometry | None = None,
+    bounds: BenchBounds | None = None,
+    settings: GASettings | None = None,
+) -> ScoopGraspPlan:
+    """The plan the bench executes: the GA within each of ``bounds.candidates(plane,
+    at_wall)`` in turn until one gives a feasible plan (the last one's plan otherwise, with
+    fitness 0)."""
+    plan: ScoopGraspPlan | None = None
+    for b in (bounds or BenchBounds()).candidates(plane, at_wall):
+        plan = plan_scoop_grasp(obj, objective, plane, seed, geometry, bounds=b, settings=settings)
+        if plan.fitness > 0.0:
+            break
+    assert plan is not None
+    return plan

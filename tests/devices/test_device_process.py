@@ -7,13 +7,16 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from scoopcell.devices.errors import DeviceLost
-from scoopcell.devices.zenoh_client import GripperClient
+from scoopcell.devices.zenoh_client import DepthCameraClient, GripperClient, ScoopHandClient
 from tests.conftest import ROOT
 from tests.peers.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
+from tests.peers.realsense_recording import Pinhole, write_recording
 from tests.peers.zenoh_helpers import connecting_session, free_port
 
 REAL_CELL = "config/cells/dsg_ur5_real.yaml"
@@ -75,3 +78,78 @@ def test_device_without_a_configured_backend_is_bad_input() -> None:
         timeout=60,
     )
     assert r.returncode == 2 and "no devices.gripper section" in r.stderr
+
+
+SSG_REAL = "config/cells/ssg_iiwa_real.yaml"
+
+
+def _serve(args: list[str], port: int) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "scoopcell.app.cli", "device", *args, "--config", SSG_REAL,
+         "--listen", f"tcp/127.0.0.1:{port}", "--cell-id", "ssgdev"],
+        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+
+
+def _wait_serving(proc: subprocess.Popen[str]) -> str:
+    assert proc.stderr is not None
+    line = ""
+    deadline = time.monotonic() + 30
+    while "serving" not in line and time.monotonic() < deadline and proc.poll() is None:
+        line = proc.stderr.readline()
+    return line
+
+
+@pytest.mark.integration
+def test_the_ssg_hand_driver_serves_from_the_real_bench_file() -> None:
+    """``scoopcell device hand``: the four-motor driver of the SSG bench file, on the pty bus."""
+    zero = {1: 2048, 2: 2048, 3: 3000, 4: 3000}
+    emu = DynamixelBusEmulator([EmulatedMotor(i, position=zero[i], model=1020) for i in (1, 2, 3, 4)])
+    port = free_port()
+    proc = _serve(["hand", "--port", emu.port], port)
+    session = connecting_session(port)
+    try:
+        assert "DynamixelScoopHand" in _wait_serving(proc)
+        hand = ScoopHandClient(session, "ssgdev", "hand", call_timeout_s=5.0)
+        assert hand.wait_alive(10.0)
+        s = hand.set_dovetails(0.3, -0.2)
+        assert s.dovetail_rad == pytest.approx(
+            (0.3, -0.2), abs=0.025
+        )  # within 15 ticks: the driver's tolerance
+        assert emu.motors[1].get("goal", 4) == round(2048 + 0.3 * 651.9)  # the bench file's calibration
+        assert hand.close_scoop(1.0).scoop_rad > 0.5
+        hand.disconnect()
+    finally:
+        proc.kill()
+        proc.wait()
+        if proc.stderr is not None:
+            proc.stderr.close()
+        session.close()
+        emu.close()
+
+
+@pytest.mark.integration
+def test_the_realsense_driver_serves_a_recording_from_the_real_bench_file(tmp_path: Path) -> None:
+    """``scoopcell device camera --playback``: the RealSense backend of the bench file, playing
+    a recording librealsense's software device wrote, as the bench's depth-camera node."""
+    depth = np.full((240, 320), 900, np.uint16)
+    color = np.zeros((240, 320, 3), np.uint8)
+    cam = Pinhole(320, 240, 250.0, 250.0, 160.0, 120.0)
+    rec = write_recording(tmp_path / "bench.db3", depth, color, cam, cam, (0.0, 0.0, 0.0))
+    port = free_port()
+    proc = _serve(["camera", "--playback", str(rec)], port)
+    session = connecting_session(port)
+    try:
+        assert "RealSenseDepthCamera" in _wait_serving(proc)
+        client = DepthCameraClient(session, "ssgdev", "camera", call_timeout_s=5.0)
+        assert client.wait_alive(10.0)
+        f = client.read_rgbd()
+        assert float(np.median(f.depth_m)) == pytest.approx(0.9, abs=1e-3)
+        assert f.T_world_camera[:3, 3] == pytest.approx([0.45, -0.50, 0.70])  # the bench file's pose
+        client.disconnect()
+    finally:
+        proc.kill()
+        proc.wait()
+        if proc.stderr is not None:
+            proc.stderr.close()
+        session.close()
