@@ -79,7 +79,8 @@ class GraspOverrides(StrictModel):
     carry_speed_m_s: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
     carry_retreat_m: Annotated[float, Field(ge=0.0, le=0.3)] | None = None
     lift_m: Annotated[float, Field(gt=0.0, le=0.4)] | None = None
-    back_off_m: Annotated[float, Field(ge=0.0, le=0.05)] | None = None
+    back_off_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
+    wall_back_off_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
 
     def values(self) -> dict[str, float | bool]:
         """The fields that are set."""

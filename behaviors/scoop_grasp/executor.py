@@ -61,7 +61,8 @@ class ScoopGraspSettings:
     close_scoop: bool = True
     slender_ratio: float = 1.5  # taller than this times its narrowest width: the scoop stays open
     curl_for_tall: bool = True  # on the table, objects taller than the fingers: slide with them curled
-    back_off_m: float = 0.02
+    back_off_m: float = 0.02  # against the slide before the lift (an object pinned by the scoop drags)
+    wall_back_off_m: float = 0.05  # the same, on the table toward a wall the object leans on
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5  # of the joint limits, where the straight carry is not possible
     carry_speed_m_s: float = 0.1
@@ -119,6 +120,7 @@ class ScoopGrasp:
         self._poses: ScoopGraspPoses | None = None
         self._tall = False
         self._slender = False
+        self._at_wall = False
 
     def handlers(self) -> dict[str, Callable[[], tuple[str, str | None]]]:
         """Each state's handler: it returns the outcome and, when not ``succeeded``, why."""
@@ -189,6 +191,7 @@ class ScoopGrasp:
             ]
             if walls:  # straight at the wall it leans on: the wall holds it while the wedge gets under
                 hint, at_wall = -walls[0].normal, True
+        self._at_wall = at_wall
         T_wp = sliding_frame(plane.normal, plane.offset_m, hull, hint)
         obj = object_in_plane(self._name, hull, T_wp)
         plan = plan_on_bench(
@@ -324,14 +327,16 @@ class ScoopGrasp:
         return "succeeded", None
 
     def _do_lift(self) -> tuple[str, str | None]:
-        """Back off against the slide (an object pinned on a wall by the scoop would drag
-        on it), then straight up."""
+        """Back off against the slide, then straight up: an object the scoop pushed against a
+        wall, lifted there, drags on the wall and is pulled out of the hand (the table toward a
+        wall: 12/44 carried with a 2 cm back-off, 25/44 with 5 cm)."""
         assert self._poses is not None
         n = self._poses.normal_world
         u = self._poses.T_slide_end[:3, 0] - (self._poses.T_slide_end[:3, 0] @ n) * n
-        if self.s.back_off_m > 0.0 and np.linalg.norm(u) > 1e-6:
+        back_m = self.s.wall_back_off_m if self._at_wall else self.s.back_off_m
+        if back_m > 0.0 and np.linalg.norm(u) > 1e-6:
             T = self.arm.tcp_pose()
-            T[:3, 3] += 0.002 * n - self.s.back_off_m * u / np.linalg.norm(u)
+            T[:3, 3] += 0.002 * n - back_m * u / np.linalg.norm(u)
             with contextlib.suppress(MotionRejected):
                 self.arm.move_linear(T, 0.02)
         T = self.arm.tcp_pose()
