@@ -371,7 +371,54 @@ def write_ssg_outputs(
     )
     if summary["errors"]:
         md += "\nTrials that crashed:\n" + "\n".join(f"- {e}" for e in summary["errors"]) + "\n"
-    (out_dir / "results.md").write_text(md)
+    (out_dir / "results.md").write_text(md + "\nPer object, ours beside the thesis: `ours_vs_thesis.png`.\n")
+    _plot_vs_thesis(out_dir, summary, cfg)
+
+
+def _thesis_rate(obj: str, experiment: int, condition: str) -> float | None:
+    row = THESIS_TABLE_3_4.get(obj)
+    col = 0 if experiment == 1 else {"wall": 1, "table": 2}.get(condition)
+    if row is None or col is None:
+        return None
+    won, of = row[col].split("/")
+    return int(won) / int(of)
+
+
+def _plot_vs_thesis(out_dir: Path, summary: dict[str, Any], cfg: SsgTrialsConfig) -> None:
+    """``ours_vs_thesis.png``: the success rate per object and condition, ours (filled) beside
+    the thesis's Table 3.4 (hatched; absent for an object the thesis did not try)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    objects = cfg.object_names()
+    conds = [c.name for c in cfg.conditions]
+    fig, axes = plt.subplots(
+        len(conds), 1, figsize=(max(6.0, 0.9 * len(objects)), 3.2 * len(conds)), squeeze=False
+    )
+    x = np.arange(len(objects))
+    for ax, c in zip(axes[:, 0], conds, strict=True):
+        per = summary["per_condition_object"][c]
+        ours = [per[o]["success"] / per[o]["trials"] if per[o]["trials"] else 0.0 for o in objects]
+        thesis = [_thesis_rate(o, cfg.experiment, c) for o in objects]
+        ax.bar(x - 0.2, ours, 0.4, label="scoopcell (simulated)")
+        ax.bar(
+            x[[t is not None for t in thesis]] + 0.2,
+            [t for t in thesis if t is not None],
+            0.4,
+            hatch="//",
+            fill=False,
+            label="thesis Table 3.4",
+        )
+        ax.set_xticks(x, objects, rotation=30, ha="right", fontsize=8)
+        ax.set_ylim(0, 1.05)
+        ax.set_ylabel("success rate")
+        ax.set_title(f"Experiment {cfg.experiment}, {c}: {summary[c]['success']}/{summary[c]['trials']}")
+        ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(out_dir / "ours_vs_thesis.png", dpi=90)
+    plt.close(fig)
 
 
 def load_campaign(path: Path, options: CampaignOptions) -> SsgTrialsConfig:

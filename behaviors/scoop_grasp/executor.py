@@ -337,8 +337,11 @@ class ScoopGrasp:
         if back_m > 0.0 and np.linalg.norm(u) > 1e-6:
             T = self.arm.tcp_pose()
             T[:3, 3] += 0.002 * n - back_m * u / np.linalg.norm(u)
-            with contextlib.suppress(MotionRejected):
+            try:
                 self.arm.move_linear(T, 0.02)
+            except MotionRejected:  # near the arm's reach the line is refused: the same few cm in joint space
+                with contextlib.suppress(MotionRejected):
+                    self.arm.move_to_pose(T, 0.05)
         T = self.arm.tcp_pose()
         T[2, 3] += self.s.lift_m
         try:

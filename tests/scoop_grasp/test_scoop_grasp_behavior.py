@@ -151,6 +151,8 @@ def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path:
     write_ssg_outputs(tmp_path / "out", summary, results, cfg)
     md = (tmp_path / "out" / "results.md").read_text()
     assert "Exp. 2 (wall) ours | thesis" in md and "56/99" in md and "85/99" in md
+    plot = tmp_path / "out" / "ours_vs_thesis.png"
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and plot.stat().st_size > 5000
 
 
 def test_a_bad_trials_file_names_the_field(tmp_path: Path) -> None:
