@@ -297,6 +297,26 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
         sim.close()
 
 
+def failure_class(r: SsgTrialResult) -> str:
+    """Why a trial failed, in one of a few classes: ``crashed``, ``not perceived``, ``no
+    feasible pose``, ``out of reach`` (a motion the arm refused), ``no contact`` (the guarded
+    approach never felt the plane), ``dropped`` (not in the hand at the drop-off), ``other``."""
+    reason = r.reason or ""
+    if r.error:
+        return "crashed"
+    if r.failed_in == "perceive":
+        return "not perceived"
+    if r.failed_in == "plan":
+        return "no feasible pose"
+    if "MotionRejected" in reason or "MotionBlocked" in reason:
+        return "out of reach"
+    if "no contact" in reason:
+        return "no contact"
+    if "not in the hand" in reason:
+        return "dropped"
+    return "other"
+
+
 def summarise_ssg(results: list[SsgTrialResult], cfg: SsgTrialsConfig) -> dict[str, Any]:
     """per_object and total counts (and per condition: for Exp. 2 ``wall`` and ``table``),
     where failures happened, and the timing."""
@@ -321,6 +341,11 @@ def summarise_ssg(results: list[SsgTrialResult], cfg: SsgTrialsConfig) -> dict[s
             key = r.failed_in or r.outcome
             fails[key] = fails.get(key, 0) + 1
     out["failed_in"] = dict(sorted(fails.items(), key=lambda kv: -kv[1]))
+    classes: dict[str, int] = {}
+    for r in results:
+        if not r.success:
+            classes[failure_class(r)] = classes.get(failure_class(r), 0) + 1
+    out["failure_classes"] = dict(sorted(classes.items(), key=lambda kv: -kv[1]))
     out["errors"] = [f"trial {r.index} ({r.object}): {r.error.splitlines()[0]}" for r in results if r.error]
     walls = [r.wall_s for r in results]
     out["wall_s_median"] = round(float(np.median(walls)), 2) if walls else None
@@ -367,6 +392,8 @@ def write_ssg_outputs(
         + "\n".join(rows)
         + "\n\nWhere the failed trials stopped: "
         + ", ".join(f"{k} {v}" for k, v in summary["failed_in"].items())
+        + "\n\nWhy: "
+        + ", ".join(f"{k} {v}" for k, v in summary["failure_classes"].items())
         + f"\n\nMedian wall time per trial: {summary['wall_s_median']} s.\n"
     )
     if summary["errors"]:

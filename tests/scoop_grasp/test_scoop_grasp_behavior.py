@@ -148,6 +148,7 @@ def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path:
         assert summary[key]["trials"] == (4 if key == "total" else 2)
     assert summary["total"]["success"] == sum(r.success for r in results)
     assert set(summary["per_object"]) == {"metal_bowl", "gelatin_box"}
+    assert sum(summary["failure_classes"].values()) == 4 - summary["total"]["success"]
     write_ssg_outputs(tmp_path / "out", summary, results, cfg)
     md = (tmp_path / "out" / "results.md").read_text()
     assert "Exp. 2 (wall) ours | thesis" in md and "56/99" in md and "85/99" in md
