@@ -48,13 +48,15 @@ class BenchBounds:
     """The bounds the bench plans within, by where the scoop slides: on the table γ ±60°, then
     ±90° where nothing within is feasible (a long object lying along the slide is taken across
     it); on the table toward a wall the object leans on, ±20° (straight at the wall, which
-    holds it while the wedge gets under); down a wall ±30°. One set for ``scoopcell plan`` and
+    holds it while the wedge gets under); down a wall ±30°, and the object's centre up to
+    15 cm ahead of the scoop's (an object taller than the scoop, standing on the table, is
+    taken by its upper part: the palm must pass above it). One set for ``scoopcell plan`` and
     the grasp: the pose ``plan`` prints is the one the bench takes."""
 
     table: ScoopGraspBounds = ScoopGraspBounds()
     table_wide: ScoopGraspBounds = ScoopGraspBounds(gamma_rad=(-math.pi / 2, math.pi / 2))
     table_at_wall: ScoopGraspBounds = ScoopGraspBounds(gamma_rad=(-math.pi / 9, math.pi / 9))
-    wall: ScoopGraspBounds = ScoopGraspBounds(gamma_rad=(-math.pi / 6, math.pi / 6))
+    wall: ScoopGraspBounds = ScoopGraspBounds(gamma_rad=(-math.pi / 6, math.pi / 6), d_m=(0.0, 0.15))
 
     def candidates(self, plane: str, at_wall: bool = False) -> tuple[ScoopGraspBounds, ...]:
         """The bounds to try in turn for a slide on ``plane`` (``table`` or ``wall``)."""
@@ -108,6 +110,10 @@ class ScoopGraspModel:
 
     obj: GraspObject
     geometry: SoftScoopGripperGeometry = field(default_factory=SoftScoopGripperGeometry)
+    # Whether the object must be able to rest on the scoop (its centre of mass over the part
+    # of its foot the scoop carries): on the table, where the scoop lifts it; not down a wall,
+    # where the object stands on the table and the fingers press it against the scoop.
+    carried_on_scoop: bool = True
 
     def __post_init__(self) -> None:
         hull = self.obj.mesh.convex_hull
@@ -212,7 +218,7 @@ class ScoopGraspModel:
         feasible = (
             (verts_S[..., 0].min(-1) >= -g.scoop_length_m / 2)
             & self._tip_first(X)
-            & self._rests_on_scoop(X, grid_O)
+            & (self._rests_on_scoop(X, grid_O) if self.carried_on_scoop else True)
         )
         n_contacts = valid.sum(1)
         ok = feasible & (n_contacts >= 2)
@@ -319,7 +325,7 @@ def plan_scoop_grasp(
     table bounds). The model is in the plane's frame, so the table and a wall differ only in
     the bounds and in how the plan is executed."""
     t0 = time.perf_counter()
-    model = ScoopGraspModel(obj, geometry or SoftScoopGripperGeometry())
+    model = ScoopGraspModel(obj, geometry or SoftScoopGripperGeometry(), carried_on_scoop=plane != "wall")
     lo, hi = (bounds or ScoopGraspBounds()).arrays()
     result: GAResult = maximise(model.fitness(objective), lo, hi, seed=seed, settings=settings)
     e = model.evaluate(result.x[None])

@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+import trimesh
 
 from scoopcell.app.config.objects import load_object_set
 from scoopcell.planners.genetic import maximise
@@ -102,3 +103,19 @@ def test_plan_command_prints_the_plan_as_json() -> None:
     assert plan["fitness"] == pytest.approx(plan["gii"] + plan["area_ratio"], abs=1e-5)
     r = run_cli("plan", "scoop-grasp", "--object", "unicorn")
     assert r.returncode == 2 and "unknown object 'unicorn'" in r.stderr
+
+
+def test_a_can_taller_than_the_scoop_is_planned_down_a_wall_by_its_upper_part() -> None:
+    """A standing 250 mm can against the wall, in the wall's frame (x down the wall, z out of
+    it: the can lies along x): no pose lets it rest on the 101 mm scoop, but down a wall the
+    table carries it and the fingers press it on the scoop — the plan takes its upper part,
+    the palm passing above it (the object's centre more than 6 cm ahead of the scoop's)."""
+    from scoopcell.planners.objects import GraspObject, rest_on_floor
+    from scoopcell.planners.scoop_grasp.plan import plan_on_bench
+
+    can = trimesh.creation.cylinder(radius=0.0375, height=0.25, sections=20)
+    can.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    obj = GraspObject("can_on_wall", 0.2, (75, 250), rest_on_floor(can))
+    assert plan_scoop_grasp(obj, "f_o2", "table").fitness == 0.0  # lifted on the scoop: it tips off
+    plan = plan_on_bench(obj, "f_o2", "wall")
+    assert plan.fitness > 0.0 and plan.x["d_m"] > 0.06
