@@ -12,17 +12,17 @@ import pytest
 import zenoh
 
 from scoopcell.devices.errors import DeviceNotConnectedError
-from scoopcell.devices.interfaces import DepthCamera
+from scoopcell.devices.interfaces import CameraIntrinsics, DepthCamera
 from scoopcell.devices.realsense_camera import RealSenseConfig, RealSenseDepthCamera
 from scoopcell.devices.zenoh_client import DepthCameraClient
 from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config
 from scoopcell.devices.zenoh_node import DeviceNode
 from scoopcell.planners.specs import Pose
 from scoopcell.vision.point_cloud import depth_to_points
-from tests.peers.realsense_recording import Pinhole, write_recording
+from tests.peers.realsense_recording import write_recording
 
-DEPTH = Pinhole(320, 240, 250.0, 250.0, 160.0, 120.0)
-COLOR = Pinhole(320, 240, 300.0, 300.0, 165.0, 118.0)  # another lens, 15 mm to the side
+DEPTH = CameraIntrinsics(320, 240, 250.0, 250.0, 160.0, 120.0)
+COLOR = CameraIntrinsics(320, 240, 300.0, 300.0, 165.0, 118.0)  # another lens, 15 mm to the side
 BASELINE_M = (0.015, 0.0, 0.0)
 
 

@@ -6,38 +6,28 @@ back through the same pipeline, alignment and depth scale as a live camera."""
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pyrealsense2 as rs
 
-
-@dataclass(frozen=True)
-class Pinhole:
-    """A stream's size and pinhole intrinsics (px)."""
-
-    width_px: int
-    height_px: int
-    fx_px: float
-    fy_px: float
-    cx_px: float
-    cy_px: float
-
-    def rs_intrinsics(self) -> rs.intrinsics:
-        i = rs.intrinsics()
-        i.width, i.height = self.width_px, self.height_px
-        i.fx, i.fy, i.ppx, i.ppy = self.fx_px, self.fy_px, self.cx_px, self.cy_px
-        i.model = rs.distortion.brown_conrady
-        i.coeffs = [0.0, 0.0, 0.0, 0.0, 0.0]
-        return i
+from scoopcell.devices.interfaces import CameraIntrinsics
 
 
-def _stream(kind: rs.stream, uid: int, cam: Pinhole, fmt: rs.format, bpp: int) -> rs.video_stream:
+def _rs_intrinsics(cam: CameraIntrinsics) -> rs.intrinsics:
+    i = rs.intrinsics()
+    i.width, i.height = cam.width_px, cam.height_px
+    i.fx, i.fy, i.ppx, i.ppy = cam.fx_px, cam.fy_px, cam.cx_px, cam.cy_px
+    i.model = rs.distortion.brown_conrady
+    i.coeffs = list(cam.distortion)
+    return i
+
+
+def _stream(kind: rs.stream, uid: int, cam: CameraIntrinsics, fmt: rs.format, bpp: int) -> rs.video_stream:
     s = rs.video_stream()
     s.type, s.index, s.uid = kind, 0, uid
     s.width, s.height, s.fps, s.bpp, s.fmt = cam.width_px, cam.height_px, 30, bpp, fmt
-    s.intrinsics = cam.rs_intrinsics()
+    s.intrinsics = _rs_intrinsics(cam)
     return s
 
 
@@ -45,8 +35,8 @@ def write_recording(
     path: Path,
     depth_units: np.ndarray,
     color_bgr: np.ndarray,
-    depth_cam: Pinhole,
-    color_cam: Pinhole,
+    depth_cam: CameraIntrinsics,
+    color_cam: CameraIntrinsics,
     depth_to_color_m: tuple[float, float, float],
     depth_unit_m: float = 0.001,
     frames: int = 5,
