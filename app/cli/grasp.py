@@ -51,6 +51,7 @@ def grasp_command(args: argparse.Namespace) -> int:
         args.seed,
         Path(args.runs_dir),
         args.connect,
+        find_config(Path(args.objects)).resolve() if args.objects else None,
     )
     if args.json:
         print(json.dumps(s))

@@ -73,9 +73,10 @@ def run_grasp(
     seed: int = 0,
     runs_dir: Path = Path("runs"),
     connect: list[str] | None = None,
+    objects_file: Path | None = None,
 ) -> dict[str, Any]:
-    """Run one grasp of ``obj`` (an objects file's); returns its summary (also written to the
-    run folder)."""
+    """Run one grasp of ``obj`` (from ``objects_file``, recorded in the run folder); returns its
+    summary (also written to the run folder)."""
     from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     cell = load_ssg_cell(cell_path)
@@ -94,6 +95,9 @@ def run_grasp(
             {
                 "cell": str(cell_path.resolve()),
                 "object": object_name,
+                "objects_file": str(objects_file) if objects_file else None,
+                "mass_kg": obj.mass_kg,
+                "size_mm": list(obj.size_mm),
                 "plane": plane,
                 "against_wall": against_wall,
                 "yaw_rad": yaw_rad,
