@@ -146,7 +146,9 @@ class SsgTrialResult:
     sim_s: float
     wall_s: float
     error: str | None = None
-    contacts: str | None = None  # what of the hand touched the object after each state (physics)
+    # After each of slide … carry (physics): what of the hand touched the object, "(off)" when
+    # nothing else did, and "@x,y,z" its centre in the hand frame H (mm): a probe of each trial.
+    contacts: str | None = None
 
 
 def load_ssg_trials(
@@ -244,11 +246,12 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
         contacts: list[str] = []
 
         def note(name: str, data: dict[str, Any]) -> None:
-            if name == "scoop_grasp_state" and data["state"] in ("slide", "flex", "cage", "lift"):
+            if name == "scoop_grasp_state" and data["state"] in ("slide", "flex", "cage", "lift", "carry"):
                 parts = "+".join(sorted(sim.world.touching_hand(placed))) or "-"
-                contacts.append(
-                    f"{data['state']}:{parts}{'' if sim.world.touching_world(placed) else '(off)'}"
-                )
+                T_hand_object = np.linalg.inv(sim.arm.tcp_pose()) @ sim.world.object_pose(placed)
+                x, y, z = (round(float(v) * 1e3) for v in T_hand_object[:3, 3])
+                off = "" if sim.world.touching_world(placed) else "(off)"
+                contacts.append(f"{data['state']}:{parts}{off}@{x},{y},{z}")
 
         rep = run_single_grasp(
             sim.arm,
