@@ -41,11 +41,12 @@ class DecompositionSettings:
     seed: int = 0
 
 
-def _digest(mesh: trimesh.Trimesh, settings: DecompositionSettings) -> str:
+def _digest(mesh: trimesh.Trimesh, settings: DecompositionSettings | None) -> str:
+    """The shape's key: its triangles and, for a decomposed one, CoACD's settings."""
     h = hashlib.sha1()
     h.update(np.ascontiguousarray(mesh.vertices, dtype=np.float64).tobytes())
     h.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
-    h.update(json.dumps(settings.__dict__, sort_keys=True).encode())
+    h.update(json.dumps(settings.__dict__ if settings else "hull", sort_keys=True).encode())
     return h.hexdigest()[:16]
 
 
@@ -76,7 +77,7 @@ def collision_files(
     """(the visual mesh file, the convex collision piece files) of ``obj`` in the body frame,
     made on first use under ``cache_dir/objects/<name>-<digest>/``."""
     s = settings or DecompositionSettings()
-    key = _digest(obj.mesh, s) if not obj.is_convex else _digest(obj.mesh, DecompositionSettings(0, 1, 0))
+    key = _digest(obj.mesh, None if obj.is_convex else s)
     folder = cache_dir / "objects" / f"{obj.name}-{key}"
     done = folder / "pieces.json"
     if not done.is_file():

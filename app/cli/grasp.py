@@ -38,13 +38,14 @@ def grasp_command(args: argparse.Namespace) -> int:
     from scoopcell.app.scoop_grasp.run import run_grasp
 
     try:
-        pick_objects(load_object_set(args.objects), [args.object], "scoopcell grasp: --object")
+        objects = load_object_set(args.objects)
+        pick_objects(objects, [args.object], "scoopcell grasp: --object")
     except ConfigError as e:
         to_stderr(str(e))
         return EXIT_BAD_INPUT
     s = run_grasp(
         find_config(Path(args.config)),
-        load_object_set(args.objects)[args.object],
+        objects[args.object],
         args.plane,
         args.against_wall,
         math.radians(args.yaw_deg),

@@ -20,7 +20,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
-from scoopcell.planners.objects import GraspObject
+from scoopcell.planners.objects import GraspObject, rest_on_floor
 
 
 def plane_frame(normal: np.ndarray, point_m: np.ndarray, slide_hint: np.ndarray) -> np.ndarray:
@@ -53,9 +53,8 @@ def object_in_plane(name: str, hull_world: trimesh.Trimesh, T_world_plane: np.nd
     mass is not used by the planner)."""
     mesh = hull_world.copy()
     mesh.apply_transform(np.linalg.inv(T_world_plane))
-    lo, hi = mesh.bounds
-    mesh.apply_translation([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
-    return GraspObject(name=name, mass_kg=0.0, size_mm=tuple(float(v) * 1e3 for v in hi - lo), mesh=mesh)
+    mesh = rest_on_floor(mesh)
+    return GraspObject(name=name, mass_kg=0.0, size_mm=tuple(float(v) * 1e3 for v in mesh.extents), mesh=mesh)
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,6 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -19,7 +18,7 @@ import zenoh.ext
 
 from scoopcell.app.runs.run_log import read_events
 from scoopcell.devices.zenoh_client import ArmClient
-from tests.conftest import ROOT
+from tests.conftest import run_cli
 from tests.peers.zenoh_helpers import free_port
 from tests.supervision import Supervisor, peer, scoopcell, stop, task_file, wait_for_text
 
@@ -78,37 +77,9 @@ def test_serve_driven_by_a_supervisor_over_zenoh(tmp_path: Path) -> None:
             assert got and got[-1]["state"] == "idle" and got[-1]["cell_id"] == "cell1"
 
             # ctl, as an operator would, from a terminal.
-            r = subprocess.run(
-                [
-                    sys.executable,
-                    "-m",
-                    "scoopcell.app.cli",
-                    "ctl",
-                    "status",
-                    "--connect",
-                    f"tcp/127.0.0.1:{p_srv}",
-                ],
-                cwd=ROOT,
-                capture_output=True,
-                text=True,
-                timeout=60,
-            )
+            r = run_cli("ctl", "status", "--connect", f"tcp/127.0.0.1:{p_srv}", timeout_s=60)
             assert r.returncode == 0 and "cell cell1: idle" in r.stdout, r.stdout + r.stderr
-            r = subprocess.run(
-                [
-                    sys.executable,
-                    "-m",
-                    "scoopcell.app.cli",
-                    "ctl",
-                    "pause",
-                    "--connect",
-                    f"tcp/127.0.0.1:{p_srv}",
-                ],
-                cwd=ROOT,
-                capture_output=True,
-                text=True,
-                timeout=60,
-            )
+            r = run_cli("ctl", "pause", "--connect", f"tcp/127.0.0.1:{p_srv}", timeout_s=60)
             assert r.returncode == 1 and "refused: cannot pause while idle" in r.stdout
 
             # Start, pause at the next safe point, resume; the late subscriber follows along.
