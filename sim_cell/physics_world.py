@@ -22,6 +22,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 from scoopcell.devices.interfaces import CameraIntrinsics
 from scoopcell.planners.specs import Pose, SimSpec
+from scoopcell.sim_cell.wall_clock import WallClockPacer
 from scoopcell.sim_cell.quiet_stdout import c_stdout_to_stderr
 
 StepHook = Callable[[], None]
@@ -123,6 +124,12 @@ class PhysicsWorld:
         # others: each step and each read holds this lock.
         self.lock = threading.RLock()
         self._step_physics = bc.stepSimulation  # bound once: BulletClient builds a partial per lookup
+        self._pacer: WallClockPacer | None = None
+
+    def pace_to_wall_clock(self, factor: float | None) -> None:
+        """Pace simulated time to ``factor`` × the wall clock from now on (None: as fast as the
+        CPU allows, the default)."""
+        self._pacer = WallClockPacer(factor) if factor is not None else None
 
     def add_step_hook(self, hook: StepHook, period_s: float | None = None) -> None:
         """Run ``hook`` before every physics step, or at most once per ``period_s`` of simulated
@@ -152,6 +159,8 @@ class PhysicsWorld:
                         h.next_due_s = t + h.period_s if h.period_s > 0 else 0.0
                 self._step_physics()
                 self.time_s = t + self.dt_s
+            if self._pacer is not None:  # sleeps outside the lock: state stays readable
+                self._pacer.after_step(self.time_s)
 
     def advance(self, duration_s: float) -> None:
         """Advance the physics by ``duration_s`` simulated seconds (nothing commanded changes)."""

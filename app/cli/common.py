@@ -13,7 +13,12 @@ Subparsers = Any  # argparse's sub-parser action (a private class)
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse with exit code 2 (bad input) and the usage on standard error on a bad argument."""
+    """argparse with exit code 2 (bad input) and the usage on standard error on a bad argument;
+    each option's help text shows its default."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", argparse.ArgumentDefaultsHelpFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         self.print_usage(sys.stderr)
@@ -28,6 +33,17 @@ def positive_int(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be at least 1, not {value}")
+    return value
+
+
+def realtime_factor(text: str) -> float:
+    """A real-time factor > 0 (1.0 the wall clock's pace, 0.5 slow motion)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, not {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, not {value}")
     return value
 
 

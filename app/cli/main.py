@@ -7,6 +7,7 @@ arguments or configuration; the message names the file and the field).
 
 from __future__ import annotations
 
+import os
 import sys
 from importlib.metadata import PackageNotFoundError, version
 
@@ -45,6 +46,9 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as e:
         print(f"scoopcell: bad configuration:\n{e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # the reader went away (`scoopcell ctl status | head -1`): not an error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so the exit flush is quiet
+        return 0
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from scoopcell.app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, Subparsers, realtime_factor, to_stderr
 from scoopcell.app.config.kinds import find_config, read_kind
 
 
@@ -20,8 +20,18 @@ def register(sub: Subparsers) -> None:
     sim.add_argument(
         "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
     )
-    sim.add_argument("--seed", type=int, default=None)
-    sim.add_argument("--gui", action="store_true")
+    sim.add_argument("--seed", type=int, default=None, help="the scene's seed (default: the file's)")
+    sim.add_argument("--gui", action="store_true", help="open PyBullet's window")
+    sim.add_argument(
+        "--realtime",
+        nargs="?",
+        type=realtime_factor,
+        const=1.0,
+        default=None,
+        metavar="FACTOR",
+        help="pace simulated time to FACTOR × the wall clock (1.0 when no FACTOR is given; 0.5 is "
+        "slow motion); without it the cell runs as fast as the CPU allows",
+    )
     sim.add_argument(
         "--object",
         action="append",
@@ -47,7 +57,14 @@ def sim_command(args: argparse.Namespace) -> int:
             to_stderr(str(e))
             return EXIT_BAD_INPUT
         return run_ssg_sim_process(
-            path, args.cell_id, args.listen, args.gui, args.seed, [known[n] for n in names], say=to_stderr
+            path,
+            args.cell_id,
+            args.listen,
+            args.gui,
+            args.seed,
+            [known[n] for n in names],
+            realtime=args.realtime,
+            say=to_stderr,
         )
     if args.object:
         to_stderr(
@@ -56,4 +73,6 @@ def sim_command(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
     from scoopcell.app.tray.sim_process import run_sim_process
 
-    return run_sim_process(path, args.cell_id, args.listen, args.gui, args.seed, say=to_stderr)
+    return run_sim_process(
+        path, args.cell_id, args.listen, args.gui, args.seed, realtime=args.realtime, say=to_stderr
+    )

@@ -8,6 +8,11 @@ import threading
 from typing import Any
 
 
+def _pace(realtime: float | None) -> str:
+    """How the served world is paced, for the start-up line."""
+    return "" if realtime is None else f", paced to {realtime:g}× the wall clock"
+
+
 def _serve_until_signalled(served: Any, sim: Any) -> int:
     """Wait for SIGINT/SIGTERM, then withdraw the nodes and close the world (the caller's
     ``with`` closes the session)."""

@@ -9,7 +9,7 @@ import zenoh
 
 from scoopcell.app.config.kinds import PACKAGE_ROOT
 from scoopcell.app.config.loading import CellFile, load_cell, load_items, read_yaml
-from scoopcell.app.services.sim_process import _serve_until_signalled
+from scoopcell.app.services.sim_process import _pace, _serve_until_signalled
 from scoopcell.app.tray.run import fill_sources, items_report
 from scoopcell.app.tray.sim_service import serve_sim_cell
 from scoopcell.app.tray.task import TrayTask, load_task
@@ -30,9 +30,17 @@ def load_sim_config(path: Path) -> tuple[CellFile, ItemCatalogue, TrayTask | Non
 
 
 def run_sim_process(
-    path: Path, cell_id: str | None, listen: list[str] | None, gui: bool, seed: int | None, say=print
+    path: Path,
+    cell_id: str | None,
+    listen: list[str] | None,
+    gui: bool,
+    seed: int | None,
+    realtime: float | None = None,
+    say=print,
 ) -> int:
-    """Serve the sim cell until SIGINT/SIGTERM; returns the exit code."""
+    """Serve the sim cell until SIGINT/SIGTERM; returns the exit code. ``realtime``: simulated
+    time paced to that factor of the wall clock once the food has settled (None: as fast as the
+    CPU allows)."""
     cell, items, task, task_seed = load_sim_config(path)
     cid = cell_id or cell.cell_id
     z = cell.zenoh.with_endpoints(listen)
@@ -42,12 +50,13 @@ def run_sim_process(
     if task is not None:
         for got in fill_sources(sim.world, task, cell, np.random.default_rng(seed)).values():
             spawned += got
+    sim.world.pace_to_wall_clock(realtime)
     with zenoh.open(make_zenoh_config(z)) as session:
         served = serve_sim_cell(
             session, cid, sim, state_period_s=z.state_period_s, frame_period_s=z.frame_period_s
         )
         served.serve_control(lambda: items_report(sim.world, spawned, cell))
         where = ", ".join(z.listen) if z.listen else "zenoh's default endpoints"
-        say(f"scoopcell sim: cell {cid!r} serving arm, gripper, camera, ft on {where}")
+        say(f"scoopcell sim: cell {cid!r} serving arm, gripper, camera, ft on {where}{_pace(realtime)}")
         say(f"  fault injection on scoopcell/{cid}/sim/fault, item locations on scoopcell/{cid}/sim/items")
         return _serve_until_signalled(served, sim)
