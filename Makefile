@@ -21,15 +21,21 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(BIN)/scoopcell run $(CONFIG)
 
-# pyrealsense2 (the RealSense driver and its tests) loads libusb-1.0 from the system: installed
-# here when missing and apt-get can (as root), otherwise named.
+# System packages the tests need, installed when missing and apt-get can (as root), otherwise
+# named: libusb-1.0 (pyrealsense2 loads it) and headless Chromium with its driver (the operator
+# panel's browser tests).
 system-deps:
-	@ldconfig -p | grep -q 'libusb-1.0.so.0' || { \
+	@missing=""; \
+	ldconfig -p | grep -q 'libusb-1.0.so.0' || missing="$$missing libusb-1.0-0"; \
+	command -v chromium >/dev/null || missing="$$missing chromium"; \
+	command -v chromedriver >/dev/null || missing="$$missing chromium-driver"; \
+	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
-	    echo "installing libusb-1.0-0 (for pyrealsense2)"; \
-	    apt-get install -y -qq libusb-1.0-0 >/dev/null 2>&1 || \
-	      { apt-get update -qq >/dev/null && apt-get install -y -qq libusb-1.0-0 >/dev/null; }; \
-	  else echo "make test needs libusb-1.0 for pyrealsense2: install it (Debian/Ubuntu: sudo apt-get install libusb-1.0-0)"; exit 1; fi; }
+	    echo "installing$$missing (system packages the tests need)"; \
+	    apt-get install -y -qq $$missing >/dev/null 2>&1 || \
+	      { apt-get update -qq >/dev/null && apt-get install -y -qq $$missing >/dev/null; }; \
+	  else echo "make test needs these system packages: install them (Debian/Ubuntu: sudo apt-get install$$missing)"; exit 1; fi; \
+	fi
 
 test: $(STAMP) system-deps
 	$(BIN)/ruff check .

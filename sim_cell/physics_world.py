@@ -22,8 +22,8 @@ from pybullet_utils.bullet_client import BulletClient
 
 from scoopcell.devices.interfaces import CameraIntrinsics
 from scoopcell.planners.specs import Pose, SimSpec
-from scoopcell.sim_cell.wall_clock import WallClockPacer
 from scoopcell.sim_cell.quiet_stdout import c_stdout_to_stderr
+from scoopcell.sim_cell.wall_clock import WallClockPacer
 
 StepHook = Callable[[], None]
 

@@ -95,7 +95,7 @@ def test_the_checker_catches_wrong_way_and_cross_system_imports() -> None:
 
 def test_every_system_sub_package_is_known() -> None:
     """A new sub-package in a room is either a system, grippers, or a role of app's root."""
-    roles = {"grippers", "cli", "config", "runs", "campaigns", "services", "learning"}
+    roles = {"grippers", "cli", "config", "runs", "campaigns", "services", "learning", "panel"}
     for room in ROOMS:
         for d in (ROOT / room).iterdir():
             if (d / "__init__.py").exists() and room not in ("devices",):

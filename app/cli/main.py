@@ -11,11 +11,23 @@ import os
 import sys
 from importlib.metadata import PackageNotFoundError, version
 
-from scoopcell.app.cli import calibrate, ctl, device, diagram, grasp, plan, run, serve, sim, trials
+from scoopcell.app.cli import (
+    calibrate,
+    ctl,
+    device,
+    diagram,
+    grasp,
+    panel,
+    plan,
+    run,
+    serve,
+    sim,
+    trials,
+)
 from scoopcell.app.cli.common import EXIT_BAD_INPUT, Parser
 from scoopcell.app.config.loading import ConfigError
 
-VERBS = (run, serve, ctl, trials, plan, grasp, sim, device, diagram, calibrate)
+VERBS = (run, serve, ctl, panel, trials, plan, grasp, sim, device, diagram, calibrate)
 
 
 def package_version() -> str:
