@@ -142,3 +142,39 @@ def test_new_item_and_moved_shelf_need_only_config(tmp_path: Path) -> None:
         assert world.bc.getDynamicsInfo(olive.body, -1)[0] == pytest.approx(0.004)
     finally:
         world.close()
+
+
+@pytest.mark.parametrize(
+    ("where", "typo", "fix"),
+    [
+        (
+            "config/cells/dsg_ur5.yaml",
+            "  pipe_length_m:",
+            "gripper.pipe_lenght_m: unknown field (did you mean 'pipe_length_m'?)",
+        ),
+        (
+            "config/cells/dsg_ur5.yaml",
+            "  state_period_s:",
+            "zenoh.state_perod_s: unknown field (did you mean 'state_period_s'?)",
+        ),
+    ],
+)
+def test_a_misspelt_key_is_refused_with_the_closest_valid_one(
+    tmp_path: Path, where: str, typo: str, fix: str
+) -> None:
+    wrong = fix.split(":")[0].split(".")[-1]
+    text = (ROOT / where).read_text().replace(typo, typo.replace(typo.strip(" :"), wrong), 1)
+    bad = tmp_path / "cell.yaml"
+    bad.write_text(text)
+    with pytest.raises(ConfigError, match=re.escape(fix)):
+        load_cell(bad)
+
+
+def test_an_unknown_key_far_from_any_valid_one_gets_no_guess(tmp_path: Path) -> None:
+    from scoopcell.app.config.objects import load_object_set
+
+    bad = tmp_path / "objects.yaml"
+    bad.write_text("objects:\n  - {name: ball, shape: sphere, radius_m: 0.03, mass_kg: 0.1, colour_xyz: 1}\n")
+    with pytest.raises(ConfigError) as e:
+        load_object_set(bad)
+    assert "colour_xyz: unknown field" in str(e.value) and "did you mean" not in str(e.value)

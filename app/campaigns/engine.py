@@ -12,7 +12,9 @@ import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
+
+from tqdm import tqdm
 
 
 class TrialTimeout(Exception):
@@ -124,14 +126,33 @@ def default_workers() -> int:
     return max(os.cpu_count() or 1, 1)
 
 
-def print_progress(done: int, total: int, ok: int, eta_s: float) -> None:
-    """A one-line progress bar on stderr."""
-    width = 30
-    fill = int(width * done / max(total, 1))
-    bar = "#" * fill + "-" * (width - fill)
-    end = "\n" if done == total else "\r"
-    sys.stderr.write(f"[{bar}] {done}/{total} trials, {ok} successes, {math.ceil(eta_s)} s left{end}")
-    sys.stderr.flush()
+class TrialProgress:
+    """The campaign's progress on stderr: a tqdm bar on a terminal, one plain line per finished
+    trial otherwise (a log file gets no ``\\r`` lines). Called as ``progress(done, total,
+    successes, eta_s)``; ``close`` ends the bar."""
+
+    def __init__(self, stream: TextIO | None = None) -> None:
+        self.stream = stream or sys.stderr
+        self.interactive = self.stream.isatty()
+        self._bar: tqdm | None = None
+
+    def __call__(self, done: int, total: int, ok: int, eta_s: float) -> None:
+        if not self.interactive:
+            self.stream.write(f"trial {done}/{total} done, {ok} successes, {math.ceil(eta_s)} s left\n")
+            self.stream.flush()
+            return
+        if self._bar is None:
+            self._bar = tqdm(total=total, file=self.stream, unit="trial", dynamic_ncols=True)
+        self._bar.update(done - self._bar.n)
+        self._bar.set_postfix(successes=ok)
+        if done == total:
+            self.close()
+
+    def close(self) -> None:
+        """End the bar (a no-op for plain lines)."""
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
 
 
 @dataclass(frozen=True)

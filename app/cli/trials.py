@@ -53,9 +53,9 @@ def trials_command(args: argparse.Namespace) -> int:
     """Load, plan, run, summarise and write one campaign."""
     from scoopcell.app.campaigns.engine import (
         CampaignOptions,
+        TrialProgress,
         crashed,
         default_workers,
-        print_progress,
         run_campaign,
     )
     from scoopcell.app.campaigns.registry import campaign_for
@@ -75,14 +75,14 @@ def trials_command(args: argparse.Namespace) -> int:
     workers = args.workers or default_workers()
     where = f"Ray at {args.ray}" if args.ray else f"{workers} worker(s)"
     to_stderr(f"scoopcell trials: {campaign.describe(cfg, len(specs))} on {where}")
-    results = run_campaign(
-        specs,
-        workers,
-        None if args.quiet else print_progress,
-        args.ray,
-        runner=campaign.run_trial,
-        successes=campaign.successes,
-    )
+    progress = None if args.quiet else TrialProgress()
+    try:
+        results = run_campaign(
+            specs, workers, progress, args.ray, runner=campaign.run_trial, successes=campaign.successes
+        )
+    finally:
+        if progress is not None:
+            progress.close()
     summary = campaign.summarise(results, cfg)
     out = Path(args.out) if args.out else Path("runs") / "trials" / path.stem
     campaign.write_outputs(out, summary, results, cfg)

@@ -6,6 +6,9 @@ the file and the field named.
 
 from __future__ import annotations
 
+import difflib
+import types
+import typing
 from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
 
@@ -35,6 +38,51 @@ def _field_path(loc: tuple[Any, ...]) -> str:
     return out or "(top level)"
 
 
+def _unwrap(tp: Any) -> list[Any]:
+    """The types an annotation may hold: Optional, unions and Annotated taken apart."""
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _unwrap(typing.get_args(tp)[0])
+    if origin in (typing.Union, types.UnionType):
+        return [t for a in typing.get_args(tp) for t in _unwrap(a)]
+    return [tp]
+
+
+def _step(tps: list[Any], part: str | int) -> list[Any]:
+    """The types one step of an error's location further in (a field, a list item, a dict value;
+    a discriminated union's tag stays where it is)."""
+    out: list[Any] = []
+    for tp in tps:
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            if isinstance(part, str) and part in tp.model_fields:
+                out += _unwrap(tp.model_fields[part].annotation)
+            elif isinstance(part, str):
+                out.append(tp)  # a union's tag in the location
+        elif typing.get_origin(tp) in (list, tuple, set, frozenset) and typing.get_args(tp):
+            out += _unwrap(typing.get_args(tp)[0])
+        elif typing.get_origin(tp) is dict and typing.get_args(tp):
+            out += _unwrap(typing.get_args(tp)[1])
+    return out
+
+
+def known_keys(model: type[BaseModel], parent_loc: tuple[Any, ...]) -> set[str]:
+    """The keys a mapping at ``parent_loc`` of ``model``'s data may have (every member's, for a
+    union); empty when the location cannot be followed."""
+    tps: list[Any] = [model]
+    for part in parent_loc:
+        tps = _step(tps, part)
+    return {
+        name for tp in tps if isinstance(tp, type) and issubclass(tp, BaseModel) for name in tp.model_fields
+    }
+
+
+def unknown_key_message(model: type[BaseModel], loc: tuple[Any, ...]) -> str:
+    """ "unknown field", with the closest valid key at that place when one is close."""
+    key = str(loc[-1]) if loc else ""
+    close = difflib.get_close_matches(key, sorted(known_keys(model, loc[:-1])), n=1, cutoff=0.6)
+    return "unknown field" + (f" (did you mean {close[0]!r}?)" if close else "")
+
+
 def read_yaml(path: Path) -> Any:
     """Parse a YAML file; ConfigError if it is missing or not YAML."""
     try:
@@ -58,7 +106,7 @@ def validate(model: type[M], data: Any, path: Path) -> M:
         for err in e.errors():
             msg = err["msg"]
             if err["type"] == "extra_forbidden":
-                msg = "unknown field"
+                msg = unknown_key_message(model, tuple(err["loc"]))
             lines.append(f"{path}: field {_field_path(tuple(err['loc']))}: {msg}")
         raise ConfigError("\n".join(lines)) from None
 
