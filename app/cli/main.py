@@ -19,6 +19,7 @@ from scoopcell.app.cli import (
     grasp,
     panel,
     plan,
+    render,
     run,
     serve,
     sim,
@@ -27,7 +28,7 @@ from scoopcell.app.cli import (
 from scoopcell.app.cli.common import EXIT_BAD_INPUT, Parser
 from scoopcell.app.config.loading import ConfigError
 
-VERBS = (run, serve, ctl, panel, trials, plan, grasp, sim, device, diagram, calibrate)
+VERBS = (run, serve, ctl, panel, trials, plan, grasp, sim, device, render, diagram, calibrate)
 
 
 def package_version() -> str:
