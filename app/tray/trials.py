@@ -331,14 +331,21 @@ def _plots(out_dir: Path, summary: dict[str, Any], results: list[TrialResult]) -
     conds = [*PICK_CONDITIONS, *PLACE_CONDITIONS]
     fig, ax = plt.subplots(figsize=(11, 4))
     width = 0.8 / max(len(items), 1)
+    thesis_label = "thesis Table 8.1 (real cell)"
     for i, item in enumerate(items):
         bc = summary["per_item"][item]["by_condition"]
         rates = [bc[c]["success"] / bc[c]["trials"] if bc[c]["trials"] else 0.0 for c in conds]
-        ax.bar(np.arange(len(conds)) + i * width, rates, width, label=item)
+        x = np.arange(len(conds)) + i * width
+        ax.bar(x, rates, width, label=item)
+        if item in THESIS:  # the thesis's rate as a black bar-wide mark on ours
+            th = [won / (15 if c.endswith("n3") else 5) for won, c in zip(THESIS[item], conds, strict=True)]
+            ax.hlines(th, x - width / 2, x + width / 2, colors="black", linewidth=2, label=thesis_label)
+            thesis_label = "_nolegend_"
     ax.set_xticks(np.arange(len(conds)) + 0.4 - width / 2, conds, rotation=30)
     ax.set_ylabel("success rate")
-    ax.set_ylim(0, 1.05)
-    ax.legend(ncol=len(items), fontsize=8)
+    ax.set_ylim(0, 1.12)
+    ax.set_title("Success per item and condition: bars ours (simulated), black marks the thesis")
+    ax.legend(ncol=len(items) + 1, fontsize=8, loc="lower right")
     fig.tight_layout()
     fig.savefig(out_dir / "success_per_item_and_strategy.png", dpi=90)
     plt.close(fig)
