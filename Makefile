@@ -15,7 +15,7 @@ TEST_TIMEOUT_S ?= 2400
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,viewer]'
 	touch $(STAMP)
 
 run: $(STAMP)

@@ -77,6 +77,7 @@ def panel_cell(tmp_path: Path) -> Iterator[tuple[str, Supervisor]]:
                 f"tcp/127.0.0.1:{p_srv}",
                 "--connect",
                 f"tcp/127.0.0.1:{p_sim}",
+                "--record",
                 log=tmp_path / "serve.log",
             )
         )
@@ -171,3 +172,10 @@ def test_the_panel_shows_the_cell_refuses_with_reasons_and_estops(
         assert _wait_text(driver, "cell-state", lambda t: t == "idle", 30.0) == "idle"
     finally:
         driver.quit()
+    # serve --record: the estopped order was recorded from the device nodes' streams.
+    from tests.test_recording import entities
+
+    (run_dir,) = (tmp_path / "runs").iterdir()
+    assert {"/arm/q", "/gripper", "/ft", "/camera/image", "/events", "/cell/state"} <= entities(
+        run_dir / "recording.rrd"
+    )

@@ -53,3 +53,19 @@ def to_stderr(line: str) -> None:
 
 
 Say = Callable[[str], None]
+
+
+RECORD_HELP = "record the run for rerun's viewer (recording.rrd in the run folder; scoopcell view RUN_DIR)"
+
+
+def recording_refused(record: bool) -> str | None:
+    """Why ``--record`` cannot be honoured (rerun-sdk missing), None when it can or is not asked."""
+    if not record:
+        return None
+    from scoopcell.app.runs.recording import RecordingUnavailable, require_rerun
+
+    try:
+        require_rerun()
+    except RecordingUnavailable as e:
+        return str(e)
+    return None

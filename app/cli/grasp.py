@@ -7,7 +7,15 @@ import json
 import math
 from pathlib import Path
 
-from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_OK,
+    RECORD_HELP,
+    Subparsers,
+    recording_refused,
+    to_stderr,
+)
 from scoopcell.app.config.kinds import find_config
 
 
@@ -27,7 +35,8 @@ def register(sub: Subparsers) -> None:
     gr.add_argument("--seed", type=int, default=0)
     gr.add_argument("--runs-dir", default="runs")
     gr.add_argument("--connect", action="append", default=None, help="drive a bench served elsewhere")
-    gr.add_argument("--json", action="store_true")
+    gr.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    gr.add_argument("--record", action="store_true", help=RECORD_HELP)
     gr.set_defaults(func=grasp_command)
 
 
@@ -37,6 +46,9 @@ def grasp_command(args: argparse.Namespace) -> int:
     from scoopcell.app.config.objects import load_object_set, pick_objects
     from scoopcell.app.scoop_grasp.run import run_grasp
 
+    if why := recording_refused(args.record):
+        to_stderr(f"scoopcell grasp: --record: {why}")
+        return EXIT_BAD_INPUT
     try:
         objects = load_object_set(args.objects)
         pick_objects(objects, [args.object], "scoopcell grasp: --object")
@@ -53,6 +65,7 @@ def grasp_command(args: argparse.Namespace) -> int:
         Path(args.runs_dir),
         args.connect,
         find_config(Path(args.objects)).resolve() if args.objects else None,
+        record=args.record,
     )
     if args.json:
         print(json.dumps(s))

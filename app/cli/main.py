@@ -24,11 +24,12 @@ from scoopcell.app.cli import (
     serve,
     sim,
     trials,
+    view,
 )
 from scoopcell.app.cli.common import EXIT_BAD_INPUT, Parser
 from scoopcell.app.config.loading import ConfigError
 
-VERBS = (run, serve, ctl, panel, trials, plan, grasp, sim, device, render, diagram, calibrate)
+VERBS = (run, serve, ctl, panel, trials, view, plan, grasp, sim, device, render, diagram, calibrate)
 
 
 def package_version() -> str:

@@ -9,7 +9,15 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_OK,
+    RECORD_HELP,
+    Subparsers,
+    recording_refused,
+    to_stderr,
+)
 from scoopcell.app.config.kinds import find_config
 
 DEFAULT_TASK = Path("config/tasks/tray_assembly.yaml")
@@ -36,6 +44,7 @@ def register(sub: Subparsers) -> None:
     run.add_argument(
         "--resume", default=None, metavar="RUN_DIR", help="continue an unfinished run (e.g. after a crash)"
     )
+    run.add_argument("--record", action="store_true", help=RECORD_HELP)
     run.set_defaults(func=run_command)
 
 
@@ -47,6 +56,9 @@ def run_command(args: argparse.Namespace) -> int:
     from scoopcell.app.tray.task import load_task
 
     say = to_stderr if not args.quiet else (lambda line: None)
+    if why := recording_refused(args.record):
+        to_stderr(f"scoopcell run: --record: {why}")
+        return EXIT_BAD_INPUT
     resume = None
     if args.resume:
         try:
@@ -67,7 +79,13 @@ def run_command(args: argparse.Namespace) -> int:
         say(f"scoopcell run: {wanted} (seed {resolved.task.seed})")
     try:
         summary = run_tray_task(
-            resolved, runs_dir, gui=args.gui, printer=say, connect=args.connect, resume=resume
+            resolved,
+            runs_dir,
+            gui=args.gui,
+            printer=say,
+            connect=args.connect,
+            resume=resume,
+            record=args.record,
         )
     except DevicesNotFound as e:
         to_stderr(f"scoopcell run: {e}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from scoopcell.app.cli.common import Subparsers, to_stderr
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, RECORD_HELP, Subparsers, recording_refused, to_stderr
 from scoopcell.app.config.kinds import find_config
 
 
@@ -21,6 +21,7 @@ def register(sub: Subparsers) -> None:
         "--connect", action="append", default=None, help="zenoh endpoint of the devices (repeatable)"
     )
     srv.add_argument("--runs-dir", default=None, help="where run folders go (default: the task's runs_dir)")
+    srv.add_argument("--record", action="store_true", help=RECORD_HELP)
     srv.set_defaults(func=serve_command)
 
 
@@ -28,6 +29,15 @@ def serve_command(args: argparse.Namespace) -> int:
     """Serve until signalled; 0 on a clean stop."""
     from scoopcell.app.services.serve_process import run_service_process
 
+    if why := recording_refused(args.record):
+        to_stderr(f"scoopcell serve: --record: {why}")
+        return EXIT_BAD_INPUT
     return run_service_process(
-        find_config(Path(args.config)), args.cell_id, args.listen, args.connect, args.runs_dir, say=to_stderr
+        find_config(Path(args.config)),
+        args.cell_id,
+        args.listen,
+        args.connect,
+        args.runs_dir,
+        say=to_stderr,
+        record=args.record,
     )

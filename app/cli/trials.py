@@ -5,10 +5,19 @@ names, on worker processes or Ray, into its own folder (``runs/trials/<file name
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 from pathlib import Path
 
-from scoopcell.app.cli.common import EXIT_FAILED, EXIT_OK, Subparsers, positive_int, to_stderr
+from scoopcell.app.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_OK,
+    Subparsers,
+    positive_int,
+    recording_refused,
+    to_stderr,
+)
 from scoopcell.app.config.kinds import find_config, read_kind
 
 
@@ -46,6 +55,11 @@ def register(sub: Subparsers) -> None:
     tri.add_argument("--out", default=None, help="output folder (default runs/trials/<trials file name>)")
     tri.add_argument("--json", action="store_true", help="print the summary counts as one JSON object")
     tri.add_argument("--quiet", action="store_true", help="no progress lines")
+    tri.add_argument(
+        "--record",
+        action="store_true",
+        help="record every trial for rerun's viewer (<out>/recordings/trial-NNNN.rrd; scoopcell view)",
+    )
     tri.set_defaults(func=trials_command)
 
 
@@ -60,6 +74,9 @@ def trials_command(args: argparse.Namespace) -> int:
     )
     from scoopcell.app.campaigns.registry import campaign_for
 
+    if why := recording_refused(args.record):
+        to_stderr(f"scoopcell trials: --record: {why}")
+        return EXIT_BAD_INPUT
     path = find_config(Path(args.config))
     campaign = campaign_for(read_kind(path))
     options = CampaignOptions(
@@ -72,6 +89,10 @@ def trials_command(args: argparse.Namespace) -> int:
     )
     cfg = campaign.load(path, options)
     specs = campaign.plan(cfg, path, None)
+    out = Path(args.out) if args.out else Path("runs") / "trials" / path.stem
+    if args.record:  # one recording per trial, so that a failed one can be looked at
+        rec_dir = (out / "recordings").resolve()
+        specs = [dataclasses.replace(s, record_path=str(rec_dir / f"trial-{s.index:04d}.rrd")) for s in specs]
     workers = args.workers or default_workers()
     where = f"Ray at {args.ray}" if args.ray else f"{workers} worker(s)"
     to_stderr(f"scoopcell trials: {campaign.describe(cfg, len(specs))} on {where}")
@@ -84,7 +105,6 @@ def trials_command(args: argparse.Namespace) -> int:
         if progress is not None:
             progress.close()
     summary = campaign.summarise(results, cfg)
-    out = Path(args.out) if args.out else Path("runs") / "trials" / path.stem
     campaign.write_outputs(out, summary, results, cfg)
     if args.json:
         print(json.dumps(summary))

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import contextlib
 import math
+import time
+from collections.abc import Callable
 from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -20,6 +22,8 @@ import numpy as np
 import zenoh
 from scipy.spatial.transform import Rotation
 
+from scoopcell.app.runs.recording import RecordingCamera
+from scoopcell.app.runs.recording_sources import DeviceStreamRecorder, open_run_recording, record_sim_world
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
 from scoopcell.app.scoop_grasp.sim_service import connect_ssg_bench, serve_ssg_bench
@@ -60,10 +64,6 @@ def against_wall_xy(
     return (cell.wall_face_x_m() - float(np.max(verts[:, 0])) - 0.001, xy_m[1])
 
 
-def _log_event(log: RunLog, name: str, data: dict[str, Any]) -> None:
-    log.event(name, **data)
-
-
 def run_grasp(
     cell_path: Path,
     obj: GraspObject,
@@ -74,9 +74,12 @@ def run_grasp(
     runs_dir: Path = Path("runs"),
     connect: list[str] | None = None,
     objects_file: Path | None = None,
+    record: bool = False,
 ) -> dict[str, Any]:
     """Run one grasp of ``obj`` (from ``objects_file``, recorded in the run folder); returns its
-    summary (also written to the run folder)."""
+    summary (also written to the run folder). Events carry the bench's time since the grasp
+    began (``sim_time_s``: simulated, or the wall clock against a bench served elsewhere);
+    ``record``: a rerun recording in the run folder."""
     from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     cell = load_ssg_cell(cell_path)
@@ -107,6 +110,16 @@ def run_grasp(
         )
         clients = connect_ssg_bench(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
         stack.callback(clients.disconnect)
+        clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
+        camera: Any = clients.camera
+        if record:
+            recording = open_run_recording(stack, log)
+            camera = RecordingCamera(clients.camera, recording)
+            if sim is not None:
+                record_sim_world(recording, sim.world, sim.arm.tcp_pose)
+            else:
+                stack.callback(DeviceStreamRecorder(session, cell.cell_id, recording, clock).close)
+        t0 = clock()
         held = None
         if sim is not None and placed is not None:
             floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
@@ -118,11 +131,11 @@ def run_grasp(
         report = run_single_grasp(
             clients.arm,
             clients.hand,
-            clients.camera,
+            camera,
             cell.gripper.geometry(),
             bench_grasp_settings(cell, plane=plane, seed=seed),
             tuple(cell.arm.home_q_rad),
-            on_event=lambda name, data: _log_event(log, name, data),
+            on_event=lambda name, data: log.event(name, sim_time_s=round(clock() - t0, 3), **data),
             held=held,
             object_name=object_name,
         )

@@ -28,6 +28,7 @@ from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_optio
 from scoopcell.app.config.kinds import find_config
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.config.objects import DEFAULT_OBJECTS_FILE, load_object_set, pick_objects
+from scoopcell.app.runs.recording_sources import TrialRecording
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.planners.specs import StrictModel
@@ -127,6 +128,7 @@ class SsgTrialSpec:
     object_friction: float
     objects_path: str
     grasp: tuple[tuple[str, float], ...] = ()
+    record_path: str | None = None  # trials --record: this trial's rerun recording
 
 
 @dataclass
@@ -228,6 +230,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     t0 = time.perf_counter()
     cell = load_ssg_cell(Path(spec.cell_path))
     sim = build_ssg_sim_cell(cell, seed=spec.seed)
+    rec: TrialRecording | None = None
     try:
         obj = load_object_set(spec.objects_path)[spec.object]
         xy = spec.xy_m
@@ -245,7 +248,12 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
         )
         contacts: list[str] = []
 
+        if spec.record_path:
+            rec = TrialRecording(Path(spec.record_path), f"trial-{spec.index}", sim.world, sim.arm.tcp_pose)
+
         def note(name: str, data: dict[str, Any]) -> None:
+            if rec is not None:
+                rec.on_task_event(name, data)
             if name == "scoop_grasp_state" and data["state"] in ("slide", "flex", "cage", "lift", "carry"):
                 parts = "+".join(sorted(sim.world.touching_hand(placed))) or "-"
                 T_hand_object = np.linalg.inv(sim.arm.tcp_pose()) @ sim.world.object_pose(placed)
@@ -256,7 +264,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
         rep = run_single_grasp(
             sim.arm,
             sim.hand,
-            sim.camera,
+            rec.camera(sim.camera) if rec else sim.camera,
             cell.gripper.geometry(),
             settings,
             tuple(cell.arm.home_q_rad),
@@ -297,6 +305,8 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
             f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=3)}",
         )
     finally:
+        if rec is not None:
+            rec.close()
         sim.close()
 
 

@@ -27,6 +27,7 @@ import contextlib
 import json
 import queue
 import threading
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
@@ -34,6 +35,8 @@ from typing import Any, Protocol
 import zenoh
 import zenoh.ext
 
+from scoopcell.app.runs.recording import RunRecording, recording_path
+from scoopcell.app.runs.recording_sources import DeviceStreamRecorder
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.services.device_watch import DeviceStatus, DeviceWatch
 from scoopcell.behaviors.cell_machine import CellController, CellState, TaskMachine
@@ -88,6 +91,8 @@ class CellServiceBase:
     it with ``start_fields``, ``_start_order`` and ``_order_view``. ``close`` withdraws it."""
 
     start_fields: frozenset[str] = frozenset({"order"})
+    record_runs: bool = False  # ``serve --record``: each order recorded for rerun in its run folder
+    _recording: tuple[DeviceStreamRecorder, RunRecording] | None = None
 
     def __init__(
         self,
@@ -326,10 +331,23 @@ class CellServiceBase:
 
     # -- running an order -----------------------------------------------------------------
     def _attach(self, log: RunLog) -> RunLog:
-        """Every event of the run also goes out on ``events`` and refreshes ``state``."""
+        """Every event of the run also goes out on ``events`` and refreshes ``state``; with
+        ``record_runs``, the run and its devices' streams are recorded in its folder."""
         log.listeners.append(lambda line: self._outbox.put(("events", line.encode())))
         log.listeners.append(lambda line: self.publish_state())
+        if self.record_runs:
+            recording = RunRecording(recording_path(log.dir), log.run_id)
+            log.listeners.append(recording.event_line)
+            streams = DeviceStreamRecorder(self.session, self.cell_id, recording, time.monotonic)
+            self._recording = (streams, recording)
         return log
+
+    def _close_recording(self) -> None:
+        if self._recording is not None:
+            streams, recording = self._recording
+            self._recording = None
+            streams.close()
+            recording.close()
 
     def _launch(
         self,
@@ -346,6 +364,7 @@ class CellServiceBase:
         reply = self.controller.command("start")
         if not reply.ok:
             log.close()
+            self._close_recording()
             raise Refused(reply.error or "cannot start")
 
         def work() -> None:
@@ -367,6 +386,7 @@ class CellServiceBase:
                     log.event("controller_error", error=f"summary: {type(e).__name__}: {e}")
                 finally:
                     log.close()
+                    self._close_recording()
                     self.publish_state()
 
         self._runner = threading.Thread(target=work, name="order", daemon=True)

@@ -57,12 +57,15 @@ def run_service_process(
     connect: list[str] | None,
     runs_dir: str | None,
     say: Printer = print,
+    record: bool = False,
 ) -> int:
     """Serve the cell controller of the task file ``path`` (its system by ``kind:``; orders
-    come with ``start``); the options override the cell file's."""
+    come with ``start``); the options override the cell file's. ``record``: each order is
+    recorded for rerun in its run folder."""
     cid, z, make_service = SERVICES[read_kind(path)](path, cell_id, listen, connect, runs_dir)
     with zenoh.open(make_zenoh_config(z)) as session:
         service = make_service(session, say)
+        service.record_runs = record
         stop = threading.Event()
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: stop.set())

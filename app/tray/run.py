@@ -4,6 +4,7 @@ run folder and a physical judgement of where every item ended up."""
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import math
 import sys
@@ -17,6 +18,8 @@ import numpy as np
 import zenoh
 
 from scoopcell.app.config.loading import CellFile
+from scoopcell.app.runs.recording import RecordingCamera
+from scoopcell.app.runs.recording_sources import DeviceStreamRecorder, open_run_recording, record_sim_world
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.services.cell_service import cell_event_logger, ignoring_device_errors
 from scoopcell.app.tray.resume import ResumePoint
@@ -217,6 +220,7 @@ def run_tray_task(
     zenoh_settings: ZenohSettings | None = None,
     connect: list[str] | None = None,
     resume: ResumePoint | None = None,
+    record: bool = False,
 ) -> TrayRunSummary:
     """Work a tray order; write the run folder; judge where every item ended up.
 
@@ -229,7 +233,8 @@ def run_tray_task(
     ``on_controller`` gets the cell controller before the run starts (a supervisor's handle:
     pause, resume, abort and estop may come from any thread). Every event also goes out on
     ``scoopcell/<cell_id>/events``; ``zenoh_settings`` says where this run's session meets
-    others (default: a loopback peer of its own)."""
+    others (default: a loopback peer of its own). ``record``: a rerun recording of the run in
+    its folder (``recording.rrd``; app/runs/recording.py says what it holds)."""
     say = printer or (lambda line: print(line, file=sys.stderr))
     if resume is not None:
         resolved = resume.resolved
@@ -253,10 +258,18 @@ def run_tray_task(
         if sim is not None and not via_zenoh:
             devices = CellClients(sim.arm, sim.gripper, sim.camera, sim.ft)  # type: ignore[arg-type]
         log.listeners.append(lambda line: events_pub.put(line.encode()))
+        recording = open_run_recording(stack, log) if record else None
+        if recording is not None:
+            devices = dataclasses.replace(devices, camera=RecordingCamera(devices.camera, recording))
+            say(f"recording to {recording.path}")
         lines = resume.lines if resume is not None else order_lines(resolved)
         begin_run(log, resolved, lines, {"in_process": sim is not None, "connect": connect or []}, resume)
         spawned = _spawn_scene(sim, task, cell, log) if sim is not None else []
         clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
+        if recording is not None and sim is not None:
+            record_sim_world(recording, sim.world, sim.arm.tcp_pose)
+        elif recording is not None:
+            stack.callback(DeviceStreamRecorder(session, cell.cell_id, recording, clock).close)
         t_start, t_wall = clock(), time.perf_counter()
         controller = CellController(
             stop_arm=ignoring_device_errors(devices.arm.stop),

@@ -16,6 +16,7 @@ from pydantic import Field
 
 from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, _Watchdog, with_options
 from scoopcell.app.config.loading import ConfigError, load_cell, load_items, read_yaml, validate
+from scoopcell.app.runs.recording_sources import TrialRecording
 from scoopcell.app.tray.run import tray_cell, where_is
 from scoopcell.behaviors.cell_machine import CellController
 from scoopcell.behaviors.tray.executor import OrderLine, TrayAssembly, TraySettings
@@ -90,6 +91,7 @@ class TrialSpec(TrialKey):
     damage_force_scale: float
     time_limit_s: float
     wall_limit_s: float = 300.0
+    record_path: str | None = None  # trials --record: this trial's rerun recording
 
     def key(self) -> TrialKey:
         """The trial's key alone."""
@@ -119,6 +121,11 @@ def run_trial(spec: TrialSpec) -> TrialResult:
     items = load_items(Path(spec.items_path))
     sim = build_sim_cell(cell, items, seed=spec.seed)
     watchdog = _Watchdog(spec.wall_limit_s)
+    rec = (
+        TrialRecording(Path(spec.record_path), f"trial-{spec.index}", sim.world, sim.arm.tcp_pose)
+        if spec.record_path
+        else None
+    )
     try:
         rng = np.random.default_rng(spec.seed)
         scene = "free_n3" if spec.n == 3 else ("free_n1" if spec.phase == "place" else spec.condition)
@@ -127,9 +134,13 @@ def run_trial(spec: TrialSpec) -> TrialResult:
         )
         monitor = SqueezeMonitor(sim.world, spawned)
         judged: dict[str, Any] = {}
-        ctl = CellController(stop_arm=sim.arm.stop, task_machine=TRAY_MACHINE)
+        ctl = CellController(
+            stop_arm=sim.arm.stop, task_machine=TRAY_MACHINE, on_event=rec.on_cell_event if rec else None
+        )
 
         def on_event(name: str, data: dict[str, Any]) -> None:
+            if rec is not None:
+                rec.on_task_event(name, data)
             if name == "over_target" and "reports" not in judged:
                 judged["reports"] = [hold_report(sim.world, it) for it in spawned]
             if name == "placed":
@@ -143,7 +154,7 @@ def run_trial(spec: TrialSpec) -> TrialResult:
         executor = TrayAssembly(
             sim.arm,
             sim.gripper,
-            sim.camera,
+            rec.camera(sim.camera) if rec else sim.camera,
             tray_cell(cell, items),
             [line],
             ctl,
@@ -170,6 +181,8 @@ def run_trial(spec: TrialSpec) -> TrialResult:
         res.error = f"{type(e).__name__}: {e}"
     finally:
         watchdog.cancel()
+        if rec is not None:
+            rec.close()
         sim.close()
     return res
 
