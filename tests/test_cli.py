@@ -91,3 +91,13 @@ def test_each_campaign_writes_its_own_folder_and_a_crashed_trial_exits_1(
     monkeypatch.setattr("scoopcell.app.campaigns.registry.campaign_for", lambda kind: _fake_campaign(kind, 1))
     assert main(["trials", "competition.yaml", *args, "--out", "crashed"]) == 1
     assert json.loads((tmp_path / "crashed/results.json").read_text())["crashed"] == 1
+
+
+def test_help_texts_show_the_defaults_worth_showing(capsys) -> None:  # type: ignore[no-untyped-def]
+    from scoopcell.app.cli.main import main
+
+    with pytest.raises(SystemExit):
+        main(["panel", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "(default: 127.0.0.1:8080)" in text and "(default: cell1)" in text
+    assert "(default: None)" not in text and "(default: False)" not in text

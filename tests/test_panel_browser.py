@@ -52,7 +52,7 @@ def chromium(download_dir: Path) -> webdriver.Chrome:
 
 
 @pytest.fixture
-def panel_cell(tmp_path: Path) -> Iterator[tuple[str, Supervisor]]:
+def panel_cell(tmp_path: Path) -> Iterator[tuple[str, Supervisor, str]]:
     """sim --realtime, serve and panel as processes; the panel's URL and a supervisor of the cell."""
     task = task_file(
         tmp_path,
@@ -96,7 +96,7 @@ def panel_cell(tmp_path: Path) -> Iterator[tuple[str, Supervisor]]:
         sessions = [peer(None, [p_srv]), peer(None, [p_sim])]
         sup = Supervisor(sessions[0], "cell1", sessions[1])
         sup.wait_for(lambda s: all(d["present"] for d in s["devices"].values()), 30.0, "every device")
-        yield f"http://127.0.0.1:{p_web}/", sup
+        yield f"http://127.0.0.1:{p_web}/", sup, f"tcp/127.0.0.1:{p_srv}"
         sup.close()
     finally:
         for s in sessions:
@@ -124,9 +124,9 @@ def _arm_q(sup: Supervisor) -> list[float]:
 
 @pytest.mark.integration
 def test_the_panel_shows_the_cell_refuses_with_reasons_and_estops(
-    panel_cell: tuple[str, Supervisor], tmp_path: Path
+    panel_cell: tuple[str, Supervisor, str], tmp_path: Path
 ) -> None:
-    url, sup = panel_cell
+    url, sup, sup_endpoint = panel_cell
     driver = chromium(tmp_path / "chromium")
     try:
         driver.get(url)
@@ -158,7 +158,22 @@ def test_the_panel_shows_the_cell_refuses_with_reasons_and_estops(
         _wait_text(driver, "task-state", lambda t: t in ("task: pick", "task: choose", "task: scan"), 60.0)
         assert sup.state()["state"].startswith("running_")
 
-        # Estop while the order runs: the cell is estopped on screen and the arm stands still.
+        # The README's supervisor session, at the pace of a person: pause takes effect at the
+        # next safe point (never mid-pick), resume goes on.
+        driver.find_element(By.ID, "btn-pause").click()
+        assert _wait_text(driver, "reply", lambda t: t.startswith("ok: pause"))
+        assert _wait_text(driver, "cell-state", lambda t: t == "paused", 90.0) == "paused"
+        paused_in = [e for e in sup.events if e.get("kind") == "transition"][-2]["state"]
+        assert paused_in.startswith("running_") and paused_in not in ("running_pick", "running_lift")
+        driver.find_element(By.ID, "btn-resume").click()
+        _wait_text(driver, "cell-state", lambda t: t.startswith("running_") or t == "homing", 30.0)
+
+        # Estop while the order runs: the cell is estopped on screen and the arm stands still;
+        # ctl watch, following the cell, sees it and ends.
+        watch = scoopcell(
+            "ctl", "watch", "--until", "estopped", "--connect", sup_endpoint, log=tmp_path / "watch.log"
+        )
+        wait_for_text(tmp_path / "watch.log", "cell cell1: running_", 30.0)  # it follows the cell
         driver.find_element(By.ID, "estop").click()
         assert _wait_text(driver, "cell-state", lambda t: t == "estopped", 10.0) == "estopped"
         assert sup.state()["state"] == "estopped"
@@ -167,6 +182,9 @@ def test_the_panel_shows_the_cell_refuses_with_reasons_and_estops(
         time.sleep(0.5)
         assert max(abs(a - b) for a, b in zip(q0, _arm_q(sup), strict=True)) < 1e-3
         driver.save_screenshot(str(tmp_path / "panel.png"))
+        assert watch.wait(20) == 0
+        watched = (tmp_path / "watch.log").read_text()
+        assert "cell cell1: estopped" in watched and 'transition state="estopped"' in watched
 
         driver.find_element(By.ID, "btn-reset").click()
         assert _wait_text(driver, "cell-state", lambda t: t == "idle", 30.0) == "idle"
