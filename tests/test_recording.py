@@ -7,11 +7,14 @@ import os
 import re
 import subprocess
 import sys
+import time
+import urllib.request
 from pathlib import Path
 
 import pytest
 
-from tests.conftest import run_cli
+from tests.conftest import ROOT, run_cli
+from tests.peers.zenoh_helpers import free_port
 
 
 def entities(rrd: Path) -> set[str]:
@@ -50,6 +53,29 @@ def test_a_recorded_run_holds_the_robot_the_items_the_frames_and_the_events(tmp_
     assert ROBOT | {"/cell/state", "/world/detected"} <= got, got
     listed = run_cli("view", str(run_dir), "--list")
     assert listed.returncode == 0 and str(rrd) in listed.stdout
+
+    # Without a display, view serves rerun's web viewer on loopback with the recording loaded.
+    port = free_port()
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    viewer = subprocess.Popen(
+        [sys.executable, "-m", "scoopcell.app.cli", "view", str(run_dir), "--port", str(port)],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+    )
+    try:
+        deadline = time.monotonic() + 30.0
+        page = None
+        while page is None and time.monotonic() < deadline and viewer.poll() is None:
+            try:
+                page = urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2).read()
+            except OSError:
+                time.sleep(0.2)
+        assert page is not None and b"<html" in page.lower(), "rerun's web viewer did not answer"
+    finally:
+        viewer.terminate()
+        viewer.wait(10)
 
 
 @pytest.mark.integration

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_OK, Subparsers, to_stderr
 from scoopcell.app.config.kinds import find_config, read_kind
@@ -37,7 +38,6 @@ def _size(text: str) -> tuple[int, int]:
 def render_command(args: argparse.Namespace) -> int:
     """Build the world of the file's kind, frame it and write the picture."""
     import cv2
-    import numpy as np
 
     from scoopcell.sim_cell.render import gripper_view, render, scene_view
 
@@ -51,29 +51,7 @@ def render_command(args: argparse.Namespace) -> int:
         to_stderr(f"scoopcell render: --out {out}: a .png or .jpg file")
         return EXIT_BAD_INPUT
     path = find_config(Path(args.config))
-    if read_kind(path) == "scoop_grasp":
-        from scoopcell.app.config.objects import load_object_set, pick_objects
-        from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
-        from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
-
-        known = load_object_set(args.objects)
-        names = pick_objects(known, args.object, "scoopcell render: --object") if args.object else []
-        cell = load_ssg_cell(path)
-        sim = build_ssg_sim_cell(cell, seed=args.seed)
-        x0, y0 = cell.object_area_xy_m
-        for k, name in enumerate(names):
-            sim.world.place_object(known[name], (x0, y0 + 0.2 * (k - (len(names) - 1) / 2)), 0.0)
-        sim.world.advance(0.5)
-    else:
-        from scoopcell.app.tray.run import fill_sources
-        from scoopcell.app.tray.sim_process import load_sim_config
-        from scoopcell.sim_cell.tray.cell import build_sim_cell
-
-        tray_cell, items, task, _ = load_sim_config(path)
-        sim = build_sim_cell(tray_cell, items, seed=args.seed)  # type: ignore[assignment]
-        if task is not None:
-            fill_sources(sim.world, task, tray_cell, np.random.default_rng(args.seed))
-            sim.world.advance(1.0)
+    sim = _bench(path, args) if read_kind(path) == "scoop_grasp" else _tray_cell(path, args.seed)
     try:
         framing = gripper_view if args.gripper else scene_view
         rgb = render(sim.world, framing(sim.world, args.yaw_deg, args.pitch_deg), width, height)
@@ -85,3 +63,36 @@ def render_command(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
     to_stderr(f"scoopcell render: {out} ({width}×{height})")
     return EXIT_OK
+
+
+def _bench(path: Path, args: argparse.Namespace) -> Any:
+    """The SSG bench with ``--object`` objects on its table, settled."""
+    from scoopcell.app.config.objects import load_object_set, pick_objects
+    from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+    from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+
+    known = load_object_set(args.objects)
+    names = pick_objects(known, args.object, "scoopcell render: --object") if args.object else []
+    cell = load_ssg_cell(path)
+    sim = build_ssg_sim_cell(cell, seed=args.seed)
+    x0, y0 = cell.object_area_xy_m
+    for k, name in enumerate(names):
+        sim.world.place_object(known[name], (x0, y0 + 0.2 * (k - (len(names) - 1) / 2)), 0.0)
+    sim.world.advance(0.5)
+    return sim
+
+
+def _tray_cell(path: Path, seed: int) -> Any:
+    """The tray cell; a task file's sources filled and settled."""
+    import numpy as np
+
+    from scoopcell.app.tray.run import fill_sources
+    from scoopcell.app.tray.sim_process import load_sim_config
+    from scoopcell.sim_cell.tray.cell import build_sim_cell
+
+    cell, items, task, _ = load_sim_config(path)
+    sim = build_sim_cell(cell, items, seed=seed)
+    if task is not None:
+        fill_sources(sim.world, task, cell, np.random.default_rng(seed))
+        sim.world.advance(1.0)
+    return sim

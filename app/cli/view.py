@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -86,7 +87,11 @@ def view_command(args: argparse.Namespace) -> int:
         ]
         to_stderr(f"scoopcell view: rerun's web viewer at http://{args.bind}:{args.port} (Ctrl-C to stop)")
     env = {**os.environ, "RERUN_ANALYTICS": "0"}
+    viewer = subprocess.Popen([*cmd, *map(str, found)], env=env)
+    signal.signal(signal.SIGTERM, lambda *_: viewer.terminate())  # the viewer goes with us
     try:
-        return subprocess.call([*cmd, *map(str, found)], env=env)
+        return viewer.wait()
     except KeyboardInterrupt:
+        viewer.terminate()
+        viewer.wait(10)
         return EXIT_OK

@@ -120,6 +120,10 @@ def run_grasp(
             else:
                 stack.callback(DeviceStreamRecorder(session, cell.cell_id, recording, clock).close)
         t0 = clock()
+
+        def on_event(name: str, data: dict[str, Any]) -> None:
+            log.event(name, sim_time_s=round(clock() - t0, 3), **data)
+
         held = None
         if sim is not None and placed is not None:
             floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
@@ -135,7 +139,7 @@ def run_grasp(
             cell.gripper.geometry(),
             bench_grasp_settings(cell, plane=plane, seed=seed),
             tuple(cell.arm.home_q_rad),
-            on_event=lambda name, data: log.event(name, sim_time_s=round(clock() - t0, 3), **data),
+            on_event=on_event,
             held=held,
             object_name=object_name,
         )

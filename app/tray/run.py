@@ -260,7 +260,8 @@ def run_tray_task(
         log.listeners.append(lambda line: events_pub.put(line.encode()))
         recording = open_run_recording(stack, log) if record else None
         if recording is not None:
-            devices = dataclasses.replace(devices, camera=RecordingCamera(devices.camera, recording))
+            # a Camera all the same (the executor reads it through the Protocol)
+            devices = dataclasses.replace(devices, camera=RecordingCamera(devices.camera, recording))  # type: ignore[arg-type]
             say(f"recording to {recording.path}")
         lines = resume.lines if resume is not None else order_lines(resolved)
         begin_run(log, resolved, lines, {"in_process": sim is not None, "connect": connect or []}, resume)
