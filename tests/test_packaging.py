@@ -45,6 +45,7 @@ def test_every_imported_package_is_declared() -> None:
         for d in [
             *PYPROJECT["project"]["dependencies"],
             *PYPROJECT["project"]["optional-dependencies"]["ray"],
+            *PYPROJECT["project"]["optional-dependencies"]["viewer"],
         ]
     }
     dists = packages_distributions()

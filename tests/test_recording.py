@@ -61,8 +61,8 @@ def test_a_recorded_run_holds_the_robot_the_items_the_frames_and_the_events(tmp_
         [sys.executable, "-m", "scoopcell.app.cli", "view", str(run_dir), "--port", str(port)],
         cwd=ROOT,
         env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
     )
     try:
         deadline = time.monotonic() + 30.0

@@ -101,24 +101,18 @@ def run_grasp(
                 "objects_file": str(objects_file) if objects_file else None,
                 "mass_kg": obj.mass_kg,
                 "size_mm": list(obj.size_mm),
-                "plane": plane,
-                "against_wall": against_wall,
-                "yaw_rad": yaw_rad,
-                "seed": seed,
-                "connect": connect,
+                **{"plane": plane, "against_wall": against_wall, "yaw_rad": yaw_rad},
+                **{"seed": seed, "connect": connect},
             }
         )
         clients = connect_ssg_bench(session, cell.cell_id, call_timeout_s=cell.zenoh.call_timeout_s)
         stack.callback(clients.disconnect)
         clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
-        camera: Any = clients.camera
-        if record:
-            recording = open_run_recording(stack, log)
-            camera = RecordingCamera(clients.camera, recording)
-            if sim is not None:
-                record_sim_world(recording, sim.world, sim.arm.tcp_pose)
-            else:
-                stack.callback(DeviceStreamRecorder(session, cell.cell_id, recording, clock).close)
+        camera = (
+            _recorded_camera(stack, log, sim, session, cell.cell_id, clients.camera, clock)
+            if record
+            else clients.camera
+        )
         t0 = clock()
 
         def on_event(name: str, data: dict[str, Any]) -> None:
@@ -143,21 +137,45 @@ def run_grasp(
             held=held,
             object_name=object_name,
         )
-        summary = {
-            "run_id": log.run_id,
-            "object": object_name,
-            "outcome": report.outcome,
-            "success": report.outcome == "done" and report.held_at_dropoff is not False,
-            "held_at_dropoff": report.held_at_dropoff,
-            "failed_in": report.failed_in,
-            "reason": report.reason,
-            "plane": report.plane,
-            "plan": asdict(report.plan) if report.plan else None,
-            "trace": report.trace,
-            "duration_s": round(report.duration_s, 2),
-        }
+        summary = _grasp_summary(log.run_id, object_name, report)
         log.write_summary(summary)
         return summary
+
+
+def _grasp_summary(run_id: str, object_name: str, report: Any) -> dict[str, Any]:
+    """A grasp's ``summary.json``: how it ended, where it failed, the plan, the states."""
+    return {
+        "run_id": run_id,
+        "object": object_name,
+        "outcome": report.outcome,
+        "success": report.outcome == "done" and report.held_at_dropoff is not False,
+        "held_at_dropoff": report.held_at_dropoff,
+        "failed_in": report.failed_in,
+        "reason": report.reason,
+        "plane": report.plane,
+        "plan": asdict(report.plan) if report.plan else None,
+        "trace": report.trace,
+        "duration_s": round(report.duration_s, 2),
+    }
+
+
+def _recorded_camera(
+    stack: contextlib.ExitStack,
+    log: RunLog,
+    sim: SsgSimCell | None,
+    session: zenoh.Session,
+    cell_id: str,
+    camera: Any,
+    clock: Callable[[], float],
+) -> RecordingCamera:
+    """Record the grasp in its run folder: the simulated world (or the bench's device streams)
+    and the frames the controller reads through the returned camera."""
+    recording = open_run_recording(stack, log)
+    if sim is not None:
+        record_sim_world(recording, sim.world, sim.arm.tcp_pose)
+    else:
+        stack.callback(DeviceStreamRecorder(session, cell_id, recording, clock).close)
+    return RecordingCamera(camera, recording)
 
 
 def _place_object(

@@ -17,6 +17,7 @@ import json
 import math
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal, cast
@@ -222,6 +223,41 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
     return specs
 
 
+def _crashed(spec: SsgTrialSpec, e: Exception, wall_s: float) -> SsgTrialResult:
+    """The result of a trial that raised: failed, its error and where it was raised."""
+    error = f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=3)}"
+    return SsgTrialResult(
+        spec.index,
+        spec.object,
+        spec.condition,
+        False,
+        "error",
+        None,
+        None,
+        None,
+        None,
+        None,
+        0.0,
+        wall_s,
+        error,
+    )
+
+
+def _contact_probe(sim: Any, placed: Any, contacts: list[str]) -> Callable[[str, dict[str, Any]], None]:
+    """An event sink that notes, after each state from slide to carry, which hand parts touch
+    the object, whether it is off the world, and its centre in the hand frame (mm)."""
+
+    def probe(name: str, data: dict[str, Any]) -> None:
+        if name == "scoop_grasp_state" and data["state"] in ("slide", "flex", "cage", "lift", "carry"):
+            parts = "+".join(sorted(sim.world.touching_hand(placed))) or "-"
+            T_hand_object = np.linalg.inv(sim.arm.tcp_pose()) @ sim.world.object_pose(placed)
+            x, y, z = (round(float(v) * 1e3) for v in T_hand_object[:3, 3])
+            off = "" if sim.world.touching_world(placed) else "(off)"
+            contacts.append(f"{data['state']}:{parts}{off}@{x},{y},{z}")
+
+    return probe
+
+
 def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     """Build the bench, place the object, run the scoop grasp, judge by the physics."""
     from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
@@ -230,7 +266,11 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     t0 = time.perf_counter()
     cell = load_ssg_cell(Path(spec.cell_path))
     sim = build_ssg_sim_cell(cell, seed=spec.seed)
-    rec: TrialRecording | None = None
+    rec = (
+        TrialRecording(Path(spec.record_path), f"trial-{spec.index}", sim.world, sim.arm.tcp_pose)
+        if spec.record_path
+        else None
+    )
     try:
         obj = load_object_set(spec.objects_path)[spec.object]
         xy = spec.xy_m
@@ -247,19 +287,12 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
             cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000, **dict(spec.grasp)
         )
         contacts: list[str] = []
-
-        if spec.record_path:
-            rec = TrialRecording(Path(spec.record_path), f"trial-{spec.index}", sim.world, sim.arm.tcp_pose)
+        probe = _contact_probe(sim, placed, contacts)
 
         def note(name: str, data: dict[str, Any]) -> None:
             if rec is not None:
                 rec.on_task_event(name, data)
-            if name == "scoop_grasp_state" and data["state"] in ("slide", "flex", "cage", "lift", "carry"):
-                parts = "+".join(sorted(sim.world.touching_hand(placed))) or "-"
-                T_hand_object = np.linalg.inv(sim.arm.tcp_pose()) @ sim.world.object_pose(placed)
-                x, y, z = (round(float(v) * 1e3) for v in T_hand_object[:3, 3])
-                off = "" if sim.world.touching_world(placed) else "(off)"
-                contacts.append(f"{data['state']}:{parts}{off}@{x},{y},{z}")
+            probe(name, data)
 
         rep = run_single_grasp(
             sim.arm,
@@ -289,21 +322,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
             contacts=" ".join(contacts),
         )
     except Exception as e:  # a crashed trial is a failed trial, reported, never a lost campaign
-        return SsgTrialResult(
-            spec.index,
-            spec.object,
-            spec.condition,
-            False,
-            "error",
-            None,
-            None,
-            None,
-            None,
-            None,
-            0.0,
-            round(time.perf_counter() - t0, 2),
-            f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=3)}",
-        )
+        return _crashed(spec, e, round(time.perf_counter() - t0, 2))
     finally:
         if rec is not None:
             rec.close()

@@ -18,7 +18,7 @@ import numpy as np
 import zenoh
 
 from scoopcell.app.config.loading import CellFile
-from scoopcell.app.runs.recording import RecordingCamera
+from scoopcell.app.runs.recording import RecordingCamera, RunRecording
 from scoopcell.app.runs.recording_sources import DeviceStreamRecorder, open_run_recording, record_sim_world
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.services.cell_service import cell_event_logger, ignoring_device_errors
@@ -222,19 +222,14 @@ def run_tray_task(
     resume: ResumePoint | None = None,
     record: bool = False,
 ) -> TrayRunSummary:
-    """Work a tray order; write the run folder; judge where every item ended up.
-
-    By default the simulated cell is built in this process (its nodes still reached only
-    through zenoh clients). With ``connect`` the devices are already served elsewhere
-    (``scoopcell sim``, or ``scoopcell device`` drivers) and reached at those endpoints; the
-    judge then asks the sim's ``sim/items`` key, or reports the controller's own counts.
-    ``resume`` continues a crashed run in its own folder, with the devices it used.
-
-    ``on_controller`` gets the cell controller before the run starts (a supervisor's handle:
-    pause, resume, abort and estop may come from any thread). Every event also goes out on
-    ``scoopcell/<cell_id>/events``; ``zenoh_settings`` says where this run's session meets
-    others (default: a loopback peer of its own). ``record``: a rerun recording of the run in
-    its folder (``recording.rrd``; app/runs/recording.py says what it holds)."""
+    """Work a tray order; write the run folder; judge where every item ended up. By default the simulated cell is built in this process (its nodes still reached through
+    zenoh clients); with ``connect`` the devices are served elsewhere (``scoopcell sim`` or
+    ``scoopcell device``) and the judge asks the sim's ``sim/items`` key, or reports the
+    controller's own counts. ``resume`` continues a crashed run in its folder with its devices.
+    ``on_controller`` gets the cell controller first (a supervisor's handle, any thread). Every
+    event also goes out on ``scoopcell/<cell_id>/events``; ``zenoh_settings``: where this run's
+    session meets others (default: a loopback peer of its own). ``record``: a rerun recording
+    in the run folder (``recording.rrd``; app/runs/recording.py says what it holds)."""
     say = printer or (lambda line: print(line, file=sys.stderr))
     if resume is not None:
         resolved = resume.resolved
@@ -260,17 +255,17 @@ def run_tray_task(
         log.listeners.append(lambda line: events_pub.put(line.encode()))
         recording = open_run_recording(stack, log) if record else None
         if recording is not None:
-            # a Camera all the same (the executor reads it through the Protocol)
-            devices = dataclasses.replace(devices, camera=RecordingCamera(devices.camera, recording))  # type: ignore[arg-type]
+            devices = _with_recorded_camera(devices, recording)
             say(f"recording to {recording.path}")
         lines = resume.lines if resume is not None else order_lines(resolved)
         begin_run(log, resolved, lines, {"in_process": sim is not None, "connect": connect or []}, resume)
         spawned = _spawn_scene(sim, task, cell, log) if sim is not None else []
         clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
-        if recording is not None and sim is not None:
-            record_sim_world(recording, sim.world, sim.arm.tcp_pose)
-        elif recording is not None:
-            stack.callback(DeviceStreamRecorder(session, cell.cell_id, recording, clock).close)
+        if recording is not None:  # the world itself, or what the device nodes publish
+            if sim is not None:
+                record_sim_world(recording, sim.world, sim.arm.tcp_pose)
+            else:
+                stack.callback(DeviceStreamRecorder(session, cell.cell_id, recording, clock).close)
         t_start, t_wall = clock(), time.perf_counter()
         controller = CellController(
             stop_arm=ignoring_device_errors(devices.arm.stop),
@@ -293,6 +288,12 @@ def run_tray_task(
         log.event("run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done)
         log.write_summary(asdict(summary))
     return summary
+
+
+def _with_recorded_camera(devices: CellClients, recording: RunRecording) -> CellClients:
+    """The devices with their camera's frames recorded as the controller reads them."""
+    # a Camera all the same: the executor reads it through the Protocol
+    return dataclasses.replace(devices, camera=RecordingCamera(devices.camera, recording))  # type: ignore[arg-type]
 
 
 def _with_camera_resolution(cell: CellFile, resolution: tuple[int, int] | None) -> CellFile:
