@@ -76,6 +76,9 @@ def test_a_recorded_run_holds_the_robot_the_items_the_frames_and_the_events(tmp_
     finally:
         viewer.terminate()
         viewer.wait(10)
+    time.sleep(1.0)
+    with pytest.raises(OSError):  # the viewer went with scoopcell view, nothing left serving
+        urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=2)
 
 
 @pytest.mark.integration

@@ -4,6 +4,7 @@ there is a display, rerun's web viewer on loopback where there is none (or with 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import signal
 import subprocess
@@ -87,11 +88,18 @@ def view_command(args: argparse.Namespace) -> int:
         ]
         to_stderr(f"scoopcell view: rerun's web viewer at http://{args.bind}:{args.port} (Ctrl-C to stop)")
     env = {**os.environ, "RERUN_ANALYTICS": "0"}
-    viewer = subprocess.Popen([*cmd, *map(str, found)], env=env)
-    signal.signal(signal.SIGTERM, lambda *_: viewer.terminate())  # the viewer goes with us
+    # In a process group of its own: ``python -m rerun`` starts rerun's binary as a child, and
+    # both go when we are stopped (SIGTERM or Ctrl-C), never left serving behind us.
+    viewer = subprocess.Popen([*cmd, *map(str, found)], env=env, start_new_session=True)
+
+    def stop_viewer(*_: object) -> None:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(viewer.pid, signal.SIGTERM)
+
+    signal.signal(signal.SIGTERM, stop_viewer)
     try:
         return viewer.wait()
     except KeyboardInterrupt:
-        viewer.terminate()
+        stop_viewer()
         viewer.wait(10)
         return EXIT_OK
