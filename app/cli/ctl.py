@@ -123,7 +123,10 @@ def _print_until(inbox: Any, stop: Any, args: argparse.Namespace) -> int:
     shown: list[str] = []
     got_state = False
     deadline = time.monotonic() + args.timeout_s
+    ending_at: float | None = None
     while not stop.is_set():
+        if ending_at is not None and time.monotonic() > ending_at:
+            return EXIT_OK
         try:
             what, msg = inbox.get(timeout=0.1)
         except queue.Empty:
@@ -143,6 +146,8 @@ def _print_until(inbox: Any, stop: Any, args: argparse.Namespace) -> int:
             shown = lines
         if what == "state":
             got_state = True
-            if args.until and msg.get("state") == args.until:
-                return EXIT_OK
+            if args.until and msg.get("state") == args.until and ending_at is None:
+                # state and events are separate keys: the events that led here may come just
+                # after the state; print what arrives in the next half second, then stop
+                ending_at = time.monotonic() + 0.5
     return EXIT_OK
