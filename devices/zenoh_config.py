@@ -13,7 +13,8 @@ class ZenohSettings(BaseModel):
     """How a process joins the cell's zenoh network.
 
     ``listen`` / ``connect`` are zenoh endpoints (``tcp/127.0.0.1:7447``). With no ``listen`` a
-    peer listens on every interface; name an endpoint to keep a cell on one network. Multicast
+    peer or router listens on loopback only (an ephemeral port on 127.0.0.1): nothing off this
+    machine reaches a process unless an endpoint on another interface is named. Multicast
     scouting is off unless asked for. ``lease_ms`` bounds how long a vanished peer (and so a
     device's presence token) goes unnoticed. Device nodes publish their state every
     ``state_period_s`` and camera nodes a frame every ``frame_period_s`` (while subscribed); a client's non-motion calls time out after ``call_timeout_s``.
@@ -43,13 +44,17 @@ class ZenohSettings(BaseModel):
         return self.model_copy(update=update)
 
 
+LOOPBACK_LISTEN = ["tcp/127.0.0.1:0"]  # safe by default: zenoh's own default is every interface
+
+
 def make_zenoh_config(s: ZenohSettings) -> zenoh.Config:
     """A zenoh.Config from the settings."""
     c = zenoh.Config()
     c.insert_json5("mode", json.dumps(s.mode))
     c.insert_json5("scouting/multicast/enabled", json.dumps(s.multicast_scouting))
-    if s.listen:
-        c.insert_json5("listen/endpoints", json.dumps(s.listen))
+    listen = s.listen or (LOOPBACK_LISTEN if s.mode != "client" else [])
+    if listen:
+        c.insert_json5("listen/endpoints", json.dumps(listen))
     if s.connect:
         c.insert_json5("connect/endpoints", json.dumps(s.connect))
     c.insert_json5("transport/link/tx/lease", json.dumps(s.lease_ms))

@@ -254,7 +254,8 @@ class CellServiceBase:
             ok, error = True, None
         except Refused as e:
             ok, error, extra = False, str(e), {}
-        self.publish_state()
+        if ok and verb != "status":  # a query or a refusal changes nothing: published on change only
+            self.publish_state()
         return {"ok": ok, "error": error, "state": self.snapshot(), **extra}
 
     def _parse(self, verb: str, raw: bytes) -> dict[str, Any]:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import random
+import time
 from pathlib import Path
 
 import pytest
@@ -99,6 +100,33 @@ def test_hundreds_of_bad_commands_are_refused_and_move_nothing(tmp_path: Path) -
         # The cell is still good for a real order afterwards.
         assert c.sup.cmd("start", {"order": order})["ok"]
         c.sup.wait_state("done", 120)
+
+
+def test_status_queries_answer_without_publishing_state(tmp_path: Path) -> None:
+    """``state`` goes out when the state changes, not once per ``status`` query (a 500/s status
+    flood made every subscriber take 500 samples/s)."""
+    sources, order = ONE_MEATBALL
+    with in_process_cell(task_file(tmp_path, sources, order)) as c:
+        seen: list[dict] = []
+        sub = c.sup.session.declare_subscriber(
+            "scoopcell/cell1/state", lambda s: seen.append(json.loads(s.payload.to_bytes()))
+        )
+        try:
+            time.sleep(0.3)
+            n0 = len(seen)
+            for _ in range(100):
+                assert c.sup.cmd("status")["state"]["state"] == "idle"
+            time.sleep(0.3)
+            assert len(seen) == n0  # a hundred answers, no publication
+            assert c.sup.cmd("pause")["ok"] is False  # a refused command changes nothing either…
+            time.sleep(0.3)
+            assert len(seen) == n0
+            c.sup.cmd("start", {"order": order})
+            c.sup.wait_state("done", 120)
+            time.sleep(0.3)
+            assert len(seen) > n0  # …but an order's changes are published
+        finally:
+            sub.undeclare()
 
 
 @pytest.mark.integration
