@@ -39,6 +39,8 @@ def run_ssg_sim_process(
     sim.world.pace_to_wall_clock(realtime)
     with zenoh.open(make_zenoh_config(z)) as session:
         served = serve_ssg_bench(session, cid, sim, z.state_period_s)
-        where = ", ".join(z.listen) if z.listen else "loopback only (no --listen: an ephemeral port on 127.0.0.1)"
+        where = (
+            ", ".join(z.listen) if z.listen else "loopback only (no --listen: an ephemeral port on 127.0.0.1)"
+        )
         say(f"scoopcell sim: SSG bench {cid!r} serving arm, hand, camera, ft on {where}{_pace(realtime)}")
         return _serve_until_signalled(served, sim)

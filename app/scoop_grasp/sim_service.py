@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import zenoh
 
 from scoopcell.app.services.presence import require_present
+from scoopcell.devices.limited_arm import LimitedArm
 from scoopcell.devices.rpc_schema import DeviceKind
 from scoopcell.devices.zenoh_client import ArmClient, DepthCameraClient, ForceTorqueClient, ScoopHandClient
 from scoopcell.devices.zenoh_node import DeviceNode
@@ -48,7 +49,8 @@ def serve_ssg_bench(
             cell_id,
             name,
             kind,
-            getattr(sim, name),
+            # limits at the device: whoever calls the arm's node, not only our planner
+            LimitedArm(sim.arm, sim.arm.safety, sim.arm.kin.fk) if name == "arm" else getattr(sim, name),
             state_period_s if kind != "depth_camera" else None,
         )
     return served

@@ -14,6 +14,7 @@ from typing import Any, Protocol
 import zenoh
 
 from scoopcell.app.config.devices import DevicesConfig
+from scoopcell.devices.limited_arm import LimitedArm
 from scoopcell.devices.rpc_schema import DeviceKind
 from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 from scoopcell.devices.zenoh_node import DeviceNode
@@ -37,12 +38,14 @@ def _ur_arm(cell: Any, cfg: Any) -> Any:
     from scoopcell.planners.trajectory import MotionLimits
     from scoopcell.sim_cell.tray.cell import make_kinematics
 
-    return URRtdeArm(
+    kin = make_kinematics(cell)
+    arm = URRtdeArm(
         URConfig(**cfg.model_dump(exclude={"backend"})),
-        make_kinematics(cell),
+        kin,
         MotionLimits.from_safety(cell.safety),
         cell.gripper.T_flange_tcp(),
     )
+    return LimitedArm(arm, cell.safety, kin.fk)  # limits at the device, whoever calls it
 
 
 def _sunrise_arm(cell: Any, cfg: Any) -> Any:
@@ -50,11 +53,11 @@ def _sunrise_arm(cell: Any, cfg: Any) -> Any:
     from scoopcell.planners.trajectory import MotionLimits
     from scoopcell.sim_cell.tray.cell import make_kinematics
 
-    return SunriseIiwaArm(
-        SunriseConfig(**cfg.model_dump(exclude={"backend"})),
-        make_kinematics(cell),
-        MotionLimits.from_safety(cell.safety),
+    kin = make_kinematics(cell)
+    arm = SunriseIiwaArm(
+        SunriseConfig(**cfg.model_dump(exclude={"backend"})), kin, MotionLimits.from_safety(cell.safety)
     )
+    return LimitedArm(arm, cell.safety, kin.fk)  # limits at the device, whoever calls it
 
 
 def _dxl_gripper(cell: Any, cfg: Any) -> Any:

@@ -69,7 +69,9 @@ def run_service_process(
         stop = threading.Event()
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: stop.set())
-        where = ", ".join(z.listen) if z.listen else "loopback only (no --listen: an ephemeral port on 127.0.0.1)"
+        where = (
+            ", ".join(z.listen) if z.listen else "loopback only (no --listen: an ephemeral port on 127.0.0.1)"
+        )
         say(f"scoopcell serve: cell {cid!r} on {where}; commands on scoopcell/{cid}/cmd/*")
         sys.stdout.flush()
         try:

@@ -56,7 +56,9 @@ def run_sim_process(
             session, cid, sim, state_period_s=z.state_period_s, frame_period_s=z.frame_period_s
         )
         served.serve_control(lambda: items_report(sim.world, spawned, cell))
-        where = ", ".join(z.listen) if z.listen else "loopback only (no --listen: an ephemeral port on 127.0.0.1)"
+        where = (
+            ", ".join(z.listen) if z.listen else "loopback only (no --listen: an ephemeral port on 127.0.0.1)"
+        )
         say(f"scoopcell sim: cell {cid!r} serving arm, gripper, camera, ft on {where}{_pace(realtime)}")
         say(f"  fault injection on scoopcell/{cid}/sim/fault, item locations on scoopcell/{cid}/sim/items")
         return _serve_until_signalled(served, sim)

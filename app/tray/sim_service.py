@@ -12,6 +12,7 @@ from typing import Any
 import zenoh
 
 from scoopcell.app.services.presence import require_present
+from scoopcell.devices.limited_arm import LimitedArm
 from scoopcell.devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
 from scoopcell.devices.zenoh_node import DeviceNode
 from scoopcell.sim_cell.fault_injection import BROKEN_BY, Faultable
@@ -143,7 +144,10 @@ def serve_sim_cell(
     """Declare the arm, gripper, camera and F/T nodes of ``sim`` on ``session``."""
     served = ServedSimCell(sim, session, cell_id, state_period_s, frame_period_s)
     for name in DEVICE_NAMES:
-        served.backends[name] = Faultable(getattr(sim, name))
+        backend = getattr(sim, name)
+        if name == "arm":  # limits at the device: whoever calls the node, not only our planner
+            backend = LimitedArm(sim.arm, sim.arm.safety, sim.arm.kin.fk)
+        served.backends[name] = Faultable(backend)
         served.nodes[name] = served._declare(name)
     return served
 

@@ -222,3 +222,39 @@ def test_camera_stream_publishes_jpeg_frames_while_subscribed(sim: SimCell) -> N
         srv.close()
         client_s.close()
         node_s.close()
+
+
+def test_the_arm_node_refuses_targets_beyond_the_cells_limits_whoever_sends_them(served, cell) -> None:
+    """Limits at the device: a call straight to ``dev/arm/rpc/*`` (no planner in between) with a
+    target outside the workspace box, or too fast, is refused with the reason; nothing moves."""
+    srv, clients, _ = served
+    sim = srv.sim
+    t0, q0 = sim.world.time_s, sim.arm.joint_state().q_rad.copy()
+    lo, hi = np.asarray(cell.safety.workspace_min_m), np.asarray(cell.safety.workspace_max_m)
+    # a joint target within the joint limits whose TCP is outside the box (below the table)
+    rng = np.random.default_rng(3)
+    lower, upper = np.asarray(cell.safety.joint_lower_rad), np.asarray(cell.safety.joint_upper_rad)
+    q_out = next(
+        q
+        for q in (rng.uniform(np.maximum(lower, -3.0), np.minimum(upper, 3.0)) for _ in range(2000))
+        if sim.arm.kin.fk(q)[2, 3] < lo[2] - 0.05
+    )
+    T_out = T_world_tcp_down((0.4, 0.0, lo[2] - 0.2))
+    T_in = T_world_tcp_down((0.4, 0.0, 0.3))
+    refusals = {
+        "move_joints below the table": lambda: clients.arm.move_joints(q_out),
+        "move_linear below the table": lambda: clients.arm.move_linear(T_out),
+        "move_to_pose beyond the box": lambda: clients.arm.move_to_pose(
+            T_world_tcp_down((hi[0] + 0.3, 0.0, 0.3))
+        ),
+        "guarded move below the table": lambda: clients.arm.guarded_move_linear(T_out, 5.0),
+        "move_linear too fast": lambda: clients.arm.move_linear(T_in, speed_m_s=2.0),
+    }
+    for what, call in refusals.items():
+        with pytest.raises(MotionRejected, match="workspace box|TCP speed") as e:
+            call()
+        assert "m" in str(e.value), what
+    assert sim.world.time_s == t0  # not one physics step
+    assert np.array_equal(sim.arm.joint_state().q_rad, q0)
+    # within the limits the same node moves
+    assert clients.arm.move_linear(T_in, speed_m_s=0.3).status == "done"
