@@ -55,6 +55,12 @@ def positive_int(text: str) -> int:
     return value
 
 
+ZENOH_CONFIG_HELP = (
+    "a native zenoh JSON5 config (TLS, user-password authentication, access control) merged "
+    "under our settings, e.g. config/zenoh/secure/controller.json5"
+)
+
+
 def realtime_factor(text: str) -> float:
     """A real-time factor > 0 (1.0 the wall clock's pace, 0.5 slow motion)."""
     try:

@@ -15,7 +15,7 @@ from typing import Any
 
 import zenoh
 
-from scoopcell.app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, ZENOH_CONFIG_HELP, Subparsers, to_stderr
 from scoopcell.app.services.supervision import (
     VERBS,
     CellWatch,
@@ -43,7 +43,8 @@ def register(sub: Subparsers) -> None:
     ctl_p.add_argument(
         "--connect", action="append", default=None, help="zenoh endpoint of the service (repeatable)"
     )
-    ctl_p.add_argument("--timeout-s", type=float, default=5.0)
+    ctl_p.add_argument("--timeout-s", type=float, default=5.0, help="how long to wait for an answer")
+    ctl_p.add_argument("--zenoh-config", default=None, metavar="FILE", help=ZENOH_CONFIG_HELP)
     ctl_p.add_argument("--json", action="store_true", help="print the reply (watch: each message) as it came")
     ctl_p.add_argument(
         "--until",
@@ -71,7 +72,7 @@ def ctl_command(args: argparse.Namespace) -> int:
             return EXIT_BAD_INPUT
     elif args.verb == "confirm" and args.override:
         body = {"override": args.override}
-    z = ZenohSettings(connect=args.connect or [], listen=["tcp/127.0.0.1:0"])
+    z = ZenohSettings(connect=args.connect or [], listen=["tcp/127.0.0.1:0"], config_file=args.zenoh_config)
     with zenoh.open(make_zenoh_config(z)) as session:
         reply = send(session, args.cell_id, args.verb, body, args.timeout_s)
     if reply is None:
@@ -100,7 +101,7 @@ def watch_cell(args: argparse.Namespace) -> int:
     inbox: queue.Queue[tuple[str, dict[str, Any]]] = queue.Queue()
     stop = threading.Event()
     previous = signal.signal(signal.SIGINT, lambda *_: stop.set())
-    z = ZenohSettings(connect=args.connect or [], listen=["tcp/127.0.0.1:0"])
+    z = ZenohSettings(connect=args.connect or [], listen=["tcp/127.0.0.1:0"], config_file=args.zenoh_config)
     try:
         with zenoh.open(make_zenoh_config(z)) as session:
             watch = CellWatch(

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from scoopcell.app.cli.common import EXIT_BAD_INPUT, Subparsers, to_stderr
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, ZENOH_CONFIG_HELP, Subparsers, to_stderr
 from scoopcell.app.config.kinds import find_config, read_kind
 
 
@@ -28,8 +28,15 @@ def register(sub: Subparsers) -> None:
         "--playback", default=None, help="RealSense: play this recording (.db3/.bag) instead of a camera"
     )
     dev.add_argument("--cell-id", default=None)
+    dev.add_argument("--zenoh-config", default=None, metavar="FILE", help=ZENOH_CONFIG_HELP)
     dev.add_argument(
         "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
+    )
+    dev.add_argument(
+        "--connect",
+        action="append",
+        default=None,
+        help="zenoh endpoint to connect to: the controller's (repeatable)",
     )
     dev.set_defaults(func=device_command)
 
@@ -53,7 +60,15 @@ def device_command(args: argparse.Namespace) -> int:
     }
     overrides = {k: v for k, v in overrides.items() if v is not None}
     try:
-        return run_device_process(cell, args.kind, overrides, args.listen, say=to_stderr)
+        return run_device_process(
+            cell,
+            args.kind,
+            overrides,
+            args.listen,
+            say=to_stderr,
+            zenoh_config=args.zenoh_config,
+            connect=args.connect,
+        )
     except NoSuchBackend as e:
         to_stderr(f"scoopcell device: {e}")
         return EXIT_BAD_INPUT

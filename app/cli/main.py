@@ -28,6 +28,7 @@ from scoopcell.app.cli import (
 )
 from scoopcell.app.cli.common import EXIT_BAD_INPUT, Parser
 from scoopcell.app.config.loading import ConfigError
+from scoopcell.devices.zenoh_config import ZenohConfigError
 
 VERBS = (run, serve, ctl, panel, trials, view, plan, grasp, sim, device, render, diagram, calibrate)
 
@@ -57,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args))
-    except ConfigError as e:
+    except (ConfigError, ZenohConfigError) as e:
         print(f"scoopcell: bad configuration:\n{e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:  # the reader went away (`scoopcell ctl status | head -1`): not an error

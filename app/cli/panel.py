@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_OK, ZENOH_CONFIG_HELP, Subparsers, to_stderr
 
 
 def register(sub: Subparsers) -> None:
@@ -23,6 +23,7 @@ def register(sub: Subparsers) -> None:
         help="HOST:PORT of the web page (loopback unless told otherwise: anyone who reaches it commands the cell)",
     )
     p.add_argument("--timeout-s", type=float, default=5.0, help="how long a command waits for the controller")
+    p.add_argument("--zenoh-config", default=None, metavar="FILE", help=ZENOH_CONFIG_HELP)
     p.set_defaults(func=panel_command)
 
 
@@ -36,7 +37,7 @@ def panel_command(args: argparse.Namespace) -> int:
     except ValueError as e:
         to_stderr(f"scoopcell panel: {e}")
         return EXIT_BAD_INPUT
-    bridge = PanelBridge(args.connect, args.cell_id, timeout_s=args.timeout_s)
+    bridge = PanelBridge(args.connect, args.cell_id, timeout_s=args.timeout_s, zenoh_config=args.zenoh_config)
     try:
         serve_panel(bridge, host, port, say=to_stderr)
     finally:

@@ -14,6 +14,7 @@ from scoopcell.app.cli.common import (
     EXIT_FAILED,
     EXIT_OK,
     RECORD_HELP,
+    ZENOH_CONFIG_HELP,
     Subparsers,
     recording_refused,
     to_stderr,
@@ -45,6 +46,7 @@ def register(sub: Subparsers) -> None:
         "--resume", default=None, metavar="RUN_DIR", help="continue an unfinished run (e.g. after a crash)"
     )
     run.add_argument("--record", action="store_true", help=RECORD_HELP)
+    run.add_argument("--zenoh-config", default=None, metavar="FILE", help=ZENOH_CONFIG_HELP)
     run.set_defaults(func=run_command)
 
 
@@ -54,6 +56,7 @@ def run_command(args: argparse.Namespace) -> int:
     from scoopcell.app.tray.resume import NothingToResume, read_resume_point
     from scoopcell.app.tray.run import run_tray_task
     from scoopcell.app.tray.task import load_task
+    from scoopcell.devices.zenoh_config import loopback_settings
 
     say = to_stderr if not args.quiet else (lambda line: None)
     if why := recording_refused(args.record):
@@ -86,6 +89,7 @@ def run_command(args: argparse.Namespace) -> int:
             connect=args.connect,
             resume=resume,
             record=args.record,
+            zenoh_settings=loopback_settings().with_endpoints(config_file=args.zenoh_config),
         )
     except DevicesNotFound as e:
         to_stderr(f"scoopcell run: {e}")

@@ -5,7 +5,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from scoopcell.app.cli.common import EXIT_BAD_INPUT, RECORD_HELP, Subparsers, recording_refused, to_stderr
+from scoopcell.app.cli.common import (
+    EXIT_BAD_INPUT,
+    RECORD_HELP,
+    ZENOH_CONFIG_HELP,
+    Subparsers,
+    recording_refused,
+    to_stderr,
+)
 from scoopcell.app.config.kinds import find_config
 
 
@@ -22,6 +29,7 @@ def register(sub: Subparsers) -> None:
     )
     srv.add_argument("--runs-dir", default=None, help="where run folders go (default: the task's runs_dir)")
     srv.add_argument("--record", action="store_true", help=RECORD_HELP)
+    srv.add_argument("--zenoh-config", default=None, metavar="FILE", help=ZENOH_CONFIG_HELP)
     srv.set_defaults(func=serve_command)
 
 
@@ -40,4 +48,5 @@ def serve_command(args: argparse.Namespace) -> int:
         args.runs_dir,
         say=to_stderr,
         record=args.record,
+        zenoh_config=args.zenoh_config,
     )

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from scoopcell.app.cli.common import EXIT_BAD_INPUT, Subparsers, realtime_factor, to_stderr
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, ZENOH_CONFIG_HELP, Subparsers, realtime_factor, to_stderr
 from scoopcell.app.config.kinds import find_config, read_kind
 
 
@@ -20,8 +20,16 @@ def register(sub: Subparsers) -> None:
     sim.add_argument(
         "--listen", action="append", default=None, help="zenoh endpoint to listen on (repeatable)"
     )
+    sim.add_argument(
+        "--connect",
+        action="append",
+        default=None,
+        help="zenoh endpoint to connect to (repeatable): the controller's, where its access control "
+        "must know the cell's identity (a listener cannot identify who it connected to)",
+    )
     sim.add_argument("--seed", type=int, default=None, help="the scene's seed (default: the file's)")
     sim.add_argument("--gui", action="store_true", help="open PyBullet's window")
+    sim.add_argument("--zenoh-config", default=None, metavar="FILE", help=ZENOH_CONFIG_HELP)
     sim.add_argument(
         "--realtime",
         nargs="?",
@@ -65,6 +73,8 @@ def sim_command(args: argparse.Namespace) -> int:
             [known[n] for n in names],
             realtime=args.realtime,
             say=to_stderr,
+            zenoh_config=args.zenoh_config,
+            connect=args.connect,
         )
     if args.object:
         to_stderr(
@@ -74,5 +84,13 @@ def sim_command(args: argparse.Namespace) -> int:
     from scoopcell.app.tray.sim_process import run_sim_process
 
     return run_sim_process(
-        path, args.cell_id, args.listen, args.gui, args.seed, realtime=args.realtime, say=to_stderr
+        path,
+        args.cell_id,
+        args.listen,
+        args.gui,
+        args.seed,
+        realtime=args.realtime,
+        say=to_stderr,
+        zenoh_config=args.zenoh_config,
+        connect=args.connect,
     )

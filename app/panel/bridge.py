@@ -7,6 +7,7 @@ from __future__ import annotations
 import asyncio
 import threading
 from collections import deque
+from pathlib import Path
 from typing import Any
 
 import zenoh
@@ -26,10 +27,21 @@ class PanelBridge:
     open: a camera node renders only while someone subscribes.
     """
 
-    def __init__(self, connect: list[str], cell_id: str, events_kept: int = 200, timeout_s: float = 5.0):
+    def __init__(
+        self,
+        connect: list[str],
+        cell_id: str,
+        events_kept: int = 200,
+        timeout_s: float = 5.0,
+        zenoh_config: str | None = None,
+    ):
         self.cell_id = cell_id
         self.timeout_s = timeout_s
-        z = ZenohSettings(connect=connect, listen=["tcp/127.0.0.1:0"])
+        z = ZenohSettings(
+            connect=connect,
+            listen=["tcp/127.0.0.1:0"],
+            config_file=Path(zenoh_config) if zenoh_config else None,
+        )
         self.session = zenoh.open(make_zenoh_config(z))
         self.state: dict[str, Any] | None = None
         self.events: deque[dict[str, Any]] = deque(maxlen=events_kept)

@@ -21,6 +21,8 @@ def run_ssg_sim_process(
     objects: list[GraspObject],
     realtime: float | None = None,
     say=print,
+    zenoh_config: str | None = None,
+    connect: list[str] | None = None,
 ) -> int:
     """Serve an SSG bench (``gripper.model: ssg``) until SIGINT/SIGTERM, with ``objects``
     placed in a row across its object area; ``realtime``: simulated time paced to that factor
@@ -30,7 +32,7 @@ def run_ssg_sim_process(
 
     cell = load_ssg_cell(path)
     cid = cell_id or cell.cell_id
-    z = cell.zenoh.with_endpoints(listen)
+    z = cell.zenoh.with_endpoints(listen, connect, zenoh_config)
     sim = build_ssg_sim_cell(cell, seed=seed or 0, gui=gui)
     x0, y0 = cell.object_area_xy_m
     for k, obj in enumerate(objects):

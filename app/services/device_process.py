@@ -138,13 +138,20 @@ def make_backend(cell: Any, kind: str, overrides: dict[str, Any]) -> tuple[Devic
 
 
 def run_device_process(
-    cell: DriverCell, kind: str, overrides: dict[str, Any], listen: list[str] | None, say=print
+    cell: DriverCell,
+    kind: str,
+    overrides: dict[str, Any],
+    listen: list[str] | None,
+    say=print,
+    zenoh_config: str | None = None,
+    connect: list[str] | None = None,
 ) -> int:
-    """Connect the driver, serve it on zenoh until SIGINT/SIGTERM, then disconnect."""
+    """Connect the driver, serve it on zenoh until SIGINT/SIGTERM, then disconnect
+    (``zenoh_config``: a native zenoh config file merged under the cell's settings)."""
     if kind not in DEVICE_NAMES:
         raise NoSuchBackend(f"no device {kind!r} (known: {', '.join(DEVICE_NAMES)})")
     interface, backend = make_backend(cell, kind, overrides)
-    z = cell.zenoh.with_endpoints(listen)
+    z = cell.zenoh.with_endpoints(listen, connect, zenoh_config)
     backend.connect()
     with zenoh.open(make_zenoh_config(z)) as session:
         node = DeviceNode(

@@ -20,13 +20,18 @@ ServicePlan = tuple[str, ZenohSettings, Callable[[zenoh.Session, Printer], CellS
 
 
 def _tray(
-    path: Path, cell_id: str | None, listen: list[str] | None, connect: list[str] | None, runs_dir: str | None
+    path: Path,
+    cell_id: str | None,
+    listen: list[str] | None,
+    connect: list[str] | None,
+    runs_dir: str | None,
+    zenoh_config: str | None,
 ) -> ServicePlan:
     from scoopcell.app.tray.service import TrayCellService
     from scoopcell.app.tray.task import load_task
 
     resolved = load_task(path)
-    z = resolved.cell.zenoh.with_endpoints(listen, connect)
+    z = resolved.cell.zenoh.with_endpoints(listen, connect, zenoh_config)
     cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
     resolved = dataclasses.replace(resolved, cell=cell)
     out = Path(runs_dir or resolved.task.runs_dir)
@@ -34,13 +39,18 @@ def _tray(
 
 
 def _scoop_grasp(
-    path: Path, cell_id: str | None, listen: list[str] | None, connect: list[str] | None, runs_dir: str | None
+    path: Path,
+    cell_id: str | None,
+    listen: list[str] | None,
+    connect: list[str] | None,
+    runs_dir: str | None,
+    zenoh_config: str | None,
 ) -> ServicePlan:
     from scoopcell.app.scoop_grasp.service import ScoopGraspService
     from scoopcell.app.scoop_grasp.task import load_grasp_task
 
     resolved = load_grasp_task(path)
-    z = resolved.cell.zenoh.with_endpoints(listen, connect)
+    z = resolved.cell.zenoh.with_endpoints(listen, connect, zenoh_config)
     cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
     resolved = dataclasses.replace(resolved, cell=cell)
     out = Path(runs_dir or resolved.task.runs_dir)
@@ -58,11 +68,12 @@ def run_service_process(
     runs_dir: str | None,
     say: Printer = print,
     record: bool = False,
+    zenoh_config: str | None = None,
 ) -> int:
     """Serve the cell controller of the task file ``path`` (its system by ``kind:``; orders
     come with ``start``); the options override the cell file's. ``record``: each order is
     recorded for rerun in its run folder."""
-    cid, z, make_service = SERVICES[read_kind(path)](path, cell_id, listen, connect, runs_dir)
+    cid, z, make_service = SERVICES[read_kind(path)](path, cell_id, listen, connect, runs_dir, zenoh_config)
     with zenoh.open(make_zenoh_config(z)) as session:
         service = make_service(session, say)
         service.record_runs = record

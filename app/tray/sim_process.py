@@ -37,13 +37,15 @@ def run_sim_process(
     seed: int | None,
     realtime: float | None = None,
     say=print,
+    zenoh_config: str | None = None,
+    connect: list[str] | None = None,
 ) -> int:
     """Serve the sim cell until SIGINT/SIGTERM; returns the exit code. ``realtime``: simulated
     time paced to that factor of the wall clock once the food has settled (None: as fast as the
     CPU allows)."""
     cell, items, task, task_seed = load_sim_config(path)
     cid = cell_id or cell.cell_id
-    z = cell.zenoh.with_endpoints(listen)
+    z = cell.zenoh.with_endpoints(listen, connect, zenoh_config)
     seed = task_seed if seed is None else seed
     sim = build_sim_cell(cell, items, seed=seed, gui=gui)
     spawned = []

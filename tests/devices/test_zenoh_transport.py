@@ -251,7 +251,7 @@ def test_the_arm_node_refuses_targets_beyond_the_cells_limits_whoever_sends_them
         "move_linear too fast": lambda: clients.arm.move_linear(T_in, speed_m_s=2.0),
     }
     for what, call in refusals.items():
-        with pytest.raises(MotionRejected, match="workspace box|TCP speed") as e:
+        with pytest.raises(MotionRejected, match=r"workspace box|TCP speed") as e:
             call()
         assert "m" in str(e.value), what
     assert sim.world.time_s == t0  # not one physics step
