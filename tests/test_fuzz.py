@@ -32,7 +32,7 @@ JSON = st.recursive(
 FIELDS = ("order", "sources", "resume", "override", "item", "count", "target", "per_grasp", "object", "plane")
 
 
-def _payload() -> st.SearchStrategy[bytes]:
+def payloads() -> st.SearchStrategy[bytes]:
     """Garbage bytes, any JSON, and objects with the commands' own field names and wrong values."""
     near = st.dictionaries(st.sampled_from(FIELDS), JSON, max_size=4)
     lines = st.fixed_dictionaries(
@@ -104,7 +104,7 @@ def test_every_cmd_verb_answers_garbage_with_a_reason_and_a_refusal_moves_nothin
     with in_process_cell(task) as c:
 
         @settings(max_examples=300, deadline=None, derandomize=True)
-        @given(st.sampled_from(verbs), _payload())
+        @given(st.sampled_from(verbs), payloads())
         def command(verb: str, raw: bytes) -> None:
             t0 = c.sim.world.time_s
             # a refusal must not move anything; the cell may be moving on its own (homing after an
