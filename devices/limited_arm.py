@@ -23,7 +23,7 @@ class LimitedArm:
     the backend's."""
 
     def __init__(self, arm: Any, safety: SafetyLimits, fk: Callable[[np.ndarray], np.ndarray]) -> None:
-        self._arm = arm
+        self._arm = self.inner = arm  # inner: the backend, for what a log names
         self._safety = safety
         self._fk = fk
         self._lo = np.asarray(safety.workspace_min_m, float)

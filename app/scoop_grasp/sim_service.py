@@ -6,11 +6,13 @@ same nodes in-process and still drives them only through the clients."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import zenoh
 
 from scoopcell.app.services.presence import require_present
 from scoopcell.devices.limited_arm import LimitedArm
+from scoopcell.devices.limited_gripper import LimitedScoopHand
 from scoopcell.devices.rpc_schema import DeviceKind
 from scoopcell.devices.zenoh_client import ArmClient, DepthCameraClient, ForceTorqueClient, ScoopHandClient
 from scoopcell.devices.zenoh_node import DeviceNode
@@ -38,6 +40,16 @@ class ServedSsgBench:
         self.nodes.clear()
 
 
+def _limited(sim: SsgSimCell, name: str) -> Any:
+    """The device ``name`` of the bench behind its own limits (arm: the cell's safety limits;
+    hand: the hand's maximum effort), whoever calls its node."""
+    if name == "arm":
+        return LimitedArm(sim.arm, sim.arm.safety, sim.arm.kin.fk)
+    if name == "hand":
+        return LimitedScoopHand(sim.hand, sim.hand.spec.max_effort)
+    return getattr(sim, name)
+
+
 def serve_ssg_bench(
     session: zenoh.Session, cell_id: str, sim: SsgSimCell, state_period_s: float | None = 0.05
 ) -> ServedSsgBench:
@@ -50,7 +62,7 @@ def serve_ssg_bench(
             name,
             kind,
             # limits at the device: whoever calls the arm's node, not only our planner
-            LimitedArm(sim.arm, sim.arm.safety, sim.arm.kin.fk) if name == "arm" else getattr(sim, name),
+            _limited(sim, name),
             state_period_s if kind != "depth_camera" else None,
         )
     return served

@@ -15,6 +15,7 @@ import zenoh
 
 from scoopcell.app.config.devices import DevicesConfig
 from scoopcell.devices.limited_arm import LimitedArm
+from scoopcell.devices.limited_gripper import LimitedGripper, LimitedScoopHand
 from scoopcell.devices.rpc_schema import DeviceKind
 from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 from scoopcell.devices.zenoh_node import DeviceNode
@@ -63,13 +64,17 @@ def _sunrise_arm(cell: Any, cfg: Any) -> Any:
 def _dxl_gripper(cell: Any, cfg: Any) -> Any:
     from scoopcell.devices.dynamixel.dsg_gripper import DynamixelGripperConfig, DynamixelScoopGripper
 
-    return DynamixelScoopGripper(DynamixelGripperConfig(**cfg.model_dump(exclude={"backend"})), cell.gripper)
+    gripper = DynamixelScoopGripper(
+        DynamixelGripperConfig(**cfg.model_dump(exclude={"backend"})), cell.gripper
+    )
+    return LimitedGripper(gripper, cell.gripper.max_close_effort)  # limits at the device
 
 
 def _dxl_hand(cell: Any, cfg: Any) -> Any:
     from scoopcell.devices.dynamixel.ssg_hand import DynamixelScoopHand, DynamixelScoopHandConfig
 
-    return DynamixelScoopHand(DynamixelScoopHandConfig(**cfg.model_dump(exclude={"backend"})), cell.gripper)
+    hand = DynamixelScoopHand(DynamixelScoopHandConfig(**cfg.model_dump(exclude={"backend"})), cell.gripper)
+    return LimitedScoopHand(hand, cell.gripper.max_effort)  # limits at the device
 
 
 def _realsense(cell: Any, cfg: Any) -> Any:
@@ -137,6 +142,12 @@ def make_backend(cell: Any, kind: str, overrides: dict[str, Any]) -> tuple[Devic
     return interface, factory(cell, cfg)
 
 
+def _backend_name(backend: Any) -> str:
+    """The driver's class, and whether the node's limits stand in front of it."""
+    inner = getattr(backend, "inner", None)
+    return f"{type(inner).__name__} behind the cell's limits" if inner is not None else type(backend).__name__
+
+
 def run_device_process(
     cell: DriverCell,
     kind: str,
@@ -166,7 +177,7 @@ def run_device_process(
         stop = threading.Event()
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: stop.set())
-        say(f"scoopcell device: {kind} ({type(backend).__name__}) serving on cell {cell.cell_id!r}")
+        say(f"scoopcell device: {kind} ({_backend_name(backend)}) serving on cell {cell.cell_id!r}")
         try:
             stop.wait()
         finally:

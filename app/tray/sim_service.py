@@ -13,6 +13,7 @@ import zenoh
 
 from scoopcell.app.services.presence import require_present
 from scoopcell.devices.limited_arm import LimitedArm
+from scoopcell.devices.limited_gripper import LimitedGripper
 from scoopcell.devices.zenoh_client import ArmClient, CameraClient, ForceTorqueClient, GripperClient
 from scoopcell.devices.zenoh_node import DeviceNode
 from scoopcell.sim_cell.fault_injection import BROKEN_BY, Faultable
@@ -147,6 +148,8 @@ def serve_sim_cell(
         backend = getattr(sim, name)
         if name == "arm":  # limits at the device: whoever calls the node, not only our planner
             backend = LimitedArm(sim.arm, sim.arm.safety, sim.arm.kin.fk)
+        elif name == "gripper":
+            backend = LimitedGripper(sim.gripper, sim.gripper.spec.max_close_effort)
         served.backends[name] = Faultable(backend)
         served.nodes[name] = served._declare(name)
     return served

@@ -42,6 +42,9 @@ class DoubleScoopGripperSpec(StrictModel):
     hinge_preload_nm: NonNegFloat = 0.05
     hinge_max_deflection_rad: PositiveFloat = 0.6
     tendon_ratio: PositiveFloat = 1.0
+    # the highest closing effort (fraction of the servos' stall torque) the gripper's own node
+    # accepts, whoever asks: lower it for a cell of fragile food
+    max_close_effort: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
     servo: ServoSpec = ServoSpec()
     mass_kg: PositiveFloat = 0.45
     payload_kg: PositiveFloat = 0.65

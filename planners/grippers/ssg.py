@@ -47,6 +47,8 @@ class SoftScoopGripperSpec(StrictModel):
     flex_speed_rad_s: PositiveFloat = 1.5  # the tendons reel in slowly (a winch on a horn)
     scoop_speed_rad_s: PositiveFloat = 0.6
     scoop_effort_nm: PositiveFloat = 1.0  # the scoop tendon's hinge torque at full effort
+    # the highest finger or scoop effort (fraction of full) the hand's own node accepts
+    max_effort: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
     servo: ServoSpec = ServoSpec(max_speed_rad_s=4.8, stall_torque_nm=4.1)  # XM430-W350 at 12 V
     mount_pitch_rad: Annotated[float, Field(ge=0.0, le=math.pi / 2)] = math.radians(45.0)
     mount_offset_m: Vec3 = (-0.05, 0.0, 0.02)  # the flange from the palm's back top edge, in H

@@ -258,3 +258,26 @@ def test_the_arm_node_refuses_targets_beyond_the_cells_limits_whoever_sends_them
     assert np.array_equal(sim.arm.joint_state().q_rad, q0)
     # within the limits the same node moves
     assert clients.arm.move_linear(T_in, speed_m_s=0.3).status == "done"
+
+
+def test_the_gripper_node_refuses_an_effort_above_the_cells_maximum(cell, items, tmp_path) -> None:
+    from scoopcell.sim_cell.tray.cell import build_sim_cell
+
+    gentle = cell.model_copy(update={"gripper": cell.gripper.model_copy(update={"max_close_effort": 0.5})})
+    sim = build_sim_cell(gentle, items, seed=0, cache_dir=tmp_path / "models")
+    port = free_port()
+    node_s, client_s = listening_session(port), connecting_session(port)
+    srv = serve_sim_cell(node_s, "g1", sim, state_period_s=None)
+    clients = connect_cell(client_s, "g1", timeout_s=10.0)
+    try:
+        t0 = sim.world.time_s
+        with pytest.raises(MotionRejected, match=r"effort 0\.8 is outside \(0, 0\.5\]"):
+            clients.gripper.close(0.8)
+        assert sim.world.time_s == t0  # refused before anything moved
+        assert clients.gripper.close(0.5).opening_m >= 0.0  # within the limit it closes
+    finally:
+        clients.disconnect()
+        srv.close()
+        client_s.close()
+        node_s.close()
+        sim.close()
