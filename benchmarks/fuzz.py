@@ -32,7 +32,7 @@ from scoopcell.app.config.loading import ConfigError, load_cell  # noqa: E402
 from scoopcell.devices.rpc_schema import VERBS  # noqa: E402
 from tests.conftest import CELL_FILE  # noqa: E402
 from tests.supervision import in_process_cell, task_file  # noqa: E402
-from tests.test_fuzz import JSON, payloads  # noqa: E402
+from tests.test_fuzz import JSON, mangled, payloads  # noqa: E402
 
 
 def _settings(n: int) -> settings:
@@ -58,16 +58,8 @@ def fuzz_config(n: int, tmp: Path) -> dict[str, int]:
     )
     def run(edits: list[tuple[str, str, Any]]) -> None:
         counts["inputs"] += 1
-        data = json.loads(json.dumps(good))
-        for key, how, value in edits:
-            if how == "drop":
-                data.pop(key, None)
-            elif how == "set":
-                data[key] = value
-            elif isinstance(data.get(key), dict) and data[key]:
-                data[key][sorted(data[key])[0]] = value
         path = tmp / "cell.yaml"
-        path.write_text(yaml.safe_dump(data))
+        path.write_text(yaml.safe_dump(mangled(good, edits)))
         try:
             load_cell(path)
         except ConfigError as e:

@@ -25,6 +25,7 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -32,7 +33,7 @@ sys.path.insert(0, str(ROOT))
 import zenoh  # noqa: E402
 
 from tests.peers.zenoh_helpers import free_port  # noqa: E402
-from tests.supervision import peer, scoopcell, stop, task_file, wait_for_text  # noqa: E402
+from tests.supervision import peer, start_sim_and_service, stop, task_file  # noqa: E402
 
 FLOODERS, SUBSCRIBERS = 2, 20
 
@@ -91,6 +92,41 @@ def order(sup: zenoh.Session, runs: Path, events: list[dict]) -> tuple[float, st
         time.sleep(0.05)
 
 
+def start_cell(tmp: Path) -> tuple[list[subprocess.Popen[bytes]], int]:
+    """``scoopcell sim`` and ``scoopcell serve`` on loopback (three meatballs in the bin): the
+    processes and the service's port."""
+    task = task_file(
+        tmp,
+        {"bin_table": {"item": "meatball", "count": 3}},
+        [{"item": "meatball", "count": 1, "target": "plate"}],
+    )
+    p_sim, p_srv = free_port(), free_port()
+    return start_sim_and_service(tmp, task, p_sim, p_srv), p_srv
+
+
+def start_load(port: int, rate: float) -> list[subprocess.Popen[str]]:
+    """The flooders and the subscribers' process, each ready."""
+    me = [sys.executable, __file__, "--rate", str(rate)]
+    helpers = [
+        subprocess.Popen([*me, "--flood", str(port)], stdout=subprocess.PIPE, text=True)
+        for _ in range(FLOODERS)
+    ]
+    helpers.append(subprocess.Popen([*me, "--subscribe", str(port)], stdout=subprocess.PIPE, text=True))
+    for h in helpers:
+        assert h.stdout is not None and h.stdout.readline().strip() == "ready"
+    return helpers
+
+
+def stop_load(helpers: list[subprocess.Popen[str]]) -> list[Any]:
+    """Stop the helpers; what each printed (round trips, or subscriber counts)."""
+    outputs = []
+    for h in helpers:
+        h.send_signal(signal.SIGTERM)
+        out, _ = h.communicate(timeout=30)
+        outputs.append(json.loads(out.strip().splitlines()[-1]))
+    return outputs
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rate", type=float, default=600.0, help="status queries per second, all flooders")
@@ -102,26 +138,7 @@ def main() -> None:
     if args.subscribe:
         return subscribe(args.subscribe)
     tmp = Path(tempfile.mkdtemp(prefix="scoopcell-load-"))
-    task = task_file(
-        tmp,
-        {"bin_table": {"item": "meatball", "count": 3}},
-        [{"item": "meatball", "count": 1, "target": "plate"}],
-    )
-    p_sim, p_srv = free_port(), free_port()
-    procs = [scoopcell("sim", str(task), "--listen", f"tcp/127.0.0.1:{p_sim}", log=tmp / "sim.log")]
-    wait_for_text(tmp / "sim.log", "serving arm")
-    procs.append(
-        scoopcell(
-            "serve",
-            str(task),
-            "--listen",
-            f"tcp/127.0.0.1:{p_srv}",
-            "--connect",
-            f"tcp/127.0.0.1:{p_sim}",
-            log=tmp / "serve.log",
-        )
-    )
-    wait_for_text(tmp / "serve.log", "commands on scoopcell/cell1/cmd/*")
+    procs, p_srv = start_cell(tmp)
     sup = peer(None, [p_srv])
     events: list[dict] = []
     sub = sup.declare_subscriber(
@@ -131,53 +148,36 @@ def main() -> None:
     try:
         time.sleep(2.0)
         unloaded_s, _ = order(sup, tmp / "runs", events)
-        me = [sys.executable, __file__, "--rate", str(args.rate)]
-        helpers = [
-            subprocess.Popen([*me, "--flood", str(p_srv)], stdout=subprocess.PIPE, text=True)
-            for _ in range(FLOODERS)
-        ]
-        helpers.append(subprocess.Popen([*me, "--subscribe", str(p_srv)], stdout=subprocess.PIPE, text=True))
-        for h in helpers:
-            assert h.stdout is not None and h.stdout.readline().strip() == "ready"
+        helpers = start_load(p_srv, args.rate)
         time.sleep(1.0)
         n_before = len(events)
         w0 = time.time()
         loaded_s, run_id = order(sup, tmp / "runs", events)
         w1 = time.time()
         time.sleep(0.5)
-        got = [e for e in events[n_before:]]
+        got = events[n_before:]
     finally:
-        outputs = []
-        for h in helpers:
-            h.send_signal(signal.SIGTERM)
-            out, _ = h.communicate(timeout=30)
-            outputs.append(json.loads(out.strip().splitlines()[-1]))
+        outputs = stop_load(helpers)
         sub.undeclare()
         sup.close()
         for p in reversed(procs):
             stop(p)
-    window_s = w1 - w0
     times = [ms for out in outputs[:FLOODERS] for t, ms in out if w0 <= t <= w1]  # during the order
     written = (tmp / "runs" / run_id / "events.jsonl").read_text().splitlines()
     seqs = {e.get("seq") for e in got}
-    state_counts = outputs[FLOODERS][0::2]  # over the whole time the subscribers were up
-    print(
-        json.dumps(
-            {
-                "status_qps": round(
-                    len(times) / (window_s + 2.0), 1
-                ),  # floods ran from before to after the order
-                "status_p50_ms": round(statistics.median(times), 2),
-                "status_p99_ms": round(statistics.quantiles(times, n=100)[98], 2),
-                "cycle_ratio": round(loaded_s / unloaded_s, 3),
-                "unloaded_order_s": round(unloaded_s, 2),
-                "loaded_order_s": round(loaded_s, 2),
-                "events_lost": sum(json.loads(line)["seq"] not in seqs for line in written),
-                "state_samples_per_subscriber": statistics.median(state_counts),
-                "order_events": len(written),
-            }
-        )
-    )
+    figures = {
+        "status_qps": round(len(times) / (w1 - w0), 1),
+        "status_p50_ms": round(statistics.median(times), 2),
+        "status_p99_ms": round(statistics.quantiles(times, n=100)[98], 2),
+        "cycle_ratio": round(loaded_s / unloaded_s, 3),
+        "unloaded_order_s": round(unloaded_s, 2),
+        "loaded_order_s": round(loaded_s, 2),
+        "events_lost": sum(json.loads(line)["seq"] not in seqs for line in written),
+        # over the whole time the subscribers were up
+        "state_samples_per_subscriber": statistics.median(outputs[FLOODERS][0::2]),
+        "order_events": len(written),
+    }
+    print(json.dumps(figures))
 
 
 if __name__ == "__main__":

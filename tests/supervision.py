@@ -199,3 +199,38 @@ def stop(proc: subprocess.Popen[bytes]) -> None:
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait(5)
+
+
+def start_sim_and_service(
+    tmp: Path,
+    task: Path,
+    p_sim: int,
+    p_srv: int,
+    sim_args: tuple[str, ...] = (),
+    serve_args: tuple[str, ...] = (),
+) -> list[subprocess.Popen[bytes]]:
+    """``scoopcell sim TASK`` listening on ``p_sim`` and ``scoopcell serve TASK`` on ``p_srv``
+    connected to it, each waited for (logs in ``tmp``); the processes, sim first."""
+    procs = [
+        scoopcell("sim", str(task), "--listen", f"tcp/127.0.0.1:{p_sim}", *sim_args, log=tmp / "sim.log")
+    ]
+    try:
+        wait_for_text(tmp / "sim.log", "serving arm")
+        procs.append(
+            scoopcell(
+                "serve",
+                str(task),
+                "--listen",
+                f"tcp/127.0.0.1:{p_srv}",
+                "--connect",
+                f"tcp/127.0.0.1:{p_sim}",
+                *serve_args,
+                log=tmp / "serve.log",
+            )
+        )
+        wait_for_text(tmp / "serve.log", "commands on scoopcell/cell1/cmd/*")
+    except BaseException:
+        for p in reversed(procs):
+            stop(p)
+        raise
+    return procs

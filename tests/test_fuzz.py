@@ -32,6 +32,20 @@ JSON = st.recursive(
 FIELDS = ("order", "sources", "resume", "override", "item", "count", "target", "per_grasp", "object", "plane")
 
 
+def mangled(good: dict[str, Any], edits: list[tuple[str, str, Any]]) -> dict[str, Any]:
+    """A copy of the config ``good`` with each edit applied: a top-level key dropped, set to a
+    value, or its first nested key set to it."""
+    data = json.loads(json.dumps(good))
+    for key, how, value in edits:
+        if how == "drop":
+            data.pop(key, None)
+        elif how == "set":
+            data[key] = value
+        elif isinstance(data.get(key), dict) and data[key]:
+            data[key][sorted(data[key])[0]] = value
+    return data
+
+
 def payloads() -> st.SearchStrategy[bytes]:
     """Garbage bytes, any JSON, and objects with the commands' own field names and wrong values."""
     near = st.dictionaries(st.sampled_from(FIELDS), JSON, max_size=4)
@@ -76,16 +90,8 @@ def test_a_mangled_cell_file_loads_or_is_refused_naming_the_file(tmp_path: Path)
         st.lists(st.tuples(st.sampled_from(keys), st.sampled_from(["drop", "set", "nest"]), JSON), max_size=3)
     )
     def mangle(edits: list[tuple[str, str, Any]]) -> None:
-        data = json.loads(json.dumps(good))
-        for key, how, value in edits:
-            if how == "drop":
-                data.pop(key, None)
-            elif how == "set":
-                data[key] = value
-            elif isinstance(data.get(key), dict) and data[key]:
-                data[key][sorted(data[key])[0]] = value
         path = tmp_path / "cell.yaml"
-        path.write_text(yaml.safe_dump(data))
+        path.write_text(yaml.safe_dump(mangled(good, edits)))
         try:
             load_cell(path)
         except ConfigError as e:

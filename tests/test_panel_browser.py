@@ -19,7 +19,15 @@ from selenium.webdriver.common.by import By
 from selenium.webdriver.support.ui import WebDriverWait
 
 from tests.peers.zenoh_helpers import free_port
-from tests.supervision import Supervisor, peer, scoopcell, stop, task_file, wait_for_text
+from tests.supervision import (
+    Supervisor,
+    peer,
+    scoopcell,
+    start_sim_and_service,
+    stop,
+    task_file,
+    wait_for_text,
+)
 
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
 ORDER = (
@@ -63,25 +71,7 @@ def panel_cell(tmp_path: Path) -> Iterator[tuple[str, Supervisor, str]]:
     procs: list[subprocess.Popen[bytes]] = []
     sessions = []
     try:
-        procs.append(
-            scoopcell(
-                "sim", str(task), "--realtime", "--listen", f"tcp/127.0.0.1:{p_sim}", log=tmp_path / "sim.log"
-            )
-        )
-        wait_for_text(tmp_path / "sim.log", "serving arm")
-        procs.append(
-            scoopcell(
-                "serve",
-                str(task),
-                "--listen",
-                f"tcp/127.0.0.1:{p_srv}",
-                "--connect",
-                f"tcp/127.0.0.1:{p_sim}",
-                "--record",
-                log=tmp_path / "serve.log",
-            )
-        )
-        wait_for_text(tmp_path / "serve.log", "commands on scoopcell/cell1/cmd/*")
+        procs += start_sim_and_service(tmp_path, task, p_sim, p_srv, ("--realtime",), ("--record",))
         procs.append(
             scoopcell(
                 "panel",
