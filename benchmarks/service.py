@@ -89,7 +89,9 @@ def main() -> None:
         r = type(resolved)(resolved.path, t, cell, resolved.items, resolved.cell_path, resolved.items_path)
         sim = build_sim_cell(cell, resolved.items, seed=t.seed)
         spawned = [
-            i for got in fill_sources(sim.world, t, cell, np.random.default_rng(t.seed)).values() for i in got
+            i
+            for got in fill_sources(sim.world, t.sources, cell, np.random.default_rng(t.seed)).values()
+            for i in got
         ]
         p_sim, p_ctl = free_port(), free_port()
         s_sim = peer(p_sim, [])

@@ -21,6 +21,7 @@ import zenoh
 
 from scoopcell.app.tray.run import fill_sources, items_report
 from scoopcell.app.tray.service import TrayCellService as CellService
+from scoopcell.app.tray.sim_process import restock
 from scoopcell.app.tray.sim_service import ServedSimCell, serve_sim_cell
 from scoopcell.app.tray.task import ResolvedTask, load_task
 from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
@@ -98,6 +99,14 @@ class Supervisor:
         assert replies and replies[0].ok is not None
         return json.loads(replies[0].ok.payload.to_bytes())["items"]
 
+    def restock(self, sources: dict[str, Any], seed: int = 0) -> dict[str, Any]:
+        """Clear the simulated tray and pans and fill the pans anew (``sim/restock``)."""
+        body = json.dumps({"sources": sources, "seed": seed}).encode()
+        assert self.sim_session is not None
+        replies = list(self.sim_session.get(f"scoopcell/{self.cell_id}/sim/restock", payload=body, timeout=20.0))
+        assert replies and replies[0].ok is not None
+        return json.loads(replies[0].ok.payload.to_bytes())
+
     def close(self) -> None:
         self._sub.undeclare()
 
@@ -150,13 +159,16 @@ def in_process_cell(task_path: Path, **task_overrides: Any) -> Iterator[InProces
     sim = build_sim_cell(cell, resolved.items, seed=resolved.task.seed)
     spawned = []
     for got in fill_sources(
-        sim.world, resolved.task, cell, np.random.default_rng(resolved.task.seed)
+        sim.world, resolved.task.sources, cell, np.random.default_rng(resolved.task.seed)
     ).values():
         spawned += got
     p_sim, p_ctl = free_port(), free_port()
     s_sim = peer(p_sim)
     served = serve_sim_cell(s_sim, cell.cell_id, sim, state_period_s=0.05)
-    served.serve_control(lambda: items_report(sim.world, spawned, cell))
+    served.serve_control(
+        lambda: items_report(sim.world, spawned, cell),
+        lambda body: restock(sim, cell, resolved.items, spawned, body),
+    )
     s_ctl = peer(p_ctl, [p_sim])
     service = CellService(resolved, s_ctl, Path(resolved.task.runs_dir))
     s_sup, s_lab = peer(None, [p_ctl]), peer(None, [p_sim])

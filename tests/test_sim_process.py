@@ -74,7 +74,7 @@ def test_a_task_file_fills_the_sources_it_names() -> None:
     assert task is not None and seed == task.seed
     sim = build_sim_cell(cell, items, seed=seed)
     try:
-        got = fill_sources(sim.world, task, cell, np.random.default_rng(seed))
+        got = fill_sources(sim.world, task.sources, cell, np.random.default_rng(seed))
         assert {k: len(v) for k, v in got.items()} == {k: f.count for k, f in task.sources.items()}
         pan = cell.container("bin_table")
         for item in got["bin_table"]:

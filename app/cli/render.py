@@ -93,6 +93,6 @@ def _tray_cell(path: Path, seed: int) -> Any:
     cell, items, task, _ = load_sim_config(path)
     sim = build_sim_cell(cell, items, seed=seed)
     if task is not None:
-        fill_sources(sim.world, task, cell, np.random.default_rng(seed))
+        fill_sources(sim.world, task.sources, cell, np.random.default_rng(seed))
         sim.world.advance(1.0)
     return sim

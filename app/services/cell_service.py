@@ -155,6 +155,10 @@ class CellServiceBase:
         """The order in progress, line by line, as the state snapshot shows it."""
         raise NotImplementedError
 
+    def _stock_view(self) -> dict[str, Any]:
+        """What the service believes its sources hold (none by default; called under the lock)."""
+        return {}
+
     # -- state --------------------------------------------------------------------------
     def snapshot(self) -> dict[str, Any]:
         """The cell's state as a supervisor sees it."""
@@ -170,6 +174,7 @@ class CellServiceBase:
                 "fault": self.controller.fault_reason,
                 "run_id": self._log.run_id if self._log is not None else None,
                 "order": self._order_view(),
+                "stock": self._stock_view(),
                 "devices": {n: s.as_dict() for n, s in self.watch.status().items()},
                 "autonomy": self._autonomy_level,
                 "last_summary": self._last_summary,

@@ -24,7 +24,7 @@ from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.services.cell_service import cell_event_logger, ignoring_device_errors
 from scoopcell.app.tray.resume import ResumePoint
 from scoopcell.app.tray.sim_service import CellClients, connect_cell, serve_sim_cell
-from scoopcell.app.tray.task import SIM_LAYOUTS, ResolvedTask, TrayTask
+from scoopcell.app.tray.task import SIM_LAYOUTS, ResolvedTask, SourceFill, TrayTask
 from scoopcell.behaviors.cell_machine import CellController
 from scoopcell.behaviors.tray.executor import (
     LineProgress,
@@ -85,12 +85,12 @@ def tray_cell(cell: CellSpec, items: ItemCatalogue) -> TrayCell:
 
 
 def fill_sources(
-    world: SimWorld, task: TrayTask, cell: CellSpec, rng: np.random.Generator
+    world: SimWorld, sources: dict[str, SourceFill], cell: CellSpec, rng: np.random.Generator
 ) -> dict[str, list[SpawnedItem]]:
-    """Spawn what each source container of the task holds, in its layout; returns the items
-    per source."""
+    """Spawn what each source container holds (a task's ``sources``), in its layout; returns
+    the items per source."""
     out: dict[str, list[SpawnedItem]] = {}
-    for name, fill in task.sources.items():
+    for name, fill in sources.items():
         if fill.layout == "scattered":
             out[name] = spawn_scattered(world, cell.container(name), fill.item, fill.count, rng)
         else:
@@ -260,6 +260,7 @@ def run_tray_task(
         lines = resume.lines if resume is not None else order_lines(resolved)
         begin_run(log, resolved, lines, {"in_process": sim is not None, "connect": connect or []}, resume)
         spawned = _spawn_scene(sim, task, cell, log) if sim is not None else []
+        before = None if sim is not None else _served_items_at_start(session, cell.cell_id, log.dir, resume)
         clock: Callable[[], float] = (lambda: sim.world.time_s) if sim is not None else time.monotonic
         if recording is not None:  # the world itself, or what the device nodes publish
             if sim is not None:
@@ -281,13 +282,24 @@ def run_tray_task(
             where: dict[str, Any] | None = items_report(sim.world, spawned, cell)
         else:
             where = remote_items_report(session, cell.cell_id)
-        summary = summarise_run(log.run_id, resolved, where, report, lines)
+        summary = summarise_run(log.run_id, resolved, where, report, lines, before)
         summary.sim_time_s = round(clock() - t_start, 3)
         summary.wall_time_s = round(time.perf_counter() - t_wall, 3)
         summary.realtime_factor = round(summary.sim_time_s / max(summary.wall_time_s, 1e-9), 2)
         log.event("run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done)
         log.write_summary(asdict(summary))
     return summary
+
+
+def _served_items_at_start(
+    session: zenoh.Session, cell_id: str, run_dir: Path, resume: ResumePoint | None
+) -> dict[str, Any] | None:
+    """A served sim holds what earlier runs placed: its items report when this order began
+    (noted in the run folder; a resumed run reads it back), to judge this order alone."""
+    at_start = read_items_at_start(run_dir) if resume is not None else None
+    if at_start is None:
+        at_start = note_items_at_start(run_dir, remote_items_report(session, cell_id))
+    return at_start if at_start.get("items") is not None else None
 
 
 def _with_recorded_camera(devices: CellClients, recording: RunRecording) -> CellClients:
@@ -307,7 +319,7 @@ def _with_camera_resolution(cell: CellFile, resolution: tuple[int, int] | None) 
 def _spawn_scene(sim: SimCell, task: TrayTask, cell: CellFile, log: RunLog) -> list[SpawnedItem]:
     """Fill the sources as the task says (seeded), logging where each item lies."""
     spawned: list[SpawnedItem] = []
-    for name, got in fill_sources(sim.world, task, cell, np.random.default_rng(task.seed)).items():
+    for name, got in fill_sources(sim.world, task.sources, cell, np.random.default_rng(task.seed)).items():
         spawned += got
         log.event(
             "scene",
@@ -319,8 +331,12 @@ def _spawn_scene(sim: SimCell, task: TrayTask, cell: CellFile, log: RunLog) -> l
 
 
 def items_report(world: SimWorld, spawned: list[SpawnedItem], cell: CellSpec) -> dict[str, Any]:
-    """Where every item is, judged by the physics: ``{"items": [{"name", "kind", "where"}]}``."""
-    return {"items": [{"name": i.name, "kind": i.kind, "where": where_is(world, i, cell)} for i in spawned]}
+    """Where every item is, judged by the physics, and the world's clock:
+    ``{"items": [{"name", "kind", "where"}], "sim_time_s"}``."""
+    return {
+        "items": [{"name": i.name, "kind": i.kind, "where": where_is(world, i, cell)} for i in spawned],
+        "sim_time_s": round(world.time_s, 4),
+    }
 
 
 def remote_items_report(
@@ -331,8 +347,42 @@ def remote_items_report(
         if reply.ok is not None:
             body = json.loads(reply.ok.payload.to_bytes())
             if body.get("ok"):
-                return {"items": body["items"]}
+                return {"items": body["items"], "sim_time_s": body.get("sim_time_s")}
     return None
+
+
+ITEMS_AT_START = "items_at_start.json"  # in the run folder: the judge's view when the order began
+
+
+def note_items_at_start(run_dir: Path, where: dict[str, Any] | None) -> dict[str, Any]:
+    """Write what the judge saw when the order began (None: no judge), with the wall clock,
+    into the run folder (a resumed order is judged against it too); returns it."""
+    record = {"wall_time": time.time(), **(where or {"items": None, "sim_time_s": None})}
+    tmp = run_dir / (ITEMS_AT_START + ".tmp")
+    tmp.write_text(json.dumps(record))
+    tmp.replace(run_dir / ITEMS_AT_START)
+    return record
+
+
+def read_items_at_start(run_dir: Path) -> dict[str, Any] | None:
+    """What ``note_items_at_start`` wrote, None when the run folder has none."""
+    path = run_dir / ITEMS_AT_START
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def time_summary(
+    summary: TrayRunSummary, at_start: dict[str, Any] | None, where: dict[str, Any] | None
+) -> None:
+    """Fill the summary's times from the start record and the judge's last report: the sim's
+    clock when a sim answered both times, else the wall clock (a real cell's time is the wall's)."""
+    if at_start is None:
+        return
+    wall_s = time.time() - float(at_start["wall_time"])
+    t0, t1 = at_start.get("sim_time_s"), (where or {}).get("sim_time_s")
+    sim_s = float(t1) - float(t0) if t0 is not None and t1 is not None else wall_s
+    summary.sim_time_s = round(sim_s, 3)
+    summary.wall_time_s = round(wall_s, 3)
+    summary.realtime_factor = round(sim_s / max(wall_s, 1e-9), 2)
 
 
 _SAID = (
@@ -354,12 +404,16 @@ def summarise_run(
     where: dict[str, Any] | None,
     report: TrayReport,
     lines: list[OrderLine],
+    before: dict[str, Any] | None = None,
 ) -> TrayRunSummary:
     """The summary from where the items really are (``where``: an items report), or from the
-    controller's own counts when no judge answered."""
+    controller's own counts when no judge answered. ``before``: the items report when the
+    order started; the order is then judged on its own — only items it brought into a target
+    count, not what the targets held from earlier orders."""
     cell = resolved.cell
     notes: list[str] = []
     placed: dict[str, dict[str, int]] = {}
+    was = {i["name"]: i["where"] for i in before["items"]} if before is not None else {}
     if where is None:
         notes.append("no physics judge answered: placed counts are the controller's")
         final: dict[str, str] = {}
@@ -370,7 +424,7 @@ def summarise_run(
         final = {i["name"]: i["where"] for i in where["items"]}
         for i in where["items"]:
             c = next((c for c in cell.containers if c.name == i["where"]), None)
-            if c is not None and c.role == "target":
+            if c is not None and c.role == "target" and was.get(i["name"]) != c.name:
                 placed.setdefault(i["where"], {}).setdefault(i["kind"], 0)
                 placed[i["where"]][i["kind"]] += 1
     order = []

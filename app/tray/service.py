@@ -19,11 +19,15 @@ from scoopcell.app.tray.resume import NothingToResume, ResumePoint, read_resume_
 from scoopcell.app.tray.run import (
     begin_run,
     execute_order,
+    note_items_at_start,
     order_lines,
+    read_items_at_start,
     remote_items_report,
     summarise_run,
+    time_summary,
 )
 from scoopcell.app.tray.sim_service import DEVICE_NAMES, CellClients
+from scoopcell.app.tray.stock import load_stock, save_stock, stock_path
 from scoopcell.app.tray.task import OrderLineConfig, ResolvedTask, SourceFill, TrayTask, check_order
 from scoopcell.behaviors.tray.executor import LineProgress, OrderLine, TrayReport, TraySettings
 from scoopcell.behaviors.tray.machine import TRAY_MACHINE
@@ -48,8 +52,9 @@ class TrayCellService(CellServiceBase):
         self.resolved = resolved
         self._connect = list(connect or [])
         self._progress: list[LineProgress] = []
-        # What the sources hold, as far as this service knows (the config, less what it placed).
-        self._sources: dict[str, SourceFill] = dict(resolved.task.sources)
+        # What the sources hold, as far as this service knows: its last scans, kept on disk.
+        self._stock_file = stock_path(runs_dir, resolved.cell.cell_id)
+        self._sources, said = load_stock(self._stock_file, resolved.task.sources)
         cid, timeout_s = resolved.cell.cell_id, resolved.cell.zenoh.call_timeout_s
         devices = CellClients(
             arm=ArmClient(session, cid, "arm", timeout_s),
@@ -61,6 +66,7 @@ class TrayCellService(CellServiceBase):
             cid, session, runs_dir, devices, DEVICE_NAMES, TRAY_MACHINE, resolved.task.autonomy.level, say
         )
         self.tray_devices = devices
+        self.say(said)
 
     def _order_view(self) -> list[dict[str, Any]]:
         return [
@@ -74,6 +80,15 @@ class TrayCellService(CellServiceBase):
             for p in self._progress
         ]
 
+    def close(self) -> None:
+        """As the base; a clean stop forgets the kept stock (a crash keeps it: see app.tray.stock)."""
+        super().close()
+        self._stock_file.unlink(missing_ok=True)
+
+    def _stock_view(self) -> dict[str, Any]:
+        """Each source's item and count, as this service believes them (its last scans)."""
+        return {name: {"item": f.item, "count": f.count} for name, f in self._sources.items()}
+
     def _start_order(self, body: dict[str, Any]) -> dict[str, Any]:
         if "resume" in body:
             if set(body) != {"resume"}:
@@ -82,6 +97,10 @@ class TrayCellService(CellServiceBase):
         if "order" not in body:
             raise Refused('start needs an order: {"order": [{"item", "count", "target"}, ...]}')
         task = self._task_for(body)
+        if "sources" in body:  # the operator says what the sources hold now (a restock)
+            with self._lock:
+                self._sources = dict(task.sources)
+                save_stock(self._stock_file, self._sources)
         resolved = ResolvedTask(
             path=self.resolved.path,
             task=task,
@@ -92,6 +111,7 @@ class TrayCellService(CellServiceBase):
         )
         log = self._attach(RunLog(self.runs_dir))
         lines = order_lines(resolved)
+        note_items_at_start(log.dir, remote_items_report(self.session, self.cell_id, timeout_s=2.0))
         begin_run(log, resolved, lines, {"in_process": False, "connect": self._connect})
         self._run(resolved, lines, log, None)
         return {"run_id": log.run_id}
@@ -164,20 +184,32 @@ class TrayCellService(CellServiceBase):
 
         self._launch(log, clock, execute, lambda report: self._finish(resolved, lines, log, report))
 
+    def _believe_sources(self, report: TrayReport) -> None:
+        """What the sources hold for the next order: what the last scan of each saw, less what
+        was placed from it since; a source not scanned, its count less what was placed."""
+        with self._lock:
+            placed: dict[str, int] = {}
+            for p in report.lines:
+                placed[p.line.source] = placed.get(p.line.source, 0) + p.placed
+            for name, fill in self._sources.items():
+                if name in report.source_counts:
+                    count = report.source_counts[name]
+                else:
+                    count = max(0, fill.count - placed.get(name, 0))
+                self._sources[name] = fill.model_copy(update={"count": count, "layout": "scattered"})
+            save_stock(self._stock_file, self._sources)
+
     def _finish(
         self, resolved: ResolvedTask, lines: list[OrderLine], log: RunLog, report: TrayReport
     ) -> dict[str, Any]:
         where = remote_items_report(self.session, self.cell_id, timeout_s=2.0)
-        summary = summarise_run(log.run_id, resolved, where, report, lines)
+        at_start = read_items_at_start(log.dir)
+        before = at_start if at_start is not None and at_start.get("items") is not None else None
+        summary = summarise_run(log.run_id, resolved, where, report, lines, before)
+        time_summary(summary, at_start, where)
         log.event("run_finished", success=summary.success, placed=summary.placed, not_done=summary.not_done)
         log.write_summary(asdict(summary))
-        with self._lock:
-            for p in report.lines:  # what is left in the sources for the next order
-                fill = self._sources.get(p.line.source)
-                if fill is not None:
-                    self._sources[p.line.source] = fill.model_copy(
-                        update={"count": max(0, fill.count - p.placed), "layout": "scattered"}
-                    )
+        self._believe_sources(report)
         return {
             "run_id": log.run_id,
             "success": summary.success,

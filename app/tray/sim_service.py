@@ -83,10 +83,20 @@ class ServedSimCell:
         else:
             raise ValueError(f"unknown fault {fault!r} (known: {', '.join(SIM_FAULTS)})")
 
-    def serve_control(self, items_report: Callable[[], dict[str, Any]] | None = None) -> None:
-        """Declare ``sim/fault`` (and ``sim/items`` when ``items_report`` is given)."""
+    def serve_control(
+        self,
+        items_report: Callable[[], dict[str, Any]] | None = None,
+        restock: Callable[[dict[str, Any]], dict[str, Any]] | None = None,
+    ) -> None:
+        """Declare ``sim/fault`` (and ``sim/items`` when ``items_report`` is given,
+        ``sim/restock`` when ``restock`` is: it takes the request's JSON body, returns the
+        reply's fields or raises ValueError)."""
         prefix = f"scoopcell/{self.cell_id}/sim"
         self._control.append(self.session.declare_queryable(f"{prefix}/fault", self._on_fault))
+        if restock is not None:
+            self._control.append(
+                self.session.declare_queryable(f"{prefix}/restock", lambda q: self._on_restock(q, restock))
+            )
         if items_report is not None:
 
             def on_items(query: zenoh.Query) -> None:
@@ -120,6 +130,22 @@ class ServedSimCell:
             reply = {"ok": not errors, "error": errors[0] if errors else None}
         except (ValueError, UnicodeDecodeError) as e:
             reply = {"ok": False, "error": f"bad sim/fault request: {e}"}
+        try:
+            query.reply(query.key_expr, json.dumps(reply).encode())
+        finally:
+            query.drop()
+
+    def _on_restock(self, query: zenoh.Query, restock: Callable[[dict[str, Any]], dict[str, Any]]) -> None:
+        try:
+            raw = query.payload.to_bytes() if query.payload is not None else b""
+            body = json.loads(raw or b"{}")
+            if not isinstance(body, dict):
+                raise ValueError('expected {"sources": {container: {item, count}}, "seed": N}')
+            if self.sim.arm.moving:
+                raise ValueError("the arm is moving: restock between orders")
+            reply = {"ok": True, "error": None, **restock(body)}
+        except (ValueError, UnicodeDecodeError) as e:
+            reply = {"ok": False, "error": f"bad sim/restock request: {e}"}
         try:
             query.reply(query.key_expr, json.dumps(reply).encode())
         finally:

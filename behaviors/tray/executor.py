@@ -101,6 +101,7 @@ class TraySettings:
     place: PlaceSettings = field(default_factory=PlaceSettings)
     max_retries: int = 2
     in_hand_min_fraction: float = 0.01
+    in_hand_clear_fraction: float = 0.03  # a sighting this large is on the scoops, whatever the wrist reads
     poll_s: float = 0.02
     carry_speed_scale: float = 0.5  # joint speeds while carrying food (it rolls off a fast swing)
     carry_tcp_speed_m_s: float = 0.5  # straight-line carry speed before that scale
@@ -108,6 +109,9 @@ class TraySettings:
     time_limit_s: float | None = None  # cell time for the whole order; past it the run aborts
     autonomy: AutonomyPolicy = field(default_factory=AutonomyPolicy)  # operator gates
     return_height_m: float = 0.05  # recovery: food still held is let go this far above the source floor
+    # What the wrist reads of an unchanged load after a grasp (N; the sim's empty lifts read
+    # 0.03 N): items lighter than twice this are not counted by weight.
+    wrist_resolution_n: float = 0.06
 
 
 ARM_MOTIONS = frozenset(
@@ -123,6 +127,8 @@ class TrayReport:
     lines: list[LineProgress]
     final_state: str
     cycle_s: list[float] = field(default_factory=list)
+    # Items each scanned source held at its last scan, less those placed from it since.
+    source_counts: dict[str, int] = field(default_factory=dict)
 
     @property
     def done(self) -> bool:
@@ -168,10 +174,12 @@ class TrayAssembly:
         self._sightings: list[Sighting] = []
         self._plan: GraspPlan | None = None
         self._target: Sighting | None = None
+        self._tried_xy_m: list[np.ndarray] = []  # items whose grasp failed (this line, world xy)
         self._in_hand = in_hand
         self._interrupted = interrupted_state
         self._cycle_t0: float | None = None
         self.cycle_s: list[float] = []
+        self.source_counts: dict[str, int] = {}  # see TrayReport
 
     # -- the runner's contract (behaviors.engine.TaskExecutor) --------------------------
     def run(self) -> TrayReport:
@@ -192,7 +200,7 @@ class TrayAssembly:
         )
         self._runner = runner
         final = runner.run()
-        return TrayReport(self.progress, final, self.cycle_s)
+        return TrayReport(self.progress, final, self.cycle_s, dict(self.source_counts))
 
     def handlers(self) -> dict[str, Callable[[], str]]:
         """Each tray state's handler (the tray machine's states)."""
@@ -330,6 +338,8 @@ class TrayAssembly:
             return
         p.failed_picks += 1
         p.notes.append(why)
+        if self._target is not None:
+            self._tried_xy_m.append(np.asarray(self._target.centre_m[:2], dtype=float))
         if p.failed_picks > self.s.max_retries:
             n = p.remaining
             p.given_up += n
@@ -339,6 +349,23 @@ class TrayAssembly:
                 {"line": self.progress.index(p), "item": p.line.item, "target": p.line.target, "not_done": n},
             )
             p.failed_picks = 0
+            self._tried_xy_m.clear()
+
+    def _give_up_line(self, p: LineProgress, why: str) -> None:
+        """Record the rest of line ``p`` as not done, with the reason."""
+        n = p.remaining
+        p.given_up += n
+        p.notes.append(why)
+        self._emit(
+            "line_given_up",
+            {
+                "line": self.progress.index(p),
+                "item": p.line.item,
+                "target": p.line.target,
+                "not_done": n,
+                "reason": why,
+            },
+        )
 
     # -- the states -------------------------------------------------------------------------
     def _do_home(self) -> str:
@@ -355,7 +382,12 @@ class TrayAssembly:
         above = T_world_tcp_down(
             (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
         )
-        self._check(self._joint_move_via_home(above))
+        try:
+            self._check(self._joint_move_via_home(above))
+        except MotionRejected as e:  # the cell's geometry, not a fault: resume would repeat it
+            self._check()
+            self._give_up_line(p, f"{src.name} is out of reach for the scan: {e}")
+            return "failed"
         self.gripper.open(2.0 * self.cell.gripper.tip_half_opening_m(self.cell.gripper.max_open_rad))
         self._check()
         return "succeeded"
@@ -369,22 +401,20 @@ class TrayAssembly:
         self._sightings = scan_source(
             self.camera, self.arm.tcp_pose(), self.cell.T_tcp_camera, src, spec.height_m
         )
+        self.source_counts[src.name] = sum(
+            item_count(s.detection, spec.top_area_m2, spec.footprint_box_m2) for s in self._sightings
+        )
         self._emit(
             "scanned",
             {
                 "source": src.name,
                 "seen": len(self._sightings),
+                "items": self.source_counts[src.name],
                 "centres_m": [np.round(s.centre_m, 4).tolist() for s in self._sightings],
             },
         )
         if not self._sightings:
-            n = p.remaining
-            p.given_up += n
-            p.notes.append(f"no {p.line.item} seen in {src.name}")
-            self._emit(
-                "line_given_up",
-                {"line": self.progress.index(p), "item": p.line.item, "target": p.line.target, "not_done": n},
-            )
+            self._give_up_line(p, f"no {p.line.item} seen in {src.name}")
             return "failed"
         return "succeeded"
 
@@ -414,9 +444,9 @@ class TrayAssembly:
         if choice.strategy == "free":
             plan = plan_free(chosen[0], ref, g, ps)
         elif choice.strategy == "wall":
-            plan = plan_wall(chosen[0], ref, g, ps)
+            plan = plan_wall(chosen[0], ref, g, ps, src)
         elif choice.strategy == "target":
-            plan, target = best_target_plan(self._sightings, ref, g, ps, src)
+            plan, target = best_target_plan(self._sightings, ref, g, ps, src, self._tried_xy_m)
             chosen = [target]
         else:
             plan = plan_multi(chosen, ref, g, ps, src)
@@ -452,7 +482,7 @@ class TrayAssembly:
                 self._check()
                 self._emit("strategy", {"pick": "wall", "reason": f"top grasp refused ({e})"})
                 self._plan = plan_wall(
-                    self._target, tool_yaw(self.arm.tcp_pose()), self.cell.gripper, self.s.pick
+                    self._target, tool_yaw(self.arm.tcp_pose()), self.cell.gripper, self.s.pick, src
                 )
                 r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
         except MotionRejected as e:
@@ -467,7 +497,13 @@ class TrayAssembly:
         p = self._line()
         assert p is not None and self._plan is not None
         src = self.cell.sources[p.line.source]
-        self._check(lift(self.arm, src, self.s.pick))
+        try:
+            self._check(lift(self.arm, src, self.s.pick))
+        except MotionRejected as e:
+            self._check()
+            self._count_failed_pick(f"no way up from the grasp: {e}")
+            self.gripper.open(self.s.place.open_opening_m)
+            return "failed"
         carried_n = self._carried_weight_n()  # before levelling: in the tare's orientation
         levelled = level_tool(self.arm)
         if levelled is not None:
@@ -479,7 +515,14 @@ class TrayAssembly:
         # A reading far above what the grasp can weigh is not food but a residual push (a
         # scoop dragging on a wall after a wall grasp): it does not count as held.
         weighed = 0.5 * weight_n <= carried_n <= 2.5 * weight_n * max(self._in_hand, 1)
-        held = fraction >= self.s.in_hand_min_fraction or weighed
+        # A faint camera reading can be the item left below, seen past the scoops: where the
+        # item weighs well above the wrist's resolution and the wrist reads nothing (neither
+        # its weight nor a push), the faint sighting does not count.
+        weighable = weight_n >= 2.0 * self.s.wrist_resolution_n
+        weighs_nothing = weighable and abs(carried_n) < 0.5 * weight_n
+        seen = fraction >= self.s.in_hand_min_fraction
+        clearly_seen = fraction >= self.s.in_hand_clear_fraction
+        held = clearly_seen or weighed or (seen and not weighs_nothing)
         self._emit(
             "in_hand",
             {
@@ -493,9 +536,18 @@ class TrayAssembly:
             self._count_failed_pick("nothing in the scoops after the lift")
             self.gripper.open(self.s.place.open_opening_m)
             return "failed"
+        by_weight = round(carried_n / weight_n)
+        wanted = min(p.line.per_grasp, p.remaining)
+        if weighed and weight_n >= 2.0 * self.s.wrist_resolution_n and by_weight > wanted:
+            # More came along than the line wants (a neighbour scooped with the target): all of
+            # it back into the source, and try again — a tray with too much is wrong too.
+            self._emit("too_many_in_hand", {"item": p.line.item, "weighed": by_weight, "wanted": wanted})
+            self._return_to_source(p)
+            self._count_failed_pick(f"took {by_weight} {p.line.item}, the line wanted {wanted}")
+            return "failed"
         if self._in_hand > 1 and weighed:
             # A multi grasp: the weight tells how many came along; the rest stay in the order.
-            self._in_hand = min(max(round(carried_n / weight_n), 1), self._in_hand)
+            self._in_hand = min(max(by_weight, 1), self._in_hand)
         return "succeeded"
 
     def _carried_weight_n(self) -> float:
@@ -525,7 +577,13 @@ class TrayAssembly:
         over = over_container(dst, ref, self.s.place)
         # Carrying food: a straight line keeps the scoops level all the way; a joint move does
         # not (food slides off a plate that tilts), so it is the fallback, then by way of home.
-        self._carry_to(over)
+        try:
+            self._carry_to(over)
+        except MotionRejected as e:
+            self._check()
+            self._emit("place_failed", {"target": dst.name, "reason": f"no way to the target: {e}"})
+            self._in_hand = 0
+            return "failed"
         self._emit("over_target", {"target": dst.name, "xyz_m": np.round(over[:3, 3], 4).tolist()})
         return "succeeded"
 
@@ -546,14 +604,42 @@ class TrayAssembly:
             self._in_hand = 0
             return "failed"
         self._check()
-        self._count_placed(p, self._in_hand, strategy)
+        released = self._released_count(p.line.item, dst.name)
+        if released == 0:  # still on the scoops: let go once more over the container
+            self.gripper.open(self.s.place.open_opening_m)
+            self.gripper.close()
+            self._check()
+            released = self._released_count(p.line.item, dst.name)
+        if released == 0:
+            self._emit("place_failed", {"target": dst.name, "reason": "the food is still on the scoops"})
+            self._in_hand = 0
+            return "failed"
+        self._count_placed(p, released, strategy)
         return "succeeded"
+
+    def _released_count(self, item: str, target: str) -> int:
+        """How many of the items in hand left the scoops at the release, as the palm camera
+        sees it looking down on the closed scoops: all of them when it sees no food there,
+        one fewer when it does. (Not the wrist: re-zeroed over the target, the simulated one
+        read -1.4 to +0.45 N after the release of a 0.15 N meatball that had left — the
+        passive hinges swing after a motion; the lift's weighing, zeroed just before a grasp,
+        is the one that counts.) Emits ``release_check``."""
+        n = max(self._in_hand, 1)
+        fraction = self._in_hand_fraction(item)
+        released = n - 1 if fraction >= self.s.in_hand_min_fraction else n
+        self._emit(
+            "release_check", {"target": target, "pixel_fraction": round(fraction, 4), "released": released}
+        )
+        return released
 
     def _count_placed(self, p: LineProgress, count: int, strategy: str) -> None:
         """Record ``count`` items of line ``p`` placed (the event a resumed run counts)."""
         n = min(count, p.remaining)
         p.placed += n
+        if p.line.source in self.source_counts:
+            self.source_counts[p.line.source] = max(0, self.source_counts[p.line.source] - n)
         p.failed_picks = 0
+        self._tried_xy_m.clear()  # the source has changed: every item may be tried again
         if self._cycle_t0 is not None:
             self.cycle_s.append(self._clock() - self._cycle_t0)
             self._cycle_t0 = None

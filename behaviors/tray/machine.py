@@ -23,6 +23,7 @@ TRAY_MACHINE: dict[str, Any] = {
     "transitions": [
         {"trigger": "succeeded", "source": "home", "dest": "approach"},
         {"trigger": "succeeded", "source": "approach", "dest": "scan"},
+        {"trigger": "failed", "source": "approach", "dest": "next"},  # the source is out of reach
         {"trigger": "succeeded", "source": "scan", "dest": "choose"},
         {"trigger": "failed", "source": "scan", "dest": "next"},  # nothing (more) to see
         {"trigger": "succeeded", "source": "choose", "dest": "pick"},

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -284,10 +285,19 @@ def best_target_plan(
     gripper: DoubleScoopGripperSpec,
     settings: PickSettings,
     source: SourceContainer,
+    tried_xy_m: Sequence[np.ndarray] = (),
+    tried_radius_m: float = 0.025,
 ) -> tuple[GraspPlan, Sighting]:
-    """Of every item seen, the one whose target grasp costs least (see ``plan_target``)."""
+    """Of every item seen, the one whose target grasp costs least (see ``plan_target``); items
+    within ``tried_radius_m`` of a failed attempt's item (``tried_xy_m``, world xy) are passed
+    over while others remain — the same grasp on the same item fails the same way."""
+    fresh = [
+        t
+        for t in sightings
+        if all(np.hypot(*(np.asarray(t.centre_m[:2]) - xy)) > tried_radius_m for xy in tried_xy_m)
+    ]
     scored = []
-    for t in sightings:
+    for t in fresh or sightings:
         plan, cost = plan_target(
             t, [o for o in sightings if o is not t], reference_yaw_rad, gripper, settings, source
         )
@@ -297,24 +307,56 @@ def best_target_plan(
 
 
 def plan_wall(
-    s: Sighting, reference_yaw_rad: float, gripper: DoubleScoopGripperSpec, settings: PickSettings
+    s: Sighting,
+    reference_yaw_rad: float,
+    gripper: DoubleScoopGripperSpec,
+    settings: PickSettings,
+    source: SourceContainer,
 ) -> GraspPlan:
-    """A wall grasp: the tool's +x (the wall-side scoop) points into the nearest wall."""
+    """A wall grasp: the tool's +x (the wall-side scoop) points into the nearest wall. Near a
+    corner the slide runs beside the item, away from the side wall, so that the scoops' width
+    clears it (while the item stays within that width): a scoop landing on the side wall's rim
+    would slide over the item."""
     n_in = np.asarray(s.wall_normal_in, dtype=float)
     into_wall = math.atan2(-n_in[1], -n_in[0])
+    centre = np.asarray(s.centre_m[:2], dtype=float) + _corner_offset_m(s, n_in, gripper, source)
     # The DSG is symmetric: keep the yaw nearest the present one (no wrist flip) and tilt the
     # other way when the tool's +x then points away from the wall.
     yaw = nearest_equivalent_yaw(into_wall, reference_yaw_rad)
     sign = 1.0 if math.cos(yaw - into_wall) > 0 else -1.0
     return GraspPlan(
         "wall",
-        (float(s.centre_m[0]), float(s.centre_m[1])),
+        (float(centre[0]), float(centre[1])),
         yaw,
         flat_opening_m(gripper),
         wall_normal_in=(float(n_in[0]), float(n_in[1]), 0.0),
         tilt_rad=sign * gripper.flat_sweep_rad,
         item_half_across_m=_across_toward(s, yaw) / 2,
     )
+
+
+def _corner_offset_m(
+    s: Sighting,
+    n_in: np.ndarray,
+    gripper: DoubleScoopGripperSpec,
+    source: SourceContainer,
+    margin_m: float = 0.006,
+) -> np.ndarray:
+    """The world-xy shift along the wall that keeps the fingers' width ``margin_m`` clear of
+    the side walls, no more than keeps the item inside the scoops' width (zero mid-wall)."""
+    along = np.array([-n_in[1], n_in[0]])
+    long_dir = source.to_world_dir(np.array([1.0, 0.0]))[:2]
+    half_room = source.half_size_m[0] if abs(float(along @ long_dir)) > 0.5 else source.half_size_m[1]
+    u = float((np.asarray(s.centre_m[:2]) - np.asarray(source.centre_xy_m)) @ along)
+    need = finger_half_width_m(gripper) + margin_m
+    item_half = _across_toward(s, math.atan2(along[1], along[0])) / 2
+    most = max(gripper.scoop_width_m / 2 - 0.5 * item_half, 0.0)  # at least ¾ of it on the scoop
+    shift = 0.0
+    if half_room - u < need:  # the side wall at +along is too close
+        shift = -(need - (half_room - u))
+    elif half_room + u < need:
+        shift = need - (half_room + u)
+    return along * float(np.clip(shift, -most, most))
 
 
 def _across_toward(s: Sighting, yaw_rad: float) -> float:

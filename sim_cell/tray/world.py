@@ -78,6 +78,7 @@ class SimWorld(PhysicsWorld):
         for link in (-1, *self.idx.arm_joints):  # the arm's links are drawn with collision meshes
             bc.changeVisualShape(self.robot, link, rgbaColor=[0.62, 0.66, 0.72, 1.0])
         self.items_in_world: list[SpawnedItem] = []
+        self._items_spawned = 0
         self._reset_arm(np.asarray(cell.arm.home_q_rad))
 
     # -- construction -------------------------------------------------------------------
@@ -122,9 +123,17 @@ class SimWorld(PhysicsWorld):
         """Spawn item ``item_name`` of the catalogue resting on a floor at ``floor_z_m``."""
         spec = self.items.get(item_name)
         body = spawn_item(self.bc, spec, xy_m, floor_z_m, yaw_rad)
-        s = SpawnedItem(body=body, name=f"{item_name}_{len(self.items_in_world)}", kind=item_name)
+        s = SpawnedItem(body=body, name=f"{item_name}_{self._items_spawned}", kind=item_name)
+        self._items_spawned += 1  # names stay unique after a restock
         self.items_in_world.append(s)
         return s
+
+    def remove_items(self) -> None:
+        """Take every spawned item out of the world (a kitchen clearing the tray and the pans)."""
+        with self.lock:
+            for item in self.items_in_world:
+                self.bc.removeBody(item.body)
+            self.items_in_world.clear()
 
     def item_position(self, item: SpawnedItem) -> np.ndarray:
         """Centre of an item's body in the world, metres."""

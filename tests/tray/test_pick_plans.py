@@ -14,11 +14,12 @@ from scoopcell.behaviors.tray.pick_skills import (
     lift,
     plan_multi,
     plan_target,
+    plan_wall,
     plate_sweep_half_m,
 )
 from scoopcell.behaviors.tray.scan import Sighting, SourceContainer
 from scoopcell.devices.errors import MotionRejected
-from scoopcell.planners.grippers.dsg import finger_profile_m, finger_reach_m
+from scoopcell.planners.grippers.dsg import finger_half_width_m, finger_profile_m, finger_reach_m
 from scoopcell.planners.tray.cell_spec import CellSpec
 from scoopcell.vision.food_detection import FoodDetection
 
@@ -130,3 +131,55 @@ def test_a_lift_under_a_shelf_goes_as_high_as_it_is_clear() -> None:
     assert arm.T[2, 3] > 0.115 - 0.02  # the highest step below the shelf
     with pytest.raises(MotionRejected):  # no room even above the walls: refused, not faked
         lift(_ShelfArm(ceiling_z_m=0.05), BIN, s)  # type: ignore[arg-type]
+
+
+def _by_wall(x: float, y: float, n_in: tuple[float, float], d: float = 0.034) -> Sighting:
+    det = FoodDetection((0.0, 0.0), (x, y), d, d, 0.0, 0.01, d * d)
+    return Sighting(np.array([x, y, 0.015]), None, d, d, 0.01, np.array([*n_in, 0.0]), det)
+
+
+@pytest.mark.parametrize(
+    ("x", "y", "n_in"),
+    [
+        (0.109, -0.0915, (0.0, 1.0)),  # 2.9 cm from the -y wall, 4.1 cm from the +x wall
+        (0.125, 0.0935, (-1.0, 0.0)),  # deep in the +x +y corner
+        (-0.13, -0.10, (1.0, 0.0)),
+        (0.0, 0.10, (0.0, -1.0)),  # mid-wall
+    ],
+)
+def test_a_wall_grasp_by_a_corner_keeps_the_scoops_off_the_side_wall(
+    cell: CellSpec, x: float, y: float, n_in: tuple[float, float]
+) -> None:
+    """The slide runs beside an item in a corner, far enough from the side wall for the
+    fingers' width (a scoop on the side wall's rim slid over the item: 0 of 5 such picks in a
+    day of orders), and never so far that the item is not mostly on the scoop."""
+    g = cell.gripper
+    s = _by_wall(x, y, n_in)
+    plan = plan_wall(s, 0.0, g, PickSettings(), BIN)
+    along = np.array([-n_in[1], n_in[0]])  # the wall's direction
+    half_room = BIN.half_size_m[0] if abs(along[0]) > 0.5 else BIN.half_size_m[1]
+    item_u = float(s.centre_m[:2] @ along)
+    plan_u = float(np.asarray(plan.centre_xy_m) @ along)
+    most_off = g.scoop_width_m / 2 - s.length_m / 4  # ¾ of the item on the scoop
+    item_off = abs(plan_u - item_u)
+    assert item_off <= most_off + 1e-9
+    if half_room - abs(item_u) >= finger_half_width_m(g) + 0.006:
+        assert item_off == 0.0  # mid-wall: straight at the item
+    else:
+        clear = half_room - abs(plan_u) >= finger_half_width_m(g) - 1e-9
+        assert clear or item_off >= most_off - 1e-9
+        assert abs(plan_u) < abs(item_u)  # away from the side wall
+
+
+def test_a_target_that_failed_is_passed_over_while_others_remain(cell: CellSpec) -> None:
+    """The same target grasp on the same item fails the same way: after a failure the next
+    attempt takes another item; when every item has failed, the cheapest again."""
+    items = [_round(-0.08, 0.0), _round(0.0, 0.0), _round(0.08, 0.0)]
+    g, ps = cell.gripper, PickSettings()
+    _, first = best_target_plan(items, 0.0, g, ps, BIN)
+    _, second = best_target_plan(items, 0.0, g, ps, BIN, [first.centre_m[:2]])
+    assert second is not first
+    _, third = best_target_plan(items, 0.0, g, ps, BIN, [first.centre_m[:2], second.centre_m[:2]])
+    assert third not in (first, second)
+    _, again = best_target_plan(items, 0.0, g, ps, BIN, [i.centre_m[:2] for i in items])
+    assert again is first
