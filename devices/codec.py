@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import numpy as np
@@ -31,6 +32,23 @@ def to_jsonable(obj: Any) -> Any:
     if hasattr(obj, "__dataclass_fields__"):
         return {k: to_jsonable(getattr(obj, k)) for k in obj.__dataclass_fields__}
     raise TypeError(f"cannot encode {type(obj).__name__}")
+
+
+def _json_default(obj: Any) -> Any:
+    """What ``json`` cannot encode itself: arrays, numpy scalars, dataclasses."""
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if hasattr(obj, "__dataclass_fields__"):
+        return {k: getattr(obj, k) for k in obj.__dataclass_fields__}
+    raise TypeError(f"cannot encode {type(obj).__name__}")
+
+
+def dumps(obj: Any) -> bytes:
+    """A message as JSON bytes, as ``json.dumps(to_jsonable(obj))`` gives but in json's C
+    encoder (arrays and dataclasses through its ``default`` hook): the RPC path's encoder."""
+    return json.dumps(obj, default=_json_default).encode()
 
 
 def wrench_from(d: dict[str, Any]) -> Wrench:

@@ -20,12 +20,12 @@ import numpy as np
 import zenoh
 
 from scoopcell.devices.codec import (
+    dumps,
     gripper_state_from,
     intrinsics_from,
     joint_state_from,
     move_result_from,
     scoop_hand_state_from,
-    to_jsonable,
     wrench_from,
 )
 from scoopcell.devices.errors import DeviceError, DeviceLost, DeviceTimeout, error_from_reply
@@ -129,7 +129,7 @@ class DeviceClient:
         long_call: bool,
         token: zenoh.CancellationToken,
     ) -> list[zenoh.Reply]:
-        payload = json.dumps({"args": to_jsonable(args)}).encode() if args else NO_ARGS
+        payload = dumps({"args": args}) if args else NO_ARGS
         key = f"{self.prefix}/rpc/{verb}"
         if long_call:
             # A motion: wait on an Event, which leaves the GIL to the threads doing the work

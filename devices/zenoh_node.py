@@ -32,7 +32,7 @@ import numpy as np
 import zenoh
 from pydantic import ValidationError
 
-from scoopcell.devices.codec import to_jsonable
+from scoopcell.devices.codec import dumps, to_jsonable
 from scoopcell.devices.errors import DeviceError
 from scoopcell.devices.interfaces import Frame, RgbdFrame
 from scoopcell.devices.rpc_schema import STATE_VERB, VERBS, DeviceKind, NoArgs
@@ -40,6 +40,7 @@ from scoopcell.devices.rpc_schema import STATE_VERB, VERBS, DeviceKind, NoArgs
 log = logging.getLogger(__name__)
 ARRAY_ARGS = {"q_rad", "T_world_tcp"}
 MAX_REQUEST_BYTES = 64 * 1024
+_EMPTY_REQUESTS = frozenset({b"", b"{}", b'{"args":{}}', b'{"args": {}}'})  # no JSON to parse
 
 
 def device_prefix(cell_id: str, name: str) -> str:
@@ -148,12 +149,15 @@ class DeviceNode:
                 f"unknown method {verb_name!r} for a {self.kind} (known: {sorted(self.verbs)})",
             )
             return
-        raw = query.payload.to_bytes() if query.payload is not None else b"{}"
+        raw = query.payload.to_bytes() if query.payload is not None else b""
+        if raw in _EMPTY_REQUESTS and verb.args is NoArgs and not verb.motion and not verb.slow:
+            self._serve(query, verb_name, {}, False)  # a read without arguments: nothing to check
+            return
         if len(raw) > MAX_REQUEST_BYTES:
             self._refuse(query, "BadRequest", f"request of {len(raw)} bytes exceeds {MAX_REQUEST_BYTES}")
             return
         try:
-            body = json.loads(raw or b"{}")
+            body = {} if raw in _EMPTY_REQUESTS else json.loads(raw)
         except (json.JSONDecodeError, UnicodeDecodeError) as e:
             self._refuse(query, "BadRequest", f"request is not JSON: {e}")
             return
@@ -211,7 +215,7 @@ class DeviceNode:
                     query.key_expr, body, encoding=zenoh.Encoding.APPLICATION_OCTET_STREAM, attachment=meta
                 )
             else:
-                payload = json.dumps({"ok": True, "result": to_jsonable(result)}).encode()
+                payload = dumps({"ok": True, "result": result})
                 query.reply(query.key_expr, payload, encoding=zenoh.Encoding.APPLICATION_JSON)
             self.stats.served += 1
         except Exception as e:  # every failure becomes an error reply, the node lives on

@@ -97,6 +97,8 @@ def read_resume_point(run_dir: Path) -> ResumePoint:
         kind = e.get("kind")
         if kind == "placed" and "line" in e:
             progress[int(e["line"])].placed += int(e["count"])
+        elif kind == "placed_retracted" and "line" in e:  # seen back in the source after all
+            progress[int(e["line"])].placed -= int(e["count"])
         elif kind == "line_given_up" and "line" in e:
             progress[int(e["line"])].given_up += int(e["not_done"])
         elif kind == "strategy" and "expect_items" in e:

@@ -37,8 +37,8 @@ from scoopcell.behaviors.tray.pick_skills import (
     plan_wall,
 )
 from scoopcell.behaviors.tray.place_skills import PlaceSettings, TargetContainer, over_container, place
-from scoopcell.behaviors.tray.scan import Sighting, SourceContainer, scan_source
-from scoopcell.behaviors.tray.strategy_choice import PlaceStrategy, choose_pick, item_count
+from scoopcell.behaviors.tray.scan import Sighting, SourceContainer, free_drop_xy_m, scan_source
+from scoopcell.behaviors.tray.strategy_choice import PlaceStrategy, choose_pick, free_threshold_m, item_count
 from scoopcell.devices.errors import DeviceError, DeviceTimeout, MotionRejected
 from scoopcell.devices.interfaces import Arm, Camera, Gripper, MoveResult
 from scoopcell.planners.grippers.dsg import DoubleScoopGripperSpec
@@ -109,9 +109,10 @@ class TraySettings:
     time_limit_s: float | None = None  # cell time for the whole order; past it the run aborts
     autonomy: AutonomyPolicy = field(default_factory=AutonomyPolicy)  # operator gates
     return_height_m: float = 0.05  # recovery: food still held is let go this far above the source floor
-    # What the wrist reads of an unchanged load after a grasp (N; the sim's empty lifts read
-    # 0.03 N): items lighter than twice this are not counted by weight.
-    wrist_resolution_n: float = 0.06
+    # How far the wrist's reading of a load after a lift may stray (N): items lighter than
+    # twice this are not counted by weight. The simulated wrist read −1.35…+0.39 N for one
+    # 0.15 N meatball lifted (the passive hinges swing after a motion; empty lifts 0.03 N).
+    wrist_resolution_n: float = 0.3
 
 
 ARM_MOTIONS = frozenset(
@@ -172,6 +173,11 @@ class TrayAssembly:
         self._emit = on_event or (lambda name, data: None)
         self._clock = clock
         self._sightings: list[Sighting] = []
+        self._sightings_of = ""  # the source they were seen in
+        # Claims not yet checked against the source: (line, source, items and outlines seen
+        # there before the pick, items claimed).
+        self._unverified: list[tuple[LineProgress, str, int, int, int]] = []
+        self._seen_before_pick = (0, 0)
         self._plan: GraspPlan | None = None
         self._target: Sighting | None = None
         self._tried_xy_m: list[np.ndarray] = []  # items whose grasp failed (this line, world xy)
@@ -284,12 +290,16 @@ class TrayAssembly:
         return self._in_hand_fraction(item) >= self.s.in_hand_min_fraction
 
     def _return_to_source(self, p: LineProgress) -> None:
-        """Carry held food level over its source container and let it go just above the floor."""
+        """Carry held food level over its source container and let it go just above the floor,
+        clear of the items the last scan saw there (``free_drop_xy_m``)."""
         src = self.cell.sources[p.line.source]
+        g = self.cell.gripper
+        radius = free_threshold_m(2 * src.half_size_m[0], 2.0 * g.tip_half_opening_m(g.max_open_rad))
+        xy = free_drop_xy_m(src, self._sightings if self._sightings_of == src.name else [], 0.8 * radius)
         yaw = tool_yaw(self.arm.tcp_pose())
-        over = T_world_tcp_down((*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), yaw)
+        over = T_world_tcp_down((*xy, src.floor_z_m + self.s.pick.scan_height_m), yaw)
         self._carry_to(over)
-        low = T_world_tcp_down((*src.centre_xy_m, src.floor_z_m + self.s.return_height_m), yaw)
+        low = T_world_tcp_down((*xy, src.floor_z_m + self.s.return_height_m), yaw)
         with contextlib.suppress(MotionRejected):  # too low to reach: let go from above
             self._check(self.arm.move_linear(low, self.s.carry_speed_scale * self.s.carry_tcp_speed_m_s))
         self.gripper.open(self.s.place.open_opening_m)
@@ -401,6 +411,8 @@ class TrayAssembly:
         self._sightings = scan_source(
             self.camera, self.arm.tcp_pose(), self.cell.T_tcp_camera, src, spec.height_m
         )
+        self._sightings_of = src.name
+        self._check_claims(src.name)
         self.source_counts[src.name] = sum(
             item_count(s.detection, spec.top_area_m2, spec.footprint_box_m2) for s in self._sightings
         )
@@ -439,6 +451,7 @@ class TrayAssembly:
             self._count_failed_pick(str(e))
             return "failed"
         chosen = [s for s in self._sightings if s.detection in choice.items]
+        self._seen_before_pick = (self.source_counts.get(src.name, 0), len(self._sightings))
         ref = tool_yaw(self.arm.tcp_pose())
         ps = self.s.pick
         if choice.strategy == "free":
@@ -538,7 +551,8 @@ class TrayAssembly:
             return "failed"
         by_weight = round(carried_n / weight_n)
         wanted = min(p.line.per_grasp, p.remaining)
-        if weighed and weight_n >= 2.0 * self.s.wrist_resolution_n and by_weight > wanted:
+        # Not after a wall grasp: it takes one item, and its scoop dragging on the wall reads high.
+        if weighable and self._plan.strategy != "wall" and by_weight > wanted:
             # More came along than the line wants (a neighbour scooped with the target): all of
             # it back into the source, and try again — a tray with too much is wrong too.
             self._emit("too_many_in_hand", {"item": p.line.item, "weighed": by_weight, "wanted": wanted})
@@ -615,6 +629,7 @@ class TrayAssembly:
             self._in_hand = 0
             return "failed"
         self._count_placed(p, released, strategy)
+        self._unverified.append((p, p.line.source, *self._seen_before_pick, released))
         return "succeeded"
 
     def _released_count(self, item: str, target: str) -> int:
@@ -656,4 +671,52 @@ class TrayAssembly:
         self._in_hand = 0
 
     def _do_next(self) -> str:
+        if self._line() is None and self._unverified:
+            self._verify_at_sources()
         return "more" if self._line() is not None else "finished"
+
+    def _verify_at_sources(self) -> None:
+        """Before the order is called done: look into each source that claims came from (the
+        scan pose above it) and check them there (``_check_claims``)."""
+        for name in dict.fromkeys(src for _, src, *_ in self._unverified):
+            src = self.cell.sources[name]
+            above = T_world_tcp_down(
+                (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
+            )
+            try:
+                self._check(self._joint_move_via_home(above))
+            except MotionRejected:
+                self._check()
+                continue  # it was reached for the pick; if not now, the claim stands unchecked
+            g = self.cell.gripper
+            self.gripper.open(2.0 * g.tip_half_opening_m(g.max_open_rad))  # the camera looks between them
+            self._check()
+            line = next(p for p, s, *_ in self._unverified if s == name)
+            spec = self.cell.items.get(line.line.item)
+            self._sightings = scan_source(
+                self.camera, self.arm.tcp_pose(), self.cell.T_tcp_camera, src, spec.height_m
+            )
+            self._sightings_of = name
+            self.source_counts[name] = sum(
+                item_count(s.detection, spec.top_area_m2, spec.footprint_box_m2) for s in self._sightings
+            )
+            self._check_claims(name)
+
+    def _check_claims(self, source: str) -> None:
+        """The claims from ``source`` against what its last scan saw (every pick from a source
+        starts with a scan of it, so one claim waits per source): when neither fewer items nor
+        fewer outlines lie there than before the pick it came from, nothing left the source —
+        the claim is retracted (``placed_retracted``) and the item goes back on the order."""
+        items_now, outlines_now = self.source_counts.get(source, 0), len(self._sightings)
+        keep = []
+        for p, src, items_before, outlines_before, n in self._unverified:
+            if src != source:
+                keep.append((p, src, items_before, outlines_before, n))
+            elif items_now >= items_before and outlines_now >= outlines_before:
+                p.placed -= n
+                p.notes.append(f"{n} claimed placed still seen in {source}: retracted")
+                self._emit(
+                    "placed_retracted",
+                    {"line": self.progress.index(p), "item": p.line.item, "count": n, "source": source},
+                )
+        self._unverified = keep

@@ -101,3 +101,22 @@ def scan_source(
             )
         )
     return out
+
+
+def free_drop_xy_m(
+    source: SourceContainer, sightings: list[Sighting], radius_m: float, step_m: float = 0.01
+) -> tuple[float, float]:
+    """Where to let food go back into ``source`` (world xy, m): the point within ``radius_m`` of
+    its centre (where a top grasp still fits) farthest from every item seen there, so that what
+    goes back lies alone and not in a pile that is taken whole; the centre when nothing is seen."""
+    c = np.asarray(source.centre_xy_m, dtype=float)
+    if not sightings:
+        return (float(c[0]), float(c[1]))
+    r = max(radius_m, 0.0)
+    offsets = np.arange(-r, r + 1e-9, step_m) if r > 0 else np.zeros(1)
+    grid = np.array([(x, y) for x in offsets for y in offsets if x * x + y * y <= r * r + 1e-12])
+    pts = c + np.array([source.to_world_dir(np.array(o))[:2] for o in grid])
+    seen = np.array([np.asarray(sg.centre_m[:2], dtype=float) for sg in sightings])
+    clearance = np.min(np.linalg.norm(pts[:, None, :] - seen[None, :, :], axis=2), axis=1)
+    best = pts[int(np.argmax(clearance))]
+    return (float(best[0]), float(best[1]))

@@ -66,7 +66,8 @@ def test_ten_orders_in_a_row_claim_only_what_the_physics_finds(tmp_path: Path) -
 def test_the_service_believes_its_scans_and_a_restock_it_is_told_of(tmp_path: Path) -> None:
     """The pan is emptied behind the service's back down to 2 meatballs: after one order it
     believes the pan holds what its scan saw less what it placed (1), not the file's 5 less 1,
-    so an order for 2 is refused; told of a restock with the order, it believes that."""
+    so an order for 2 is refused; told of a restock with the order, it believes that. The
+    belief is kept beside the runs while the service runs."""
     sources = {"bin_table": {"item": "meatball", "count": 5}}
     task = task_file(tmp_path, sources, [{"item": "meatball", "count": 1, "target": "plate"}])
     with in_process_cell(task) as cell:
@@ -82,6 +83,9 @@ def test_the_service_believes_its_scans_and_a_restock_it_is_told_of(tmp_path: Pa
         before, after, summary = _order(cell, "bowl", 2, sources=stock)
         assert summary["success"] and _newly_in(before, after) == {"bowl": 2}, summary["not_done"]
         assert cell.sup.state()["stock"]["bin_table"]["count"] == 2
+        kept = Path(cell.resolved.task.runs_dir) / "stock-cell1.json"
+        assert '"count": 2' in kept.read_text()  # a controller killed now starts from this
+    assert not kept.exists()  # a clean stop forgets it: the next shift starts from the task file
 
 
 @pytest.mark.integration

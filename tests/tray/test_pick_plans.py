@@ -17,7 +17,7 @@ from scoopcell.behaviors.tray.pick_skills import (
     plan_wall,
     plate_sweep_half_m,
 )
-from scoopcell.behaviors.tray.scan import Sighting, SourceContainer
+from scoopcell.behaviors.tray.scan import Sighting, SourceContainer, free_drop_xy_m
 from scoopcell.devices.errors import MotionRejected
 from scoopcell.planners.grippers.dsg import finger_half_width_m, finger_profile_m, finger_reach_m
 from scoopcell.planners.tray.cell_spec import CellSpec
@@ -183,3 +183,19 @@ def test_a_target_that_failed_is_passed_over_while_others_remain(cell: CellSpec)
     assert third not in (first, second)
     _, again = best_target_plan(items, 0.0, g, ps, BIN, [i.centre_m[:2] for i in items])
     assert again is first
+
+
+def test_food_goes_back_alone_where_a_top_grasp_fits() -> None:
+    """What is let go back into a source lands within the top-grasp radius, as far from the
+    items there as that allows (dropped on them, two meatballs made a pile that was taken whole
+    and put back again, three times over); at the centre when the source looked empty."""
+    assert free_drop_xy_m(BIN, [], 0.06) == (0.0, 0.0)
+    seen = [_round(0.0, 0.0), _round(0.05, 0.02), _round(-0.03, -0.04)]
+    x, y = free_drop_xy_m(BIN, seen, 0.06)
+    assert math.hypot(x, y) <= 0.06 + 1e-9
+    nearest = min(math.hypot(x - s.centre_m[0], y - s.centre_m[1]) for s in seen)
+    assert nearest >= 0.05  # the best spot of the disc here is ≥ 5 cm from every item
+    assert nearest >= max(
+        min(math.hypot(px - s.centre_m[0], py - s.centre_m[1]) for s in seen)
+        for px, py in [(0.06, 0.0), (-0.06, 0.0), (0.0, 0.06), (0.0, -0.06)]
+    ) - 0.01
