@@ -236,7 +236,16 @@ def wait_order(
         if st["state"] == "fault" and cleared:
             time.sleep(0.5)  # the device's health reaches the watch first
             cell.cmd("resume")
-        elif (st.get("last_summary") or {}).get("run_id") == run_id and injected and cleared:
+        elif (
+            injected
+            and cleared
+            and (
+                (st.get("last_summary") or {}).get("run_id") == run_id
+                or (
+                    st["state"] in ("idle", "done") and (run_dir / "summary.json").exists()
+                )  # a restarted controller
+            )
+        ):
             out.reported = True
             return
         time.sleep(0.05)

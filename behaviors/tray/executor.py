@@ -175,9 +175,10 @@ class TrayAssembly:
         self._sightings: list[Sighting] = []
         self._sightings_of = ""  # the source they were seen in
         # Claims not yet checked against the source: (line, source, items and outlines seen
-        # there before the pick, items claimed).
-        self._unverified: list[tuple[LineProgress, str, int, int, int]] = []
-        self._seen_before_pick = (0, 0)
+        # there before the pick, where the picked item lay (world xy; None for a group), items
+        # claimed).
+        self._unverified: list[tuple[LineProgress, str, int, int, np.ndarray | None, int]] = []
+        self._seen_before_pick: tuple[int, int, np.ndarray | None] = (0, 0, None)
         self._plan: GraspPlan | None = None
         self._target: Sighting | None = None
         self._tried_xy_m: list[np.ndarray] = []  # items whose grasp failed (this line, world xy)
@@ -451,7 +452,11 @@ class TrayAssembly:
             self._count_failed_pick(str(e))
             return "failed"
         chosen = [s for s in self._sightings if s.detection in choice.items]
-        self._seen_before_pick = (self.source_counts.get(src.name, 0), len(self._sightings))
+        self._seen_before_pick = (
+            self.source_counts.get(src.name, 0),
+            len(self._sightings),
+            np.asarray(chosen[0].centre_m[:2], dtype=float) if len(chosen) == 1 else None,
+        )
         ref = tool_yaw(self.arm.tcp_pose())
         ps = self.s.pick
         if choice.strategy == "free":
@@ -678,7 +683,7 @@ class TrayAssembly:
     def _verify_at_sources(self) -> None:
         """Before the order is called done: look into each source that claims came from (the
         scan pose above it) and check them there (``_check_claims``)."""
-        for name in dict.fromkeys(src for _, src, *_ in self._unverified):
+        for name in dict.fromkeys(u[1] for u in self._unverified):
             src = self.cell.sources[name]
             above = T_world_tcp_down(
                 (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
@@ -691,7 +696,7 @@ class TrayAssembly:
             g = self.cell.gripper
             self.gripper.open(2.0 * g.tip_half_opening_m(g.max_open_rad))  # the camera looks between them
             self._check()
-            line = next(p for p, s, *_ in self._unverified if s == name)
+            line = next(u[0] for u in self._unverified if u[1] == name)
             spec = self.cell.items.get(line.line.item)
             self._sightings = scan_source(
                 self.camera, self.arm.tcp_pose(), self.cell.T_tcp_camera, src, spec.height_m
@@ -702,17 +707,25 @@ class TrayAssembly:
             )
             self._check_claims(name)
 
-    def _check_claims(self, source: str) -> None:
+    def _check_claims(self, source: str, spot_radius_m: float = 0.02) -> None:
         """The claims from ``source`` against what its last scan saw (every pick from a source
         starts with a scan of it, so one claim waits per source): when neither fewer items nor
-        fewer outlines lie there than before the pick it came from, nothing left the source —
-        the claim is retracted (``placed_retracted``) and the item goes back on the order."""
+        fewer outlines lie there than before the pick it came from, and an item lies where the
+        picked one lay (``spot_radius_m``; an item that was hidden and shows now lies
+        elsewhere), nothing left the source — the claim is retracted (``placed_retracted``)
+        and the item goes back on the order."""
         items_now, outlines_now = self.source_counts.get(source, 0), len(self._sightings)
         keep = []
-        for p, src, items_before, outlines_before, n in self._unverified:
+        for claim in self._unverified:
+            p, src, items_before, outlines_before, spot, n = claim
             if src != source:
-                keep.append((p, src, items_before, outlines_before, n))
-            elif items_now >= items_before and outlines_now >= outlines_before:
+                keep.append(claim)
+                continue
+            there = spot is None or any(
+                float(np.hypot(*(np.asarray(sg.centre_m[:2]) - spot))) <= spot_radius_m
+                for sg in self._sightings
+            )
+            if items_now >= items_before and outlines_now >= outlines_before and there:
                 p.placed -= n
                 p.notes.append(f"{n} claimed placed still seen in {source}: retracted")
                 self._emit(
