@@ -10,7 +10,11 @@ and hold 20 subscribers on ``state`` and ``events``; prints one JSON object.
   published on change only, not once per status query), beside order_events (the order's events).
 
 ``scoopcell sim`` and ``scoopcell serve`` run as processes on loopback, as do the flooders and
-the subscribers. Usage: .venv/bin/python benchmarks/service_load.py [--rate 600]
+the subscribers. With ``--realtime 1`` the sim moves at the pace of a real arm, and the
+cycle ratio shows what the load costs the controller; without it the sim takes every cycle it
+gets, and the ratio shows the five processes sharing the machine's cores.
+
+Usage: .venv/bin/python benchmarks/service_load.py [--rate 600] [--realtime 1]
 """
 
 from __future__ import annotations
@@ -92,16 +96,18 @@ def order(sup: zenoh.Session, runs: Path, events: list[dict]) -> tuple[float, st
         time.sleep(0.05)
 
 
-def start_cell(tmp: Path) -> tuple[list[subprocess.Popen[bytes]], int]:
-    """``scoopcell sim`` and ``scoopcell serve`` on loopback (three meatballs in the bin): the
-    processes and the service's port."""
+def start_cell(tmp: Path, realtime: float | None) -> tuple[list[subprocess.Popen[bytes]], int]:
+    """``scoopcell sim`` (paced to ``realtime`` × the wall clock, or as fast as it goes) and
+    ``scoopcell serve`` on loopback (three meatballs in the bin): the processes and the
+    service's port."""
     task = task_file(
         tmp,
         {"bin_table": {"item": "meatball", "count": 3}},
         [{"item": "meatball", "count": 1, "target": "plate"}],
     )
     p_sim, p_srv = free_port(), free_port()
-    return start_sim_and_service(tmp, task, p_sim, p_srv), p_srv
+    pace = ("--realtime", str(realtime)) if realtime else ()
+    return start_sim_and_service(tmp, task, p_sim, p_srv, sim_args=pace), p_srv
 
 
 def start_load(port: int, rate: float) -> list[subprocess.Popen[str]]:
@@ -132,13 +138,19 @@ def main() -> None:
     ap.add_argument("--rate", type=float, default=600.0, help="status queries per second, all flooders")
     ap.add_argument("--flood", type=int, default=None, help=argparse.SUPPRESS)
     ap.add_argument("--subscribe", type=int, default=None, help=argparse.SUPPRESS)
+    ap.add_argument(
+        "--realtime",
+        type=float,
+        default=None,
+        help="pace the sim to this factor of the wall clock, as a real arm moves (default: as fast as the CPU allows)",
+    )
     args = ap.parse_args()
     if args.flood:
         return flood(args.flood, args.rate / FLOODERS)
     if args.subscribe:
         return subscribe(args.subscribe)
     tmp = Path(tempfile.mkdtemp(prefix="scoopcell-load-"))
-    procs, p_srv = start_cell(tmp)
+    procs, p_srv = start_cell(tmp, args.realtime)
     sup = peer(None, [p_srv])
     events: list[dict] = []
     sub = sup.declare_subscriber(
@@ -176,6 +188,7 @@ def main() -> None:
         # over the whole time the subscribers were up
         "state_samples_per_subscriber": statistics.median(outputs[FLOODERS][0::2]),
         "order_events": len(written),
+        "sim_paced_to": args.realtime,
     }
     print(json.dumps(figures))
 

@@ -37,7 +37,13 @@ from scoopcell.behaviors.tray.pick_skills import (
     plan_wall,
 )
 from scoopcell.behaviors.tray.place_skills import PlaceSettings, TargetContainer, over_container, place
-from scoopcell.behaviors.tray.scan import Sighting, SourceContainer, free_drop_xy_m, scan_source
+from scoopcell.behaviors.tray.scan import (
+    Sighting,
+    SourceContainer,
+    free_drop_xy_m,
+    scan_source,
+    split_pile,
+)
 from scoopcell.behaviors.tray.strategy_choice import PlaceStrategy, choose_pick, free_threshold_m, item_count
 from scoopcell.devices.errors import DeviceError, DeviceTimeout, MotionRejected
 from scoopcell.devices.interfaces import Arm, Camera, Gripper, MoveResult
@@ -439,6 +445,14 @@ class TrayAssembly:
         spec = self.cell.items.get(p.line.item)
         wanted = min(p.line.per_grasp, p.remaining)
         max_open = 2.0 * g.tip_half_opening_m(g.max_open_rad)
+        # A row of touching items holding more than the line wants would be taken whole: seen
+        # as its items, one can be separated from the rest.
+        long_m, short_m = spec.footprint_m
+        split: list[Sighting] = []
+        for sg in self._sightings:
+            k = item_count(sg.detection, spec.top_area_m2, spec.footprint_box_m2)
+            split += split_pile(sg, k, long_m, short_m, src) if k > wanted else [sg]
+        self._sightings = split
         try:
             choice = choose_pick(
                 [s.detection for s in self._sightings],

@@ -4,7 +4,7 @@ world frame with what a pick needs (centre on the floor, long-axis yaw, nearest 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -120,3 +120,56 @@ def free_drop_xy_m(
     clearance = np.min(np.linalg.norm(pts[:, None, :] - seen[None, :, :], axis=2), axis=1)
     best = pts[int(np.argmax(clearance))]
     return (float(best[0]), float(best[1]))
+
+
+def split_pile(
+    s: Sighting, k: int, item_long_m: float, item_short_m: float, source: SourceContainer
+) -> list[Sighting]:
+    """A row of ``k`` touching items seen as one outline, as ``k`` sightings of one item each,
+    spaced evenly along the outline's long axis (so that one of them can be taken and the
+    others kept out of the scoops); the outline itself when it has no long axis (a compact
+    heap) or holds one item."""
+    if k < 2 or s.long_axis_yaw_rad is None:
+        return [s]
+    step = max(s.length_m - item_long_m, 0.0) / (k - 1)
+    d = s.detection
+    axis_w = np.array([math.cos(s.long_axis_yaw_rad), math.sin(s.long_axis_yaw_rad)])
+    axis_c = np.array([math.cos(d.angle_rad), math.sin(d.angle_rad)])
+    c0 = np.asarray(source.centre_xy_m, dtype=float)
+    cy, sy = math.cos(source.long_axis_yaw_rad), math.sin(source.long_axis_yaw_rad)
+    out = []
+    for i in range(k):
+        t = (i - (k - 1) / 2) * step
+        centre = np.asarray(s.centre_m, dtype=float).copy()
+        centre[:2] += t * axis_w
+        rel = centre[:2] - c0
+        local = np.array([cy * rel[0] + sy * rel[1], -sy * rel[0] + cy * rel[1]])  # container frame
+        hx, hy = source.half_size_m
+        gaps = {
+            (-1.0, 0.0): hx - local[0],
+            (1.0, 0.0): local[0] + hx,
+            (0.0, -1.0): hy - local[1],
+            (0.0, 1.0): local[1] + hy,
+        }
+        n_local = min(gaps, key=gaps.__getitem__)
+        part = replace(
+            d,
+            centre_m=(float(d.centre_m[0] + t * axis_c[0]), float(d.centre_m[1] + t * axis_c[1])),
+            length_m=item_long_m,
+            width_m=item_short_m,
+            wall_distance_m=max(gaps[n_local] - item_long_m / 2, 0.0),
+            area_m2=d.area_m2 / k,
+        )
+        round_item = item_long_m <= 1.6 * item_short_m
+        out.append(
+            Sighting(
+                centre_m=centre,
+                long_axis_yaw_rad=None if round_item else s.long_axis_yaw_rad,
+                length_m=item_long_m,
+                width_m=item_short_m,
+                wall_distance_m=part.wall_distance_m,
+                wall_normal_in=source.to_world_dir(np.array(n_local)),
+                detection=part,
+            )
+        )
+    return out

@@ -17,7 +17,7 @@ from scoopcell.behaviors.tray.pick_skills import (
     plan_wall,
     plate_sweep_half_m,
 )
-from scoopcell.behaviors.tray.scan import Sighting, SourceContainer, free_drop_xy_m
+from scoopcell.behaviors.tray.scan import Sighting, SourceContainer, free_drop_xy_m, split_pile
 from scoopcell.devices.errors import MotionRejected
 from scoopcell.planners.grippers.dsg import finger_half_width_m, finger_profile_m, finger_reach_m
 from scoopcell.planners.tray.cell_spec import CellSpec
@@ -199,3 +199,26 @@ def test_food_goes_back_alone_where_a_top_grasp_fits() -> None:
         min(math.hypot(px - s.centre_m[0], py - s.centre_m[1]) for s in seen)
         for px, py in [(0.06, 0.0), (-0.06, 0.0), (0.0, 0.06), (0.0, -0.06)]
     ) - 0.01
+
+
+def test_a_row_of_touching_items_is_seen_as_its_items() -> None:
+    """Two touching meatballs seen as one outline (6.9 × 3.45 cm along 30°) become two
+    sightings 3.45 cm apart on that axis, each one meatball in size, each with its own nearest
+    wall; a compact heap (no long axis) or a single item stays as seen."""
+    d = 0.0345
+    yaw = math.radians(30)
+    det = FoodDetection((0.0, 0.0), (0.1, 0.05), 2 * d, d, yaw, 0.01, 2 * d * d)
+    pile = Sighting(np.array([0.1, 0.05, 0.015]), yaw, 2 * d, d, 0.01, np.array([-1.0, 0.0, 0.0]), det)
+    parts = split_pile(pile, 2, d, d, BIN)
+    assert len(parts) == 2
+    gap = parts[1].centre_m[:2] - parts[0].centre_m[:2]
+    assert np.hypot(*gap) == pytest.approx(d, abs=1e-9)
+    assert math.atan2(gap[1], gap[0]) == pytest.approx(yaw, abs=1e-9)
+    assert np.allclose((parts[0].centre_m + parts[1].centre_m) / 2, pile.centre_m)
+    assert all(p.length_m == d and p.long_axis_yaw_rad is None for p in parts)  # round items
+    # the part nearer the +x wall of the 30 × 24 cm bin faces it
+    far = max(parts, key=lambda p: p.centre_m[0])
+    assert np.allclose(far.wall_normal_in[:2], (-1.0, 0.0))
+    heap = Sighting(np.array([0.0, 0.0, 0.015]), None, 0.06, 0.06, 0.05, np.array([1.0, 0.0, 0.0]), det)
+    assert split_pile(heap, 3, d, d, BIN) == [heap]
+    assert split_pile(pile, 1, d, d, BIN) == [pile]
