@@ -103,7 +103,9 @@ class Supervisor:
         """Clear the simulated tray and pans and fill the pans anew (``sim/restock``)."""
         body = json.dumps({"sources": sources, "seed": seed}).encode()
         assert self.sim_session is not None
-        replies = list(self.sim_session.get(f"scoopcell/{self.cell_id}/sim/restock", payload=body, timeout=20.0))
+        replies = list(
+            self.sim_session.get(f"scoopcell/{self.cell_id}/sim/restock", payload=body, timeout=20.0)
+        )
         assert replies and replies[0].ok is not None
         return json.loads(replies[0].ok.payload.to_bytes())
 

@@ -19,7 +19,9 @@ TARGETS = ("plate", "bowl", "glass")
 def _order(cell: InProcessCell, target: str, count: int = 1, **extra: Any) -> tuple[dict, dict, dict]:
     """One order to its summary: (items before, items after, summary.json)."""
     before = {i["name"]: i["where"] for i in cell.sup.sim_items()}
-    reply = cell.sup.cmd("start", {"order": [{"item": "meatball", "count": count, "target": target}], **extra})
+    reply = cell.sup.cmd(
+        "start", {"order": [{"item": "meatball", "count": count, "target": target}], **extra}
+    )
     assert reply["ok"], reply
     st = cell.sup.wait_for(
         lambda s: (s.get("last_summary") or {}).get("run_id") == reply["run_id"], 120.0, "the summary"
@@ -44,7 +46,10 @@ def test_ten_orders_in_a_row_claim_only_what_the_physics_finds(tmp_path: Path) -
     of the controller is backed by an item newly in that order's target, every order's success
     is the physics' verdict on that order alone (the second order into the plate used to read
     "1 meatball too many in plate": the first order's), and the times are filled in."""
-    sources = {"bin_table": {"item": "meatball", "count": 6}, "bin_mid_shelf": {"item": "meatball", "count": 6}}
+    sources = {
+        "bin_table": {"item": "meatball", "count": 6},
+        "bin_mid_shelf": {"item": "meatball", "count": 6},
+    }
     task = task_file(tmp_path, sources, [{"item": "meatball", "count": 1, "target": "plate"}])
     false_claims, placed = 0, 0
     with in_process_cell(task) as cell:
@@ -92,7 +97,9 @@ def test_the_service_believes_its_scans_and_a_restock_it_is_told_of(tmp_path: Pa
 def test_a_restock_request_that_does_not_fit_is_refused(tmp_path: Path) -> None:
     """``sim/restock`` names what is wrong and leaves the world as it was."""
     task = task_file(
-        tmp_path, {"bin_table": {"item": "meatball", "count": 2}}, [{"item": "meatball", "count": 1, "target": "plate"}]
+        tmp_path,
+        {"bin_table": {"item": "meatball", "count": 2}},
+        [{"item": "meatball", "count": 1, "target": "plate"}],
     )
     with in_process_cell(task) as cell:
         n = len(cell.sup.sim_items())

@@ -195,10 +195,14 @@ def test_food_goes_back_alone_where_a_top_grasp_fits() -> None:
     assert math.hypot(x, y) <= 0.06 + 1e-9
     nearest = min(math.hypot(x - s.centre_m[0], y - s.centre_m[1]) for s in seen)
     assert nearest >= 0.05  # the best spot of the disc here is ≥ 5 cm from every item
-    assert nearest >= max(
-        min(math.hypot(px - s.centre_m[0], py - s.centre_m[1]) for s in seen)
-        for px, py in [(0.06, 0.0), (-0.06, 0.0), (0.0, 0.06), (0.0, -0.06)]
-    ) - 0.01
+    assert (
+        nearest
+        >= max(
+            min(math.hypot(px - s.centre_m[0], py - s.centre_m[1]) for s in seen)
+            for px, py in [(0.06, 0.0), (-0.06, 0.0), (0.0, 0.06), (0.0, -0.06)]
+        )
+        - 0.01
+    )
 
 
 def test_a_row_of_touching_items_is_seen_as_its_items() -> None:

@@ -8,7 +8,10 @@ from pathlib import Path
 from scoopcell.app.tray.stock import load_stock, save_stock, stock_path
 from scoopcell.app.tray.task import SourceFill
 
-CONFIGURED = {"bin_table": SourceFill(item="meatball", count=6), "bin_mid_shelf": SourceFill(item="meatball", count=5)}
+CONFIGURED = {
+    "bin_table": SourceFill(item="meatball", count=6),
+    "bin_mid_shelf": SourceFill(item="meatball", count=5),
+}
 
 
 def test_kept_stock_is_read_back(tmp_path: Path) -> None:
