@@ -183,7 +183,7 @@ def test_the_panel_shows_the_cell_refuses_with_reasons_and_estops(
     # serve --record: the estopped order was recorded from the device nodes' streams.
     from tests.test_recording import entities
 
-    (run_dir,) = (tmp_path / "runs").iterdir()
+    (run_dir,) = [d for d in (tmp_path / "runs").iterdir() if d.is_dir()]  # beside the service's stock file
     assert {"/arm/q", "/gripper", "/ft", "/camera/image", "/events", "/cell/state"} <= entities(
         run_dir / "recording.rrd"
     )
