@@ -6,6 +6,9 @@ and hold 20 subscribers on ``state`` and ``events``; prints one JSON object.
 - cycle_ratio: the loaded order's wall time against the same order unloaded.
 - events_lost: events of the loaded order in its events.jsonl that this supervisor's subscriber
   did not receive on ``events``.
+- cpu_cores_used: the cores each process kept busy during the loaded order (CPU seconds per
+  wall second), beside ``cores``: where the flooders and subscribers take what the sim needs,
+  the cycle ratio measures the machine, not the controller.
 - state_samples_per_subscriber: what each state subscriber received while it was up (state is
   published on change only, not once per status query), beside order_events (the order's events).
 
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import statistics
 import subprocess
@@ -133,6 +137,12 @@ def stop_load(helpers: list[subprocess.Popen[str]]) -> list[Any]:
     return outputs
 
 
+def cpu_s(pid: int) -> float:
+    """CPU seconds (user + system) process ``pid`` has used (from /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rate", type=float, default=600.0, help="status queries per second, all flooders")
@@ -164,8 +174,13 @@ def main() -> None:
         time.sleep(1.0)
         n_before = len(events)
         w0 = time.time()
+        named = {"sim": procs[0].pid, "serve": procs[1].pid, "flooders": None, "subscribers": helpers[-1].pid}
+        c0 = {k: cpu_s(v) for k, v in named.items() if v}
+        f0 = sum(cpu_s(h.pid) for h in helpers[:FLOODERS])
         loaded_s, run_id = order(sup, tmp / "runs", events)
         w1 = time.time()
+        cpu = {k: round((cpu_s(v) - c0[k]) / (w1 - w0), 2) for k, v in named.items() if v}
+        cpu["flooders"] = round((sum(cpu_s(h.pid) for h in helpers[:FLOODERS]) - f0) / (w1 - w0), 2)
         time.sleep(0.5)
         got = events[n_before:]
     finally:
@@ -189,6 +204,9 @@ def main() -> None:
         "state_samples_per_subscriber": statistics.median(outputs[FLOODERS][0::2]),
         "order_events": len(written),
         "sim_paced_to": args.realtime,
+        # cores each process kept busy during the loaded order (this machine: os.cpu_count())
+        "cpu_cores_used": cpu,
+        "cores": os.cpu_count(),
     }
     print(json.dumps(figures))
 

@@ -84,30 +84,24 @@ class Supervisor:
     def wait_state(self, name: str, timeout_s: float = 60.0) -> dict[str, Any]:
         return self.wait_for(lambda s: s["state"] == name, timeout_s, name)
 
-    def sim_fault(self, device: str, fault: str) -> dict[str, Any]:
-        body = json.dumps({"device": device, "fault": fault}).encode()
+    def _sim(self, verb: str, body: Any = None, timeout_s: float = 10.0) -> Any:
+        """One query to the simulated cell's ``sim/<verb>``: its JSON reply."""
         assert self.sim_session is not None
-        replies = list(
-            self.sim_session.get(f"scoopcell/{self.cell_id}/sim/fault", payload=body, timeout=10.0)
-        )
-        assert replies and replies[0].ok is not None
+        payload = json.dumps(body).encode() if body is not None else b""
+        key = f"scoopcell/{self.cell_id}/sim/{verb}"
+        replies = list(self.sim_session.get(key, payload=payload, timeout=timeout_s))
+        assert replies and replies[0].ok is not None, f"no reply on sim/{verb}"
         return json.loads(replies[0].ok.payload.to_bytes())
 
+    def sim_fault(self, device: str, fault: str) -> dict[str, Any]:
+        return self._sim("fault", {"device": device, "fault": fault})
+
     def sim_items(self) -> list[dict[str, Any]]:
-        assert self.sim_session is not None
-        replies = list(self.sim_session.get(f"scoopcell/{self.cell_id}/sim/items", timeout=10.0))
-        assert replies and replies[0].ok is not None
-        return json.loads(replies[0].ok.payload.to_bytes())["items"]
+        return self._sim("items")["items"]
 
     def restock(self, sources: dict[str, Any], seed: int = 0) -> dict[str, Any]:
         """Clear the simulated tray and pans and fill the pans anew (``sim/restock``)."""
-        body = json.dumps({"sources": sources, "seed": seed}).encode()
-        assert self.sim_session is not None
-        replies = list(
-            self.sim_session.get(f"scoopcell/{self.cell_id}/sim/restock", payload=body, timeout=20.0)
-        )
-        assert replies and replies[0].ok is not None
-        return json.loads(replies[0].ok.payload.to_bytes())
+        return self._sim("restock", {"sources": sources, "seed": seed}, 20.0)
 
     def close(self) -> None:
         self._sub.undeclare()

@@ -130,10 +130,7 @@ class ServedSimCell:
             reply = {"ok": not errors, "error": errors[0] if errors else None}
         except (ValueError, UnicodeDecodeError) as e:
             reply = {"ok": False, "error": f"bad sim/fault request: {e}"}
-        try:
-            query.reply(query.key_expr, json.dumps(reply).encode())
-        finally:
-            query.drop()
+        _reply_json(query, reply)
 
     def _on_restock(self, query: zenoh.Query, restock: Callable[[dict[str, Any]], dict[str, Any]]) -> None:
         try:
@@ -146,10 +143,7 @@ class ServedSimCell:
             reply = {"ok": True, "error": None, **restock(body)}
         except (ValueError, UnicodeDecodeError) as e:
             reply = {"ok": False, "error": f"bad sim/restock request: {e}"}
-        try:
-            query.reply(query.key_expr, json.dumps(reply).encode())
-        finally:
-            query.drop()
+        _reply_json(query, reply)
 
     def close(self) -> None:
         """Withdraw every node (their presence tokens first) and the control keys."""
@@ -159,6 +153,14 @@ class ServedSimCell:
             for n in self.nodes.values():
                 n.close()
             self.nodes.clear()
+
+
+def _reply_json(query: zenoh.Query, reply: dict[str, Any]) -> None:
+    """Answer ``query`` with ``reply`` as JSON, and end it."""
+    try:
+        query.reply(query.key_expr, json.dumps(reply).encode())
+    finally:
+        query.drop()
 
 
 def serve_sim_cell(
