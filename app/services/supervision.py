@@ -85,6 +85,9 @@ def describe(state: dict[str, Any]) -> list[str]:
     bad = {n: d for n, d in (state.get("devices") or {}).items() if not d["present"] or d["error"]}
     for n, d in bad.items():
         out.append(f"  device {n}: {'not present' if not d['present'] else d['error']}")
+    stock = state.get("stock") or {}
+    if stock:  # what the service believes its sources hold (its last scans)
+        out.append("  stock: " + ", ".join(f"{n} {f['count']} {f['item']}" for n, f in stock.items()))
     if state.get("last_summary"):
         s = state["last_summary"]
         out.append(

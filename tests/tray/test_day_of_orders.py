@@ -11,6 +11,7 @@ from typing import Any
 
 import pytest
 
+from scoopcell.app.services.supervision import describe
 from tests.supervision import InProcessCell, in_process_cell, task_file
 
 TARGETS = ("plate", "bowl", "glass")
@@ -81,6 +82,7 @@ def test_the_service_believes_its_scans_and_a_restock_it_is_told_of(tmp_path: Pa
         _, _, summary = _order(cell, "plate")
         assert summary["success"], summary["not_done"]
         assert cell.sup.state()["stock"] == {"bin_table": {"item": "meatball", "count": 1}}
+        assert "  stock: bin_table 1 meatball" in describe(cell.sup.state())  # as ctl status shows it
         refused = cell.sup.cmd("start", {"order": [{"item": "meatball", "count": 2, "target": "bowl"}]})
         assert not refused["ok"] and "hold 1" in refused["error"], refused
         stock = {"bin_table": {"item": "meatball", "count": 4}}
