@@ -123,6 +123,7 @@ def test_the_panel_shows_the_cell_refuses_with_reasons_and_estops(
         assert _wait_text(driver, "cell-state", lambda t: t == "idle") == "idle"
         assert _wait_text(driver, "link", lambda t: t == "live")
         assert "arm" in _text(driver, "devices") and "not present" not in _text(driver, "devices")
+        assert _text(driver, "stock") == "stock: bin_table 3 meatball"  # what the service believes
 
         # A command the state refuses: the controller's reason on screen, nothing changes.
         driver.find_element(By.ID, "btn-resume").click()

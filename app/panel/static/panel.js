@@ -32,6 +32,8 @@ function showState(s) {
     return li;
   }));
   const last = s.last_summary;
+  const stock = Object.entries(s.stock || {}).map(([name, f]) => `${name} ${f.count} ${f.item}`);
+  text($("stock"), stock.length ? `stock: ${stock.join(", ")}` : "");
   text($("last-summary"), last ? `last order ${last.run_id}: ${last.success ? "DONE" : "NOT DONE"} (${last.final_state})` : "");
   const rows = Object.entries(s.devices || {}).map(([name, d]) => {
     const tr = document.createElement("tr");
