@@ -44,7 +44,7 @@ sys.path.insert(0, str(ROOT))
 import zenoh  # noqa: E402
 
 from tests.peers.zenoh_helpers import free_port  # noqa: E402
-from tests.supervision import peer, scoopcell, start_sim_and_service, stop, task_file, wait_for_text  # noqa: E402
+from tests.supervision import peer, start_service, start_sim_and_service, stop, task_file  # noqa: E402
 
 STOCK = {
     "bin_table": {"item": "meatball", "count": 6},
@@ -111,17 +111,9 @@ class SoakCell:
         serve.send_signal(signal.SIGKILL)
         serve.wait(10)
         self.serve_starts += 1
-        log = self.tmp / f"serve{self.serve_starts}.log"
-        self.procs[1] = scoopcell(
-            "serve",
-            str(self.task),
-            "--listen",
-            f"tcp/127.0.0.1:{self.p_srv}",
-            "--connect",
-            f"tcp/127.0.0.1:{self.p_sim}",
-            log=log,
+        self.procs[1] = start_service(
+            self.tmp, self.task, self.p_sim, self.p_srv, log_name=f"serve{self.serve_starts}.log"
         )
-        wait_for_text(log, "commands on scoopcell/cell1/cmd/*")
         self.sup.close()  # a fresh supervisor session: no waiting on zenoh's reconnect
         self.sup = peer(None, [self.p_srv])
         self.subscribe()

@@ -209,6 +209,35 @@ def stop(proc: subprocess.Popen[bytes]) -> None:
             proc.wait(5)
 
 
+def start_service(
+    tmp: Path,
+    task: Path,
+    p_sim: int,
+    p_srv: int,
+    serve_args: tuple[str, ...] = (),
+    log_name: str = "serve.log",
+) -> subprocess.Popen[bytes]:
+    """``scoopcell serve TASK`` on ``p_srv`` connected to the sim on ``p_sim``, waited for
+    (its log in ``tmp/log_name``)."""
+    log = tmp / log_name
+    proc = scoopcell(
+        "serve",
+        str(task),
+        "--listen",
+        f"tcp/127.0.0.1:{p_srv}",
+        "--connect",
+        f"tcp/127.0.0.1:{p_sim}",
+        *serve_args,
+        log=log,
+    )
+    try:
+        wait_for_text(log, "commands on scoopcell/cell1/cmd/*")
+    except BaseException:
+        stop(proc)
+        raise
+    return proc
+
+
 def start_sim_and_service(
     tmp: Path,
     task: Path,
@@ -224,19 +253,7 @@ def start_sim_and_service(
     ]
     try:
         wait_for_text(tmp / "sim.log", "serving arm")
-        procs.append(
-            scoopcell(
-                "serve",
-                str(task),
-                "--listen",
-                f"tcp/127.0.0.1:{p_srv}",
-                "--connect",
-                f"tcp/127.0.0.1:{p_sim}",
-                *serve_args,
-                log=tmp / "serve.log",
-            )
-        )
-        wait_for_text(tmp / "serve.log", "commands on scoopcell/cell1/cmd/*")
+        procs.append(start_service(tmp, task, p_sim, p_srv, serve_args))
     except BaseException:
         for p in reversed(procs):
             stop(p)

@@ -49,12 +49,19 @@ class Sighting:
     detection: FoodDetection
 
 
+def _nearest_wall(xy_m: tuple[float, float], half_size_m: tuple[float, float]) -> tuple[np.ndarray, float]:
+    """The inward normal of the wall nearest a point of a box container's floor (in the frame
+    the point is given in, centred on the floor) and the point's distance to that wall (m)."""
+    hx, hy = half_size_m
+    x, y = xy_m
+    gaps = {(-1.0, 0.0): hx - x, (1.0, 0.0): x + hx, (0.0, -1.0): hy - y, (0.0, 1.0): y + hy}
+    n = min(gaps, key=gaps.__getitem__)
+    return np.array(n), float(gaps[n])
+
+
 def _nearest_wall_normal(d: FoodDetection, half_size_m: tuple[float, float]) -> np.ndarray:
     """Inward normal (container frame, as seen by the camera) of the wall nearest the item."""
-    hx, hy = half_size_m
-    x, y = d.centre_m
-    gaps = {(-1.0, 0.0): hx - x, (1.0, 0.0): x + hx, (0.0, -1.0): hy - y, (0.0, 1.0): y + hy}
-    return np.array(min(gaps, key=gaps.__getitem__))
+    return _nearest_wall(d.centre_m, half_size_m)[0]
 
 
 def scan_source(
@@ -143,21 +150,14 @@ def split_pile(
         centre = np.asarray(s.centre_m, dtype=float).copy()
         centre[:2] += t * axis_w
         rel = centre[:2] - c0
-        local = np.array([cy * rel[0] + sy * rel[1], -sy * rel[0] + cy * rel[1]])  # container frame
-        hx, hy = source.half_size_m
-        gaps = {
-            (-1.0, 0.0): hx - local[0],
-            (1.0, 0.0): local[0] + hx,
-            (0.0, -1.0): hy - local[1],
-            (0.0, 1.0): local[1] + hy,
-        }
-        n_local = min(gaps, key=gaps.__getitem__)
+        local = (cy * rel[0] + sy * rel[1], -sy * rel[0] + cy * rel[1])  # container frame
+        n_local, gap_m = _nearest_wall(local, source.half_size_m)
         part = replace(
             d,
             centre_m=(float(d.centre_m[0] + t * axis_c[0]), float(d.centre_m[1] + t * axis_c[1])),
             length_m=item_long_m,
             width_m=item_short_m,
-            wall_distance_m=max(gaps[n_local] - item_long_m / 2, 0.0),
+            wall_distance_m=max(gap_m - item_long_m / 2, 0.0),
             area_m2=d.area_m2 / k,
         )
         round_item = item_long_m <= 1.6 * item_short_m
@@ -168,7 +168,7 @@ def split_pile(
                 length_m=item_long_m,
                 width_m=item_short_m,
                 wall_distance_m=part.wall_distance_m,
-                wall_normal_in=source.to_world_dir(np.array(n_local)),
+                wall_normal_in=source.to_world_dir(n_local),
                 detection=part,
             )
         )
