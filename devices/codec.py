@@ -45,10 +45,13 @@ def _json_default(obj: Any) -> Any:
     raise TypeError(f"cannot encode {type(obj).__name__}")
 
 
+_ENCODER = json.JSONEncoder(default=_json_default)  # made once: json.dumps(default=...) builds one per call
+
+
 def dumps(obj: Any) -> bytes:
     """A message as JSON bytes, as ``json.dumps(to_jsonable(obj))`` gives but in json's C
     encoder (arrays and dataclasses through its ``default`` hook): the RPC path's encoder."""
-    return json.dumps(obj, default=_json_default).encode()
+    return _ENCODER.encode(obj).encode()
 
 
 def wrench_from(d: dict[str, Any]) -> Wrench:

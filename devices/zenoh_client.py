@@ -114,12 +114,13 @@ class DeviceClient:
                 raise DeviceLost(f"{self.name} vanished during {verb}")
             raise DeviceTimeout(f"{self.name}.{verb}: no reply in {timeout_s:.1f} s")
         r = replies[0]
-        if r.ok is None:
+        ok = r.ok
+        if ok is None:
             raise DeviceError(
                 f"{self.name}.{verb}: zenoh error reply: {r.err.payload.to_string() if r.err else '?'}"
             )
-        att = r.ok.attachment.to_bytes() if r.ok.attachment is not None else None
-        return r.ok.payload.to_bytes(), att
+        attachment = ok.attachment
+        return ok.payload.to_bytes(), (attachment.to_bytes() if attachment is not None else None)
 
     def _get(
         self,
@@ -146,10 +147,14 @@ class DeviceClient:
             )
             done.wait(timeout_s + 1.0)
         else:
-            # A quick call: block in zenoh's own channel, the cheapest round trip.
-            replies = list(
-                self.session.get(key, payload=payload, timeout=timeout_s, cancellation_token=token)
-            )
+            # A quick call: block in zenoh's own channel for the first reply (an RPC has one;
+            # not waiting for the query's final message is the cheapest round trip). A closed
+            # empty channel (timeout, no queryable, cancelled) is no reply.
+            handler = self.session.get(key, payload=payload, timeout=timeout_s, cancellation_token=token)
+            try:
+                replies = [handler.recv()]
+            except zenoh.ZError:
+                replies = []
         return replies
 
     def call(self, verb: str, args: dict[str, Any] | None = None, motion: bool = False) -> Any:

@@ -40,6 +40,7 @@ from scoopcell.devices.rpc_schema import STATE_VERB, VERBS, DeviceKind, NoArgs
 log = logging.getLogger(__name__)
 ARRAY_ARGS = {"q_rad", "T_world_tcp"}
 MAX_REQUEST_BYTES = 64 * 1024
+_JSON = zenoh.Encoding.APPLICATION_JSON  # looked up once: each attribute access builds a new one
 _EMPTY_REQUESTS = frozenset({b"", b"{}", b'{"args":{}}', b'{"args": {}}'})  # no JSON to parse
 
 
@@ -102,6 +103,11 @@ class DeviceNode:
         self.session, self.name, self.kind, self.backend = session, name, kind, backend
         self.prefix = device_prefix(cell_id, name)
         self.verbs = VERBS[kind]
+        # Reads without arguments, answered on zenoh's thread by the short path.
+        self._plain_reads = frozenset(
+            v for v, verb in self.verbs.items() if verb.args is NoArgs and not verb.motion and not verb.slow
+        )
+        self._ping = {"name": name, "kind": kind}
         self.stats = NodeStats()
         self._motion_pool = ThreadPoolExecutor(1, thread_name_prefix=f"{name}-motion")
         self._quick_pool = ThreadPoolExecutor(2, thread_name_prefix=f"{name}-rpc")
@@ -140,7 +146,12 @@ class DeviceNode:
 
     # -- queries (on zenoh's threads: validate and hand off, never block) --------------
     def _on_query(self, query: zenoh.Query) -> None:
-        verb_name = str(query.key_expr).rsplit("/", 1)[-1]
+        verb_name = str(query.key_expr).rpartition("/")[2]
+        payload = query.payload
+        raw = payload.to_bytes() if payload is not None else b""
+        if verb_name in self._plain_reads and raw in _EMPTY_REQUESTS:
+            self._answer_read(query, verb_name)  # nothing to check, nothing to hand off
+            return
         verb = self.verbs.get(verb_name)
         if verb is None:
             self._refuse(
@@ -148,10 +159,6 @@ class DeviceNode:
                 "BadRequest",
                 f"unknown method {verb_name!r} for a {self.kind} (known: {sorted(self.verbs)})",
             )
-            return
-        raw = query.payload.to_bytes() if query.payload is not None else b""
-        if raw in _EMPTY_REQUESTS and verb.args is NoArgs and not verb.motion and not verb.slow:
-            self._serve(query, verb_name, {}, False)  # a read without arguments: nothing to check
             return
         if len(raw) > MAX_REQUEST_BYTES:
             self._refuse(query, "BadRequest", f"request of {len(raw)} bytes exceeds {MAX_REQUEST_BYTES}")
@@ -190,15 +197,35 @@ class DeviceNode:
         finally:
             query.drop()
 
+    def _answer_read(self, query: zenoh.Query, verb: str) -> None:
+        """Answer a read without arguments at once (``ping``, joint state, pose, ...)."""
+        try:
+            result = self._ping if verb == "ping" else getattr(self.backend, verb)()
+            body = dumps({"ok": True, "result": result})
+            self.stats.served += 1
+        except Exception as e:  # every failure becomes an error reply, the node lives on
+            body = self._failure_reply(verb, e)
+        try:
+            query.reply(query.key_expr, body, encoding=_JSON)
+        except Exception:  # the client may be gone
+            log.debug("could not reply to %s", verb)
+        finally:
+            query.drop()
+
+    def _failure_reply(self, verb: str, e: Exception) -> bytes:
+        """The error reply for a call that raised (logged with its traceback when unexpected)."""
+        kind = type(e).__name__ if isinstance(e, DeviceError | ValueError) else "DeviceError"
+        if not isinstance(e, DeviceError | ValueError):
+            log.exception("%s.%s failed", self.name, verb)
+        return error_reply(kind, str(e))
+
     # -- workers -----------------------------------------------------------------------
     def _serve(self, query: zenoh.Query, verb: str, args: dict[str, Any], motion: bool) -> None:
         busy = motion
         try:
             call_args = {k: (np.asarray(v, dtype=float) if k in ARRAY_ARGS else v) for k, v in args.items()}
-            if verb == "ping":
-                result: Any = {"name": self.name, "kind": self.kind}
-            elif verb == "health":
-                result = {"ok": (problem := self.health()) is None, "error": problem}
+            if verb == "health":
+                result: Any = {"ok": (problem := self.health()) is None, "error": problem}
             else:
                 result = getattr(self.backend, verb)(**call_args)
             if busy:
@@ -215,20 +242,14 @@ class DeviceNode:
                     query.key_expr, body, encoding=zenoh.Encoding.APPLICATION_OCTET_STREAM, attachment=meta
                 )
             else:
-                payload = dumps({"ok": True, "result": result})
-                query.reply(query.key_expr, payload, encoding=zenoh.Encoding.APPLICATION_JSON)
+                query.reply(query.key_expr, dumps({"ok": True, "result": result}), encoding=_JSON)
             self.stats.served += 1
         except Exception as e:  # every failure becomes an error reply, the node lives on
             if busy:
                 self._motion_busy.release()
                 busy = False
-            kind = type(e).__name__ if isinstance(e, DeviceError | ValueError) else "DeviceError"
-            if not isinstance(e, DeviceError | ValueError):
-                log.exception("%s.%s failed", self.name, verb)
             try:
-                query.reply(
-                    query.key_expr, error_reply(kind, str(e)), encoding=zenoh.Encoding.APPLICATION_JSON
-                )
+                query.reply(query.key_expr, self._failure_reply(verb, e), encoding=_JSON)
             except Exception:  # the client may be gone
                 log.debug("could not reply to %s", verb)
         finally:
