@@ -1,8 +1,13 @@
 """Benchmark of the zenoh device transport on loopback; prints one JSON object.
 
-- rpc_roundtrip_us: median of a no-op device call (``ping``) through our ArmClient to a node.
-- raw_get_roundtrip_us: median of a bare zenoh ``get`` to a bare queryable, same sessions and run.
-- overhead_ratio: their ratio (target ≤ 1.5).
+- rpc_roundtrip_us: median of a no-op device call (``ping``) through our ArmClient to a node
+  in its own process, as a device node runs (``scoopcell device``, ``scoopcell sim``).
+- raw_get_roundtrip_us: median of a bare zenoh ``get`` to a bare queryable in that process, on
+  a key of the same shape (``scoopcell/bench/dev/raw/rpc/*``: the key's length alone costs
+  10–20 µs a round trip), same sessions, interleaved call by call with the RPCs.
+- overhead_ratio: their ratio (target ≤ 1.2).
+- *_in_process: the same with node and client in this one interpreter (as ``scoopcell run``
+  and the campaigns run the simulated devices), where their Python shares one GIL.
 - frame_latency_ms: a 1280×1024 camera frame from the node's publish to the client's decoded
   image (median; JPEG encode is before the publish stamp, decode is counted).
 
@@ -14,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+import subprocess
 import sys
 import threading
 import time
@@ -40,33 +46,71 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+RAW_KEY = "scoopcell/bench/dev/raw/rpc/*"  # a bare queryable where a node's RPCs would be
+RAW_PING = "scoopcell/bench/dev/raw/rpc/ping"
+
+
 class IdleArm:
     """A backend that is never called: ``ping`` is answered by the node itself."""
+
+
+def serve_node(port: int) -> None:
+    """Child: a node (answering ``ping`` itself) and a bare queryable on ``port`` until killed."""
+    session = zenoh.open(make_zenoh_config(loopback_settings(listen_port=port)))
+    node = DeviceNode(session, "bench", "arm", "arm", IdleArm(), state_period_s=None)
+    raw_q = session.declare_queryable(RAW_KEY, lambda q: (q.reply(q.key_expr, b'{"ok":true}'), q.drop()))
+    print("ready", flush=True)
+    threading.Event().wait()
+    del node, raw_q
+
+
+def round_trips(client_s: zenoh.Session, calls: int) -> tuple[float, float]:
+    """Median µs of ``ping`` through ArmClient and of a bare get, interleaved."""
+    arm = ArmClient(client_s, "bench", "arm")
+    assert arm.wait_alive(5.0), "the node did not come up"
+    time.sleep(0.3)
+    for _ in range(100):  # warm up both paths
+        arm.call("ping")
+        list(client_s.get(RAW_PING, payload=b"{}", timeout=2.0))
+    rpc, raw = [], []
+    for _ in range(calls):
+        t0 = time.perf_counter()
+        arm.call("ping")
+        rpc.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        list(client_s.get(RAW_PING, payload=b'{"args":{}}', timeout=2.0))
+        raw.append(time.perf_counter() - t0)
+    arm.disconnect()
+    return statistics.median(rpc) * 1e6, statistics.median(raw) * 1e6
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--calls", type=int, default=2000)
+    ap.add_argument("--node", type=int, default=None, help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.node:
+        return serve_node(args.node)
+    port = free_port()
+    child = subprocess.Popen(
+        [sys.executable, __file__, "--node", str(port)], stdout=subprocess.PIPE, text=True
+    )
+    try:
+        assert child.stdout is not None and child.stdout.readline().strip() == "ready"
+        client_s = zenoh.open(make_zenoh_config(loopback_settings(connect_port=port)))
+        r, g = round_trips(client_s, args.calls)
+        client_s.close()
+    finally:
+        child.kill()
+        child.wait()
+
+    # In one interpreter: node and client sessions in this process.
     port = free_port()
     node_s = zenoh.open(make_zenoh_config(loopback_settings(listen_port=port)))
     client_s = zenoh.open(make_zenoh_config(loopback_settings(connect_port=port)))
     node = DeviceNode(node_s, "bench", "arm", "arm", IdleArm(), state_period_s=None)
-    raw_q = node_s.declare_queryable("bench/raw", lambda q: (q.reply(q.key_expr, b'{"ok":true}'), q.drop()))
-    arm = ArmClient(client_s, "bench", "arm")
-    arm.wait_alive(5.0)
-    time.sleep(0.3)
-    for _ in range(100):  # warm up both paths
-        arm.call("ping")
-        list(client_s.get("bench/raw", payload=b"{}", timeout=2.0))
-    rpc, raw = [], []
-    for _ in range(args.calls):
-        t0 = time.perf_counter()
-        arm.call("ping")
-        rpc.append(time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        list(client_s.get("bench/raw", payload=b'{"args":{}}', timeout=2.0))
-        raw.append(time.perf_counter() - t0)
+    raw_q = node_s.declare_queryable(RAW_KEY, lambda q: (q.reply(q.key_expr, b'{"ok":true}'), q.drop()))
+    r_in, g_in = round_trips(client_s, args.calls)
 
     # Frames: 1280x1024 through a publisher/subscriber pair, publish stamp in the attachment.
     rng = np.random.default_rng(0)
@@ -96,17 +140,18 @@ def main() -> None:
     sub.undeclare()
     pub.undeclare()
     raw_q.undeclare()
-    arm.disconnect()
     node.close()
     client_s.close()
     node_s.close()
-    r, g = statistics.median(rpc) * 1e6, statistics.median(raw) * 1e6
     print(
         json.dumps(
             {
                 "rpc_roundtrip_us": round(r, 1),
                 "raw_get_roundtrip_us": round(g, 1),
                 "overhead_ratio": round(r / g, 3),
+                "rpc_roundtrip_us_in_process": round(r_in, 1),
+                "raw_get_roundtrip_us_in_process": round(g_in, 1),
+                "overhead_ratio_in_process": round(r_in / g_in, 3),
                 "frame_latency_ms": round(statistics.median(latencies[5:]) * 1e3, 2),
                 "frames": len(latencies),
                 "calls": args.calls,

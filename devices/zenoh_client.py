@@ -41,8 +41,6 @@ from scoopcell.devices.interfaces import (
 )
 from scoopcell.devices.zenoh_node import device_prefix
 
-NO_ARGS = b'{"args":{}}'
-
 
 class DeviceClient:
     """The RPC and presence plumbing shared by every device client."""
@@ -130,7 +128,7 @@ class DeviceClient:
         long_call: bool,
         token: zenoh.CancellationToken,
     ) -> list[zenoh.Reply]:
-        payload = dumps({"args": args}) if args else NO_ARGS
+        payload = dumps({"args": args}) if args else None  # no arguments: no payload to send
         key = f"{self.prefix}/rpc/{verb}"
         if long_call:
             # A motion: wait on an Event, which leaves the GIL to the threads doing the work
