@@ -94,3 +94,36 @@ def test_on_a_rendered_sim_frame(sim, cell) -> None:
     for (sx, sy), (tx, ty) in zip(seen, true, strict=True):
         # Measured on the floor plane; an item's top is nearer the camera, so allow a few mm.
         assert math.hypot(sx - tx, sy - ty) < 0.006
+
+
+def test_a_distorted_full_resolution_view_locates_items_within_2_mm() -> None:
+    """A 1280×1024 frame through a wide lens with strong barrel distortion (as the ESP32's):
+    items drawn where the lens puts them, near the corners where it moves them most. With the
+    calibration's coefficients every item is found within 2 mm and its size within 3 mm; read
+    as a pinhole, the corner items are off by more than that."""
+    K_full = np.array([[1000.0, 0, 640.0], [0, 1000.0, 512.0], [0, 0, 1]])  # 0.3 mm per px at 30 cm
+    dist = (-0.32, 0.12, 0.001, -0.0008, -0.02)
+    truth = [((0.11, 0.08), 0.015), ((-0.105, 0.075), 0.015), ((0.0, 0.0), 0.015), ((-0.1, -0.08), 0.012)]
+    img = np.full((1024, 1280, 3), 235, np.uint8)
+    rng = np.random.default_rng(1)
+    img = np.clip(img + rng.normal(0, 3, img.shape), 0, 255).astype(np.uint8)
+    for (x, y), r in truth:
+        a = np.linspace(0, 2 * math.pi, 90, endpoint=False)
+        rays = np.column_stack([(x + r * np.cos(a)) / H, (y + r * np.sin(a)) / H, np.ones_like(a)])
+        px, _ = cv2.projectPoints(rays, np.zeros(3), np.zeros(3), K_full, np.array(dist))
+        cv2.fillPoly(img, [np.round(px.reshape(-1, 2)).astype(np.int32)], (35, 60, 110), cv2.LINE_AA)
+
+    def errors_mm(distortion: tuple[float, ...] | None) -> list[float]:
+        found = detect_food(img, K_full, VIEW, FLOOR, distortion=distortion)
+        assert len(found) == len(truth)
+        out = []
+        for xy, r in truth:
+            d = min(found, key=lambda f: math.dist(f.centre_m, xy))
+            out.append(math.dist(d.centre_m, xy) * 1e3)
+            if distortion is not None:
+                assert d.length_m == pytest.approx(2 * r, abs=0.003)
+                assert d.width_m == pytest.approx(2 * r, abs=0.003)
+        return out
+
+    assert max(errors_mm(dist)) < 2.0
+    assert max(errors_mm(None)) > 4.0  # the distortion matters here: ignored, the corners are off

@@ -189,6 +189,7 @@ class TrayAssembly:
         self._target: Sighting | None = None
         self._tried_xy_m: list[np.ndarray] = []  # items whose grasp failed (this line, world xy)
         self._in_hand = in_hand
+        self._held_faintly = False  # held on a faint palm-camera sighting alone (see _do_lift)
         self._interrupted = interrupted_state
         self._cycle_t0: float | None = None
         self.cycle_s: list[float] = []
@@ -555,6 +556,9 @@ class TrayAssembly:
         seen = fraction >= self.s.in_hand_min_fraction
         clearly_seen = fraction >= self.s.in_hand_clear_fraction
         held = clearly_seen or weighed or (seen and not weighs_nothing)
+        # Held on a faint sighting alone: looked at again over the target, where what lies
+        # below is not the source any more.
+        self._held_faintly = held and not clearly_seen and not weighed
         self._emit(
             "in_hand",
             {
@@ -618,6 +622,14 @@ class TrayAssembly:
             self._in_hand = 0
             return "failed"
         self._emit("over_target", {"target": dst.name, "xyz_m": np.round(over[:3, 3], 4).tolist()})
+        if self._held_faintly and self._in_hand_fraction(p.line.item) < self.s.in_hand_min_fraction:
+            # What the camera saw at the lift was food left in the source, seen past the
+            # scoops (or it fell on the way): nothing to place. Open anyway, in case.
+            self._emit("not_in_hand_at_target", {"item": p.line.item, "target": dst.name})
+            self.gripper.open(self.s.place.open_opening_m)
+            self._count_failed_pick("nothing on the scoops over the target")
+            self._in_hand = 0
+            return "failed"
         return "succeeded"
 
     def _do_place(self) -> str:

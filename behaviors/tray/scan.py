@@ -85,7 +85,13 @@ def scan_source(
         camera_offset_m=(float(offset[0]), float(offset[1])),
     )
     K = frame.intrinsics.matrix()
-    found = detect_food(frame.image_bgr, K, view, HsvRange.for_surface(source.floor_rgb))
+    found = detect_food(
+        frame.image_bgr,
+        K,
+        view,
+        HsvRange.for_surface(source.floor_rgb),
+        distortion=frame.intrinsics.distortion,
+    )
     out = []
     for d in found:
         centre = pixel_to_plane(d.centre_px, K, T_wc, source.floor_z_m + item_height_m / 2)
