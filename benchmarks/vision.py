@@ -1,6 +1,9 @@
 """Benchmark of the ch. 8.2.2 food detection on a 1280×1024 frame; prints one JSON object.
 
-- detect_ms: median wall time of ``detect_food`` on one core (OpenCV limited to one thread).
+- detect_ms: median wall time of ``detect_food`` on one core (OpenCV limited to one thread),
+  with the lens distortion of a calibrated wide lens applied to the measured points.
+- detect_ms_full_resolution: the same with the floor examined at the camera's own 0.3 mm per
+  pixel (``target_m_per_px`` = 0), as before the floor was shrunk to the decision's 1 mm.
 
 Usage: .venv/bin/python benchmarks/vision.py [--runs N]
 """
@@ -21,7 +24,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from scoopcell.vision.food_detection import ContainerView, detect_food  # noqa: E402
+from scoopcell.vision.food_detection import ContainerView, DetectionSettings, detect_food  # noqa: E402
 from scoopcell.vision.hsv import HsvRange  # noqa: E402
 
 
@@ -50,17 +53,27 @@ def main() -> None:
     cv2.setNumThreads(1)
     img, K, view = frame()
     floor = HsvRange((0, 0, 150), (179, 60, 255))
-    found = detect_food(img, K, view, floor)
-    times = []
-    for _ in range(args.runs):
-        t0 = time.perf_counter()
-        detect_food(img, K, view, floor)
-        times.append(time.perf_counter() - t0)
+    dist = (-0.32, 0.12, 0.001, -0.0008, -0.02)  # a wide lens's barrel distortion
+    full = DetectionSettings(target_m_per_px=0.0)
+
+    def median_ms(settings: DetectionSettings | None) -> float:
+        times = []
+        for _ in range(args.runs):
+            t0 = time.perf_counter()
+            detect_food(img, K, view, floor, settings, distortion=dist)
+            times.append(time.perf_counter() - t0)
+        return statistics.median(times) * 1e3
+
+    found = detect_food(img, K, view, floor, distortion=dist)
+    found_full = detect_food(img, K, view, floor, full, distortion=dist)
+    shrunk_ms, full_ms = median_ms(None), median_ms(full)
     print(
         json.dumps(
             {
-                "detect_ms": round(statistics.median(times) * 1e3, 2),
+                "detect_ms": round(shrunk_ms, 2),
+                "detect_ms_full_resolution": round(full_ms, 2),
                 "items_found": len(found),
+                "items_found_full_resolution": len(found_full),
                 "frame_px": [1280, 1024],
             }
         )

@@ -145,9 +145,10 @@ def _floor_crop(
     crop = image_bgr[v_off:v_end, u_off:u_end]
     scale = max(1, int(target_m_per_px * fx / h))
     if scale > 1 and min(crop.shape[:2]) // scale >= 3:
-        crop = cv2.resize(
-            crop, (crop.shape[1] // scale, crop.shape[0] // scale), interpolation=cv2.INTER_AREA
-        )
+        # Bilinear: a tenth of INTER_AREA's time at factors other than 2; the blur that
+        # follows takes out the noise a pixel average would have.
+        size = (crop.shape[1] // scale, crop.shape[0] // scale)
+        crop = cv2.resize(crop, size, interpolation=cv2.INTER_LINEAR)
     else:
         scale = 1
     return crop, _FloorCrop(u_off, v_off, scale, K, distortion, view)

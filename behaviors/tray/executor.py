@@ -623,11 +623,16 @@ class TrayAssembly:
             return "failed"
         self._emit("over_target", {"target": dst.name, "xyz_m": np.round(over[:3, 3], 4).tolist()})
         if self._held_faintly and self._in_hand_fraction(p.line.item) < self.s.in_hand_min_fraction:
-            # What the camera saw at the lift was food left in the source, seen past the
-            # scoops (or it fell on the way): nothing to place. Open anyway, in case.
+            # Seen faintly at the lift and not at all here: food left in the source seen past
+            # the scoops, or food hidden on them. Not placed: whatever is on the scoops goes
+            # back to the source (let go over the target it would be an item nobody counted).
             self._emit("not_in_hand_at_target", {"item": p.line.item, "target": dst.name})
-            self.gripper.open(self.s.place.open_opening_m)
-            self._count_failed_pick("nothing on the scoops over the target")
+            try:
+                self._return_to_source(p)
+            except MotionRejected:
+                self._check()
+                self.gripper.open(self.s.place.open_opening_m)
+            self._count_failed_pick("not seen on the scoops over the target")
             self._in_hand = 0
             return "failed"
         return "succeeded"
