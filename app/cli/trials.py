@@ -27,7 +27,9 @@ def register(sub: Subparsers) -> None:
         "trials", help="seeded simulated campaigns (Table 8.1, Table 3.4) by the file's kind"
     )
     tri.add_argument("config", help="trials YAML file, e.g. config/trials/competition.yaml")
-    tri.add_argument("--items", default=None, help="tray: items file to use instead of the config's")
+    tri.add_argument(
+        "--items", default=None, help="tray: an items file (a menu) to test instead of the config's: every item in it"
+    )
     tri.add_argument(
         "--objects",
         default=None,

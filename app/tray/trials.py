@@ -112,6 +112,42 @@ class TrialResult(TrialKey):
     damaged: int = 0
     cycle_s: float | None = None
     error: str | None = None
+    family: str = ""  # the item's shape family (sphere, box, cylinder, disc)
+    failure: str | None = None  # why it fell short (FAILURE_CLASSES), None when it did not
+
+
+# Why a trial fell short, in the order the cell meets them: nothing seen in the source; no grasp
+# or motion the planner accepts; a grasp made but nothing held above the target; held, then
+# lost before the release; released, but not into the target; and food squeezed past its
+# damage force (a failure even when it was placed).
+FAILURE_CLASSES = (
+    "not_detected",
+    "plan_refused",
+    "not_picked",
+    "dropped_in_transfer",
+    "missed_target",
+    "damaged",
+)
+
+
+def classify_failure(res: TrialResult, events: list[str], seen_items: int) -> str | None:
+    """The class of a trial's shortfall from what it did (the executor's event names, in order,
+    and the most items any scan saw) and what the judge found; None for a full success."""
+    wanted = 1 if res.condition == "target_n1" else res.n
+    got = res.picked if res.phase == "pick" else res.placed
+    if res.phase == "pick" and res.condition == "target_n1":
+        got = int(res.picked == 1)
+    if got >= wanted:
+        return "damaged" if res.damaged else None
+    if seen_items == 0:
+        return "not_detected"
+    if "in_hand" not in events:
+        return "plan_refused"  # no grasp was made: every strategy or motion was refused
+    if res.picked == 0:
+        return "not_picked"
+    if res.phase == "pick":
+        return "not_picked"  # some of the wanted items came along, not all
+    return "missed_target" if "placed" in events else "dropped_in_transfer"
 
 
 def run_trial(spec: TrialSpec) -> TrialResult:
@@ -119,6 +155,7 @@ def run_trial(spec: TrialSpec) -> TrialResult:
     res = TrialResult(**asdict(spec.key()))
     cell = load_cell(Path(spec.cell_path))
     items = load_items(Path(spec.items_path))
+    res.family = items.get(spec.item).shape
     sim = build_sim_cell(cell, items, seed=spec.seed)
     watchdog = _Watchdog(spec.wall_limit_s)
     rec = (
@@ -138,7 +175,13 @@ def run_trial(spec: TrialSpec) -> TrialResult:
             stop_arm=sim.arm.stop, task_machine=TRAY_MACHINE, on_event=rec.on_cell_event if rec else None
         )
 
+        events: list[str] = []
+        seen = [0]
+
         def on_event(name: str, data: dict[str, Any]) -> None:
+            events.append(name)
+            if name == "scanned":
+                seen[0] = max(seen[0], int(data.get("seen", 0)))
             if rec is not None:
                 rec.on_task_event(name, data)
             if name == "over_target" and "reports" not in judged:
@@ -177,6 +220,7 @@ def run_trial(spec: TrialSpec) -> TrialResult:
             res.cycle_s = round(report.cycle_s[0], 3)
         in_time = (sim.world.time_s - t0) <= spec.time_limit_s
         res.placed_in_time = res.placed if in_time else 0
+        res.failure = classify_failure(res, events, seen[0])
     except Exception as e:  # a trial that crashes is recorded, not fatal to the campaign
         res.error = f"{type(e).__name__}: {e}"
     finally:
@@ -265,6 +309,21 @@ def summarise(results: list[TrialResult], cfg: TrialsConfig) -> dict[str, Any]:
                 for c in conds
             },
         }
+    per_family: dict[str, Any] = {}
+    for fam in sorted({r.family for r in results}):
+        mine = [r for r in results if r.family == fam]
+        per_family[fam] = {
+            "items": sorted({r.item for r in mine}),
+            "pick": count([r for r in mine if r.phase == "pick"], "pick"),
+            "place": count([r for r in mine if r.phase == "place"], "place"),
+            "damaged": sum(r.damaged for r in mine),
+        }
+    failures = {c: sum(r.failure == c for r in results) for c in FAILURE_CLASSES}
+    failures["crashed"] = sum(r.error is not None for r in results)
+    failures_per_item = {
+        item: {c: n for c in FAILURE_CLASSES if (n := sum(r.failure == c for r in results if r.item == item))}
+        for item in cfg.items_under_test
+    }
     cycles = [r.cycle_s for r in results if r.cycle_s is not None]
     s = cfg.score
     score = sum(
@@ -279,6 +338,9 @@ def summarise(results: list[TrialResult], cfg: TrialsConfig) -> dict[str, Any]:
         "pick_total": _total(pick.values()),
         "place_total": _total(place.values()),
         "per_item": per_item,
+        "per_family": per_family,
+        "failures": failures,
+        "failures_per_item": failures_per_item,
         "damaged": sum(r.damaged for r in results),
         "pinched": sum(r.pinched for r in results if r.phase == "pick"),
         "on_scoops": sum(r.on_scoops for r in results if r.phase == "pick"),
@@ -328,10 +390,30 @@ def write_outputs(out_dir: Path, summary: dict[str, Any], results: list[TrialRes
         f"{summary['damaged']}; dropped: {summary['dropped']}; median cycle {summary['cycle_s_median']} s; "
         f"score {summary['score']}.\n\n" + head + "\n".join(rows) + "\n"
     )
+    md += _families_md(summary)
     if summary["errors"]:
         md += "\nTrials that crashed:\n" + "\n".join(f"- {e}" for e in summary["errors"]) + "\n"
     (out_dir / "results.md").write_text(md)
     _plots(out_dir, summary, results)
+
+
+def _families_md(summary: dict[str, Any]) -> str:
+    """results.md's table per shape family and the count of each failure class, per item."""
+    out = "\n## Per shape family\n\n| Family | Items | Pick | Place | Damaged |\n|---|---|---|---|---|\n"
+    for fam, d in summary["per_family"].items():
+        out += (
+            f"| {fam} | {', '.join(d['items'])} | {d['pick']['success']}/{d['pick']['trials']} | "
+            f"{d['place']['success']}/{d['place']['trials']} | {d['damaged']} |\n"
+        )
+    out += "\n## Why trials fell short\n\n| Item | " + " | ".join(FAILURE_CLASSES) + " |\n"
+    out += "|---|" + "---|" * len(FAILURE_CLASSES) + "\n"
+    for item, d in summary["failures_per_item"].items():
+        out += f"| {item} | " + " | ".join(str(d.get(c, 0)) for c in FAILURE_CLASSES) + " |\n"
+    f = summary["failures"]
+    out += (
+        "| **All** | " + " | ".join(str(f[c]) for c in FAILURE_CLASSES) + f" |\n\nCrashed: {f['crashed']}.\n"
+    )
+    return out
 
 
 def _plots(out_dir: Path, summary: dict[str, Any], results: list[TrialResult]) -> None:
@@ -382,10 +464,11 @@ def load_trials(path: Path, cell: str | None, items: str | None) -> tuple[Trials
     if items:
         upd["items"] = str(Path(items).resolve())
     cfg = cfg.model_copy(update=upd)
+    it = load_items((path.parent / cfg.items).resolve())
+    if items:  # another menu: every item of it is under test
+        cfg = cfg.model_copy(update={"items_under_test": list(it.items)})
     # Check the named items and containers now, not in a worker.
     c = load_cell((path.parent / cfg.cell).resolve())
-    it = load_items((path.parent / cfg.items).resolve())
-
     for name in cfg.items_under_test:
         if name not in it.items:
             raise ConfigError(

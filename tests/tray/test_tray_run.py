@@ -17,6 +17,8 @@ from scoopcell.app.tray.run import run_tray_task
 from scoopcell.app.tray.task import load_task
 from scoopcell.app.tray.trials import (
     PICK_CONDITIONS,
+    TrialResult,
+    classify_failure,
     load_trials,
     plan_trials,
     run_trial,
@@ -242,3 +244,55 @@ def test_trials_run_on_a_local_ray_instance_bound_to_loopback(tmp_path: Path) ->
 def test_the_same_order_runs_on_the_kuka_iiwa_cell(tmp_path: Path) -> None:
     s = run_tray_task(load_task(TASKS / "single_pick_iiwa.yaml"), tmp_path, printer=lambda line: None)
     assert s.success and s.items_final == {"meatball_0": "plate"}
+
+
+def test_a_menu_given_to_trials_is_tested_whole_and_reported_per_family(tmp_path: Path) -> None:
+    """``--items MENU`` puts every item of the menu under test (the competition's own five are
+    not in it), and the report counts per shape family with each shortfall's class."""
+    menu_path = ROOT / "config/items/menu_broad.yaml"
+    cfg, path = load_trials(ROOT / "config/trials/competition.yaml", None, str(menu_path))
+    menu = yaml.safe_load(menu_path.read_text())["items"]
+    assert cfg.items_under_test == list(menu) and len(menu) >= 12
+    assert {spec["shape"] for spec in menu.values()} == {"sphere", "box", "cylinder", "disc"}
+    cfg = cfg.model_copy(update={"items_under_test": ["falafel", "brownie"]})
+    specs = [s for s in plan_trials(cfg, path, 1) if s.condition == "free_n1"]
+    results = [run_trial(s) for s in specs]
+    assert {r.item: r.family for r in results} == {"falafel": "sphere", "brownie": "box"}
+    for r in results:  # a failure class exactly when it fell short (or squeezed the food)
+        assert (r.failure is None) == (r.picked == 1 and not r.damaged), r
+    summary = summarise(results, cfg)
+    assert set(summary["per_family"]) == {"sphere", "box"}
+    assert summary["per_family"]["sphere"]["pick"]["trials"] == 1
+    assert sum(summary["failures"].values()) == sum(r.failure is not None for r in results)
+    write_outputs(tmp_path, summary, results, 1)
+    md = (tmp_path / "results.md").read_text()
+    assert "Per shape family" in md and "not_detected" in md
+
+
+@pytest.mark.parametrize(
+    ("phase", "condition", "picked", "placed", "damaged", "events", "seen", "want"),
+    [
+        ("pick", "free_n1", 1, 1, 0, ["scanned", "in_hand", "placed"], 1, None),
+        ("pick", "free_n1", 1, 1, 1, ["scanned", "in_hand", "placed"], 1, "damaged"),
+        ("pick", "free_n1", 0, 0, 0, ["scanned"], 0, "not_detected"),
+        ("pick", "constrained_n1", 0, 0, 0, ["scanned", "strategy", "line_given_up"], 1, "plan_refused"),
+        ("pick", "free_n1", 0, 0, 0, ["scanned", "strategy", "in_hand"], 1, "not_picked"),
+        ("pick", "target_n1", 2, 2, 0, ["scanned", "strategy", "in_hand", "placed"], 3, "not_picked"),
+        (
+            "place",
+            "plate_n1",
+            1,
+            0,
+            0,
+            ["scanned", "in_hand", "over_target", "place_failed"],
+            1,
+            "dropped_in_transfer",
+        ),
+        ("place", "plate_n1", 1, 0, 0, ["scanned", "in_hand", "over_target", "placed"], 1, "missed_target"),
+    ],
+)
+def test_each_shortfall_gets_its_class(phase, condition, picked, placed, damaged, events, seen, want) -> None:
+    r = TrialResult(
+        0, phase, condition, "x", 0, "bin_table", "plate", 1, picked=picked, placed=placed, damaged=damaged
+    )
+    assert classify_failure(r, events, seen) == want
