@@ -29,6 +29,7 @@ from scoopcell.behaviors.tray.pick_skills import (
     GraspPlan,
     PickSettings,
     best_target_plan,
+    gentle_pick_settings,
     grasp,
     level_tool,
     lift,
@@ -505,9 +506,11 @@ class TrayAssembly:
         assert p is not None and self._plan is not None
         p.attempts += 1
         src = self.cell.sources[p.line.source]
+        damage_n = self.cell.items.get(p.line.item).compliance.damage_force_n
+        gentle = gentle_pick_settings(self.s.pick, damage_n, self.cell.gripper)
         try:
             try:
-                r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
+                r = grasp(self.arm, self.gripper, self._plan, src, gentle)
             except MotionRejected as e:
                 if self._plan.strategy in ("wall", "multi") or self._target is None:
                     raise  # a wall grasp is for one item: a group stays a failed pick
@@ -517,7 +520,7 @@ class TrayAssembly:
                 self._plan = plan_wall(
                     self._target, tool_yaw(self.arm.tcp_pose()), self.cell.gripper, self.s.pick, src
                 )
-                r = grasp(self.arm, self.gripper, self._plan, src, self.s.pick)
+                r = grasp(self.arm, self.gripper, self._plan, src, gentle)
         except MotionRejected as e:
             self._check()
             self._emit("pick_failed", {"reason": f"motion refused: {e}"})

@@ -59,6 +59,22 @@ class PickSettings:
     wall_standoff_m: float = 0.015
 
 
+def gentle_pick_settings(
+    settings: PickSettings,
+    damage_force_n: float,
+    gripper: DoubleScoopGripperSpec,
+    margin: float = 0.7,
+    min_slide_stop_n: float = 2.5,
+) -> PickSettings:
+    """``settings`` for food that is damaged by ``damage_force_n`` (N): the scoops close with
+    at most ``margin`` of that squeeze, and a wall slide stops when the push into the wall
+    reaches half of it — but not below ``min_slide_stop_n`` (N), where the floor's friction on
+    the sliding scoop would stop it. Never firmer than ``settings`` themselves."""
+    close = min(settings.close_effort, gripper.close_effort_for_squeeze(margin * damage_force_n))
+    stop = min(settings.wall_floor_stop_n, max(0.5 * damage_force_n, min_slide_stop_n))
+    return replace(settings, close_effort=close, wall_floor_stop_n=stop)
+
+
 @dataclass(frozen=True)
 class GraspPlan:
     """Where and how to grasp: the grasp centre on the floor (world, m), the tool yaw (rad), the

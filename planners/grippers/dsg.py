@@ -71,6 +71,18 @@ class DoubleScoopGripperSpec(StrictModel):
         T[2, 3] = self.camera_offset_m - self.tcp_offset_m
         return T
 
+    @property
+    def squeeze_lever_m(self) -> float:
+        """Distance from a finger's pivot to where food held between the scoops presses on it
+        (m): the finger's drop plus half the scoop's depth."""
+        return self.finger_drop_m + self.scoop_depth_m / 2
+
+    def close_effort_for_squeeze(self, force_n: float) -> float:
+        """The closing effort (fraction of the servos' stall torque) at which the scoops press
+        an item between them with at most ``force_n`` (N): each finger's torque over the lever."""
+        torque_nm = force_n * self.squeeze_lever_m
+        return torque_nm * self.tendon_ratio / self.servo.stall_torque_nm
+
     def tip_half_opening_m(self, open_rad: float) -> float:
         """Distance of each scoop tip from the gripper axis with the fingers opened by ``open_rad``."""
         w = self.pivot_offset_m

@@ -11,6 +11,7 @@ import pytest
 from scoopcell.behaviors.tray.pick_skills import (
     PickSettings,
     best_target_plan,
+    gentle_pick_settings,
     lift,
     plan_multi,
     plan_target,
@@ -226,3 +227,18 @@ def test_a_row_of_touching_items_is_seen_as_its_items() -> None:
     heap = Sighting(np.array([0.0, 0.0, 0.015]), None, 0.06, 0.06, 0.05, np.array([1.0, 0.0, 0.0]), det)
     assert split_pile(heap, 3, d, d, BIN) == [heap]
     assert split_pile(pile, 1, d, d, BIN) == [pile]
+
+
+def test_soft_food_is_closed_on_and_pushed_gently(cell: CellSpec) -> None:
+    """The closing effort squeezes soft food with at most 70 % of its damage force (torque over
+    the finger's lever), and a wall slide stops before half of it; firm food keeps the
+    settings, which are never exceeded."""
+    base = PickSettings()
+    g = cell.gripper
+    firm = gentle_pick_settings(base, 40.0, g)
+    assert firm.close_effort == base.close_effort and firm.wall_floor_stop_n == base.wall_floor_stop_n
+    soft = gentle_pick_settings(base, 5.0, g)
+    squeeze_n = soft.close_effort * g.servo.stall_torque_nm / g.tendon_ratio / g.squeeze_lever_m
+    assert squeeze_n == pytest.approx(0.7 * 5.0)
+    assert soft.close_effort < base.close_effort and soft.wall_floor_stop_n == 2.5
+    assert gentle_pick_settings(base, 7.0, g).wall_floor_stop_n == 3.5
