@@ -35,6 +35,7 @@ class DoubleScoopGripperSpec(StrictModel):
     scoop_wedge_length_m: PositiveFloat = 0.015
     scoop_tip_thickness_m: PositiveFloat = 0.0004
     wall_height_m: PositiveFloat = 0.025
+    wall_thickness_m: PositiveFloat = 0.002
     finger_drop_m: PositiveFloat = 0.07
     flat_sweep_rad: Annotated[float, Field(gt=0.0, lt=1.2)] = math.radians(35.0)
     max_open_rad: Annotated[float, Field(gt=0.0, lt=1.6)] = math.radians(60.0)

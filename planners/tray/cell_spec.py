@@ -75,14 +75,18 @@ class ItemSpec(StrictModel):
     """One kind of food item: shape, size, mass, surface and colour.
 
     Shapes: ``sphere`` (radius_m), ``cylinder`` lying on its side (radius_m, length_m),
-    ``disc`` lying flat (radius_m, thickness_m, edge_radius_m) and ``box`` (size_m).
+    ``disc`` lying flat (radius_m, thickness_m, edge_radius_m) and ``box`` (size_m,
+    edge_radius_m). A box's edges are rounded by ``edge_radius_m``; not given, by 2 mm (at
+    most a fifth of its smallest side): no food is cut sharper, and a perfectly sharp edge
+    resting flush on the floor leaves a scoop's wedge no way under it (in the simulation the
+    solver jams the wedge against it at tens of newtons).
     """
 
     shape: Literal["sphere", "cylinder", "disc", "box"]
     radius_m: PositiveFloat | None = None
     length_m: PositiveFloat | None = None
     thickness_m: PositiveFloat | None = None
-    edge_radius_m: NonNegFloat = 0.0
+    edge_radius_m: NonNegFloat | None = None
     size_m: Vec3 | None = None
     mass_kg: Annotated[float, Field(gt=0.0, le=1.0)]
     lateral_friction: Annotated[float, Field(ge=0.0, le=3.0)]
@@ -111,10 +115,22 @@ class ItemSpec(StrictModel):
         if (
             self.shape == "disc"
             and self.thickness_m is not None
-            and 2 * self.edge_radius_m > self.thickness_m
+            and 2 * self.edge_rounding_m > self.thickness_m
         ):
             raise ValueError("edge_radius_m must be at most half of thickness_m")
+        if self.shape == "box" and self.size_m is not None and 2 * self.edge_rounding_m > min(self.size_m):
+            raise ValueError("edge_radius_m must be at most half of the box's smallest side")
         return self
+
+    @property
+    def edge_rounding_m(self) -> float:
+        """The radius its edges are rounded by (m): ``edge_radius_m``, else 2 mm for a box (at
+        most a fifth of its smallest side) and none for the other shapes."""
+        if self.edge_radius_m is not None:
+            return float(self.edge_radius_m)
+        if self.shape == "box" and self.size_m is not None:
+            return min(0.002, 0.2 * min(self.size_m))
+        return 0.0
 
     @property
     def footprint_m(self) -> tuple[float, float]:

@@ -121,7 +121,7 @@ def _finger_xml(spec: DoubleScoopGripperSpec, side: str, mesh_path: Path, pivot_
     ) + _box((0.0, 0.0, 0.0), (0.008, W + 4 * bar_t, 0.008))
     # The scoop: wedge plate (mesh) and soft walls on the outer edge and both sides.
     t, wh = spec.scoop_thickness_m, spec.wall_height_m
-    wall_t = 0.002
+    wall_t = spec.wall_thickness_m
     side_len = d - 0.0005
     walls = _box((-wall_t / 2, 0.0, -(t + wh / 2)), (wall_t, W, wh), rgba="0.9 0.5 0.1 1") + "".join(
         _box(

@@ -1,7 +1,7 @@
 """Food items as rigid bodies with the mass, friction and contact softness of the items file.
 
-Discs (cookies, zucchini slices) are convex hulls of a rounded-edge profile, so their edge
-radius is modelled rather than left to Bullet's shape margins. Softness is Bullet's contact
+Discs (cookies, zucchini slices) and boxes are convex hulls of a rounded-edge profile, so
+their edge radius is modelled rather than left to Bullet's shape margins. Softness is Bullet's contact
 stiffness and damping: a soft item lets a scoop sink into it a little and damps impacts.
 """
 
@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import trimesh
 from pybullet_utils.bullet_client import BulletClient
 from scipy.spatial.transform import Rotation
 
@@ -35,6 +36,16 @@ def rounded_disc_vertices(
     return np.array(pts)
 
 
+def rounded_box_vertices(size_m: tuple[float, float, float], edge_radius_m: float) -> np.ndarray:
+    """Vertices of a box (centred at 0) whose edges and corners are rounded by ``edge_radius_m``:
+    a small sphere at each corner of the box shrunk by that radius (their convex hull)."""
+    e = max(edge_radius_m, 1e-4)
+    ball = trimesh.creation.icosphere(subdivisions=1, radius=e).vertices
+    inner = np.array(size_m, dtype=float) / 2 - e
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * inner
+    return (corners[:, None, :] + ball[None, :, :]).reshape(-1, 3)
+
+
 def _collision_shape(bc: BulletClient, spec: ItemSpec) -> tuple[int, int, float]:
     """Collision shape, visual shape, and the resting height of the centre above the floor."""
     rgba = [c / 255.0 for c in spec.colour_rgb] + [1.0]
@@ -56,17 +67,18 @@ def _collision_shape(bc: BulletClient, spec: ItemSpec) -> tuple[int, int, float]
         return col, vis, r
     if spec.shape == "disc":
         r, t = float(spec.radius_m or 0.0), float(spec.thickness_m or 0.0)
-        verts = rounded_disc_vertices(r, t, spec.edge_radius_m).tolist()
+        verts = rounded_disc_vertices(r, t, spec.edge_rounding_m).tolist()
         col = bc.createCollisionShape(bc.GEOM_MESH, vertices=verts)
         vis = bc.createVisualShape(bc.GEOM_CYLINDER, radius=r, length=t, rgbaColor=rgba)
         return col, vis, t / 2
     sx, sy, sz = spec.size_m or (0.0, 0.0, 0.0)
     half = [sx / 2, sy / 2, sz / 2]
-    return (
-        bc.createCollisionShape(bc.GEOM_BOX, halfExtents=half),
-        bc.createVisualShape(bc.GEOM_BOX, halfExtents=half, rgbaColor=rgba),
-        sz / 2,
-    )
+    if spec.edge_rounding_m > 0:
+        verts = rounded_box_vertices((sx, sy, sz), spec.edge_rounding_m).tolist()
+        col = bc.createCollisionShape(bc.GEOM_MESH, vertices=verts)
+    else:
+        col = bc.createCollisionShape(bc.GEOM_BOX, halfExtents=half)
+    return col, bc.createVisualShape(bc.GEOM_BOX, halfExtents=half, rgbaColor=rgba), sz / 2
 
 
 def spawn_item(
