@@ -28,7 +28,9 @@ def register(sub: Subparsers) -> None:
     )
     tri.add_argument("config", help="trials YAML file, e.g. config/trials/competition.yaml")
     tri.add_argument(
-        "--items", default=None, help="tray: an items file (a menu) to test instead of the config's: every item in it"
+        "--items",
+        default=None,
+        help="tray: an items file (a menu) to test instead of the config's: every item in it",
     )
     tri.add_argument(
         "--objects",
