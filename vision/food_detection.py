@@ -92,10 +92,13 @@ class _FloorCrop:
     def to_ideal_px(self, pts: np.ndarray) -> np.ndarray:
         """Crop pixels (N×2, x right, y down) → the pinhole pixels of the full frame: the
         shrink and the offset undone, then the lens distortion removed."""
-        full = (pts + 0.5) * self.scale - 0.5 + np.array([self.u_off, self.v_off], float)
+        full = np.asarray(
+            (pts + 0.5) * self.scale - 0.5 + np.array([self.u_off, self.v_off], float), dtype=float
+        )
         if self.distortion is None:
             return full
-        return cv2.undistortPoints(full.reshape(-1, 1, 2), self.K, self.distortion, P=self.K).reshape(-1, 2)
+        ideal = cv2.undistortPoints(full.reshape(-1, 1, 2), self.K, self.distortion, P=self.K)
+        return np.asarray(ideal, dtype=float).reshape(-1, 2)
 
     def to_floor_m(self, ideal_px: np.ndarray) -> np.ndarray:
         """Pinhole pixels (N×2) → points on the floor (N×2, m) relative to its centre."""
