@@ -33,6 +33,13 @@ def register(sub: Subparsers) -> None:
         help="tray: an items file (a menu) to test instead of the config's: every item in it",
     )
     tri.add_argument(
+        "--menu",
+        default=None,
+        metavar="random:N",
+        help="tray: test N items drawn from the seed (shape family, size, mass, friction, softness, "
+        "colour; written to <out>/menu.yaml)",
+    )
+    tri.add_argument(
         "--objects",
         default=None,
         help="scoop grasp: objects file to use instead of the config's (all its objects)",
@@ -83,9 +90,17 @@ def trials_command(args: argparse.Namespace) -> int:
         return EXIT_BAD_INPUT
     path = find_config(Path(args.config))
     campaign = campaign_for(read_kind(path))
+    out = Path(args.out) if args.out else Path("runs") / "trials" / path.stem
+    items = args.items
+    if args.menu is not None:
+        try:
+            items = str(write_random_menu(args.menu, args.items, args.seed, out))
+        except ValueError as e:
+            to_stderr(f"scoopcell trials: {e}")
+            return EXIT_BAD_INPUT
     options = CampaignOptions(
         args.cell,
-        args.items,
+        items,
         args.seed,
         args.trials_per_condition,
         args.objects,
@@ -93,7 +108,6 @@ def trials_command(args: argparse.Namespace) -> int:
     )
     cfg = campaign.load(path, options)
     specs = campaign.plan(cfg, path, None)
-    out = Path(args.out) if args.out else Path("runs") / "trials" / path.stem
     if args.record:  # one recording per trial, so that a failed one can be looked at
         rec_dir = (out / "recordings").resolve()
         specs = [dataclasses.replace(s, record_path=str(rec_dir / f"trial-{s.index:04d}.rrd")) for s in specs]
@@ -120,3 +134,21 @@ def trials_command(args: argparse.Namespace) -> int:
         to_stderr(f"scoopcell trials: {len(bad)} trial(s) crashed, e.g. #{bad[0].index}: {bad[0].error}")
         return EXIT_FAILED
     return EXIT_OK
+
+
+def write_random_menu(menu: str, items: str | None, seed: int | None, out: Path) -> Path:
+    """``--menu random:N``: draw the menu from ``--seed`` (0 when not given) into
+    ``<out>/menu.yaml`` and return its path; ValueError for a malformed value or with
+    ``--items`` (one menu at a time)."""
+    import yaml
+
+    from scoopcell.app.tray.random_menu import parse_menu, random_menu
+
+    if items is not None:
+        raise ValueError("--menu and --items: give one menu")
+    n = parse_menu(menu)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "menu.yaml"
+    header = f"# scoopcell trials --menu {menu} --seed {seed or 0}: drawn, not measured food\n"
+    path.write_text(header + yaml.safe_dump(random_menu(n, seed or 0), sort_keys=False))
+    return path.resolve()

@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from scoopcell.app.campaigns.engine import run_campaign
+from scoopcell.app.cli.trials import write_random_menu
 from scoopcell.app.runs.run_log import read_events
 from scoopcell.app.tray.run import run_tray_task
 from scoopcell.app.tray.task import load_task
@@ -27,7 +28,8 @@ from scoopcell.app.tray.trials import (
     write_outputs,
 )
 from scoopcell.behaviors.tray.machine import SAFE_STATES
-from tests.conftest import ROOT
+from scoopcell.planners.tray.cell_spec import ItemCatalogue
+from tests.conftest import ROOT, run_cli
 
 TASKS = ROOT / "config" / "tasks"
 
@@ -296,3 +298,34 @@ def test_each_shortfall_gets_its_class(phase, condition, picked, placed, damaged
         0, phase, condition, "x", 0, "bin_table", "plate", 1, picked=picked, placed=placed, damaged=damaged
     )
     assert classify_failure(r, events, seen) == want
+
+
+def test_a_random_menu_is_drawn_from_the_seed_and_run(tmp_path: Path) -> None:
+    """``--menu random:N`` draws N valid items of every family from the seed (the same seed, the
+    same menu), writes them beside the results and runs the protocol on them; a malformed
+    value or one given with ``--items`` is refused with its reason."""
+    a = write_random_menu("random:30", None, 3, tmp_path / "a")
+    b = write_random_menu("random:30", None, 3, tmp_path / "b")
+    assert a.read_text() == b.read_text()
+    menu = ItemCatalogue.model_validate(yaml.safe_load(a.read_text()))
+    assert len(menu.items) == 30 and {s.shape for s in menu.items.values()} == {
+        "sphere",
+        "box",
+        "cylinder",
+        "disc",
+    }
+    assert all(4.0 <= s.compliance.damage_force_n <= 30.0 for s in menu.items.values())
+    for bad, items in (("random:0", None), ("menu:3", None), ("random:3", "x.yaml")):
+        with pytest.raises(ValueError, match="--menu"):
+            write_random_menu(bad, items, 0, tmp_path / "c")
+    out = tmp_path / "run"
+    done = run_cli(
+        "trials", str(ROOT / "config/trials/competition.yaml"), "--menu", "random:2", "--seed", "5",
+        "--trials-per-condition", "1", "--workers", "2", "--json", "--quiet", "--out", str(out),
+        timeout_s=600.0,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    assert set(summary["per_item"]) == {"random_01", "random_02"}
+    assert summary["pick_total"]["trials"] == 2 * (3 + 3)  # free, constrained, target n=1 + 3 for n=3
+    assert (out / "menu.yaml").is_file() and (out / "results.md").is_file()
