@@ -127,3 +127,45 @@ def test_a_distorted_full_resolution_view_locates_items_within_2_mm() -> None:
 
     assert max(errors_mm(dist)) < 2.0
     assert max(errors_mm(None)) > 4.0  # the distortion matters here: ignored, the corners are off
+
+
+def _scan_bin_table(sim, cell) -> list:
+    """The palm camera's view of bin_table from the scan height, through the detection."""
+    from scoopcell.behaviors.top_down import T_world_tcp_down
+
+    src = cell.container("bin_table")
+    fx_, fy_, fz = src.pose.xyz_m
+    sim.arm.move_to_pose(T_world_tcp_down((fx_, fy_, fz + 0.17), 0.0))
+    sim.gripper.open(0.14)
+    frame = sim.camera.read()
+    cam_h = 0.17 - cell.gripper.T_tcp_camera()[2, 3]
+    view = ContainerView(
+        camera_height_m=cam_h, half_size_m=(src.inner_size_m[0] / 2, src.inner_size_m[1] / 2)
+    )
+    return detect_food(
+        frame.image_bgr, frame.intrinsics.matrix(), view, HsvRange((0, 0, 150), (179, 60, 255))
+    )
+
+
+def test_a_dark_item_in_the_rendered_pan_is_found_like_a_bright_one(cell, items, tmp_path) -> None:
+    """A dark purple slice (an aubergine, a beetroot) beside a meatball in the simulated pan: with
+    the background removed to black, its shaded outline differs from it by too little grey
+    for Canny, so the foreground's own edges must find it (before: the scan saw the meatball
+    only, and a random menu lost 50 trials as "not detected")."""
+    from scoopcell.planners.tray.cell_spec import ItemCatalogue
+    from scoopcell.sim_cell.tray.cell import build_sim_cell
+
+    slice_ = {"radius_m": 0.0155, "thickness_m": 0.0044, "edge_radius_m": 0.0009, "colour_rgb": (52, 42, 92)}
+    catalogue = ItemCatalogue(items={**items.items, "dark": items.items["cookie"].model_copy(update=slice_)})
+    sim = build_sim_cell(cell, catalogue, seed=0, cache_dir=tmp_path / "models")
+    try:
+        fx_, fy_, fz = cell.container("bin_table").pose.xyz_m
+        sim.world.spawn("dark", (fx_ - 0.05, fy_), fz, 0.0)
+        sim.world.spawn("meatball", (fx_ + 0.05, fy_), fz, 0.0)
+        sim.world.advance(0.5)
+        found = _scan_bin_table(sim, cell)
+    finally:
+        sim.close()
+    assert len(found) == 2
+    dark_seen = min(found, key=lambda d: d.centre_m[0])
+    assert dark_seen.length_m == pytest.approx(0.031, abs=0.004)

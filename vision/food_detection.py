@@ -158,32 +158,38 @@ def _floor_crop(
 
 
 def _closed_edges(crop: np.ndarray, fg: np.ndarray, s: DetectionSettings) -> np.ndarray:
-    """Step 2: blur the masked image, Canny edges; close small gaps in the outlines."""
+    """Step 2: blur the masked image, Canny edges; close small gaps in the outlines. The
+    foreground mask's own edges are added: with the background removed to black, a dark item
+    (a blueberry, a purple olive) differs from it by too little grey for Canny alone."""
     gray = cv2.cvtColor(cv2.bitwise_and(crop, crop, mask=fg), cv2.COLOR_BGR2GRAY)
     k = s.blur_kernel_px
-    blurred = cv2.GaussianBlur(gray, (k, k), 0)
-    edges = cv2.Canny(blurred, s.canny_low, s.canny_high)
+    edges = cv2.Canny(cv2.GaussianBlur(gray, (k, k), 0), s.canny_low, s.canny_high)
+    edges |= cv2.Canny(cv2.GaussianBlur(fg, (k, k), 0), s.canny_low, s.canny_high)
     return cv2.morphologyEx(edges, cv2.MORPH_CLOSE, np.ones((s.close_kernel_px, s.close_kernel_px), np.uint8))
 
 
 def _measure(hull: np.ndarray, area_px: float, fg: np.ndarray, f: _FloorCrop) -> FoodDetection | None:
-    """Steps 4 and 5 for one hull: PCA of the object's own (foreground) pixels inside it gives
-    the axes of its minimum box (the edge outline itself lies a pixel or two outside the
+    """Steps 4 and 5 for one hull: PCA of the object's own (foreground) pixels inside it (their
+    central moments) gives the axes of its minimum box (the edge outline itself lies a pixel or two outside the
     object); its centre, the ends of its axes and its outline go through the lens model to
     pinhole pixels and onto the floor plane (m, relative to the container centre). None for an
     item whose centre is not over the floor."""
     bx, by, bw, bh = cv2.boundingRect(hull)  # work in the hull's box, not the whole frame
     blob = np.zeros((bh, bw), np.uint8)
     cv2.fillConvexPoly(blob, hull - np.array([bx, by]), 255)
-    ys, xs = np.nonzero(cv2.bitwise_and(blob, fg[by : by + bh, bx : bx + bw]))
-    if len(xs) < 3:
+    own = cv2.bitwise_and(blob, fg[by : by + bh, bx : bx + bw])
+    m = cv2.moments(own, binaryImage=True)  # the pixels' centroid and covariance, in C
+    if m["m00"] < 3:
         return None
-    pts = np.column_stack([xs + bx, ys + by]).astype(float)
-    centre = pts.mean(axis=0)
-    _, vecs = np.linalg.eigh(np.cov((pts - centre).T))
-    major, minor = vecs[:, 1], vecs[:, 0]
-    half_l = (float(np.ptp((pts - centre) @ major)) + 1.0) / 2  # + 1: pixel centres to edges
-    half_w = (float(np.ptp((pts - centre) @ minor)) + 1.0) / 2
+    cx, cy = m["m10"] / m["m00"], m["m01"] / m["m00"]
+    theta = 0.5 * math.atan2(2.0 * m["mu11"], m["mu20"] - m["mu02"])  # the principal axis
+    major = np.array([math.cos(theta), math.sin(theta)])
+    minor = np.array([-major[1], major[0]])
+    ys, xs = np.nonzero(own)
+    dx, dy = xs - cx, ys - cy
+    half_l = (float(np.ptp(dx * major[0] + dy * major[1])) + 1.0) / 2  # + 1: pixel centres to edges
+    half_w = (float(np.ptp(dx * minor[0] + dy * minor[1])) + 1.0) / 2
+    centre = np.array([cx + bx, cy + by])
     # Outline: the blob's pixel box corners around each hull vertex, for the wall distance.
     outline = (
         hull.reshape(-1, 2)[:, None, :] + np.array([[-0.5, -0.5], [0.5, -0.5], [-0.5, 0.5], [0.5, 0.5]])
