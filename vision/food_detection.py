@@ -163,8 +163,10 @@ def _closed_edges(crop: np.ndarray, fg: np.ndarray, s: DetectionSettings) -> np.
     (a blueberry, a purple olive) differs from it by too little grey for Canny alone."""
     gray = cv2.cvtColor(cv2.bitwise_and(crop, crop, mask=fg), cv2.COLOR_BGR2GRAY)
     k = s.blur_kernel_px
-    edges = cv2.Canny(cv2.GaussianBlur(gray, (k, k), 0), s.canny_low, s.canny_high)
-    edges |= cv2.Canny(cv2.GaussianBlur(fg, (k, k), 0), s.canny_low, s.canny_high)
+    edges = cv2.bitwise_or(
+        cv2.Canny(cv2.GaussianBlur(gray, (k, k), 0), s.canny_low, s.canny_high),
+        cv2.Canny(cv2.GaussianBlur(fg, (k, k), 0), s.canny_low, s.canny_high),
+    )
     return cv2.morphologyEx(edges, cv2.MORPH_CLOSE, np.ones((s.close_kernel_px, s.close_kernel_px), np.uint8))
 
 
