@@ -187,6 +187,8 @@ class DeviceNode:
             self._motion_pool.submit(self._serve, query, verb_name, args, True)
         elif verb.slow:
             self._quick_pool.submit(self._serve, query, verb_name, args, False)
+        elif verb_name in self._plain_reads:
+            self._answer_read(query, verb_name)  # a read whose request was spelled otherwise
         else:
             self._serve(query, verb_name, args, False)  # a quick read or stop: answered at once
 
