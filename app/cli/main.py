@@ -14,6 +14,7 @@ from importlib.metadata import PackageNotFoundError, version
 from scoopcell.app.cli import (
     calibrate,
     ctl,
+    design,
     device,
     diagram,
     grasp,
@@ -30,7 +31,7 @@ from scoopcell.app.cli.common import EXIT_BAD_INPUT, Parser
 from scoopcell.app.config.loading import ConfigError
 from scoopcell.devices.zenoh_config import ZenohConfigError
 
-VERBS = (run, serve, ctl, panel, trials, view, plan, grasp, sim, device, render, diagram, calibrate)
+VERBS = (run, serve, ctl, panel, trials, view, plan, grasp, design, sim, device, render, diagram, calibrate)
 
 
 def package_version() -> str:

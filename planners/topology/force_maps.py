@@ -19,31 +19,10 @@ from dtaidistance import dtw, dtw_ndim
 from scipy.interpolate import RegularGridInterpolator
 from sklearn.metrics import calinski_harabasz_score
 
+from scoopcell.planners.contact_grid import ForceGrid
 from scoopcell.planners.topology.scoop_plate import PlateLoadCase, PlateRegion
 
 SERIES_FEATURES = ("centre_x_m", "centre_y_m")  # what DTW compares, as the thesis's Fig. 7.4
-
-
-@dataclass(frozen=True)
-class ForceGrid:
-    """The sensor grid on the plate: rows × cols cells over width × length (m)."""
-
-    rows: int = 9
-    cols: int = 7
-    width_m: float = 0.070
-    length_m: float = 0.101
-
-    def centres_m(self) -> tuple[np.ndarray, np.ndarray]:
-        """Cell centres along x (cols) and along y (rows), m."""
-        xs = (np.arange(self.cols) + 0.5) * self.width_m / self.cols
-        ys = (np.arange(self.rows) + 0.5) * self.length_m / self.rows
-        return xs, ys
-
-    def cell_of(self, x_m: np.ndarray, y_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(row, col) of points in frame S, clipped to the grid."""
-        c = np.clip((np.asarray(x_m) / self.width_m * self.cols).astype(int), 0, self.cols - 1)
-        r = np.clip((np.asarray(y_m) / self.length_m * self.rows).astype(int), 0, self.rows - 1)
-        return r, c
 
 
 @dataclass(frozen=True)

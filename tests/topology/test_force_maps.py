@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from scoopcell.planners.contact_grid import ForceGrid
 from scoopcell.planners.topology.force_maps import (
-    ForceGrid,
     blob_series,
     blobs,
     cluster_regions,

@@ -1,0 +1,84 @@
+"""``scoopcell design topology CONFIG``: the data-driven topology optimisation of the SSG's scoop
+(thesis ch. 7) - the force-sensed grasp campaign (the scoop-grasp system's), the force-map
+analysis, SIMP and the STL (the topology system's), each stage cached in the output folder and
+resumed when run again."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from scoopcell.app.campaigns.engine import default_workers
+from scoopcell.app.cli.common import EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.app.scoop_grasp.force_campaign import ForceCampaignPlan, run_force_campaign
+from scoopcell.app.topology.config import TopologyConfig, load_topology_config
+from scoopcell.app.topology.pipeline import design_topology
+from scoopcell.planners.topology.scoop_plate import ScoopPlate
+
+
+def register(sub: Subparsers) -> None:
+    """Add ``design`` to the command line."""
+    de = sub.add_parser("design", help="design a gripper part from simulated grasps (thesis ch. 7)")
+    what = de.add_subparsers(dest="design_what", required=True)
+    topo = what.add_parser("topology", help="force campaign -> analysis -> SIMP -> STL of the scoop")
+    topo.add_argument("config", help="topology design file, e.g. config/design/topology_ssg.yaml")
+    topo.add_argument("--out", default=None, help="output folder (default runs/design/<config name>)")
+    topo.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    topo.add_argument("--ray", default=None, metavar="ADDRESS", help="run the campaign on a Ray cluster")
+    topo.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    topo.add_argument("--quiet", action="store_true", help="no progress lines")
+    topo.set_defaults(func=design_topology_command)
+
+
+def force_plan(cfg: TopologyConfig, cell: Path, objects: Path, names: list[str]) -> ForceCampaignPlan:
+    """The scoop-grasp force campaign a topology design file asks for."""
+    return ForceCampaignPlan(
+        cell_path=str(cell),
+        objects_path=str(objects),
+        objects=tuple(names),
+        orientations=cfg.orientations,
+        seed=cfg.seed,
+        grid_rows=cfg.sensing.grid_rows,
+        grid_cols=cfg.sensing.grid_cols,
+        sample_period_s=1.0 / cfg.sensing.sample_hz,
+        judge_after_s=cfg.sensing.judge_after_s,
+        object_friction=cfg.object_friction,
+        xy_jitter_m=cfg.xy_jitter_m,
+    )
+
+
+def design_topology_command(args: argparse.Namespace) -> int:
+    """Run (or resume) every stage and print the summary."""
+    path = Path(args.config)
+    cfg, cell, objects, names = load_topology_config(path)
+    out = Path(args.out) if args.out else Path("runs") / "design" / path.stem
+    plan = force_plan(cfg, cell, objects, names)
+    results = run_force_campaign(
+        plan, out / "campaign", args.workers or default_workers(), quiet=args.quiet, ray_address=args.ray
+    )
+    if not args.quiet:
+        to_stderr(f"campaign: {sum(r.success for r in results)}/{len(results)} grasps held (support rule)")
+    gripper = load_ssg_cell(cell).gripper
+    plate = ScoopPlate(
+        width_m=gripper.scoop_width_m,
+        length_m=gripper.scoop_length_m,
+        thickness_m=gripper.scoop_thickness_m,
+        element_size_m=cfg.simp.element_size_m,
+        keep_tip_m=gripper.scoop_wedge_length_m,
+    )
+    try:
+        summary = design_topology(out / "campaign", out, cfg, plate, quiet=args.quiet or args.json)
+    except ValueError as e:
+        to_stderr(f"design topology: {e}")
+        return EXIT_FAILED
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        to_stderr(
+            f"SIMP: compliance {summary['simp']['compliance_j']:.4g} J in {summary['simp']['iterations']} iterations; "
+            f"STL {summary['stl']['path']} ({summary['stl']['volume_m3'] * 1e6:.2f} cm³ of "
+            f"{summary['stl']['plate_volume_m3'] * 1e6:.2f})"
+        )
+    return EXIT_OK

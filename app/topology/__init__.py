@@ -1,0 +1,1 @@
+"""The topology system's commands (thesis ch. 7): force campaign → analysis → SIMP → STL."""
