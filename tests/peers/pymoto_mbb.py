@@ -4,8 +4,23 @@ top-left corner), pyMOTO's own density filter, SIMP interpolation, assembly, sol
 
 from __future__ import annotations
 
+import matplotlib
 import numpy as np
-import pymoto as pym
+
+
+def _import_pymoto():  # type: ignore[no-untyped-def]
+    """pyMOTO's io module calls ``matplotlib.use("TkAgg")`` at import, which fails on a headless
+    machine once pyplot is loaded (our figures load it): that one call is skipped here."""
+    use = matplotlib.use
+    matplotlib.use = lambda *args, **kwargs: None  # type: ignore[assignment]
+    try:
+        import pymoto
+    finally:
+        matplotlib.use = use
+    return pymoto
+
+
+pym = _import_pymoto()
 
 
 def pymoto_mbb_compliance(
