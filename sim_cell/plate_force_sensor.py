@@ -53,11 +53,12 @@ class PlateForceRecording:
 
 @dataclass(frozen=True)
 class PlateSensorMount:
-    """Where the sensors are: the robot body, its plate link, the plate's width (m), the robot's
+    """Where the sensors are: the robot body, its plate links (the first one's frame is the
+    plate's; the others are parts of the plate fixed to it), the plate's width (m), the robot's
     links whose contacts count as fingers, the watched object and the support body."""
 
     robot: int
-    plate_link: int
+    plate_links: tuple[int, ...]
     plate_width_m: float
     finger_links: tuple[int, ...]
     object_body: int
@@ -107,12 +108,13 @@ class PlateForceSensor:
     def maps_now(self) -> tuple[np.ndarray, np.ndarray]:
         """(object map, finger map) of the plate's top-face normal forces now (N)."""
         bc, m = self.world.bc, self.mount
-        state = bc.getLinkState(m.robot, m.plate_link, computeForwardKinematics=True)
+        state = bc.getLinkState(m.robot, m.plate_links[0], computeForwardKinematics=True)
         R = Rotation.from_quat(state[5]).as_matrix()
         origin = np.asarray(state[4])
         obj = np.zeros((self.grid.rows, self.grid.cols))
         fingers = np.zeros_like(obj)
-        for c in bc.getContactPoints(bodyA=m.robot, linkIndexA=m.plate_link):
+        contacts = [c for link in m.plate_links for c in bc.getContactPoints(bodyA=m.robot, linkIndexA=link)]
+        for c in contacts:
             on_finger = c[2] == m.robot and c[4] in m.finger_links
             if c[2] != m.object_body and not on_finger:
                 continue

@@ -2,8 +2,9 @@
 free on the table at κπ/6 (κ = 1 … 12), grasped by the ch. 3 scoop grasp sliding on the table,
 with the sensor grid on the scoop recording at 10 Hz from the first contact until the hand opens
 (``sim_cell.plate_force_sensor``). A trial succeeds as the thesis judged it: the object puts no
-force on the table 3 s after the grasp ended (the lift done); the cell's own verdict (held at
-the drop-off) is kept beside it.
+force on the table 3 s after the grasp ended (the lift done), or when the carry ends if that is
+sooner (the hand then opens over the drop-off); the cell's own verdict (held at the drop-off,
+touching nothing but the hand) is kept beside it. Recording stops when the hand opens.
 
 Each finished trial is written at once into ``<out>/trials/`` (``NNNN.npz`` with the maps and
 times, ``NNNN.json`` with the outcome, each written to a temporary name and renamed), so a
@@ -28,6 +29,7 @@ from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.planners.contact_grid import ForceGrid
+from scoopcell.planners.grippers.scoop_plate_design import ScoopPlateDesign
 
 
 @dataclass(frozen=True)
@@ -45,6 +47,9 @@ class ForceCampaignPlan:
     judge_after_s: float = 3.0
     object_friction: float = 0.5
     xy_jitter_m: float = 0.0
+    scoop_design_file: str | None = (
+        None  # a designed plate (JSON, planners.grippers.scoop_plate_design); None: the flat one
+    )
 
 
 @dataclass(frozen=True)
@@ -135,7 +140,7 @@ def _sensed_grasp(
     idx = sim.world.idx
     mount = PlateSensorMount(
         sim.world.robot,
-        idx.scoop_link,
+        sim.world.scoop_links,
         cell.gripper.scoop_width_m,
         idx.finger_links,
         placed.body,
@@ -145,11 +150,13 @@ def _sensed_grasp(
     floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
 
     def on_event(name: str, data: dict[str, Any]) -> None:
+        # a state's event comes when it has ended: the grasp ends with the lift; the hand opens
+        # in the release after the carry (or in the retreat after a failure)
         if name != "scoop_grasp_state":
             return
-        if data["state"] == "carry":
+        if data["state"] == "lift":
             sensor.grasp_ended()
-        elif data["state"] in ("release", "retreat"):
+        elif data["state"] == "carry" or data["outcome"] != "succeeded":
             sensor.stop()
 
     settings = bench_grasp_settings(cell, plane="table", objective="f_o2", seed=spec.seed % 10_000)
@@ -189,6 +196,9 @@ def run_force_trial(spec: ForceTrialSpec) -> ForceTrialResult:
 
     t0 = time.perf_counter()
     cell = load_ssg_cell(Path(spec.plan.cell_path))
+    if spec.plan.scoop_design_file:
+        design = ScoopPlateDesign.model_validate_json(Path(spec.plan.scoop_design_file).read_text())
+        cell = cell.model_copy(update={"gripper": cell.gripper.model_copy(update={"scoop_design": design})})
     sim = build_ssg_sim_cell(cell, seed=spec.seed)
     try:
         result, arrays = _sensed_grasp(spec, sim, cell)
@@ -205,7 +215,7 @@ def run_force_trial(spec: ForceTrialSpec) -> ForceTrialResult:
             None,
             0.0,
             0.0,
-            f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=3)}",
+            f"{type(e).__name__}: {e}\n{traceback.format_exc()}",
         )
         arrays = {
             "times_s": np.zeros(0),

@@ -13,6 +13,7 @@ import numpy as np
 from pydantic import Field
 
 from scoopcell.planners.collision import ToolPart
+from scoopcell.planners.grippers.scoop_plate_design import ScoopPlateDesign
 from scoopcell.planners.specs import (
     NonNegFloat,
     PositiveFloat,
@@ -55,6 +56,9 @@ class SoftScoopGripperSpec(StrictModel):
     palm_mass_kg: PositiveFloat = 0.45
     scoop_friction: NonNegFloat = 0.2  # a smooth plate: food slides up its wedge
     finger_friction: NonNegFloat = 1.0
+    # a designed plate (thesis ch. 7: holes, and tiles as stiff as the design's finite elements
+    # say) instead of the flat rigid one; its width and length are the scoop's
+    scoop_design: ScoopPlateDesign | None = None
 
     def geometry(self) -> SoftScoopGripperGeometry:
         """The planner's view of the hand (the grasp model of ``planners.scoop_grasp.plan``)."""

@@ -17,8 +17,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
+from scoopcell.planners.grippers.scoop_plate_design import ScoopPlateDesign
 from scoopcell.planners.topology.fe_grid import ElementGrid
-from scoopcell.planners.topology.simp import ComplianceProblem
+from scoopcell.planners.topology.simp import ComplianceModel, ComplianceProblem
 
 ABS_YOUNGS_MODULUS_PA = 3.2e9
 ABS_POISSON_RATIO = 0.35
@@ -175,3 +176,60 @@ def design_mesh(plate: ScoopPlate, density: np.ndarray, level: float = 0.5) -> t
     ]
     union: trimesh.Trimesh = trimesh.boolean.union(boxes, engine="manifold")
     return union
+
+
+def tile_stiffness_n_m(
+    plate: ScoopPlate, kept: np.ndarray, design: ScoopPlateDesign, hinge_depth_m: float = 0.004
+) -> list[list[float]]:
+    """Each tile's stiffness (N/m): a 1 N load spread over the kept top-face nodes of the tile,
+    the plate of the kept cells (the rest at 1e-9 of the modulus) held at its hinge strip only;
+    1 / the loaded nodes' mean deflection. 0 for a tile with no kept cell."""
+    nx, ny, nz = plate.shape_el
+    hinge = PlateLoadCase(loads=(), hinge_depth_m=hinge_depth_m)
+    problem = scoop_plate_problem(plate, hinge)
+    model = ComplianceModel(problem)
+    cells = np.asarray(kept, bool).reshape(-1)  # design cell = i + nx·j
+    scale = np.where(cells, 1.0, 1e-9)[problem.columns()]
+    solve = model.solver(scale)
+    grid = plate.grid
+    out = [[0.0] * design.tile_cols for _ in range(design.tile_rows)]
+    h = plate.element_size_m
+    ii, jj = np.meshgrid(np.arange(nx + 1), np.arange(ny + 1), indexing="ij")
+    i, j = ii.ravel(), jj.ravel()
+    for r, c, x0, x1, y0, y1 in design.tile_bounds_m(plate.length_m, plate.width_m):
+        inside = (i * h >= x0) & (i * h <= x1) & (j * h >= y0) & (j * h <= y1)
+        # a node carries load if a kept cell touches it
+        touching = np.zeros_like(inside)
+        for di in (0, -1):
+            for dj in (0, -1):
+                ci, cj = i + di, j + dj
+                valid = (ci >= 0) & (ci < nx) & (cj >= 0) & (cj < ny)
+                touching[valid] |= cells[(ci + nx * cj)[valid]]
+        nodes = grid.node_index(i[inside & touching], j[inside & touching], nz)
+        if len(nodes) == 0:
+            continue
+        forces = np.zeros(grid.n_dofs)
+        dofs = grid.dofs_of_nodes(nodes, 2)
+        forces[dofs] = -1.0 / len(nodes)
+        u = solve(forces)
+        out[r][c] = float(1.0 / max(-u[dofs].mean(), 1e-15))
+    return out
+
+
+def plate_design(
+    plate: ScoopPlate, density: np.ndarray, name: str, tiles: tuple[int, int] = (4, 3)
+) -> ScoopPlateDesign:
+    """The design a simulation mounts: the :func:`kept_cells` of the densities and each tile's
+    finite-element stiffness (a solid plate for ``density`` all ones: the original scoop)."""
+    nx, ny, _ = plate.shape_el
+    kept = kept_cells(np.asarray(density, dtype=float).reshape(ny, nx))
+    draft = ScoopPlateDesign(
+        name=name,
+        element_size_m=plate.element_size_m,
+        kept_rows=["".join("1" if v else "0" for v in row) for row in kept],
+        tile_rows=tiles[0],
+        tile_cols=tiles[1],
+        tile_stiffness_n_m=[[0.0] * tiles[1] for _ in range(tiles[0])],
+        tip_length_m=plate.keep_tip_m,
+    )
+    return draft.model_copy(update={"tile_stiffness_n_m": tile_stiffness_n_m(plate, kept, draft)})

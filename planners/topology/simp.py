@@ -119,17 +119,26 @@ class ComplianceModel:
         if self.forces_n.shape != (g.n_dofs,):
             raise ValueError(f"forces_n must have {g.n_dofs} entries, got {self.forces_n.shape}")
 
-    def displacements_m(self, modulus_scale: np.ndarray) -> np.ndarray:
-        """Nodal displacements (m) with each element's stiffness scaled by ``modulus_scale``."""
+    def solver(self, modulus_scale: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+        """Nodal displacements (m) for any force vector (N, one entry per dof), the stiffness of
+        each element scaled by ``modulus_scale`` (factorised once)."""
         values = (self.KE.ravel()[None, :] * modulus_scale[:, None]).ravel()
         n = self.problem.grid.n_dofs
         K = sp.coo_matrix((values, (self._rows, self._cols)), shape=(n, n)).tocsc()
-        u = np.zeros(n)
-        K_free = K[self.free][:, self.free]
         # SuperLU with the minimum-degree ordering of KᵀK's pattern: 2-3x faster than the default
         # COLAMD on these symmetric grids
-        u[self.free] = spla.splu(K_free, permc_spec="MMD_AT_PLUS_A").solve(self.forces_n[self.free])
-        return u
+        lu = spla.splu(K[self.free][:, self.free], permc_spec="MMD_AT_PLUS_A")
+
+        def solve(forces_n: np.ndarray) -> np.ndarray:
+            u = np.zeros(n)
+            u[self.free] = lu.solve(np.asarray(forces_n, dtype=float)[self.free])
+            return u
+
+        return solve
+
+    def displacements_m(self, modulus_scale: np.ndarray) -> np.ndarray:
+        """Nodal displacements (m) under the problem's forces, element stiffness scaled by ``modulus_scale``."""
+        return self.solver(modulus_scale)(self.forces_n)
 
     def element_energy(self, u: np.ndarray) -> np.ndarray:
         """uₑᵀ Kₑ uₑ of each element at unit modulus scale (J)."""

@@ -23,6 +23,7 @@ from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.grippers.ssg import PALM_DEPTH_M, SoftScoopGripperSpec
 from scoopcell.sim_cell.grippers.dsg_model import GripperUrdfParts
+from scoopcell.sim_cell.grippers.ssg_designed_scoop import designed_scoop_xml, tip_wedge_mesh
 
 DOVETAIL_JOINTS = ("ssg_dovetail_r", "ssg_dovetail_l")
 SCOOP_JOINT = "ssg_scoop_hinge"
@@ -119,7 +120,11 @@ def hand_links_xml(spec: SoftScoopGripperSpec, scoop_mesh: Path | None) -> str:
             spec.palm_mass_kg,
             "0.3 0.3 0.35 1",
         ),
-        _link(SCOOP_LINK, (L, W, t), (L / 2, 0.0, -t / 2), 0.05, "0.9 0.6 0.1 1", scoop_mesh),
+        (
+            _link(SCOOP_LINK, (L, W, t), (L / 2, 0.0, -t / 2), 0.05, "0.9 0.6 0.1 1", scoop_mesh)
+            if spec.scoop_design is None or scoop_mesh is None
+            else designed_scoop_xml(spec, scoop_mesh, SCOOP_LINK, "0.9 0.6 0.1 1")
+        ),
         _joint(
             SCOOP_JOINT,
             PALM_LINK,
@@ -178,9 +183,11 @@ def hand_links_xml(spec: SoftScoopGripperSpec, scoop_mesh: Path | None) -> str:
 
 def _write_scoop_mesh(spec: SoftScoopGripperSpec, mesh_dir: Path) -> Path:
     mesh_dir.mkdir(parents=True, exist_ok=True)
-    path = mesh_dir / "ssg_scoop_plate.obj"
-    tmp = mesh_dir / f".ssg_scoop_plate.{os.getpid()}.obj"  # another process may be loading it
-    scoop_plate_mesh(spec).export(tmp)
+    # a designed plate's carrier has the wedge tip alone (its tiles are boxes)
+    stem = "ssg_scoop_plate" if spec.scoop_design is None else "ssg_scoop_tip"
+    path = mesh_dir / f"{stem}.obj"
+    tmp = mesh_dir / f".{stem}.{os.getpid()}.obj"  # another process may be loading it
+    (scoop_plate_mesh(spec) if spec.scoop_design is None else tip_wedge_mesh(spec)).export(tmp)
     tmp.replace(path)
     return path
 

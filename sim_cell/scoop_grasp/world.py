@@ -15,7 +15,8 @@ from scoopcell.planners.objects import GraspObject
 from scoopcell.planners.robot_models import load_arm_model
 from scoopcell.planners.scoop_grasp.bench_spec import SsgCellSpec
 from scoopcell.sim_cell.furniture import add_box_obstacle, add_container, add_table
-from scoopcell.sim_cell.grippers import ssg_model
+from scoopcell.sim_cell.grippers import ssg_designed_scoop, ssg_model
+from scoopcell.sim_cell.grippers.ssg_designed_scoop import tile_contact_stiffness, tile_names
 from scoopcell.sim_cell.object_bodies import COLLISION_MARGIN_M, create_object_body
 from scoopcell.sim_cell.physics_world import PhysicsWorld, body_names, load_fixed_robot
 from scoopcell.sim_cell.robot_assembly import FLANGE_JOINT, build_arm_with_gripper_urdf, generator_key
@@ -34,6 +35,7 @@ class SsgRobotIndices:
     flex_joints_l: tuple[int, ...]
     scoop_joint: int
     scoop_link: int
+    scoop_tile_links: tuple[int, ...]  # a designed plate's tiles (none for the flat plate)
     palm_link: int
     finger_links: tuple[int, ...]
 
@@ -74,7 +76,7 @@ class SsgWorld(PhysicsWorld):
         urdf = build_arm_with_gripper_urdf(
             self.arm_model,
             "ssg",
-            cell.gripper.model_dump_json() + generator_key(ssg_model),
+            cell.gripper.model_dump_json() + generator_key(ssg_model) + generator_key(ssg_designed_scoop),
             lambda mesh_dir: ssg_model.ssg_urdf_parts(cell.gripper, mesh_dir),
             self.cache_dir,
         )
@@ -97,6 +99,7 @@ class SsgWorld(PhysicsWorld):
             flex_joints_l=tuple(by_joint[n] for n in ssg_model.flexion_joints("l", g)),
             scoop_joint=by_joint[ssg_model.SCOOP_JOINT],
             scoop_link=by_link[ssg_model.SCOOP_LINK],
+            scoop_tile_links=tuple(by_link[n] for n in self._tile_stiffness()),
             palm_link=by_link[ssg_model.PALM_LINK],
             finger_links=tuple(
                 by_link[n] for side in ssg_model.FINGER_SIDES for n in ssg_model.phalanx_links(side, g)
@@ -123,6 +126,26 @@ class SsgWorld(PhysicsWorld):
         )
         for link in idx.finger_links:
             bc.changeDynamics(self.robot, link, lateralFriction=g.finger_friction)
+        for link, k_n_m in zip(idx.scoop_tile_links, self._tile_stiffness().values(), strict=True):
+            stiffness, damping = tile_contact_stiffness(k_n_m)
+            bc.changeDynamics(
+                self.robot,
+                link,
+                lateralFriction=g.scoop_friction,
+                collisionMargin=COLLISION_MARGIN_M,
+                contactStiffness=stiffness,
+                contactDamping=damping,
+            )
+
+    def _tile_stiffness(self) -> dict[str, float]:
+        """A designed scoop's tile links and their stiffness (N/m); empty for the flat plate."""
+        g = self.cell.gripper
+        return {} if g.scoop_design is None else tile_names(g.scoop_design, g)
+
+    @property
+    def scoop_links(self) -> tuple[int, ...]:
+        """The links of the scoop plate: the scoop link and a designed plate's tiles."""
+        return (self.idx.scoop_link, *self.idx.scoop_tile_links)
 
     def place_object(
         self,
@@ -171,7 +194,7 @@ class SsgWorld(PhysicsWorld):
         parts = set()
         for c in self.bc.getContactPoints(self.robot, placed.body):
             link = c[3]
-            if link == self.idx.scoop_link:
+            if link == self.idx.scoop_link or link in self.idx.scoop_tile_links:
                 parts.add("scoop")
             elif link in self.idx.finger_links:
                 parts.add("finger")
