@@ -61,13 +61,19 @@ def _inertial(mass_kg: float, centre: tuple[float, float, float], size: tuple[fl
     )
 
 
-def tile_names(design: ScoopPlateDesign, spec: SoftScoopGripperSpec) -> dict[str, float]:
-    """Each tile link that has material, with its stiffness (N/m)."""
+HINGE_STRIP_LINK = "ssg_scoop_hinge_strip"
+
+
+def tile_names(design: ScoopPlateDesign, spec: SoftScoopGripperSpec) -> dict[str, float | None]:
+    """The plate's links besides the carrier: the hinge strip (rigid: None) when it has material,
+    then each tile link that has material, with its stiffness (N/m)."""
     kept = design.kept()
-    out = {}
+    out: dict[str, float | None] = {}
+    if merged_boxes(kept, design.element_size_m, 0.0, design.hinge_strip_m):
+        out[HINGE_STRIP_LINK] = None
     for r, c, x0, x1, y0, y1 in design.tile_bounds_m(spec.scoop_length_m, spec.scoop_width_m):
         if merged_boxes(kept, design.element_size_m, y0, y1, x0, x1) and design.tile_stiffness_n_m[r][c] > 0:
-            out[f"{TILE_PREFIX}{r}_{c}"] = design.tile_stiffness_n_m[r][c]
+            out[f"{TILE_PREFIX}{r}_{c}"] = float(design.tile_stiffness_n_m[r][c])
     return out
 
 
@@ -84,17 +90,19 @@ def designed_scoop_xml(spec: SoftScoopGripperSpec, tip_mesh: Path, link: str, rg
         raise ValueError("the spec has no scoop design")
     L, W, t = spec.scoop_length_m, spec.scoop_width_m, spec.scoop_thickness_m
     kept, h = design.kept(), design.element_size_m
-    hinge = merged_boxes(kept, h, 0.0, design.hinge_strip_m)
     tip_geom = f'<geometry><mesh filename="{tip_mesh}"/></geometry>'
     carrier = (
         f'<link name="{link}"><visual><origin xyz="0 0 0"/>{tip_geom}<material name="{link}_m"><color rgba="{rgba}"/></material></visual>'
-        f'<collision><origin xyz="0 0 0"/>{tip_geom}</collision>\n{_boxes_xml(hinge, spec, rgba, link + "_hinge")}\n'
+        f'<collision><origin xyz="0 0 0"/>{tip_geom}</collision>\n'
         f"{_inertial(0.03, (L - spec.scoop_wedge_length_m / 2, 0.0, -t / 2), (L, W, t))}</link>"
     )
     parts = [carrier]
+    bounds = {
+        f"{TILE_PREFIX}{r}_{c}": (x0, x1, y0, y1) for r, c, x0, x1, y0, y1 in design.tile_bounds_m(L, W)
+    }
+    bounds[HINGE_STRIP_LINK] = (0.0, W, 0.0, design.hinge_strip_m)
     for name in tile_names(design, spec):
-        r, c = (int(v) for v in name.removeprefix(TILE_PREFIX).split("_"))
-        _, _, x0, x1, y0, y1 = design.tile_bounds_m(L, W)[r * design.tile_cols + c]
+        x0, x1, y0, y1 = bounds[name]
         boxes = merged_boxes(kept, h, y0, y1, x0, x1)
         area = sum((b[1] - b[0]) * (b[3] - b[2]) for b in boxes)
         mass = max(area * t * ABS_DENSITY_KG_M3, 1e-3)

@@ -127,17 +127,16 @@ class SsgWorld(PhysicsWorld):
         for link in idx.finger_links:
             bc.changeDynamics(self.robot, link, lateralFriction=g.finger_friction)
         for link, k_n_m in zip(idx.scoop_tile_links, self._tile_stiffness().values(), strict=True):
-            stiffness, damping = tile_contact_stiffness(k_n_m)
             bc.changeDynamics(
-                self.robot,
-                link,
-                lateralFriction=g.scoop_friction,
-                collisionMargin=COLLISION_MARGIN_M,
-                contactStiffness=stiffness,
-                contactDamping=damping,
+                self.robot, link, lateralFriction=g.scoop_friction, collisionMargin=COLLISION_MARGIN_M
             )
+            if (
+                k_n_m is not None
+            ):  # a tile as stiff as the design's finite elements say; the hinge strip rigid
+                stiffness, damping = tile_contact_stiffness(k_n_m)
+                bc.changeDynamics(self.robot, link, contactStiffness=stiffness, contactDamping=damping)
 
-    def _tile_stiffness(self) -> dict[str, float]:
+    def _tile_stiffness(self) -> dict[str, float | None]:
         """A designed scoop's tile links and their stiffness (N/m); empty for the flat plate."""
         g = self.cell.gripper
         return {} if g.scoop_design is None else tile_names(g.scoop_design, g)
