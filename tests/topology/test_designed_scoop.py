@@ -3,8 +3,6 @@ stiff as its finite elements say, and the stiffness model behaving as a plate do
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pybullet
 
