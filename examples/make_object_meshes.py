@@ -1,7 +1,9 @@
 """Writes the mesh objects of ``config/objects/own_meshes.yaml`` (our own shapes, none from the
 thesis) into ``config/objects/meshes/``: a cup (hollow, open: non-convex), a bent banana (a
 tube along an arc: non-convex), an L bracket (non-convex prism) and a scanned-like potato (a
-noisy closed blob with holes cut in it, in millimetres, as STL — the way a scan arrives).
+noisy closed blob with holes cut in it, in millimetres, as STL — the way a scan arrives);
+and the two wooden toys of thesis Table 7.2 (``config/objects/topology_test.yaml``): a
+triangular prism and a bridge (a beam on two legs).
 Seeded: rerunning writes the same files.
 
     .venv/bin/python examples/make_object_meshes.py
@@ -99,12 +101,43 @@ def scanned_potato(seed: int = 7) -> trimesh.Trimesh:
     return trimesh.Trimesh(v, blob.faces[keep], process=False)
 
 
+def triangular_toy(side_m: float = 0.06, depth_m: float = 0.03) -> trimesh.Trimesh:
+    """A wooden toy block: an equilateral triangular prism lying on one of its faces (convex)."""
+    h = side_m * np.sqrt(3) / 2
+    tri = [(-side_m / 2, 0.0), (side_m / 2, 0.0), (0.0, h)]
+    pts = [(x, y, z) for x, z in tri for y in (-depth_m / 2, depth_m / 2)]
+    hull: trimesh.Trimesh = trimesh.convex.convex_hull(np.array(pts))
+    return hull
+
+
+def bridge_toy(length_m: float = 0.09, depth_m: float = 0.03, height_m: float = 0.045) -> trimesh.Trimesh:
+    """A wooden bridge block: a beam on two legs with an arch-like gap under it (non-convex)."""
+    leg = length_m * 0.25
+    beam_h = height_m * 0.4
+    parts = [
+        trimesh.creation.box(
+            (leg, depth_m, height_m), trimesh.transformations.translation_matrix((x, 0, height_m / 2))
+        )
+        for x in (-(length_m - leg) / 2, (length_m - leg) / 2)
+    ]
+    parts.append(
+        trimesh.creation.box(
+            (length_m, depth_m, beam_h),
+            trimesh.transformations.translation_matrix((0, 0, height_m - beam_h / 2)),
+        )
+    )
+    union: trimesh.Trimesh = trimesh.boolean.union(parts, engine="manifold")
+    return union
+
+
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     cup().export(OUT / "cup.obj")
     bent_tube().export(OUT / "bent_banana.obj")
     l_bracket().export(OUT / "l_bracket.obj")
     scanned_potato().export(OUT / "scanned_potato.stl")
+    triangular_toy().export(OUT / "triangular_toy.obj")
+    bridge_toy().export(OUT / "bridge_toy.obj")
     for p in sorted(OUT.iterdir()):
         print(p.relative_to(OUT.parents[2]), p.stat().st_size, "bytes")
 

@@ -11,6 +11,9 @@ from scoopcell.app.config.kinds import SYSTEM_KINDS
 CAMPAIGN_MODULES: dict[str, str] = {
     "tray": "scoopcell.app.tray.trials",
     "scoop_grasp": "scoopcell.app.scoop_grasp.trials",
+    # Table 7.2 joins two systems (the scoop grasp runs, the topology design is mounted): the
+    # composition root holds it
+    "topology": "scoopcell.app.cli.topology_trials",
 }
 
 

@@ -47,9 +47,9 @@ class ForceCampaignPlan:
     judge_after_s: float = 3.0
     object_friction: float = 0.5
     xy_jitter_m: float = 0.0
-    scoop_design_file: str | None = (
-        None  # a designed plate (JSON, planners.grippers.scoop_plate_design); None: the flat one
-    )
+    # a designed plate (JSON, planners.grippers.scoop_plate_design); None: the flat one
+    scoop_design_file: str | None = None
+    scoop: str = "flat"  # the plate's name in results
 
 
 @dataclass(frozen=True)
@@ -82,6 +82,7 @@ class ForceTrialResult:
     sim_s: float
     wall_s: float
     error: str | None = None
+    scoop: str = "flat"
 
 
 def plan_force_trials(plan: ForceCampaignPlan, out_dir: Path) -> list[ForceTrialSpec]:
@@ -186,6 +187,7 @@ def _sensed_grasp(
         support_force_n=rec.support_force_n,
         sim_s=round(rep.duration_s, 2),
         wall_s=0.0,
+        scoop=p.scoop,
     )
     return result, rec.arrays(grid)
 
@@ -216,6 +218,7 @@ def run_force_trial(spec: ForceTrialSpec) -> ForceTrialResult:
             0.0,
             0.0,
             f"{type(e).__name__}: {e}\n{traceback.format_exc()}",
+            spec.plan.scoop,
         )
         arrays = {
             "times_s": np.zeros(0),

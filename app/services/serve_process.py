@@ -12,6 +12,7 @@ from pathlib import Path
 import zenoh
 
 from scoopcell.app.config.kinds import read_kind
+from scoopcell.app.config.loading import ConfigError
 from scoopcell.app.services.cell_service import CellServiceBase, Printer
 from scoopcell.devices.zenoh_config import ZenohSettings, make_zenoh_config
 
@@ -73,7 +74,12 @@ def run_service_process(
     """Serve the cell controller of the task file ``path`` (its system by ``kind:``; orders
     come with ``start``); the options override the cell file's. ``record``: each order is
     recorded for rerun in its run folder."""
-    cid, z, make_service = SERVICES[read_kind(path)](path, cell_id, listen, connect, runs_dir, zenoh_config)
+    kind = read_kind(path)
+    if kind not in SERVICES:
+        raise ConfigError(
+            f"{path}: field kind: {kind!r} has no cell service to serve (one of {', '.join(SERVICES)})"
+        )
+    cid, z, make_service = SERVICES[kind](path, cell_id, listen, connect, runs_dir, zenoh_config)
     with zenoh.open(make_zenoh_config(z)) as session:
         service = make_service(session, say)
         service.record_runs = record

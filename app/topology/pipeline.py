@@ -35,6 +35,7 @@ from scoopcell.planners.topology.scoop_plate import (
     PlateRegion,
     ScoopPlate,
     design_mesh,
+    plate_design,
     scoop_plate_problem,
 )
 from scoopcell.planners.topology.simp import SimpSettings, optimise_compliance
@@ -198,6 +199,10 @@ def design_topology(
     simp, density, simp_cached = optimise_plate(out_dir, plate, case, cfg, simp_key, quiet)
     mesh = design_mesh(plate, density)
     mesh.export(out_dir / "scoop_optimised.stl")
+    # the two plates the simulation mounts for Table 7.2: the optimised one and the original (solid)
+    for name, field in (("optimal", density), ("original", np.ones_like(density))):
+        design = plate_design(plate, field, name)
+        (out_dir / f"scoop_{name}.json").write_text(design.model_dump_json(indent=1))
     plot_one_map(out_dir / "fig_7_3.png", trials, grid, analysis)
     plot_clusters(out_dir / "fig_7_4.png", trials, grid, analysis)
     summary = {
@@ -212,6 +217,7 @@ def design_topology(
             "volume_m3": float(mesh.volume),
             "plate_volume_m3": plate.width_m * plate.length_m * plate.thickness_m,
         },
+        "designs": {n: str(out_dir / f"scoop_{n}.json") for n in ("optimal", "original")},
         "cached": {"analysis": analysis_cached, "simp": simp_cached},
     }
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=1))

@@ -130,11 +130,15 @@ class SsgWorld(PhysicsWorld):
             bc.changeDynamics(
                 self.robot, link, lateralFriction=g.scoop_friction, collisionMargin=COLLISION_MARGIN_M
             )
-            if (
-                k_n_m is not None
-            ):  # a tile as stiff as the design's finite elements say; the hinge strip rigid
+            # a tile as stiff as the design's finite elements say; the hinge strip rigid
+            if k_n_m is not None:
                 stiffness, damping = tile_contact_stiffness(k_n_m)
                 bc.changeDynamics(self.robot, link, contactStiffness=stiffness, contactDamping=damping)
+            # The table is a compliant mat per contact point (see the README): a dozen tiles' boxes
+            # on it would hold the plate up with fifty points where the flat plate's hull has a
+            # few, and the wedge would no longer press in under the food's edge. The plate meets
+            # the table with its tip, as the flat one does.
+            bc.setCollisionFilterPair(self.robot, self.table, link, -1, 0)
 
     def _tile_stiffness(self) -> dict[str, float | None]:
         """A designed scoop's tile links and their stiffness (N/m); empty for the flat plate."""

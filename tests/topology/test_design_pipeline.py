@@ -111,3 +111,27 @@ def test_a_malformed_design_file_is_refused_naming_the_field(tmp_path: Path) -> 
     )
     r = run_cli("design", "topology", str(bad))
     assert r.returncode == 2 and "simp.volume_fraction" in r.stderr, r.stderr
+
+
+@pytest.mark.integration
+def test_table_7_2_trials_run_both_scoops_from_a_design_folder(tmp_path: Path) -> None:
+    """The Table 7.2 trials file mounts the design folder's original and optimal scoops and
+    reports both, per object, with the thesis beside; without a design folder it says what to run."""
+    design = tmp_path / "design"
+    test_analysis_finds_the_campaigns_clusters_and_writes_a_closed_stl(design)
+    trials = tmp_path / "t.yaml"
+    trials.write_text(
+        f"kind: topology\ncell: {ROOT}/config/cells/ssg_ur5.yaml\nobjects_file: {ROOT}/config/objects/topology_test.yaml\n"
+        f"objects: [apple]\ndesign_dir: {design}\nmaps_dir: {tmp_path / 'maps'}\ntrials_per_condition: 1\nseed: 3\n"
+    )
+    r = run_cli("trials", str(trials), "--json", "--workers", "1", "--quiet", "--out", str(tmp_path / "out"))
+    assert r.returncode == 0, r.stderr
+    summary = json.loads(r.stdout)
+    assert summary["original"]["trials"] == summary["optimal"]["trials"] == 1
+    assert set(summary["per_object"]["apple"]) == {"original", "optimal"}
+    assert "189/300" in (tmp_path / "out" / "results.md").read_text()
+    assert len(list((tmp_path / "maps").glob("*/trials/*.npz"))) == 2  # each trial's force maps kept
+    missing = tmp_path / "m.yaml"
+    missing.write_text(trials.read_text().replace(str(design), str(tmp_path / "nowhere")))
+    r = run_cli("trials", str(missing))
+    assert r.returncode == 2 and "scoopcell design topology" in r.stderr

@@ -49,9 +49,8 @@ def test_a_designed_scoop_has_its_holes_and_tile_stiffness_in_the_simulation() -
         origin = np.array(state[4])
 
         def ray_hits(x_s: float, y_s: float) -> int:
-            p_link = np.array([y_s, x_s - PLATE.width_m / 2, 0.0])
-            top = origin + R @ (p_link + [0, 0, 0.02])
-            bottom = origin + R @ (p_link - [0, 0, 0.02])
+            top = origin + R @ np.array([y_s, x_s - PLATE.width_m / 2, 0.02])
+            bottom = origin + R @ np.array([y_s, x_s - PLATE.width_m / 2, -0.02])
             hit = w.bc.rayTest(top.tolist(), bottom.tolist())[0]
             return -1 if hit[0] != w.robot else int(hit[1])
 
