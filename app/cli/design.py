@@ -7,7 +7,9 @@ from __future__ import annotations
 
 import argparse
 import json
+from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from scoopcell.app.campaigns.engine import default_workers
 from scoopcell.app.cli.common import EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
@@ -49,36 +51,66 @@ def force_plan(cfg: TopologyConfig, cell: Path, objects: Path, names: list[str])
     )
 
 
-def design_topology_command(args: argparse.Namespace) -> int:
-    """Run (or resume) every stage and print the summary."""
-    path = Path(args.config)
-    cfg, cell, objects, names = load_topology_config(path)
-    out = Path(args.out) if args.out else Path("runs") / "design" / path.stem
-    plan = force_plan(cfg, cell, objects, names)
-    results = run_force_campaign(
-        plan, out / "campaign", args.workers or default_workers(), quiet=args.quiet, ray_address=args.ray
-    )
-    if not args.quiet:
-        to_stderr(f"campaign: {sum(r.success for r in results)}/{len(results)} grasps held (support rule)")
+def _plate(cell: Path, cfg: TopologyConfig) -> ScoopPlate:
     gripper = load_ssg_cell(cell).gripper
-    plate = ScoopPlate(
+    return ScoopPlate(
         width_m=gripper.scoop_width_m,
         length_m=gripper.scoop_length_m,
         thickness_m=gripper.scoop_thickness_m,
         element_size_m=cfg.simp.element_size_m,
         keep_tip_m=gripper.scoop_wedge_length_m,
     )
+
+
+def _stage(
+    plan: ForceCampaignPlan, out: Path, cfg: TopologyConfig, plate: ScoopPlate, args: argparse.Namespace
+) -> dict[str, Any]:
+    """One round: the force campaign into out/campaign, then analysis, SIMP and STL into out."""
+    results = run_force_campaign(
+        plan, out / "campaign", args.workers or default_workers(), quiet=args.quiet, ray_address=args.ray
+    )
+    if not args.quiet:
+        to_stderr(
+            f"{out}: campaign {sum(r.success for r in results)}/{len(results)} grasps held (support rule)"
+        )
+    summary = design_topology(out / "campaign", out, cfg, plate, quiet=args.quiet or args.json)
+    if not args.json:
+        to_stderr(
+            f"{out}: SIMP compliance {summary['simp']['compliance_j']:.4g} J in {summary['simp']['iterations']} "
+            f"iterations; STL {summary['stl']['path']} ({summary['stl']['volume_m3'] * 1e6:.2f} cm³ of "
+            f"{summary['stl']['plate_volume_m3'] * 1e6:.2f})"
+        )
+    return summary
+
+
+def design_topology_command(args: argparse.Namespace) -> int:
+    """Run (or resume) every stage, then the loop's iterations, and print the summary."""
+    path = Path(args.config)
+    cfg, cell, objects, names = load_topology_config(path)
+    out = Path(args.out) if args.out else Path("runs") / "design" / path.stem
+    plate = _plate(cell, cfg)
+    plan = force_plan(cfg, cell, objects, names)
     try:
-        summary = design_topology(out / "campaign", out, cfg, plate, quiet=args.quiet or args.json)
+        summary = _stage(plan, out, cfg, plate, args)
+        rounds = []
+        previous = out
+        for k in range(1, cfg.loop.iterations + 1):
+            # the loop closed: the last optimal scoop mounted, its grasps re-run and re-analysed
+            loop_plan = replace(
+                plan,
+                objects=tuple(cfg.loop.objects or names),
+                orientations=cfg.loop.orientations or cfg.orientations,
+                scoop_design_file=str((previous / "scoop_optimal.json").resolve()),
+                scoop=f"iteration_{k}",
+            )
+            previous = out / f"iteration_{k}"
+            it = _stage(loop_plan, previous, cfg, plate, args)
+            rounds.append({"iteration": k, "campaign": it["campaign"], "simp": it["simp"], "stl": it["stl"]})
     except ValueError as e:
         to_stderr(f"design topology: {e}")
         return EXIT_FAILED
+    summary["loop"] = rounds
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
     if args.json:
         print(json.dumps(summary))
-    else:
-        to_stderr(
-            f"SIMP: compliance {summary['simp']['compliance_j']:.4g} J in {summary['simp']['iterations']} iterations; "
-            f"STL {summary['stl']['path']} ({summary['stl']['volume_m3'] * 1e6:.2f} cm³ of "
-            f"{summary['stl']['plate_volume_m3'] * 1e6:.2f})"
-        )
     return EXIT_OK

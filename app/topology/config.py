@@ -43,6 +43,16 @@ class SimpConfig(StrictModel):
     element_size_m: Annotated[float, Field(gt=0.0005, le=0.02)] = 0.002
 
 
+class LoopConfig(StrictModel):
+    """The loop closed: after the first design, ``iterations`` rounds each mounting the last
+    optimal scoop, re-running its grasps (on ``objects`` at ``orientations``; default: the
+    campaign's) and optimising again from the new force maps."""
+
+    iterations: Annotated[int, Field(ge=0, le=10)] = 0
+    objects: list[str] | None = None
+    orientations: Annotated[int, Field(ge=1, le=72)] | None = None
+
+
 class TopologyConfig(StrictModel):
     """A topology design file."""
 
@@ -57,6 +67,7 @@ class TopologyConfig(StrictModel):
     sensing: SensingConfig = SensingConfig()
     analysis: AnalysisConfig = AnalysisConfig()
     simp: SimpConfig = SimpConfig()
+    loop: LoopConfig = LoopConfig()
 
 
 def load_topology_config(path: Path) -> tuple[TopologyConfig, Path, Path, list[str]]:
@@ -64,5 +75,8 @@ def load_topology_config(path: Path) -> tuple[TopologyConfig, Path, Path, list[s
     cfg = validate(TopologyConfig, read_yaml(path), path)
     cell = (path.parent / cfg.cell).resolve()
     objects = (path.parent / cfg.objects_file).resolve()
-    names = pick_objects(load_object_set(objects), cfg.objects, f"{path}: field objects")
+    known = load_object_set(objects)
+    names = pick_objects(known, cfg.objects, f"{path}: field objects")
+    if cfg.loop.objects:
+        pick_objects(known, cfg.loop.objects, f"{path}: field loop.objects")
     return cfg, cell, objects, names
