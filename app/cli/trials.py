@@ -108,6 +108,11 @@ def trials_command(args: argparse.Namespace) -> int:
     )
     cfg = campaign.load(path, options)
     specs = campaign.plan(cfg, path, None)
+    if args.record and specs and "record_path" not in {f.name for f in dataclasses.fields(specs[0])}:
+        to_stderr(
+            f"scoopcell trials: --record: {campaign.kind} trials do not record (their force maps are kept)"
+        )
+        return EXIT_BAD_INPUT
     if args.record:  # one recording per trial, so that a failed one can be looked at
         rec_dir = (out / "recordings").resolve()
         specs = [dataclasses.replace(s, record_path=str(rec_dir / f"trial-{s.index:04d}.rrd")) for s in specs]
