@@ -55,7 +55,8 @@ class TopologyTrialsConfig(StrictModel):
     trials_per_condition: Annotated[int, Field(ge=1, le=100)] = 30  # grasps per object and scoop
     seed: int = 0
     object_friction: Annotated[float, Field(ge=0.0, le=2.0)] = 0.5
-    # each trial's force maps (from the working directory); default runs/trials/<file name>/maps
+    # each trial's force maps (from the working directory), in seed<seed>/<scoop>/trials/;
+    # default runs/trials/<file name>/maps
     maps_dir: str | None = None
 
 
@@ -85,7 +86,10 @@ def plan(
 ) -> list[ForceTrialSpec]:
     """Each scoop × object × orientation (2πκ/n, n = the trials per object), seeded."""
     cfg, _ = loaded
-    out_root = Path(cfg.maps_dir) if cfg.maps_dir else Path("runs") / "trials" / path.stem / "maps"
+    # one folder per seed: a campaign on another seed keeps the first one's maps
+    out_root = (
+        Path(cfg.maps_dir) if cfg.maps_dir else Path("runs") / "trials" / path.stem / "maps"
+    ) / f"seed{cfg.seed}"
     specs: list[ForceTrialSpec] = []
     for scoop in SCOOPS:
         force_plan = ForceCampaignPlan(

@@ -130,7 +130,9 @@ def test_table_7_2_trials_run_both_scoops_from_a_design_folder(tmp_path: Path) -
     assert summary["original"]["trials"] == summary["optimal"]["trials"] == 1
     assert set(summary["per_object"]["apple"]) == {"original", "optimal"}
     assert "189/300" in (tmp_path / "out" / "results.md").read_text()
-    assert len(list((tmp_path / "maps").glob("*/trials/*.npz"))) == 2  # each trial's force maps kept
+    assert (
+        len(list((tmp_path / "maps" / "seed3").glob("*/trials/*.npz"))) == 2
+    )  # each trial's force maps kept
     r = run_cli("trials", str(trials), "--record")
     assert r.returncode == 2 and "do not record" in r.stderr
     missing = tmp_path / "m.yaml"
