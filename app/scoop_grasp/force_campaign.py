@@ -120,9 +120,12 @@ def _write_atomic(path: Path, write: Any) -> None:
 def _save(spec: ForceTrialSpec, result: ForceTrialResult, arrays: dict[str, np.ndarray]) -> None:
     folder = Path(spec.out_dir) / "trials"
     folder.mkdir(parents=True, exist_ok=True)
-    with open(folder / f"{spec.index:04d}.npz.tmp", "wb") as f:
-        np.savez_compressed(f, **arrays)  # type: ignore[arg-type]
-    os.replace(folder / f"{spec.index:04d}.npz.tmp", folder / f"{spec.index:04d}.npz")
+
+    def write_npz(path: Path) -> None:
+        with open(path, "wb") as f:
+            np.savez_compressed(f, **arrays)  # type: ignore[arg-type]
+
+    _write_atomic(folder / f"{spec.index:04d}.npz", write_npz)
     _write_atomic(folder / f"{spec.index:04d}.json", lambda p: p.write_text(json.dumps(asdict(result))))
 
 

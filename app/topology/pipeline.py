@@ -203,8 +203,12 @@ def design_topology(
     for name, field in (("optimal", density), ("original", np.ones_like(density))):
         design = plate_design(plate, field, name)
         (out_dir / f"scoop_{name}.json").write_text(design.model_dump_json(indent=1))
-    plot_one_map(out_dir / "fig_7_3.png", trials, grid, analysis)
-    plot_clusters(out_dir / "fig_7_4.png", trials, grid, analysis)
+    # the figures redo every trial's blob series (a minute or two for 600 trials): only when
+    # the analysis changed or a figure is missing
+    figures = (out_dir / "fig_7_3.png", out_dir / "fig_7_4.png")
+    if not analysis_cached or not all(f.exists() for f in figures):
+        plot_one_map(figures[0], trials, grid, analysis)
+        plot_clusters(figures[1], trials, grid, analysis)
     summary = {
         "campaign": {"success": sum(bool(m["success"]) for m, _ in trials), "trials": len(trials)},
         "threshold_n": analysis["threshold_n"],

@@ -196,15 +196,15 @@ def tile_stiffness_n_m(
     h = plate.element_size_m
     ii, jj = np.meshgrid(np.arange(nx + 1), np.arange(ny + 1), indexing="ij")
     i, j = ii.ravel(), jj.ravel()
+    # a node carries load if a kept cell touches it (the same for every tile: found once)
+    touching = np.zeros(len(i), bool)
+    for di in (0, -1):
+        for dj in (0, -1):
+            ci, cj = i + di, j + dj
+            valid = (ci >= 0) & (ci < nx) & (cj >= 0) & (cj < ny)
+            touching[valid] |= cells[(ci + nx * cj)[valid]]
     for r, c, x0, x1, y0, y1 in design.tile_bounds_m(plate.length_m, plate.width_m):
         inside = (i * h >= x0) & (i * h <= x1) & (j * h >= y0) & (j * h <= y1)
-        # a node carries load if a kept cell touches it
-        touching = np.zeros_like(inside)
-        for di in (0, -1):
-            for dj in (0, -1):
-                ci, cj = i + di, j + dj
-                valid = (ci >= 0) & (ci < nx) & (cj >= 0) & (cj < ny)
-                touching[valid] |= cells[(ci + nx * cj)[valid]]
         nodes = grid.node_index(i[inside & touching], j[inside & touching], nz)
         if len(nodes) == 0:
             continue
