@@ -213,6 +213,35 @@ class ScoopHand(Protocol):
 
 
 @dataclass(frozen=True)
+class SynergyHandState:
+    """A one-motor synergy hand (the Pisa/IIT SoftHand): the tendon's closure (0 open, 1 the
+    synergy's full target), the mean flexion of its joints (rad), the motor's load (fraction
+    of its limit), whether anything still moves."""
+
+    closure: float
+    mean_flex_rad: float
+    load: float
+    moving: bool
+    stamp_s: float
+
+
+@runtime_checkable
+class SynergyHand(Protocol):
+    """A hand of one adaptive synergy: one motor pulls a tendon that closes every digit until
+    each stops on what it touches."""
+
+    def close(self, effort: float = 1.0, wait: bool = True) -> SynergyHandState:
+        """Pull the tendon with at most ``effort`` × its torque (0 < effort ≤ 1)."""
+        ...
+
+    def open(self, wait: bool = True) -> SynergyHandState: ...
+
+    def state(self) -> SynergyHandState: ...
+
+    def stop(self) -> None: ...
+
+
+@dataclass(frozen=True)
 class RgbdFrame:
     """One colour image (BGR uint8 H×W×3) and its registered depth (m along the optical axis,
     float32 H×W; 0 where nothing was measured), the camera's pose T_world_camera (OpenCV axes:

@@ -12,17 +12,24 @@ from pathlib import Path
 from typing import Any
 
 from scoopcell.app.campaigns.engine import default_workers
-from scoopcell.app.cli.common import EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, Subparsers, to_stderr
+from scoopcell.app.config.kinds import find_config
+from scoopcell.app.config.loading import ConfigError
+from scoopcell.app.config.objects import load_object_set, pick_objects
+from scoopcell.app.scoop_design.design_scoops import HANDS, ScoopDesignPlan, design_scoops
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.force_campaign import ForceCampaignPlan, run_force_campaign
 from scoopcell.app.topology.config import TopologyConfig, load_topology_config
 from scoopcell.app.topology.pipeline import design_topology
+from scoopcell.planners.objects import ObjectsFileError
 from scoopcell.planners.topology.scoop_plate import ScoopPlate
 
 
 def register(sub: Subparsers) -> None:
     """Add ``design`` to the command line."""
-    de = sub.add_parser("design", help="design a gripper part from simulated grasps (thesis ch. 7)")
+    de = sub.add_parser(
+        "design", help="design gripper parts: scoops for a hand (ch. 6), the scoop's topology (ch. 7)"
+    )
     what = de.add_subparsers(dest="design_what", required=True)
     topo = what.add_parser("topology", help="force campaign -> analysis -> SIMP -> STL of the scoop")
     topo.add_argument("config", help="topology design file, e.g. config/design/topology_ssg.yaml")
@@ -32,6 +39,20 @@ def register(sub: Subparsers) -> None:
     topo.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     topo.add_argument("--quiet", action="store_true", help="no progress lines")
     topo.set_defaults(func=design_topology_command)
+    sc = what.add_parser("scoops", help="optimal scoops over object-wall pairs, clustered (thesis ch. 6)")
+    sc.add_argument("--hand", choices=HANDS, required=True, help="the hand the scoops are for")
+    sc.add_argument(
+        "--objects", default="config/objects/ycb_like.yaml", help="objects file (default: %(default)s)"
+    )
+    sc.add_argument("--object", action="append", default=None, help="only this object (repeatable)")
+    sc.add_argument("--walls", type=int, default=6, help="random wall yaws per object (default: %(default)s)")
+    sc.add_argument("--seed", type=int, default=6001, help="walls and GA seeds (default: %(default)s)")
+    sc.add_argument("--out", default=None, help="output folder (default runs/design/scoops_<hand>)")
+    sc.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    sc.add_argument("--ray", default=None, metavar="ADDRESS", help="run the pairs on a Ray cluster")
+    sc.add_argument("--json", action="store_true", help="print the scoops and timings as one JSON object")
+    sc.add_argument("--quiet", action="store_true", help="no progress lines")
+    sc.set_defaults(func=design_scoops_command)
 
 
 def force_plan(cfg: TopologyConfig, cell: Path, objects: Path, names: list[str]) -> ForceCampaignPlan:
@@ -81,6 +102,28 @@ def _stage(
             f"{summary['stl']['plate_volume_m3'] * 1e6:.2f})"
         )
     return summary
+
+
+def design_scoops_command(args: argparse.Namespace) -> int:
+    """Optimise the pairs (resuming), cluster them, and print the scoops."""
+    if args.walls < 1 or (args.workers is not None and args.workers < 1):
+        to_stderr("design scoops: --walls and --workers must be at least 1")
+        return EXIT_BAD_INPUT
+    objects_path = find_config(Path(args.objects))
+    try:
+        objects = load_object_set(objects_path)
+        names = pick_objects(objects, args.object, str(objects_path))
+    except (ConfigError, ObjectsFileError, ValueError) as e:
+        to_stderr(f"design scoops: {e}")
+        return EXIT_BAD_INPUT
+    plan = ScoopDesignPlan(args.hand, str(objects_path), tuple(names), args.walls, args.seed)
+    out = Path(args.out) if args.out else Path("runs") / "design" / f"scoops_{args.hand}"
+    summary = design_scoops(plan, out, args.workers or default_workers(), args.quiet or args.json, args.ray)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print((out / "table_6_1.md").read_text(encoding="utf-8"))
+    return EXIT_OK
 
 
 def design_topology_command(args: argparse.Namespace) -> int:

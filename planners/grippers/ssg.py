@@ -13,7 +13,9 @@ import numpy as np
 from pydantic import Field
 
 from scoopcell.planners.collision import ToolPart
+from scoopcell.planners.grippers.scoop_part import ORIGINAL_SSG_SCOOP, ScoopParams
 from scoopcell.planners.grippers.scoop_plate_design import ScoopPlateDesign
+from scoopcell.planners.hand_closure import DigitChain, TopGraspHand
 from scoopcell.planners.specs import (
     NonNegFloat,
     PositiveFloat,
@@ -59,6 +61,28 @@ class SoftScoopGripperSpec(StrictModel):
     # a designed plate (thesis ch. 7: holes, and tiles as stiff as the design's finite elements
     # say) instead of the flat rigid one; its width and length are the scoop's
     scoop_design: ScoopPlateDesign | None = None
+    # a designed scoop of thesis ch. 6 (``with_scoop_part``): the plate moved across the
+    # fingers' gap and turned about the hand's x (the printed adapter's inclined pocket)
+    scoop_offset_y_m: Annotated[float, Field(ge=-0.05, le=0.05)] = 0.0
+    scoop_roll_rad: Annotated[float, Field(ge=-0.6, le=0.6)] = 0.0
+
+    def with_scoop_part(
+        self, part: ScoopParams, original: ScoopParams = ORIGINAL_SSG_SCOOP
+    ) -> SoftScoopGripperSpec:
+        """This hand with the scoop x̂ = ``part`` (thesis ch. 6) in place of its own: the plate
+        l × w; δx farther from H than the ``original`` scoop's puts the plate as much farther
+        from the fingers; δy and γs (the top-grasp frame's y and yaw, ``top_grasp_hand``) are
+        H's −y offset and a turn about H's x. The scoop's tendon is left as it is: the trials
+        of this chapter do not pull it (a passive scoop)."""
+        return self.model_copy(
+            update={
+                "scoop_length_m": part.length_m,
+                "scoop_width_m": part.width_m,
+                "palm_height_m": self.palm_height_m + (part.dx_m - original.dx_m),
+                "scoop_offset_y_m": -part.dy_m,
+                "scoop_roll_rad": -part.yaw_rad,
+            }
+        )
 
     def geometry(self) -> SoftScoopGripperGeometry:
         """The planner's view of the hand (the grasp model of ``planners.scoop_grasp.plan``)."""
@@ -71,6 +95,27 @@ class SoftScoopGripperSpec(StrictModel):
             phalanx_lengths_m=tuple(self.phalanx_lengths_m),
             max_flex_rad=self.max_flex_rad,
         )
+
+    def top_grasp_hand(self, scoop_offset_m: float = 0.05) -> TopGraspHand:
+        """The SSG turned for a top grasp with its scoop hanging down a wall (thesis ch. 6): the
+        fingers hang from the palm and flex toward +x, where the scoop hangs; H's origin is
+        ``scoop_offset_m`` behind the original scoop (δx = 50 mm in Fig. 6.5a), so the fingers'
+        axes are ``finger_axis_height_m`` behind it. The dovetails stay at 0 (the passive
+        chapter)."""
+        x_fingers = scoop_offset_m - self.finger_axis_height_m
+        digits = tuple(
+            DigitChain(
+                base_m=(x_fingers, side * self.finger_offset_m, 0.0),
+                open_direction=(0.0, 0.0, -1.0),
+                flex_axis=(0.0, -1.0, 0.0),
+                phalanx_lengths_m=tuple(self.phalanx_lengths_m),
+                joint_ratios=(1.0,) * len(self.phalanx_lengths_m),
+                max_flex_rad=self.max_flex_rad,
+            )
+            for side in (1.0, -1.0)
+        )
+        palm = (x_fingers - self.finger_width_m / 2, scoop_offset_m)
+        return TopGraspHand("ssg", digits, palm, self.scoop_width_m / 2 + 0.01)
 
     @property
     def finger_axis_height_m(self) -> float:

@@ -84,10 +84,11 @@ def _joint(
     hi: float,
     effort: float,
     velocity: float,
+    roll_rad: float = 0.0,
 ) -> str:
     return (
         f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
-        f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}"/><axis xyz="{axis}"/>'
+        f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}" rpy="{roll_rad} 0 0"/><axis xyz="{axis}"/>'
         f'<limit lower="{lo}" upper="{hi}" effort="{effort}" velocity="{velocity}"/>'
         "</joint>"
     )
@@ -129,12 +130,13 @@ def hand_links_xml(spec: SoftScoopGripperSpec, scoop_mesh: Path | None) -> str:
             SCOOP_JOINT,
             PALM_LINK,
             SCOOP_LINK,
-            (-L / 2, 0.0, 0.0),
+            (-L / 2, spec.scoop_offset_y_m, 0.0),
             "0 -1 0",
             0.0,
             spec.scoop_max_close_rad,
             spec.scoop_effort_nm,
             servo.max_speed_rad_s,
+            roll_rad=spec.scoop_roll_rad,
         ),
     ]
     w = spec.finger_width_m
