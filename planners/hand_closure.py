@@ -68,6 +68,16 @@ def digit_points(digits: list[DigitChain], flex_steps: int = 40, points_per_phal
     return out
 
 
+def _farthest_points(points: np.ndarray, k: int) -> np.ndarray:
+    """k of ``points`` spread by farthest-point sampling, from the highest one (deterministic)."""
+    chosen = [int(np.argmax(points[:, 2]))]
+    dist = np.linalg.norm(points - points[chosen[0]], axis=1)
+    for _ in range(k - 1):
+        chosen.append(int(np.argmax(dist)))
+        dist = np.minimum(dist, np.linalg.norm(points - points[chosen[-1]], axis=1))
+    return points[chosen]
+
+
 @dataclass
 class ConvexBody:
     """An object's convex hull as half-spaces (outward normals ``A``, offsets ``b``: inside
@@ -79,15 +89,21 @@ class ConvexBody:
     upper_m: np.ndarray
 
     @classmethod
-    def of(cls, mesh: trimesh.Trimesh) -> ConvexBody:
-        """The hull of ``mesh`` (coplanar facets merged into one plane)."""
+    def of(cls, mesh: trimesh.Trimesh, max_vertices: int | None = None) -> ConvexBody:
+        """The hull of ``mesh`` (coplanar facets merged into one plane); with ``max_vertices``,
+        the facet normals of the hull of that many of its vertices (farthest-point sampling),
+        each plane pushed out to touch the full hull: a polytope that contains the object and
+        fits it closely (a sphere's 320 planes become ~116, at most 3 % of its radius outside
+        it; the test of a point against the planes is the quasi-static model's main cost)."""
         hull = mesh.convex_hull
-        planes = np.c_[
-            hull.face_normals, np.einsum("ij,ij->i", hull.face_normals, hull.vertices[hull.faces[:, 0]])
-        ]
-        planes = np.unique(np.round(planes, 6), axis=0)
+        verts = np.asarray(hull.vertices)
+        coarse = hull
+        if max_vertices is not None and len(verts) > max_vertices:
+            coarse = trimesh.convex.convex_hull(_farthest_points(verts, max_vertices))
+        normals = np.unique(np.round(np.asarray(coarse.face_normals), 6), axis=0)
+        offsets = (verts @ normals.T).max(axis=0)  # each plane touching the full hull
         lo, hi = np.asarray(hull.bounds)
-        return cls(planes[:, :3], planes[:, 3], lo, hi)
+        return cls(normals, offsets, lo, hi)
 
     def inside(self, pts: np.ndarray) -> np.ndarray:
         """Whether each point (…, 3) is inside; its bounding box first, the planes in blocks."""

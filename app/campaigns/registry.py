@@ -14,6 +14,8 @@ CAMPAIGN_MODULES: dict[str, str] = {
     # Table 7.2 joins two systems (the scoop grasp runs, the topology design is mounted): the
     # composition root holds it
     "topology": "scoopcell.app.cli.topology_trials",
+    # ch. 6's grasps join two systems too (the scoop grasp runs, the designed scoops are mounted)
+    "scoop_design": "scoopcell.app.cli.scoop_design_trials",
 }
 
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import tempfile
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -17,10 +18,17 @@ from scoopcell.app.config.kinds import find_config
 from scoopcell.app.config.loading import ConfigError
 from scoopcell.app.config.objects import load_object_set, pick_objects
 from scoopcell.app.scoop_design.design_scoops import HANDS, ScoopDesignPlan, design_scoops
+from scoopcell.app.scoop_design.selection import (
+    SelectionDataError,
+    load_selection,
+    predicted_success,
+    train_selection,
+)
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.force_campaign import ForceCampaignPlan, run_force_campaign
 from scoopcell.app.topology.config import TopologyConfig, load_topology_config
 from scoopcell.app.topology.pipeline import design_topology
+from scoopcell.planners.learning.voxel_cnn import TrainSettings
 from scoopcell.planners.objects import ObjectsFileError
 from scoopcell.planners.topology.scoop_plate import ScoopPlate
 
@@ -53,6 +61,34 @@ def register(sub: Subparsers) -> None:
     sc.add_argument("--json", action="store_true", help="print the scoops and timings as one JSON object")
     sc.add_argument("--quiet", action="store_true", help="no progress lines")
     sc.set_defaults(func=design_scoops_command)
+    tr = what.add_parser("train-select", help="train the scoop-selection CNN on a labelling campaign (ch. 6)")
+    tr.add_argument("--hand", choices=HANDS, default="ssg", help="the hand (default: %(default)s)")
+    tr.add_argument(
+        "--labels",
+        default="runs/trials/scoop_design_labels",
+        help="a 'selection: every' scoop-design campaign's folder (default: %(default)s)",
+    )
+    tr.add_argument("--out", default=None, help="checkpoint folder (default runs/design/select_<hand>)")
+    tr.add_argument("--epochs", type=int, default=TrainSettings.epochs, help="(default: %(default)s)")
+    tr.add_argument("--seed", type=int, default=0, help="(default: %(default)s)")
+    tr.add_argument("--json", action="store_true", help="print the training summary as one JSON object")
+    tr.set_defaults(func=train_select_command)
+    se = what.add_parser("select", help="the CNN's predicted success of each scoop for an object at a wall")
+    se.add_argument("--hand", choices=HANDS, default="ssg", help="the hand (default: %(default)s)")
+    se.add_argument("--object", required=True, help="an object of the objects file")
+    se.add_argument(
+        "--objects",
+        default="config/objects/scoop_design_test.yaml",
+        help="objects file (default: %(default)s)",
+    )
+    se.add_argument("--cell", default="config/cells/ssg_iiwa.yaml", help="bench file (default: %(default)s)")
+    se.add_argument(
+        "--yaw", type=float, default=0.0, help="the object's yaw at the wall, rad (default: %(default)s)"
+    )
+    se.add_argument("--model", default=None, help="checkpoint folder (default runs/design/select_<hand>)")
+    se.add_argument("--seed", type=int, default=0, help="(default: %(default)s)")
+    se.add_argument("--json", action="store_true", help="print the predictions as one JSON object")
+    se.set_defaults(func=select_command)
 
 
 def force_plan(cfg: TopologyConfig, cell: Path, objects: Path, names: list[str]) -> ForceCampaignPlan:
@@ -123,6 +159,75 @@ def design_scoops_command(args: argparse.Namespace) -> int:
         print(json.dumps(summary))
     else:
         print((out / "table_6_1.md").read_text(encoding="utf-8"))
+    return EXIT_OK
+
+
+def train_select_command(args: argparse.Namespace) -> int:
+    """Train the selection CNN (seeded) and write its checkpoint, config and curve."""
+    if args.epochs < 1:
+        to_stderr("design train-select: --epochs must be at least 1")
+        return EXIT_BAD_INPUT
+    out = Path(args.out) if args.out else Path("runs") / "design" / f"select_{args.hand}"
+    try:
+        summary = train_selection(
+            Path(args.labels), out, args.hand, TrainSettings(epochs=args.epochs, seed=args.seed)
+        )
+    except SelectionDataError as e:
+        to_stderr(f"design train-select: {e}")
+        return EXIT_BAD_INPUT
+    print(
+        json.dumps(summary)
+        if args.json
+        else f"{out}: {summary['samples']} grids, loss {summary['train_loss']} (held out {summary['val_loss']})"
+    )
+    return EXIT_OK
+
+
+def select_command(args: argparse.Namespace) -> int:
+    """Place the object against the bench's wall, capture the scene's grid, print each scoop's
+    predicted success."""
+    from scoopcell.app.cli.scoop_design_trials import ORIGINAL, _capture_only
+    from scoopcell.app.runs.voxel_files import load_voxels
+    from scoopcell.app.scoop_grasp.trials import SsgTrialSpec
+
+    model_dir = Path(args.model) if args.model else Path("runs") / "design" / f"select_{args.hand}"
+    objects_path = find_config(Path(args.objects))
+    cell_path = find_config(Path(args.cell))
+    try:
+        model, scoops = load_selection(model_dir)
+        objects = load_object_set(objects_path)
+        pick_objects(objects, [args.object], str(objects_path))
+        bench = load_ssg_cell(cell_path)
+    except (SelectionDataError, ConfigError, ObjectsFileError) as e:
+        to_stderr(f"design select: {e}")
+        return EXIT_BAD_INPUT
+    with tempfile.TemporaryDirectory() as tmp:
+        grid = Path(tmp) / "scene.npy"
+        spec = SsgTrialSpec(
+            0,
+            args.object,
+            "select",
+            "against_wall",
+            "wall",
+            "f_o2",
+            args.seed,
+            bench.object_area_xy_m,
+            args.yaw,
+            str(cell_path.resolve()),
+            0.5,
+            str(objects_path.resolve()),
+            scoop=ORIGINAL,
+            voxels_path=str(grid),
+        )
+        _capture_only(spec)
+        predicted = predicted_success(model, scoops, load_voxels(grid))
+    best = max(predicted, key=lambda s: predicted[s])
+    result = {"hand": args.hand, "object": args.object, "predicted": predicted, "choice": best}
+    print(
+        json.dumps(result)
+        if args.json
+        else "\n".join(f"{s}: {p:.2f}" for s, p in predicted.items()) + f"\nchoice: {best}"
+    )
     return EXIT_OK
 
 

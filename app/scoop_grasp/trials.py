@@ -30,8 +30,11 @@ from scoopcell.app.config.kinds import find_config
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.config.objects import DEFAULT_OBJECTS_FILE, load_object_set, pick_objects
 from scoopcell.app.runs.recording_sources import TrialRecording
+from scoopcell.app.runs.voxel_files import save_voxels
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.app.scoop_grasp.scene_voxels import scene_voxels
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
+from scoopcell.planners.grippers.scoop_part import ScoopParams
 from scoopcell.planners.specs import StrictModel
 
 # Thesis Table 3.4: Exp. 1 and Exp. 2 (wall, table) successes, with Exp. 2's trial counts.
@@ -130,6 +133,11 @@ class SsgTrialSpec:
     objects_path: str
     grasp: tuple[tuple[str, float], ...] = ()
     record_path: str | None = None  # trials --record: this trial's rerun recording
+    # a designed scoop (thesis ch. 6) mounted in place of the SSG's own: its label and x̂
+    scoop: str | None = None
+    scoop_part: tuple[float, float, float, float, float] | None = None
+    # where to save the scene's voxel grid seen before the grasp (the scoop-selection CNN's input)
+    voxels_path: str | None = None
 
 
 @dataclass
@@ -152,6 +160,7 @@ class SsgTrialResult:
     # After each of slide … carry (physics): what of the hand touched the object, "(off)" when
     # nothing else did, and "@x,y,z" its centre in the hand frame H (mm): a probe of each trial.
     contacts: str | None = None
+    scoop: str | None = None
 
 
 def load_ssg_trials(
@@ -240,6 +249,7 @@ def _crashed(spec: SsgTrialSpec, e: Exception, wall_s: float) -> SsgTrialResult:
         0.0,
         wall_s,
         error,
+        scoop=spec.scoop,
     )
 
 
@@ -265,6 +275,10 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
 
     t0 = time.perf_counter()
     cell = load_ssg_cell(Path(spec.cell_path))
+    if spec.scoop_part is not None:
+        cell = cell.model_copy(
+            update={"gripper": cell.gripper.with_scoop_part(ScoopParams.of(spec.scoop_part))}
+        )
     sim = build_ssg_sim_cell(cell, seed=spec.seed)
     rec = (
         TrialRecording(Path(spec.record_path), f"trial-{spec.index}", sim.world, sim.arm.tcp_pose)
@@ -286,6 +300,8 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
         settings = bench_grasp_settings(
             cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000, **dict(spec.grasp)
         )
+        if spec.voxels_path is not None:
+            save_voxels(Path(spec.voxels_path), scene_voxels(sim.camera, settings))
         contacts: list[str] = []
         probe = _contact_probe(sim, placed, contacts)
 
@@ -320,6 +336,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
             sim_s=round(rep.duration_s, 2),
             wall_s=round(time.perf_counter() - t0, 2),
             contacts=" ".join(contacts),
+            scoop=spec.scoop,
         )
     except Exception as e:  # a crashed trial is a failed trial, reported, never a lost campaign
         return _crashed(spec, e, round(time.perf_counter() - t0, 2))

@@ -6,6 +6,7 @@ plate's normal along H's x)."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -28,7 +29,7 @@ class ScoopParams:
         return np.array([getattr(self, k) for k in SCOOP_VARIABLES])
 
     @classmethod
-    def of(cls, v: np.ndarray | list[float]) -> ScoopParams:
+    def of(cls, v: np.ndarray | Sequence[float]) -> ScoopParams:
         """From x̂ (the first five entries of ``v``)."""
         return cls(*(float(a) for a in list(v)[:5]))
 

@@ -63,8 +63,10 @@ class TopScoopGraspModel:
     clearance_m: float = 0.005
     max_slide_m: float = 0.02
     touch_depth_m: float = 0.0015  # an object this close to the scoop's face leans on it
-    flex_steps: int = 24
+    flex_steps: int = 16
     points_per_phalanx: int = 3
+    max_hull_vertices: int = 100
+    cut_tolerance_m: float = 0.002  # a scoop this little into the object's (coarse) hull does not cut it
     plate_grid: tuple[int, int] = (9, 9)  # across the width, down the length
     # A departure from Eq. 6.1: among grasps of equal GII, the smaller scoop (lighter, it fits
     # where a larger one does not). Without it the GII is flat in l, w and δy wherever the
@@ -75,7 +77,7 @@ class TopScoopGraspModel:
 
     def __post_init__(self) -> None:
         hull = self.obj.mesh.convex_hull
-        self._body = ConvexBody.of(hull)
+        self._body = ConvexBody.of(hull, self.max_hull_vertices)
         self._verts = np.asarray(hull.vertices)
         self._centroid = np.asarray(hull.centroid)
         self._radius_m = float(np.max(np.linalg.norm(self._verts - self._centroid, axis=1)))
@@ -158,9 +160,9 @@ class TopScoopGraspModel:
         self.evaluations += P
         pl = self.place(X)
         plate = self._plate_points(pl, X)
-        cuts = self._body.inside(plate).any(-1)
-        feasible = ~cuts & ~self._palm_beyond_wall(X, pl["p_H"])
         u_s3 = np.c_[pl["u_s"], np.zeros(P)]
+        cuts = self._body.inside(plate + self.cut_tolerance_m * u_s3[:, None]).any(-1)
+        feasible = ~cuts & ~self._palm_beyond_wall(X, pl["p_H"])
         gap = np.einsum("pi,pi->p", pl["plate_xy"], pl["u_s"]) - self._support_m(pl["u_s"])
         slide = np.where((gap >= 0.0) & (gap <= self.max_slide_m), gap, 0.0)
         shift = slide[:, None] * u_s3  # the object moves by this; in O the hand moves back by it
