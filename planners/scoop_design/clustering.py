@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from sklearn.mixture import GaussianMixture
+from threadpoolctl import threadpool_limits
 
 
 @dataclass(frozen=True)
@@ -34,13 +35,14 @@ def cluster_scoops(
     sd = np.where(sd > 0, sd, 1.0)
     Z = (X - mu) / sd
     fits: dict[int, GaussianMixture] = {}
-    for k in k_candidates:
-        if k >= len(Z):
-            continue
-        gm = GaussianMixture(
-            k, covariance_type="full", init_params="kmeans", n_init=3, random_state=seed, reg_covar=1e-4
-        )
-        fits[k] = gm.fit(Z)
+    with threadpool_limits(1):  # small fits: threads only contend (11 s against 1.8 s on 2 busy cores)
+        for k in k_candidates:
+            if k >= len(Z):
+                continue
+            gm = GaussianMixture(
+                k, covariance_type="full", init_params="kmeans", n_init=3, random_state=seed, reg_covar=1e-4
+            )
+            fits[k] = gm.fit(Z)
     if not fits:
         raise ValueError(f"too few samples ({len(Z)}) for any of K = {k_candidates}")
     bic = {k: float(gm.bic(Z)) for k, gm in fits.items()}

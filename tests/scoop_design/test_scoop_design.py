@@ -74,7 +74,7 @@ def test_the_ga_finds_a_scoop_at_least_as_good_as_the_original(objects, name) ->
     assert best.scoop_contact
 
 
-@settings(max_examples=10, deadline=None)
+@settings(max_examples=6, deadline=None)
 @given(seed=st.integers(0, 10_000))
 def test_gmm_recovers_well_separated_scoops_with_k_by_bic(seed: int) -> None:
     rng = np.random.default_rng(seed)

@@ -87,6 +87,12 @@ def test_every_scoop_then_the_cnns_choice(tmp_path: Path, capsys: pytest.Capture
         == 0
     )
     assert json.loads(capsys.readouterr().out)["samples"] == 2
+    objects = str(CONFIG / "objects" / "scoop_design_test.yaml")
+    select = ["design", "select", "--object", "orange", "--objects", objects, "--model", str(model), "--json"]
+    assert main(select) == 0
+    picked = json.loads(capsys.readouterr().out)
+    assert set(picked["predicted"]) == {"OS", "1A"} and picked["choice"] in ("OS", "1A")
+    assert all(0.0 <= p <= 1.0 for p in picked["predicted"].values())
     cnn = _trials_file(tmp_path, "exp2", selection="cnn", model_dir=str(model))
     assert (
         main(["trials", str(cnn), "--workers", "2", "--out", str(tmp_path / "exp2"), "--json", "--quiet"])
