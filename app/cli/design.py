@@ -186,7 +186,7 @@ def train_select_command(args: argparse.Namespace) -> int:
 def select_command(args: argparse.Namespace) -> int:
     """Place the object against the bench's wall, capture the scene's grid, print each scoop's
     predicted success."""
-    from scoopcell.app.cli.scoop_design_trials import ORIGINAL, _capture_only
+    from scoopcell.app.cli.scoop_design_trials import ORIGINAL, capture_scene_grid
     from scoopcell.app.runs.voxel_files import load_voxels
     from scoopcell.app.scoop_grasp.trials import SsgTrialSpec
 
@@ -219,7 +219,7 @@ def select_command(args: argparse.Namespace) -> int:
             scoop=ORIGINAL,
             voxels_path=str(grid),
         )
-        _capture_only(spec)
+        capture_scene_grid(spec)
         predicted = predicted_success(model, scoops, load_voxels(grid))
     best = max(predicted, key=lambda s: predicted[s])
     result = {"hand": args.hand, "object": args.object, "predicted": predicted, "choice": best}

@@ -62,6 +62,8 @@ class ScoopDesignTrialsConfig(StrictModel):
     xy_jitter_m: Annotated[float, Field(ge=0.0, le=0.1)] = 0.02
     object_friction: Annotated[float, Field(ge=0.0, le=2.0)] = 0.5
     voxels_dir: str | None = None  # default runs/trials/<file name>/voxels
+    # selection: every — also give the CNN's estimate per object and scoop (Table 6.2's layout)
+    compare_cnn: bool = False
 
 
 def _params(row: dict[str, Any]) -> ScoopParams:
@@ -123,7 +125,7 @@ def load(path: Path, options: CampaignOptions) -> Loaded:
         raise ConfigError(f"{path}: field scoops: unknown scoop {unknown[0]!r} (known: {', '.join(scoops)})")
     if cfg.scoops:
         scoops = {k: v for k, v in scoops.items() if k in cfg.scoops or k == ORIGINAL}
-    if cfg.selection == "cnn":
+    if cfg.selection == "cnn" or cfg.compare_cnn:
         try:
             _, chosen_from = load_selection(Path(cfg.model_dir))
         except SelectionDataError as e:
@@ -228,7 +230,7 @@ def _choose(spec: ScoopDesignTrialSpec) -> tuple[SsgTrialSpec, dict[str, float]]
 
     probe = replace(spec.ssg, scoop=ORIGINAL, scoop_part=None)
     grid_path = Path(str(spec.ssg.voxels_path))
-    _capture_only(probe)
+    capture_scene_grid(probe)
     model, scoops = load_selection(Path(str(spec.model_dir)))
     predicted = predicted_success(model, scoops, load_voxels(grid_path))
     best = max(predicted, key=lambda s: predicted[s])
@@ -236,7 +238,7 @@ def _choose(spec: ScoopDesignTrialSpec) -> tuple[SsgTrialSpec, dict[str, float]]
     return replace(spec.ssg, scoop=best, scoop_part=part), predicted
 
 
-def _capture_only(spec: SsgTrialSpec) -> None:
+def capture_scene_grid(spec: SsgTrialSpec) -> None:
     """Build the bench, place the object against the wall and save the scene's grid."""
     from scoopcell.app.runs.voxel_files import save_voxels
     from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
@@ -318,7 +320,36 @@ def summarise(results: list[ScoopDesignTrialResult], loaded: Loaded) -> dict[str
             o: sorted({r.scoop for r in results if r.object == o and r.condition == "optimal"})
             for o in cfg.objects or ()
         }
+    if cfg.selection == "every" and cfg.compare_cnn:
+        out["cnn"] = _cnn_estimates(results, Path(cfg.model_dir))
+        out["cnn_choice_is_best"] = {
+            o: max(est, key=lambda s: est[s]) in _best_measured(out["per_object"][o])
+            for o, est in out["cnn"].items()
+        }
     out["errors"] = [f"trial {r.index} ({r.object}): {r.error.splitlines()[0]}" for r in results if r.error]
+    return out
+
+
+def _best_measured(per_scoop: dict[str, dict[str, int]]) -> set[str]:
+    """The scoops with the highest measured success rate (ties: all of them)."""
+    rate = {s: c["success"] / max(c["trials"], 1) for s, c in per_scoop.items()}
+    top = max(rate.values())
+    return {s for s, r in rate.items() if r == top}
+
+
+def _cnn_estimates(results: list[ScoopDesignTrialResult], model_dir: Path) -> dict[str, dict[str, float]]:
+    """The CNN's mean estimate per object and scoop over the grids of that object's trials."""
+    from scoopcell.app.runs.voxel_files import load_voxels
+
+    model, scoops = load_selection(model_dir)
+    grids: dict[str, list[np.ndarray]] = {}
+    for r in results:
+        if r.voxels_path and Path(r.voxels_path).exists():
+            grids.setdefault(r.object, []).append(load_voxels(Path(r.voxels_path)))
+    out = {}
+    for o, gs in grids.items():
+        est = [predicted_success(model, scoops, g) for g in gs]
+        out[o] = {s: round(float(np.mean([e[s] for e in est])), 3) for s in scoops}
     return out
 
 
@@ -344,6 +375,11 @@ def write_outputs(
     )
     md = f"# Scoop grasps sliding down a wall, by scoop (thesis ch. 6.3; selection: {summary['selection']})\n\n"
     md += "\n".join(rows) + "\n"
+    if "cnn" in summary:
+        md += "\nThe CNN's estimate (mean over each object's grids), and whether its choice is the best measured scoop:\n\n"
+        for o, est in summary["cnn"].items():
+            md += f"- {o}: " + ", ".join(f"{s} {p:.2f}" for s, p in est.items())
+            md += f" — {'best' if summary['cnn_choice_is_best'][o] else 'not the best'}\n"
     if summary["selection"] == "cnn":
         md += f"\nThesis, Experiment 2 (Fig. 6.9a): original {THESIS_EXP2['original']:.0%}, optimal (the CNN's) {THESIS_EXP2['optimal']:.0%}.\n"
     if summary["errors"]:

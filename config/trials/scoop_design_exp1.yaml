@@ -7,6 +7,8 @@ objects_file: ../objects/scoop_design_test.yaml
 objects: [tennis_ball, body_spray, white_box]
 scoops_file: runs/design/scoops_ssg/scoops.json
 selection: every
+compare_cnn: true   # the CNN's estimate beside the measured rates (needs design train-select)
+model_dir: runs/design/select_ssg
 plane: wall
 trials_per_condition: 10
 seed: 6301
