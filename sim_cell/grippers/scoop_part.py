@@ -21,6 +21,7 @@ import numpy as np
 import trimesh
 
 from scoopcell.planners.grippers.scoop_part import ScoopParams
+from scoopcell.sim_cell.grippers.ssg_designed_scoop import box_inertial_xml
 
 
 def scoop_plate_mesh(
@@ -36,15 +37,6 @@ def scoop_plate_mesh(
         pts += [(0.0, y, 0.0), (t, y, 0.0), (0.0, y, -length + wedge), (t, y, -length + wedge)]
         pts += [(0.0, y, -length), (tip_m, y, -length)]
     return trimesh.convex.convex_hull(np.asarray(pts))
-
-
-def _inertial(mass_kg: float, size: tuple[float, float, float], xyz: tuple[float, float, float]) -> str:
-    x, y, z = size
-    i = [max(mass_kg * (a * a + b * b) / 12, 1e-6) for a, b in ((y, z), (x, z), (x, y))]
-    return (
-        f'<inertial><mass value="{mass_kg:.5f}"/><origin xyz="{xyz[0]:.5f} {xyz[1]:.5f} {xyz[2]:.5f}"/>'
-        f'<inertia ixx="{i[0]:.3e}" ixy="0" ixz="0" iyy="{i[1]:.3e}" iyz="0" izz="{i[2]:.3e}"/></inertial>'
-    )
 
 
 def scoop_part_xml(
@@ -63,12 +55,12 @@ def scoop_part_xml(
     plate = f"{prefix}_plate"
     geom = f'<geometry><mesh filename="{mesh_path}"/></geometry>'
     return (
-        f'<link name="{adapter}">{_inertial(0.01, (0.01, 0.02, 0.01), (0.0, 0.0, 0.0))}</link>\n'
+        f'<link name="{adapter}">{box_inertial_xml(0.01, (0.0, 0.0, 0.0), (0.01, 0.02, 0.01))}</link>\n'
         f'<joint name="{prefix}_mount" type="fixed"><parent link="{parent_link}"/><child link="{adapter}"/>'
         f'<origin xyz="{params.dx_m:.5f} {params.dy_m:.5f} 0" rpy="0 0 {params.yaw_rad:.5f}"/></joint>\n'
         f'<link name="{plate}"><visual>{geom}<material name="{plate}_m"><color rgba="{rgba}"/></material></visual>'
         f"<collision>{geom}</collision>\n"
-        f"{_inertial(mass, (thickness_m, params.width_m, params.length_m), (thickness_m / 2, 0.0, -params.length_m / 2))}</link>\n"
+        f"{box_inertial_xml(mass, (thickness_m / 2, 0.0, -params.length_m / 2), (thickness_m, params.width_m, params.length_m))}</link>\n"
         f'<joint name="{prefix}_hinge" type="revolute"><parent link="{adapter}"/><child link="{plate}"/>'
         f'<origin xyz="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.5" upper="0.5" effort="5" velocity="5"/></joint>'
     )

@@ -52,7 +52,10 @@ def _boxes_xml(
     return "\n".join(out)
 
 
-def _inertial(mass_kg: float, centre: tuple[float, float, float], size: tuple[float, float, float]) -> str:
+def box_inertial_xml(
+    mass_kg: float, centre: tuple[float, float, float], size: tuple[float, float, float]
+) -> str:
+    """A box's ``<inertial>`` (kg, m; each moment at least 1e-6 kg·m²) centred at ``centre``."""
     x, y, z = size
     moments = [max(mass_kg * (a * a + b * b) / 12, 1e-6) for a, b in ((y, z), (x, z), (x, y))]
     return (
@@ -94,7 +97,7 @@ def designed_scoop_xml(spec: SoftScoopGripperSpec, tip_mesh: Path, link: str, rg
     carrier = (
         f'<link name="{link}"><visual><origin xyz="0 0 0"/>{tip_geom}<material name="{link}_m"><color rgba="{rgba}"/></material></visual>'
         f'<collision><origin xyz="0 0 0"/>{tip_geom}</collision>\n'
-        f"{_inertial(0.03, (L - spec.scoop_wedge_length_m / 2, 0.0, -t / 2), (L, W, t))}</link>"
+        f"{box_inertial_xml(0.03, (L - spec.scoop_wedge_length_m / 2, 0.0, -t / 2), (L, W, t))}</link>"
     )
     parts = [carrier]
     bounds = {
@@ -108,7 +111,7 @@ def designed_scoop_xml(spec: SoftScoopGripperSpec, tip_mesh: Path, link: str, rg
         mass = max(area * t * ABS_DENSITY_KG_M3, 1e-3)
         centre = ((y0 + y1) / 2, (x0 + x1) / 2 - W / 2, -t / 2)
         parts.append(
-            f'<link name="{name}">\n{_boxes_xml(boxes, spec, rgba, name)}\n{_inertial(mass, centre, (y1 - y0, x1 - x0, t))}</link>\n'
+            f'<link name="{name}">\n{_boxes_xml(boxes, spec, rgba, name)}\n{box_inertial_xml(mass, centre, (y1 - y0, x1 - x0, t))}</link>\n'
             f'<joint name="{name}_fixed" type="fixed"><parent link="{link}"/><child link="{name}"/><origin xyz="0 0 0"/></joint>'
         )
     # one element per line: Bullet's URDF reader failed on some designs' single long line
