@@ -150,6 +150,7 @@ class ScoopDesignTrialSpec:
     condition: str  # a scoop's label (selection: every), or original / optimal (cnn)
     model_dir: str | None = None
     scoops: tuple[tuple[str, tuple[float, float, float, float, float]], ...] = ()
+    record_path: str | None = None  # trials --record: this trial's rerun recording
 
 
 @dataclass(frozen=True)
@@ -177,9 +178,10 @@ def plan(loaded: Loaded, path: Path, per_condition: int | None) -> list[ScoopDes
     cx, cy = load_ssg_cell(Path(cell_path)).object_area_xy_m
     k = per_condition or cfg.trials_per_condition
     rng = np.random.default_rng(cfg.seed)
+    # one folder per seed and count: the same placements (and grids) whenever both are the same
     vox = (
         Path(cfg.voxels_dir) if cfg.voxels_dir else Path("runs") / "trials" / path.stem / "voxels"
-    ) / f"seed{cfg.seed}"
+    ) / f"seed{cfg.seed}_k{k}"
     conditions = list(loaded.scoops) if cfg.selection == "every" else ["original", "optimal"]
     parts = tuple((s, _part(p)) for s, p in loaded.scoops.items())
     specs: list[ScoopDesignTrialSpec] = []
@@ -268,6 +270,7 @@ def run_trial(spec: ScoopDesignTrialSpec) -> ScoopDesignTrialResult:
         ssg = spec.ssg
         if spec.model_dir is not None:
             ssg, predicted = _choose(spec)
+        ssg = replace(ssg, record_path=spec.record_path)
         r: SsgTrialResult = run_ssg_trial(ssg)
         return ScoopDesignTrialResult(
             spec.index,
