@@ -22,6 +22,7 @@ import numpy as np
 from scoopcell.app.campaigns.engine import TrialProgress, run_campaign
 from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.runs.run_log import write_json_atomic
+from scoopcell.app.scoop_design import HANDS
 from scoopcell.planners.grippers.scoop_part import ORIGINAL_SSG_SCOOP, SCOOP_VARIABLES, ScoopParams
 from scoopcell.planners.grippers.soft_hand import SoftHandSpec
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
@@ -31,7 +32,6 @@ from scoopcell.planners.scoop_design.optimise import PairOptimum, optimise_pair
 from scoopcell.planners.scoop_design.top_grasp import random_wall_yaws_rad
 
 HandName = Literal["ssg", "softhand"]
-HANDS: tuple[str, ...] = ("ssg", "softhand")
 
 # Table 6.1 (mm, mm, mm, mm, deg)
 THESIS_SCOOPS: dict[str, list[tuple[str, tuple[float, float, float, float, float]]]] = {

@@ -17,7 +17,8 @@ import torch
 
 from scoopcell.app.runs.run_log import write_json_atomic
 from scoopcell.app.runs.voxel_files import load_voxels
-from scoopcell.planners.learning.voxel_cnn import TrainSettings, VoxelCnn, predict, train_voxel_cnn
+from scoopcell.planners.learning.train_settings import TrainSettings
+from scoopcell.planners.learning.voxel_cnn import VoxelCnn, predict, train_voxel_cnn
 
 
 class SelectionDataError(ValueError):

@@ -12,6 +12,8 @@ import numpy as np
 import torch
 from torch import nn
 
+from scoopcell.planners.learning.train_settings import TrainSettings
+
 
 class VoxelCnn(nn.Module):
     """The network (see the module doc); ``forward`` gives raw scores (B, N) for grids (B, 32, 32, 32)."""
@@ -35,18 +37,6 @@ class VoxelCnn(nn.Module):
         """Raw scores (B, N) of occupancy grids (B, n, n, n)."""
         scores: torch.Tensor = self.head(self.features(grids.unsqueeze(1)))
         return scores
-
-
-@dataclass(frozen=True)
-class TrainSettings:
-    """Adam and the augmentation (units: voxels, quarter turns)."""
-
-    epochs: int = 60
-    batch_size: int = 16
-    learning_rate: float = 1e-3
-    weight_decay: float = 1e-4
-    max_shift_voxels: int = 2
-    seed: int = 0
 
 
 @dataclass

@@ -86,9 +86,10 @@ def _joint(
     velocity: float,
     roll_rad: float = 0.0,
 ) -> str:
+    rpy = f' rpy="{roll_rad} 0 0"' if roll_rad else ""
     return (
         f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
-        f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}" rpy="{roll_rad} 0 0"/><axis xyz="{axis}"/>'
+        f'<origin xyz="{xyz[0]} {xyz[1]} {xyz[2]}"{rpy}/><axis xyz="{axis}"/>'
         f'<limit lower="{lo}" upper="{hi}" effort="{effort}" velocity="{velocity}"/>'
         "</joint>"
     )

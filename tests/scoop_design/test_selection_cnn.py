@@ -17,7 +17,8 @@ from scoopcell.app.scoop_design.selection import (
     predicted_success,
     train_selection,
 )
-from scoopcell.planners.learning.voxel_cnn import TrainSettings, predict, train_voxel_cnn
+from scoopcell.planners.learning.train_settings import TrainSettings
+from scoopcell.planners.learning.voxel_cnn import predict, train_voxel_cnn
 from scoopcell.vision.voxels import voxelise, wall_frame
 
 
