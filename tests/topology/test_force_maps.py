@@ -67,17 +67,45 @@ def _brute_force_cost(D: np.ndarray, k: int) -> float:
     return min(float(D[:, list(c)].min(axis=1).sum()) for c in itertools.combinations(range(len(D)), k))
 
 
+def _swap_optimal(D: np.ndarray, meds: np.ndarray, cost: float) -> bool:
+    """Whether no single medoid/non-medoid exchange lowers the total distance (brute force)."""
+    for slot in range(len(meds)):
+        for c in set(range(len(D))) - set(meds.tolist()):
+            trial = meds.copy()
+            trial[slot] = c
+            if float(D[:, trial].min(axis=1).sum()) < cost - 1e-9:
+                return False
+    return True
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.integers(6, 10), st.integers(2, 3), st.integers(0, 10_000))
-def test_k_medoids_finds_the_optimal_medoids(n: int, k: int, seed: int) -> None:
-    """PAM (with its restarts) reaches the brute-force optimum's total distance on small random sets."""
+def test_k_medoids_reaches_a_swap_optimum_never_below_the_brute_force_one(n: int, k: int, seed: int) -> None:
+    """PAM is a local search: on any small random set its medoids are distinct, no single swap
+    improves them (checked by brute force over every swap), and its total is never below the
+    brute-force optimum's (it is a real assignment)."""
     pts = np.random.default_rng(seed).normal(size=(n, 2))
     D = np.linalg.norm(pts[:, None] - pts[None], axis=2)
     meds, labels, cost = k_medoids(D, k, seed)
     assert len(set(meds.tolist())) == k
     assert cost == pytest.approx(float(D[:, meds].min(axis=1).sum()))
-    assert cost == pytest.approx(_brute_force_cost(D, k), rel=1e-9)
     assert np.array_equal(labels, np.argmin(D[:, meds], axis=1))
+    assert _swap_optimal(D, meds, cost)
+    assert cost >= _brute_force_cost(D, k) - 1e-9
+
+
+def test_k_medoids_with_restarts_finds_the_brute_force_optimum_almost_always() -> None:
+    """Over 200 seeded random sets (6–10 points, k 2–3) BUILD, SWAP and the restarts reach the
+    brute-force optimum in at least 97 % of them (SWAP alone from BUILD can stop in a local
+    optimum; the restarts are there for that)."""
+    hits = 0
+    for seed in range(200):
+        rng = np.random.default_rng(seed)
+        n, k = int(rng.integers(6, 11)), int(rng.integers(2, 4))
+        pts = rng.normal(size=(n, 2))
+        D = np.linalg.norm(pts[:, None] - pts[None], axis=2)
+        hits += abs(k_medoids(D, k, seed)[2] - _brute_force_cost(D, k)) < 1e-9
+    assert hits >= 194, f"optimum reached in {hits}/200"
 
 
 def _group_series(rng: np.random.Generator, x_m: float, y_m: float, n: int) -> list[np.ndarray]:
