@@ -16,6 +16,7 @@ from scipy.spatial import ConvexHull
 from scoopcell.planners.genetic import GAResult, GASettings, maximise
 from scoopcell.planners.grasp_quality import gii_batch, grasp_matrix_batch
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
+from scoopcell.planners.hand_closure import ConvexBody
 from scoopcell.planners.objects import GraspObject
 
 Objective = Literal["f_o1", "f_o2"]
@@ -117,12 +118,7 @@ class ScoopGraspModel:
 
     def __post_init__(self) -> None:
         hull = self.obj.mesh.convex_hull
-        planes = np.c_[
-            hull.face_normals, np.einsum("ij,ij->i", hull.face_normals, hull.vertices[hull.faces[:, 0]])
-        ]
-        planes = np.unique(np.round(planes, 6), axis=0)  # coplanar triangles: one plane
-        self._A, self._b = planes[:, :3], planes[:, 3]  # outward normals, offsets
-        self._box = np.asarray(hull.bounds)
+        self._body = ConvexBody.of(hull)  # the hull's planes (coplanar triangles: one plane)
         self._centroid = np.asarray(hull.centroid)
         self._radius_m = float(np.max(np.linalg.norm(hull.vertices - self._centroid, axis=1)))
         shadow = ConvexHull(hull.vertices[:, :2])
@@ -179,7 +175,7 @@ class ScoopGraspModel:
         g = self.geometry
         pts_S = self.finger_points(X)
         pts_O = self.to_object(X, pts_S)
-        inside = self._inside_hull(pts_O)  # (P, 2, Q, K)
+        inside = self._body.inside(pts_O)  # (P, 2, Q, K)
         below = pts_S[..., 2] < 0.0  # a phalanx that reaches the scoop first stops there
         hit_q = inside.any(-1)  # (P, 2, Q)
         blocked = below.any(-1)
@@ -191,9 +187,7 @@ class ScoopGraspModel:
         ins_at = inside[pi, fi, qi]  # (P, 2, K)
         ki = ins_at.argmax(-1)
         contact_O = pts_O[pi, fi, qi, ki]  # (P, 2, 3)
-        depth = contact_O @ self._A.T - self._b  # (P, 2, F): ≤ 0 on every facet = inside
-        crossed = depth.argmax(-1)  # the facet closest to the surface
-        normal_O = -self._A[crossed]  # inward
+        normal_O = self._body.inward_normal(contact_O)  # of the facet closest to the surface
         # The scoop: one contact under the centre, normal +z (into the object).
         scoop_c = np.broadcast_to(np.array([0.0, 0.0, 0.0]), (P, 1, 3))
         scoop_n = np.broadcast_to(np.array([0.0, 0.0, 1.0]), (P, 1, 3))
@@ -231,21 +225,6 @@ class ScoopGraspModel:
             "contact_normals": normals,  # inward (a hard-finger G uses the points only)
             "contact_valid": valid,
         }
-
-    def _inside_hull(self, pts: np.ndarray) -> np.ndarray:
-        """Whether each point (…, 3, object frame) is inside the hull (on the inner side of
-        every facet plane): the hull's box first, then the planes for the points in the box,
-        in blocks (one matrix product each; a single product over every point and facet
-        would need gigabytes)."""
-        flat = pts.reshape(-1, 3)
-        lo, hi = self._box
-        near = np.flatnonzero(np.all((flat >= lo) & (flat <= hi), axis=1))
-        inside = np.zeros(len(flat), dtype=bool)
-        block = 8192
-        for k in range(0, len(near), block):
-            idx = near[k : k + block]
-            inside[idx] = (flat[idx] @ self._A.T - self._b).max(axis=1) <= 0.0
-        return inside.reshape(pts.shape[:-1])
 
     def _foot_in_S(self, X: np.ndarray) -> np.ndarray:
         """The foot outline's points (P, K, 2) in S for every individual."""
