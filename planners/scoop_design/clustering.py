@@ -9,8 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from sklearn.mixture import GaussianMixture
-from threadpoolctl import threadpool_limits
+
+from scoopcell.planners.mixtures import DEFAULT_K, fit_mixture_bic
 
 
 @dataclass(frozen=True)
@@ -26,30 +26,12 @@ class ScoopClusters:
 
 
 def cluster_scoops(
-    samples: np.ndarray, k_candidates: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7, 8), seed: int = 0
+    samples: np.ndarray, k_candidates: tuple[int, ...] = DEFAULT_K, seed: int = 0
 ) -> ScoopClusters:
-    """Fit a full-covariance mixture for every K (fewer than the samples) and keep the one of
-    least BIC; components ordered by their first variable (δx), then the second."""
-    X = np.asarray(samples, dtype=float)
-    mu, sd = X.mean(0), X.std(0)
-    sd = np.where(sd > 0, sd, 1.0)
-    Z = (X - mu) / sd
-    fits: dict[int, GaussianMixture] = {}
-    with threadpool_limits(1):  # small fits: threads only contend (11 s against 1.8 s on 2 busy cores)
-        for k in k_candidates:
-            if k >= len(Z):
-                continue
-            gm = GaussianMixture(
-                k, covariance_type="full", init_params="kmeans", n_init=3, random_state=seed, reg_covar=1e-4
-            )
-            fits[k] = gm.fit(Z)
-    if not fits:
-        raise ValueError(f"too few samples ({len(Z)}) for any of K = {k_candidates}")
-    bic = {k: float(gm.bic(Z)) for k, gm in fits.items()}
-    k_best = min(bic, key=lambda k: bic[k])
-    gm = fits[k_best]
-    means = gm.means_ * sd + mu
-    order = np.lexsort((means[:, 1], means[:, 0]))
-    remap = np.empty(k_best, dtype=int)
-    remap[order] = np.arange(k_best)
-    return ScoopClusters(k_best, bic, means[order], gm.weights_[order], remap[gm.predict(Z)])
+    """The mixture of least BIC (``planners.mixtures.fit_mixture_bic``); components ordered by
+    their first variable (δx), then the second."""
+    fit = fit_mixture_bic(samples, k_candidates, seed)
+    order = np.lexsort((fit.means[:, 1], fit.means[:, 0]))
+    remap = np.empty(fit.k, dtype=int)
+    remap[order] = np.arange(fit.k)
+    return ScoopClusters(fit.k, fit.bic, fit.means[order], fit.weights[order], remap[fit.labels])
