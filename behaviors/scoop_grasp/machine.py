@@ -8,6 +8,8 @@ from __future__ import annotations
 import itertools
 from typing import Any
 
+from scoopcell.behaviors.grasp_order import order_machine, outcomes_in
+
 STATES = [
     "perceive",
     "plan",
@@ -45,21 +47,10 @@ SCOOP_GRASP_MACHINE: dict[str, Any] = {
 }
 
 
-def _to_next(dest: str) -> str:
-    return "next" if dest in ("done", "failed") else dest
-
-
-# An order of grasps under the cell machine: each line runs the grasp's states; where a single
-# grasp ends (done, failed) the order goes to ``next``, which takes the following line
-# (``more``) or ends the task (the cell's ``finished``).
-SCOOP_GRASP_ORDER_MACHINE: dict[str, Any] = {
-    "states": [*(s for s in STATES if s not in ("done", "failed")), "next"],
-    "initial": "perceive",
-    "transitions": [
-        *({**t, "dest": _to_next(t["dest"])} for t in SCOOP_GRASP_MACHINE["transitions"]),
-        {"trigger": "more", "source": "next", "dest": "perceive"},
-    ],
-}
+# An order of grasps under the cell machine (``behaviors.grasp_order``): where a single grasp
+# ends (done, failed) the order goes to ``next``, which takes the following line (``more``) or
+# ends the task (the cell's ``finished``).
+SCOOP_GRASP_ORDER_MACHINE: dict[str, Any] = order_machine(SCOOP_GRASP_MACHINE)
 # Nothing held, nothing pressed on: a pause takes effect here (a resume starts the line again
 # at ``perceive``; between two lines, the pause comes at the next line's ``perceive``).
 SAFE_STATES = ("perceive", "plan")
@@ -67,11 +58,4 @@ SAFE_STATES = ("perceive", "plan")
 
 def outcomes_from(state: str) -> tuple[str, ...]:
     """The outcome triggers the order machine accepts in ``state`` (``next``: more, finished)."""
-    if state == "next":
-        return ("more", "finished")
-    found: list[str] = []
-    for t in SCOOP_GRASP_ORDER_MACHINE["transitions"]:
-        sources = t["source"] if isinstance(t["source"], list) else [t["source"]]
-        if state in sources and t["trigger"] not in found:
-            found.append(t["trigger"])
-    return tuple(found)
+    return outcomes_in(SCOOP_GRASP_ORDER_MACHINE, state)

@@ -1,0 +1,244 @@
+"""The grasp with learned primitives (thesis ch. 4.3.1) over the Arm, ScoopHand and DepthCamera
+interfaces: the object's cloud from the fixed RGB-D camera gives its frame {O} and box; a
+``GraspChooser`` (the learned primitives, or a synthetic demonstrator) gives the pre-grasp, the
+dovetails and the approach path; the arm follows the path, the fingers flex until they touch,
+the scoop closes, the hand lifts and turns the scoop level against gravity and carries the
+object to the drop-off."""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from scoopcell.devices.errors import MotionRejected
+from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
+from scoopcell.planners.primitives.choice import GraspChoice, GraspChooser, NoPrimitive
+from scoopcell.planners.primitives.object_model import ObjectFrame, object_frame
+from scoopcell.vision.point_cloud import crop_box, depth_to_points
+from scoopcell.vision.scene_segmentation import segment_scene
+
+EventSink = Callable[[str, dict[str, Any]], None]
+
+
+@dataclass(frozen=True)
+class PrimitiveGraspSettings:
+    """Execution parameters (m, m/s, rad, s). ``workspace_lo_m``/``hi_m`` crop the cloud to
+    the table in front of the arm; ``arm_base_xy_m`` fixes the sign of the object frame;
+    ``primitive_index`` picks a primitive of the object's class (None: the chooser's pick)."""
+
+    seed: int = 0
+    workspace_lo_m: tuple[float, float, float] = (0.3, -0.27, -0.02)
+    workspace_hi_m: tuple[float, float, float] = (0.85, 0.27, 0.35)
+    min_plane_extent_m: float = 0.2
+    support_gap_m: float = 0.08
+    min_object_points: int = 40
+    arm_base_xy_m: tuple[float, float] = (0.0, 0.0)
+    primitive_index: int | None = None
+    approach_speed_m_s: float = 0.1
+    path_waypoints: int = 6  # of the chosen path, the last ones followed in straight lines
+    flex_effort: float = 1.0
+    scoop_effort: float = 1.0
+    lift_m: float = 0.15
+    lift_speed_m_s: float = 0.08
+    carry_speed_m_s: float = 0.1
+    release_tilt_rad: float = math.radians(40.0)
+    dropoff_pose: np.ndarray | None = None  # T_world_tcp the hand carries the object to
+
+
+@dataclass
+class PrimitiveGraspReport:
+    """How a grasp went: the final state, where it failed and why, the chosen grasp, the
+    object's frame and box, the states visited, whether the object was in the hand at the
+    drop-off, the time taken (cell clock, s)."""
+
+    outcome: str = "failed"
+    failed_in: str | None = None
+    reason: str | None = None
+    choice: GraspChoice | None = None
+    frame: ObjectFrame | None = None
+    trace: list[tuple[str, str]] = field(default_factory=list)
+    held_at_dropoff: bool | None = None
+    duration_s: float = 0.0
+
+
+def level_pose(T_world_hand: np.ndarray) -> np.ndarray:
+    """The same position with the scoop perpendicular to gravity: H's z up, its x the
+    horizontal part of the present x (the heading kept); for a hand rolled on its side
+    (x nearly vertical) the heading of its z is kept instead."""
+    R = np.asarray(T_world_hand)[:3, :3]
+    heading = R[:2, 0] if np.linalg.norm(R[:2, 0]) > 0.2 else R[:2, 2]
+    yaw = math.atan2(float(heading[1]), float(heading[0]))
+    T = np.array(T_world_hand, dtype=float)
+    T[:3, :3] = Rotation.from_euler("z", yaw).as_matrix()
+    return T
+
+
+class PrimitiveGrasp:
+    """The states of one grasp with a learned primitive, as handlers the state runner calls
+    (``behaviors.primitives.order`` runs them nested in the cell machine). ``held`` (optional)
+    says whether the object is in the hand at the drop-off (the SSG has no in-hand sensor)."""
+
+    def __init__(
+        self,
+        arm: Arm,
+        hand: ScoopHand,
+        camera: DepthCamera,
+        chooser: GraspChooser,
+        settings: PrimitiveGraspSettings,
+        on_event: EventSink | None = None,
+        held: Callable[[], bool] | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.arm, self.hand, self.camera = arm, hand, camera
+        self.chooser = chooser
+        self.s = settings
+        self._emit = on_event or (lambda name, data: None)
+        self._held = held
+        self._clock = clock
+        self.report = PrimitiveGraspReport()
+        self.object_points: np.ndarray | None = None
+
+    def handlers(self) -> dict[str, Callable[[], tuple[str, str | None]]]:
+        """Each state's handler: it returns the outcome and, when not ``succeeded``, why."""
+        return {
+            "perceive": self._do_perceive,
+            "choose": self._do_choose,
+            "set_fingers": self._do_set_fingers,
+            "approach": self._do_approach,
+            "flex": self._do_flex,
+            "close_scoop": self._do_close_scoop,
+            "lift": self._do_lift,
+            "level": self._do_level,
+            "carry": self._do_carry,
+            "release": self._do_release,
+            "retreat": self._do_retreat,
+        }
+
+    def _do_perceive(self) -> tuple[str, str | None]:
+        frame = self.camera.read_rgbd()
+        pts = depth_to_points(frame.depth_m, frame.intrinsics.matrix(), frame.T_world_camera)
+        pts = crop_box(pts, np.asarray(self.s.workspace_lo_m), np.asarray(self.s.workspace_hi_m))
+        try:
+            scene = segment_scene(
+                pts,
+                seed=self.s.seed,
+                touch_m=0.012,
+                min_plane_extent_m=self.s.min_plane_extent_m,
+                support_gap_m=self.s.support_gap_m,
+            )
+        except ValueError as e:
+            return "failed", str(e)
+        if len(scene.object_points) < self.s.min_object_points:
+            return "failed", f"the object cluster has {len(scene.object_points)} points"
+        self.object_points = np.asarray(scene.object_points)
+        self.report.frame = object_frame(self.object_points, self.s.arm_base_xy_m)
+        self._emit("object", {"lwh_m": np.round(self.report.frame.lwh_m, 4).tolist(), "points": len(pts)})
+        return "succeeded", None
+
+    def _do_choose(self) -> tuple[str, str | None]:
+        assert self.report.frame is not None and self.object_points is not None
+        try:
+            choice = self.chooser.choose(self.report.frame, self.object_points, self.s.primitive_index)
+        except NoPrimitive as e:
+            return "failed", str(e)
+        self.report.choice = choice
+        self._emit(
+            "primitive",
+            {
+                "class": choice.object_class,
+                "primitive": choice.primitive,
+                "strategy": choice.strategy,
+                "pregrasp_m": np.round(choice.T_world_pregrasp[:3, 3], 4).tolist(),
+            },
+        )
+        return "succeeded", None
+
+    def _do_set_fingers(self) -> tuple[str, str | None]:
+        assert self.report.choice is not None
+        self.hand.open_scoop()
+        self.hand.extend_fingers()
+        self.hand.set_dovetails(*self.report.choice.dovetails_rad)
+        return "succeeded", None
+
+    def _do_approach(self) -> tuple[str, str | None]:
+        """A joint move to the path's first kept waypoint, then straight lines through the rest
+        to the pre-grasp."""
+        assert self.report.choice is not None
+        path = self.report.choice.path_world
+        keep = np.unique(np.round(np.linspace(0, len(path) - 1, self.s.path_waypoints)).astype(int))
+        first, *rest = (path[i] for i in keep)
+        try:
+            r = self.arm.move_to_pose(first)
+            for T in rest:
+                if r.status != "done":
+                    break
+                r = self.arm.move_linear(T, self.s.approach_speed_m_s)
+        except MotionRejected as e:
+            return "failed", f"the approach path: {e}"
+        if r.status != "done":
+            return "failed", f"the approach ended {r.status}"
+        return "succeeded", None
+
+    def _do_flex(self) -> tuple[str, str | None]:
+        self.hand.flex_fingers(self.s.flex_effort)
+        return "succeeded", None
+
+    def _do_close_scoop(self) -> tuple[str, str | None]:
+        self.hand.close_scoop(self.s.scoop_effort)
+        return "succeeded", None
+
+    def _do_lift(self) -> tuple[str, str | None]:
+        T = self.arm.tcp_pose()
+        T[2, 3] += self.s.lift_m
+        r = self.arm.move_linear(T, self.s.lift_speed_m_s)
+        return ("succeeded", None) if r.status == "done" else ("failed", f"the lift ended {r.status}")
+
+    def _do_level(self) -> tuple[str, str | None]:
+        """The scoop turned perpendicular to gravity (a joint move: a pure rotation)."""
+        r = self.arm.move_to_pose(level_pose(self.arm.tcp_pose()), 0.3)
+        return ("succeeded", None) if r.status == "done" else ("failed", f"levelling ended {r.status}")
+
+    def _do_carry(self) -> tuple[str, str | None]:
+        """To above the drop-off in a straight line, the scoop level (a slow joint move where the
+        line is beyond the arm); then the judge, where there is one."""
+        if self.s.dropoff_pose is not None:
+            goal = level_pose(self.arm.tcp_pose())  # the heading kept: the object is not swung
+            goal[:3, 3] = np.asarray(self.s.dropoff_pose)[:3, 3]
+            try:
+                r = self.arm.move_linear(goal, self.s.carry_speed_m_s)
+            except MotionRejected:
+                r = self.arm.move_to_pose(goal, 0.3)
+            if r.status != "done":
+                return "failed", f"the carry ended {r.status}"
+        if self._held is not None:
+            self.report.held_at_dropoff = bool(self._held())
+            if not self.report.held_at_dropoff:
+                return "failed", "the object is not in the hand at the drop-off"
+        return "succeeded", None
+
+    def _do_release(self) -> tuple[str, str | None]:
+        """Open the scoop, straighten the fingers and tip the scoop down so the object slides off."""
+        self.hand.open_scoop()
+        self.hand.extend_fingers()
+        T = self.arm.tcp_pose()
+        T[:3, :3] = Rotation.from_rotvec(T[:3, 1] * self.s.release_tilt_rad).as_matrix() @ T[:3, :3]
+        with contextlib.suppress(MotionRejected):
+            self.arm.move_to_pose(T, 0.3)
+        return "succeeded", None
+
+    def _do_retreat(self) -> tuple[str, str | None]:
+        self.arm.stop()
+        self.hand.open_scoop()
+        self.hand.extend_fingers()
+        T = self.arm.tcp_pose()
+        T[2, 3] += 0.08
+        with contextlib.suppress(MotionRejected):
+            self.arm.move_linear(T, 0.1)
+        return "succeeded", None
