@@ -7,7 +7,10 @@ decomposition (``sim_cell.object_bodies``).
 
 Primitive frames before the resting pose: sphere, ellipsoid (semi-axes along x, y, z), box
 (sizes along x, y, z); cylinder, capsule and frustum are built along z (``axis: x`` lays a
-cylinder or capsule along x); the frustum's ``bottom_radius_m`` is at z = 0. ``rest_rpy_deg``
+cylinder or capsule along x); the frustum's ``bottom_radius_m`` is at z = 0; a ``cup`` is a
+hollow frustum open at the top (with a floor, or none: a ring), an ``open_box`` a hollow box.
+``shape_class`` (optional) is what a person would call the shape: sphere, cylinder, hollow,
+cuboid (the labels of thesis ch. 4's shape model). ``rest_rpy_deg``
 turns the shape (extrinsic x-y-z, degrees) before it is set on its lowest point.
 """
 
@@ -32,8 +35,9 @@ class GraspObject:
     """One object: its mesh in the object frame (resting on z = 0, centred on the z axis, m;
     convex or not), mass (kg), the sizes an objects table lists (mm), the lever of its rolling
     resistance (m, PyBullet's rolling friction: primitives roll far more freely than real
-    things), its friction coefficient with the table and hand when the file gives one, and its
-    colour."""
+    things), its friction coefficient with the table and hand when the file gives one, its
+    colour, and the shape class a person would give it (sphere, cylinder, hollow, cuboid; None
+    when the file does not say)."""
 
     name: str
     mass_kg: float
@@ -42,6 +46,7 @@ class GraspObject:
     rolling_friction_m: float = 0.005
     friction: float | None = None
     rgba: Rgba = (0.8, 0.2, 0.2, 1.0)
+    shape_class: str | None = None
 
     @property
     def com_m(self) -> np.ndarray:
@@ -71,6 +76,8 @@ class _ObjectBase(StrictModel):
     rgba: Rgba = (0.8, 0.2, 0.2, 1.0)
     rest_rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
     size_mm: tuple[PositiveFloat, ...] | None = None  # as a table lists it; default: the extents
+    # what a person would call its shape (thesis ch. 4's shape model learns from it); optional
+    shape_class: Literal["sphere", "cylinder", "hollow", "cuboid"] | None = None
 
 
 class SphereObject(_ObjectBase):
@@ -134,6 +141,42 @@ class FrustumObject(_ObjectBase):
         return self
 
 
+class CupObject(_ObjectBase):
+    """A round hollow: a frustum (``bottom_radius_m`` at z = 0, ``top_radius_m`` at
+    ``height_m``) with walls ``wall_m`` thick, open at the top, with a floor as thick unless
+    ``floor`` is false (a ring: a roll of tape)."""
+
+    shape: Literal["cup"]
+    bottom_radius_m: PositiveFloat
+    top_radius_m: PositiveFloat
+    height_m: PositiveFloat
+    wall_m: PositiveFloat = 0.003
+    floor: bool = True
+    sections: Annotated[int, Field(ge=8, le=128)] = 32
+
+    @model_validator(mode="after")
+    def _walls_fit(self) -> CupObject:
+        if self.wall_m >= min(self.bottom_radius_m, self.top_radius_m) or (
+            self.floor and self.wall_m >= self.height_m
+        ):
+            raise ValueError("wall_m must be less than both radii and the height")
+        return self
+
+
+class OpenBoxObject(_ObjectBase):
+    """A box of outer sizes ``size_m`` open at the top, its walls and floor ``wall_m`` thick."""
+
+    shape: Literal["open_box"]
+    size_m: tuple[PositiveFloat, PositiveFloat, PositiveFloat]
+    wall_m: PositiveFloat = 0.003
+
+    @model_validator(mode="after")
+    def _walls_fit(self) -> OpenBoxObject:
+        if 2 * self.wall_m >= min(self.size_m[:2]) or self.wall_m >= self.size_m[2]:
+            raise ValueError("wall_m must be less than half the box's width and its height")
+        return self
+
+
 class MeshObject(_ObjectBase):
     """A triangle mesh file (OBJ, STL, PLY), ``mesh`` relative to the objects file, in the
     file's units times ``scale`` (a mesh in mm: ``scale: 0.001``)."""
@@ -158,11 +201,15 @@ ObjectEntry = Annotated[
     | Annotated[CylinderObject, Tag("cylinder")]
     | Annotated[CapsuleObject, Tag("capsule")]
     | Annotated[FrustumObject, Tag("frustum")]
+    | Annotated[CupObject, Tag("cup")]
+    | Annotated[OpenBoxObject, Tag("open_box")]
     | Annotated[MeshObject, Tag("mesh")],
     Discriminator(
         _shape_of,
         custom_error_type="shape",
-        custom_error_message="shape: one of sphere, ellipsoid, box, cylinder, capsule, frustum, or a mesh: path",
+        custom_error_message=(
+            "shape: one of sphere, ellipsoid, box, cylinder, capsule, frustum, cup, open_box, or a mesh: path"
+        ),
     ),
 ]
 
@@ -195,6 +242,41 @@ def _frustum(r_bottom_m: float, r_top_m: float, h_m: float, sections: int = 20) 
     return hull
 
 
+def _hollow(outer: trimesh.Trimesh, inner: trimesh.Trimesh) -> trimesh.Trimesh:
+    """``outer`` less ``inner`` (manifold3d's boolean: a closed, watertight shell)."""
+    import manifold3d
+
+    def solid(m: trimesh.Trimesh) -> manifold3d.Manifold:
+        return manifold3d.Manifold(
+            manifold3d.Mesh(
+                vert_properties=np.asarray(m.vertices, dtype=np.float32),
+                tri_verts=np.asarray(m.faces, dtype=np.uint32),
+            )
+        )
+
+    out = (solid(outer) - solid(inner)).to_mesh()
+    return trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=True)
+
+
+def _cup(e: CupObject) -> trimesh.Trimesh:
+    outer = _frustum(e.bottom_radius_m, e.top_radius_m, e.height_m, e.sections)
+    z0 = e.wall_m if e.floor else -0.01
+    slope = (e.top_radius_m - e.bottom_radius_m) / e.height_m
+    r0 = e.bottom_radius_m + slope * z0 - e.wall_m
+    r1 = e.top_radius_m + slope * 0.01 - e.wall_m
+    inner = _frustum(r0, r1, e.height_m + 0.01 - z0, e.sections)
+    inner.apply_translation([0.0, 0.0, z0])
+    return _hollow(outer, inner)
+
+
+def _open_box(e: OpenBoxObject) -> trimesh.Trimesh:
+    outer = trimesh.creation.box(e.size_m)
+    sx, sy, sz = e.size_m
+    inner = trimesh.creation.box((sx - 2 * e.wall_m, sy - 2 * e.wall_m, sz))
+    inner.apply_translation([0.0, 0.0, e.wall_m])
+    return _hollow(outer, inner)
+
+
 def _along(mesh: trimesh.Trimesh, axis: str) -> trimesh.Trimesh:
     if axis == "x":
         mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
@@ -218,6 +300,10 @@ def _primitive_mesh(e: ObjectEntry) -> trimesh.Trimesh:
         mesh = _along(trimesh.creation.capsule(height=body, radius=e.radius_m, count=[10, 10]), e.axis)
     elif isinstance(e, FrustumObject):
         mesh = _frustum(e.bottom_radius_m, e.top_radius_m, e.height_m)
+    elif isinstance(e, CupObject):
+        mesh = _cup(e)
+    elif isinstance(e, OpenBoxObject):
+        mesh = _open_box(e)
     else:
         raise TypeError(f"not a primitive: {type(e).__name__}")
     return mesh
@@ -269,4 +355,5 @@ def build_object(e: ObjectEntry, base_dir: Path, where: str = "objects file") ->
         rolling_friction_m=e.rolling_friction_m,
         friction=e.friction,
         rgba=e.rgba,
+        shape_class=e.shape_class,
     )

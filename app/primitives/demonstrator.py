@@ -49,8 +49,8 @@ class UserStyle:
             pitch_bias_rad=float(rng.normal(0.0, math.radians(3.0))),
             position_noise_m=float(rng.uniform(0.002, 0.006)),
             angle_noise_rad=float(rng.uniform(math.radians(1.0), math.radians(4.0))),
-            start_back_m=float(rng.uniform(0.12, 0.22)),
-            start_up_m=float(rng.uniform(0.08, 0.16)),
+            start_back_m=float(rng.uniform(0.06, 0.14)),
+            start_up_m=float(rng.uniform(0.06, 0.12)),
             wobble_m=float(rng.uniform(0.005, 0.02)),
         )
 
@@ -81,8 +81,14 @@ def template_pregrasp(
     roll = 0.0
     if strategy == "B":  # the scoop nearly flat, its tip under the object
         pitch = math.radians(11.0) + style.pitch_bias_rad
-        tip = -depth / 2 + min((0.45 + style.insert_bias) * depth, 0.6 * L)
-        along, lateral, z = tip - L / 2 * math.cos(pitch), 0.0, L / 2 * math.sin(pitch) + 0.001
+        tip = -depth / 2 + min(
+            (1.0 + style.insert_bias) * depth + 0.01, 0.7 * L
+        )  # under it all, or most of the scoop
+        along, lateral, z = (
+            tip - L / 2 * math.cos(pitch),
+            0.0,
+            L / 2 * math.sin(pitch) - 0.003,
+        )  # into the mat
     elif strategy == "A":  # inclined against the object's upper part, the tip at its foot
         pitch = math.radians(45.0) + 2 * style.pitch_bias_rad
         tip = -depth / 2 - 0.004 + style.insert_bias * 0.02

@@ -42,6 +42,11 @@ class PrimitiveGraspSettings:
     arm_base_xy_m: tuple[float, float] = (0.0, 0.0)
     primitive_index: int | None = None
     approach_speed_m_s: float = 0.1
+    scoop_length_m: float = 0.101  # where the scoop's tip is: H's origin is the scoop's centre
+    table_tip_height_m: float = 0.01  # a pre-grasp with the tip this low slides on the table
+    slide_force_n: float = 25.0  # pressing the table on that last leg, as a user's hand would
+    slide_speed_m_s: float = 0.05
+    unload_m: float = 0.003  # up after the slide, before the fingers close
     path_waypoints: int = 6  # of the chosen path, the last ones followed in straight lines
     flex_effort: float = 1.0
     scoop_effort: float = 1.0
@@ -167,23 +172,45 @@ class PrimitiveGrasp:
         self.hand.set_dovetails(*self.report.choice.dovetails_rad)
         return "succeeded", None
 
+    def _on_table(self, T_world_hand: np.ndarray) -> bool:
+        """Whether the pre-grasp puts the scoop's tip on the table (not rolled on its side)."""
+        tip = T_world_hand[:3, :3] @ np.array([self.s.scoop_length_m / 2, 0.0, 0.0]) + T_world_hand[:3, 3]
+        return bool(tip[2] < self.s.table_tip_height_m and T_world_hand[2, 2] > 0.7)
+
     def _do_approach(self) -> tuple[str, str | None]:
         """A joint move to the path's first kept waypoint, then straight lines through the rest
-        to the pre-grasp."""
+        (a joint move where a line is refused: a user's reach is no straight line either). A
+        last leg that ends with the scoop's tip on the table is a slide pressing the table
+        (``slide_force_n``: the wedge gets under the object only if pressed down), then the
+        hand is unloaded by ``unload_m``."""
         assert self.report.choice is not None
         path = self.report.choice.path_world
         keep = np.unique(np.round(np.linspace(0, len(path) - 1, self.s.path_waypoints)).astype(int))
         first, *rest = (path[i] for i in keep)
+        slide = self._on_table(path[-1])
         try:
             r = self.arm.move_to_pose(first)
-            for T in rest:
+            for k, T in enumerate(rest):
                 if r.status != "done":
                     break
-                r = self.arm.move_linear(T, self.s.approach_speed_m_s)
+                if slide and k == len(rest) - 1:
+                    r = self.arm.force_move_linear(
+                        T, np.array([0.0, 0.0, -1.0]), self.s.slide_force_n, self.s.slide_speed_m_s
+                    )
+                    continue
+                try:
+                    r = self.arm.move_linear(T, self.s.approach_speed_m_s)
+                except MotionRejected:
+                    r = self.arm.move_to_pose(T, 0.3)
         except MotionRejected as e:
             return "failed", f"the approach path: {e}"
         if r.status != "done":
             return "failed", f"the approach ended {r.status}"
+        if slide:
+            T = self.arm.tcp_pose()
+            T[2, 3] += self.s.unload_m
+            with contextlib.suppress(MotionRejected):
+                self.arm.move_linear(T, 0.02)
         return "succeeded", None
 
     def _do_flex(self) -> tuple[str, str | None]:
