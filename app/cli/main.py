@@ -20,6 +20,7 @@ from scoopcell.app.cli import (
     grasp,
     panel,
     plan,
+    primitives,
     render,
     run,
     serve,
@@ -31,7 +32,23 @@ from scoopcell.app.cli.common import EXIT_BAD_INPUT, Parser
 from scoopcell.app.config.loading import ConfigError
 from scoopcell.devices.zenoh_config import ZenohConfigError
 
-VERBS = (run, serve, ctl, panel, trials, view, plan, grasp, design, sim, device, render, diagram, calibrate)
+VERBS = (
+    run,
+    serve,
+    ctl,
+    panel,
+    trials,
+    view,
+    plan,
+    grasp,
+    design,
+    primitives,
+    sim,
+    device,
+    render,
+    diagram,
+    calibrate,
+)
 
 
 def package_version() -> str:

@@ -56,14 +56,14 @@ class UserStyle:
 
 
 def applicable(strategy: str, lwh_m: np.ndarray) -> bool:
-    """Whether a user would try ``strategy`` on a box [l, w, h]: A on anything the scoop's
-    inclined plate can cover (up to twice its length high), B on anything, C on objects taller
-    than their narrow side and than 8 cm (a hand on its side needs room under the scoop)."""
+    """Whether a user would try ``strategy`` on a box [l, w, h]: A on anything the fingers can
+    reach over (up to twice the scoop's length high), B on anything, C on objects taller than
+    twice their narrow side and than 15 cm (a hand on its side needs room under its wrist)."""
     length, _, h = (float(v) for v in lwh_m)
     if strategy == "A":
         return h < 2 * SCOOP_LENGTH_M
     if strategy == "C":
-        return h > max(0.08, length)
+        return h > max(0.15, 2 * length)
     return strategy == "B"
 
 
@@ -89,15 +89,15 @@ def template_pregrasp(
             0.0,
             L / 2 * math.sin(pitch) - 0.003,
         )  # into the mat
-    elif strategy == "A":  # inclined against the object's upper part, the tip at its foot
-        pitch = math.radians(45.0) + 2 * style.pitch_bias_rad
-        tip = -depth / 2 - 0.004 + style.insert_bias * 0.02
-        along, lateral, z = tip - L / 2 * math.cos(pitch), 0.0, L / 2 * math.sin(pitch) + 0.003
+    elif strategy == "A":  # steep, the tip under the object's near foot, the fingers over its top
+        pitch = math.radians(40.0) + 2 * style.pitch_bias_rad
+        tip = -depth / 2 + (0.2 + style.insert_bias) * depth
+        along, lateral, z = tip - L / 2 * math.cos(pitch), 0.0, L / 2 * math.sin(pitch) - 0.003
     elif strategy == "C":  # rolled onto its side: the scoop beside the object, the fingers round it
         pitch, roll = style.pitch_bias_rad, math.radians(90.0)
         along = style.insert_bias * 0.03
         lateral = across / 2 + 0.004
-        z = min(max(0.045, 0.4 * h), h - 0.02)
+        z = 0.5 * h
     else:
         raise NoPrimitive(f"no strategy {strategy!r}")
     xy = along * u + lateral * v + rng.normal(0.0, style.position_noise_m, 2)
@@ -146,10 +146,11 @@ def reach_path(
 
 
 class SyntheticUser:
-    """A ``GraspChooser`` that grasps as one synthetic user would with one strategy from one
-    approach direction (``phi_rad`` in the object frame)."""
+    """A ``GraspChooser`` that grasps as one synthetic user would from one approach direction
+    (``phi_rad`` in the object frame) with ``strategy``, or (None) with one drawn from those
+    the user would try on the box seen."""
 
-    def __init__(self, style: UserStyle, strategy: str, phi_rad: float, seed: int) -> None:
+    def __init__(self, style: UserStyle, strategy: str | None, phi_rad: float, seed: int) -> None:
         self.style, self.strategy, self.phi_rad = style, strategy, phi_rad
         self.rng = np.random.default_rng(seed)
         self.pregrasp: np.ndarray | None = None
@@ -158,6 +159,8 @@ class SyntheticUser:
         self, frame: ObjectFrame, points_world_m: np.ndarray, primitive_index: int | None
     ) -> GraspChoice:
         """The user's grasp of the perceived object (``primitive_index`` is not asked of a user)."""
+        if self.strategy is None:
+            self.strategy = str(self.rng.choice([s for s in STRATEGIES if applicable(s, frame.lwh_m)]))
         if not applicable(self.strategy, frame.lwh_m):
             raise NoPrimitive(
                 f"a user would not try strategy {self.strategy} on a box {frame.lwh_m.round(3)}"

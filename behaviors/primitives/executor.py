@@ -60,7 +60,7 @@ class PrimitiveGraspSettings:
 @dataclass
 class PrimitiveGraspReport:
     """How a grasp went: the final state, where it failed and why, the chosen grasp, the
-    object's frame and box, the states visited, whether the object was in the hand at the
+    object's frame and box and cloud, the states visited, whether the object was in the hand at the
     drop-off, the time taken (cell clock, s)."""
 
     outcome: str = "failed"
@@ -68,6 +68,7 @@ class PrimitiveGraspReport:
     reason: str | None = None
     choice: GraspChoice | None = None
     frame: ObjectFrame | None = None
+    cloud_world_m: np.ndarray | None = None  # the object's points the camera saw (world, m)
     trace: list[tuple[str, str]] = field(default_factory=list)
     held_at_dropoff: bool | None = None
     duration_s: float = 0.0
@@ -143,6 +144,7 @@ class PrimitiveGrasp:
         if len(scene.object_points) < self.s.min_object_points:
             return "failed", f"the object cluster has {len(scene.object_points)} points"
         self.object_points = np.asarray(scene.object_points)
+        self.report.cloud_world_m = self.object_points
         self.report.frame = object_frame(self.object_points, self.s.arm_base_xy_m)
         self._emit("object", {"lwh_m": np.round(self.report.frame.lwh_m, 4).tolist(), "points": len(pts)})
         return "succeeded", None
@@ -175,7 +177,7 @@ class PrimitiveGrasp:
     def _on_table(self, T_world_hand: np.ndarray) -> bool:
         """Whether the pre-grasp puts the scoop's tip on the table (not rolled on its side)."""
         tip = T_world_hand[:3, :3] @ np.array([self.s.scoop_length_m / 2, 0.0, 0.0]) + T_world_hand[:3, 3]
-        return bool(tip[2] < self.s.table_tip_height_m and T_world_hand[2, 2] > 0.7)
+        return bool(tip[2] < self.s.table_tip_height_m and T_world_hand[2, 2] > 0.5)
 
     def _do_approach(self) -> tuple[str, str | None]:
         """A joint move to the path's first kept waypoint, then straight lines through the rest

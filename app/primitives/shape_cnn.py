@@ -1,0 +1,120 @@
+"""The shape model's classifier (thesis ch. 4.3.1): the voxel CNN of ``planners.learning``
+(32³ grid; conv 32@5³, conv 32@3³, max-pool 2³, dense 128, dense 4) naming an object's shape —
+sphere, cylinder, hollow, cuboid — from its partial cloud, trained on the training objects'
+clouds from the cell's depth camera (the demonstrations'), augmented by turns about the
+vertical and shifts.
+
+The grid: centred on the object's box, its axes the object frame's (z up), its edge 1.25 × the
+box's largest size, so the grid holds the shape at any size. torch is imported here only."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from scoopcell.planners.primitives.object_model import SHAPES, ObjectFrame, Shape, object_frame
+from scoopcell.vision.voxels import voxelise
+
+GRID = 32
+EDGE_SCALE = 1.25
+MODEL_FILE = "shape_cnn.pt"
+
+
+def shape_grid(points_world_m: np.ndarray, frame: ObjectFrame, n: int = GRID) -> np.ndarray:
+    """The (n, n, n) occupancy grid of an object's points in its frame (see the module doc)."""
+    centre = (
+        frame.T_world_object[:3, :3] @ np.array([0.0, 0.0, frame.lwh_m[2] / 2]) + frame.T_world_object[:3, 3]
+    )
+    edge = EDGE_SCALE * float(np.max(frame.lwh_m))
+    return voxelise(points_world_m, centre, frame.T_world_object[:3, :3], edge, n)
+
+
+def augmented_grids(
+    clouds: list[np.ndarray], labels: list[int], turns: int, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """Each cloud turned about the vertical through its centre by ``turns`` random angles (the
+    object frame found again for each: a turned partial cloud is what another yaw would show,
+    roughly) and jittered by up to 3 mm, as grids with their labels."""
+    grids, ys = [], []
+    for pts, y in zip(clouds, labels, strict=True):
+        c = pts.mean(0)
+        for _ in range(turns):
+            R = Rotation.from_euler("z", rng.uniform(-math.pi, math.pi)).as_matrix()
+            moved = (
+                (pts - c) @ R.T
+                + c
+                + rng.normal(0.0, 0.001, pts.shape)
+                + np.r_[rng.uniform(-0.003, 0.003, 2), 0.0]
+            )
+            grids.append(shape_grid(moved, object_frame(moved)))
+            ys.append(y)
+    return np.stack(grids), np.asarray(ys)
+
+
+def train_shape_cnn(
+    clouds: list[np.ndarray], shapes: list[str], out: Path, epochs: int = 25, turns: int = 4, seed: int = 0
+) -> dict[str, Any]:
+    """Train the classifier on labelled clouds (world frame, m), save it in ``out`` with its
+    settings and learning curve; the held-out accuracy (20 % of the clouds, never augmented
+    into training)."""
+    import torch
+
+    from scoopcell.planners.learning.train_settings import TrainSettings
+    from scoopcell.planners.learning.voxel_cnn import predict, train_voxel_cnn
+
+    rng = np.random.default_rng(seed)
+    labels = [SHAPES.index(s) for s in shapes]
+    order = rng.permutation(len(clouds))
+    n_val = max(1, round(0.2 * len(clouds)))
+    val, train = order[:n_val], order[n_val:]
+    Xtr, ytr = augmented_grids([clouds[i] for i in train], [labels[i] for i in train], turns, rng)
+    Xva = np.stack([shape_grid(clouds[i], object_frame(clouds[i])) for i in val])
+    yva = np.asarray([labels[i] for i in val])
+    settings = TrainSettings(epochs=epochs, seed=seed, max_shift_voxels=1)
+    result = train_voxel_cnn(Xtr, ytr, loss="ce", settings=settings, val_fraction=0.1)
+    accuracy = float(np.mean(np.argmax(predict(result.model, Xva), 1) == yva))
+    out.mkdir(parents=True, exist_ok=True)
+    torch.save(result.model.state_dict(), out / MODEL_FILE)
+    record = {
+        "shapes": list(SHAPES),
+        "grid": GRID,
+        "edge_scale": EDGE_SCALE,
+        "epochs": epochs,
+        "turns": turns,
+        "seed": seed,
+        "train_grids": len(Xtr),
+        "held_out_clouds": len(val),
+        "held_out_accuracy": accuracy,
+        "train_loss": result.train_loss,
+        "val_loss": result.val_loss,
+    }
+    (out / "shape_cnn.json").write_text(json.dumps(record) + "\n", encoding="utf-8")
+    return record
+
+
+class ShapeClassifier:
+    """The trained classifier as the shape model's ``classify`` (points, frame) → shape."""
+
+    def __init__(self, model_dir: Path) -> None:
+        import torch
+
+        from scoopcell.planners.learning.voxel_cnn import VoxelCnn
+
+        path = model_dir / MODEL_FILE
+        if not path.is_file():
+            raise FileNotFoundError(f"{model_dir}: no {MODEL_FILE} (scoopcell primitives fit trains it)")
+        self.model = VoxelCnn(len(SHAPES), GRID)
+        self.model.load_state_dict(torch.load(path, map_location="cpu", weights_only=True))
+        self.model.eval()
+
+    def __call__(self, points_world_m: np.ndarray, frame: ObjectFrame) -> Shape:
+        """The shape the network scores highest."""
+        from scoopcell.planners.learning.voxel_cnn import predict
+
+        scores = predict(self.model, shape_grid(points_world_m, frame)[None])[0]
+        return SHAPES[int(np.argmax(scores))]
