@@ -16,6 +16,8 @@ CAMPAIGN_MODULES: dict[str, str] = {
     "topology": "scoopcell.app.cli.topology_trials",
     # ch. 6's grasps join two systems too (the scoop grasp runs, the designed scoops are mounted)
     "scoop_design": "scoopcell.app.cli.scoop_design_trials",
+    # ch. 4's grasps run on the scoop-grasp system's bench
+    "primitives": "scoopcell.app.cli.primitives_trials",
 }
 
 

@@ -151,7 +151,7 @@ def generate_demos(
     kept = [e for e in episodes if e.held]
     write_dataset(
         out,
-        episodes,
+        kept,
         round(cfg.fps),
         {
             "attempts": len(results),

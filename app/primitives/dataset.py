@@ -17,7 +17,8 @@
                                    the object's partial point cloud from the cell's depth camera
                                    (world frame, m, float32) — not a LeRobot feature
 
-Only demonstrations whose grasp held are written (``info.json`` counts the attempts)."""
+Every episode given is written, with its outcome (``held``); the synthetic campaign gives only
+the held ones (``info.json`` counts its attempts), fitting reads only the held ones."""
 
 from __future__ import annotations
 
@@ -130,8 +131,8 @@ def episode_table(ep: Episode, episode_index: int, first_index: int, task_index:
 def write_dataset(
     root: Path, episodes: list[Episode], fps: int, extra_info: dict[str, Any] | None = None
 ) -> Path:
-    """Write ``episodes`` (the held ones) as a dataset at ``root`` (replacing one there)."""
-    kept = [e for e in episodes if e.held]
+    """Write ``episodes`` as a dataset at ``root`` (replacing one there)."""
+    kept = list(episodes)
     (root / "meta").mkdir(parents=True, exist_ok=True)
     (root / "data" / CHUNK).mkdir(parents=True, exist_ok=True)
     (root / "clouds").mkdir(exist_ok=True)
@@ -163,7 +164,7 @@ def write_dataset(
         "data_path": "data/chunk-{episode_chunk:03d}/episode_{episode_index:06d}.parquet",
         "video_path": None,
         "features": _features(fps),
-        "attempts": len(episodes),
+        "held": sum(e.held for e in kept),
         "sources": sorted({e.source for e in kept}),
         **(extra_info or {}),
     }

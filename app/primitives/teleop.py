@@ -93,7 +93,10 @@ class TeleopChooser:
             self.hand.set_dovetails(-dovetail, dovetail)
             return dovetail
         with contextlib.suppress(MotionRejected):  # refused (reach, limits, a collision): try another
-            self.arm.move_linear(T, 0.1)
+            if key in TURNS:
+                self.arm.move_to_pose(T, 0.3)  # a turn in place: no straight line to follow
+            else:
+                self.arm.move_linear(T, 0.1)
         return dovetail
 
     def choose(

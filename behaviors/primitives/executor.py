@@ -18,7 +18,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from scoopcell.devices.errors import MotionRejected
-from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
+from scoopcell.devices.interfaces import Arm, DepthCamera, RgbdFrame, ScoopHand
 from scoopcell.planners.primitives.choice import GraspChoice, GraspChooser, NoPrimitive
 from scoopcell.planners.primitives.object_model import ObjectFrame, object_frame
 from scoopcell.vision.point_cloud import crop_box, depth_to_points
@@ -72,6 +72,24 @@ class PrimitiveGraspReport:
     trace: list[tuple[str, str]] = field(default_factory=list)
     held_at_dropoff: bool | None = None
     duration_s: float = 0.0
+
+
+def perceive_object(frame: RgbdFrame, s: PrimitiveGraspSettings) -> np.ndarray:
+    """The object's points (world, m) in an RGB-D frame: the cloud cropped to the workspace,
+    the table's plane taken out (RANSAC), the largest cluster on it. ValueError when there is
+    no table or too few points."""
+    pts = depth_to_points(frame.depth_m, frame.intrinsics.matrix(), frame.T_world_camera)
+    pts = crop_box(pts, np.asarray(s.workspace_lo_m), np.asarray(s.workspace_hi_m))
+    scene = segment_scene(
+        pts,
+        seed=s.seed,
+        touch_m=0.012,
+        min_plane_extent_m=s.min_plane_extent_m,
+        support_gap_m=s.support_gap_m,
+    )
+    if len(scene.object_points) < s.min_object_points:
+        raise ValueError(f"the object cluster has {len(scene.object_points)} points")
+    return np.asarray(scene.object_points)
 
 
 def level_pose(T_world_hand: np.ndarray) -> np.ndarray:
@@ -128,25 +146,13 @@ class PrimitiveGrasp:
         }
 
     def _do_perceive(self) -> tuple[str, str | None]:
-        frame = self.camera.read_rgbd()
-        pts = depth_to_points(frame.depth_m, frame.intrinsics.matrix(), frame.T_world_camera)
-        pts = crop_box(pts, np.asarray(self.s.workspace_lo_m), np.asarray(self.s.workspace_hi_m))
         try:
-            scene = segment_scene(
-                pts,
-                seed=self.s.seed,
-                touch_m=0.012,
-                min_plane_extent_m=self.s.min_plane_extent_m,
-                support_gap_m=self.s.support_gap_m,
-            )
+            self.object_points = perceive_object(self.camera.read_rgbd(), self.s)
         except ValueError as e:
             return "failed", str(e)
-        if len(scene.object_points) < self.s.min_object_points:
-            return "failed", f"the object cluster has {len(scene.object_points)} points"
-        self.object_points = np.asarray(scene.object_points)
         self.report.cloud_world_m = self.object_points
         self.report.frame = object_frame(self.object_points, self.s.arm_base_xy_m)
-        self._emit("object", {"lwh_m": np.round(self.report.frame.lwh_m, 4).tolist(), "points": len(pts)})
+        self._emit("object", {"lwh_m": np.round(self.report.frame.lwh_m, 4).tolist()})
         return "succeeded", None
 
     def _do_choose(self) -> tuple[str, str | None]:
@@ -226,7 +232,10 @@ class PrimitiveGrasp:
     def _do_lift(self) -> tuple[str, str | None]:
         T = self.arm.tcp_pose()
         T[2, 3] += self.s.lift_m
-        r = self.arm.move_linear(T, self.s.lift_speed_m_s)
+        try:
+            r = self.arm.move_linear(T, self.s.lift_speed_m_s)
+        except MotionRejected:  # near a singularity the line is refused: the same lift in joint space
+            r = self.arm.move_to_pose(T, 0.2)
         return ("succeeded", None) if r.status == "done" else ("failed", f"the lift ended {r.status}")
 
     def _do_level(self) -> tuple[str, str | None]:

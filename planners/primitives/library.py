@@ -76,7 +76,9 @@ class PrimitivesChooser:
             raise NoPrimitive(f"the classifier named no known shape: {shape!r}")
         return shape, shape_properties(shape, frame.lwh_m)
 
-    def choose(self, frame: ObjectFrame, points_world_m: np.ndarray, primitive_index: int | None) -> GraspChoice:
+    def choose(
+        self, frame: ObjectFrame, points_world_m: np.ndarray, primitive_index: int | None
+    ) -> GraspChoice:
         """The class's primitive ``primitive_index`` (None: the one fitted on most
         demonstrations) at the pre-grasp GMR gives for this object."""
         cls, d = self.object_class(frame, points_world_m)
@@ -98,4 +100,6 @@ class PrimitivesChooser:
         traj = self.models.trajectories.get(prim.strategy)
         if traj is None:
             raise NoPrimitive(f"no trajectory model for strategy {prim.strategy}")
-        return GraspChoice(T_pre, dovetails, traj.world_path(T_pre, self.path_samples), prim.strategy, cls, prim.name, d)
+        return GraspChoice(
+            T_pre, dovetails, traj.world_path(T_pre, self.path_samples), prim.strategy, cls, prim.name, d
+        )
