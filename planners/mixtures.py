@@ -119,10 +119,14 @@ class KMeansBySilhouette:
 
 
 def kmeans_by_silhouette(
-    samples: np.ndarray, n_candidates: tuple[int, ...] = (2, 3, 4, 5, 6), seed: int = 0
+    samples: np.ndarray,
+    n_candidates: tuple[int, ...] = (2, 3, 4, 5, 6),
+    seed: int = 0,
+    min_cluster_size: int = 1,
 ) -> KMeansBySilhouette:
-    """K-means (standardised variables) for every n in ``n_candidates`` below the sample count,
-    keeping the n of highest silhouette score. With fewer than three samples, one cluster."""
+    """K-means (standardised variables) for every n in ``n_candidates`` below the sample count
+    whose clusters all hold ``min_cluster_size`` samples, keeping the n of highest silhouette
+    score; one cluster where no n qualifies (or with fewer than three samples)."""
     X = np.asarray(samples, dtype=float)
     mu, sd = _scale(X)
     Z = (X - mu) / sd
@@ -133,7 +137,8 @@ def kmeans_by_silhouette(
             if n < 2 or n >= len(Z):
                 continue
             km = KMeans(n, n_init=10, random_state=seed).fit(Z)
-            if len(set(km.labels_.tolist())) < 2:
+            sizes = np.bincount(km.labels_, minlength=n)
+            if len(set(km.labels_.tolist())) < 2 or sizes.min() < min_cluster_size:
                 continue
             fits[n] = km
             scores[n] = float(silhouette_score(Z, km.labels_))

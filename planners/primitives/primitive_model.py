@@ -93,15 +93,16 @@ def fit_class_primitives(
     min_demos: int = 4,
 ) -> list[Primitive]:
     """The primitives of one class from its demonstrations' pre-grasps ``poses`` (N, 8) and
-    object properties ``properties`` (N, k): clusters of (o, h_z) by K-means and the silhouette,
-    one mixture over [p, d] per cluster of at least ``min_demos`` demonstrations, ordered by
-    strategy, then by approach direction φ."""
+    object properties ``properties`` (N, k): clusters of (o, h_z) by K-means and the silhouette
+    among the clusterings whose every cluster holds ``min_demos`` demonstrations (one cluster
+    where none does), one mixture over [p, d] per cluster, ordered by strategy, then by the
+    approach direction φ."""
     P = np.asarray(poses, dtype=float)
     D = np.asarray(properties, dtype=float).reshape(len(P), -1)
     if len(P) < min_demos:
         return []
     features = P[:, [*ORIENTATION_COLUMNS, HEIGHT_COLUMN]]
-    clusters = kmeans_by_silhouette(features, n_candidates, seed)
+    clusters = kmeans_by_silhouette(features, n_candidates, seed, min_cluster_size=min_demos)
     found: list[tuple[Strategy, float, MixtureFit, int]] = []
     for c in range(clusters.n):
         members = clusters.labels == c
