@@ -23,6 +23,7 @@ PROVIDED_BY = {
     "rtde_control": "ur-rtde",
     "rtde_receive": "ur-rtde",
     "ruckig": "ruckig",
+    "manifold3d": "manifold3d",  # a compiled module its wheel does not list by name
 }
 
 
