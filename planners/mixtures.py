@@ -35,8 +35,12 @@ class MixtureFit:
     labels: np.ndarray
 
     def regressor(self) -> GMM:
-        """The mixture as a ``gmr.GMM`` (for Gaussian Mixture Regression)."""
-        return GMM(self.k, priors=self.weights, means=self.means, covariances=self.covariances)
+        """The mixture as a ``gmr.GMM`` (for Gaussian Mixture Regression), made once."""
+        made: GMM | None = self.__dict__.get("_gmm")
+        if made is None:
+            made = GMM(self.k, priors=self.weights, means=self.means, covariances=self.covariances)
+            self.__dict__["_gmm"] = made
+        return made
 
     def to_json(self) -> dict[str, object]:
         """The mixture as plain lists (the labels are the training data's, left out)."""

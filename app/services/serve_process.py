@@ -58,7 +58,29 @@ def _scoop_grasp(
     return cell.cell_id, z, lambda s, say: ScoopGraspService(resolved, s, out, say=say)
 
 
-SERVICES: dict[str, Callable[..., ServicePlan]] = {"tray": _tray, "scoop_grasp": _scoop_grasp}
+def _primitives(
+    path: Path,
+    cell_id: str | None,
+    listen: list[str] | None,
+    connect: list[str] | None,
+    runs_dir: str | None,
+    zenoh_config: str | None,
+) -> ServicePlan:
+    from scoopcell.app.services.primitives_service import PrimitivesService, load_primitives_task
+
+    resolved = load_primitives_task(path)
+    z = resolved.cell.zenoh.with_endpoints(listen, connect, zenoh_config)
+    cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
+    resolved = dataclasses.replace(resolved, cell=cell)
+    out = Path(runs_dir or resolved.task.runs_dir)
+    return cell.cell_id, z, lambda s, say: PrimitivesService(resolved, s, out, say=say)
+
+
+SERVICES: dict[str, Callable[..., ServicePlan]] = {
+    "tray": _tray,
+    "scoop_grasp": _scoop_grasp,
+    "primitives": _primitives,
+}
 
 
 def run_service_process(

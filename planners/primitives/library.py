@@ -65,10 +65,14 @@ class PrimitivesChooser:
     last_class: str | None = field(default=None, init=False)
 
     def object_class(self, frame: ObjectFrame, points_world_m: np.ndarray) -> tuple[str, np.ndarray]:
-        """The object's class and its properties d (m)."""
+        """The object's class and its properties d (m). A box whose most responsible class had
+        too few demonstrations for a primitive takes the next class that has one (the box
+        mixture's components overlap: an object may belong to several, as in Table 4.1)."""
         if self.models.approach == "bbox":
             assert self.models.box_classes is not None
-            return self.models.box_classes.classify(frame.lwh_m), np.asarray(frame.lwh_m)
+            ranked = self.models.box_classes.ranked(frame.lwh_m)
+            with_primitives = [c for c in ranked if self.models.primitives.get(c)]
+            return (with_primitives or ranked)[0], np.asarray(frame.lwh_m)
         if self.classify is None:
             raise NoPrimitive("the shape model needs a shape classifier (the voxel CNN)")
         shape = self.classify(points_world_m, frame)

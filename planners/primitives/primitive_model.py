@@ -124,9 +124,14 @@ class BoxClasses:
 
     def classify(self, lwh_m: np.ndarray) -> str:
         """The class (``"1"`` … ``"K"``, numbered by the components' mean volume) of a box."""
+        return self.ranked(lwh_m)[0]
+
+    def ranked(self, lwh_m: np.ndarray) -> list[str]:
+        """Every class, the most responsible for the box first."""
         reg = self.mixture.regressor()
         resp = reg.to_responsibilities(np.asarray(lwh_m, dtype=float).reshape(1, 3))[0]
-        return self.names()[int(np.argmax(resp))]
+        names = self.names()
+        return [names[i] for i in np.argsort(-resp, kind="stable")]
 
     def names(self) -> list[str]:
         """Each component's class name, in component order."""

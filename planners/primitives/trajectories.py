@@ -68,10 +68,14 @@ class TrajectoryModel:
 
     def path(self, n: int = 20) -> np.ndarray:
         """c(t) at ``n`` times from 0 to 1 (n, 6), in the pre-grasp frame; the last pose is the
-        pre-grasp itself (the mixture's small residual there is removed by a linear blend)."""
-        t = np.linspace(0.0, 1.0, n)
-        c = regress(self.mixture, np.array([0]), t[:, None])
-        return np.asarray(c - t[:, None] * c[-1][None])
+        pre-grasp itself (the mixture's small residual there is removed by a linear blend).
+        The model's only input is t, so the path of each n is regressed once and kept."""
+        cache: dict[int, np.ndarray] = self.__dict__.setdefault("_paths", {})
+        if n not in cache:
+            t = np.linspace(0.0, 1.0, n)
+            c = regress(self.mixture, np.array([0]), t[:, None])
+            cache[n] = np.asarray(c - t[:, None] * c[-1][None])
+        return cache[n].copy()
 
     def world_path(self, T_world_pregrasp: np.ndarray, n: int = 20) -> np.ndarray:
         """The reproduced hand poses in the world (n, 4, 4), ending at ``T_world_pregrasp``."""

@@ -1,0 +1,158 @@
+"""The primitives system's cell service (``scoopcell serve`` of a ``kind: primitives`` task
+file): an order on ``start`` (``{"order": [{"object", "primitive"?}]}``), each line grasped
+with the learned primitives and carried to the drop-off by ``PrimitivesOrder`` on the shared
+state runner. It composes two systems (the bench's zenoh clients are the scoop-grasp
+system's), so it lives with the services."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import zenoh
+from pydantic import ValidationError
+
+from scoopcell.app.config.loading import ConfigError, read_yaml, validate
+from scoopcell.app.primitives.task import PrimitivesOrderConfig, PrimitivesTask
+from scoopcell.app.runs.run_log import RunLog
+from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
+from scoopcell.app.scoop_grasp.run import dropoff_pose
+from scoopcell.app.scoop_grasp.sim_service import SsgBenchClients
+from scoopcell.app.services.cell_service import CellServiceBase, Printer, Refused
+from scoopcell.behaviors.grasp_order import GraspLineResult, OrderSettings
+from scoopcell.behaviors.primitives.executor import PrimitiveGraspSettings
+from scoopcell.behaviors.primitives.machine import PRIMITIVES_ORDER_MACHINE
+from scoopcell.behaviors.primitives.order import PrimitiveLine, PrimitivesOrder
+from scoopcell.devices.zenoh_client import ArmClient, DepthCameraClient, ForceTorqueClient, ScoopHandClient
+from scoopcell.planners.primitives.library import PrimitivesChooser
+
+DEVICE_NAMES = ("arm", "hand", "camera", "ft")
+
+
+@dataclass(frozen=True)
+class ResolvedPrimitivesTask:
+    """A primitives task with its bench file loaded and its chooser built."""
+
+    path: Path
+    task: PrimitivesTask
+    cell: SsgCellFile
+    cell_path: Path
+    chooser: PrimitivesChooser
+
+
+def load_primitives_task(path: Path) -> ResolvedPrimitivesTask:
+    """Load and check the task, its bench and its models (ConfigError naming file and field)."""
+    from scoopcell.app.primitives.fit import load_models
+
+    task = validate(PrimitivesTask, read_yaml(path), path)
+    cell_path = (path.parent / task.cell).resolve()
+    try:
+        models = load_models(Path(task.models))[task.approach]
+        classify = None
+        if task.approach == "shape":
+            from scoopcell.app.primitives.shape_cnn import ShapeClassifier
+
+            classify = ShapeClassifier(Path(task.models))
+    except FileNotFoundError as e:
+        raise ConfigError(f"{path}: field models: {e}") from None
+    return ResolvedPrimitivesTask(
+        path, task, load_ssg_cell(cell_path), cell_path, PrimitivesChooser(models, classify)
+    )
+
+
+class PrimitivesService(CellServiceBase):
+    """The SSG bench on zenoh, grasping with learned primitives (see ``app.services.cell_service``)."""
+
+    start_fields = frozenset({"order"})
+
+    def __init__(
+        self,
+        resolved: ResolvedPrimitivesTask,
+        session: zenoh.Session,
+        runs_dir: Path,
+        say: Printer | None = None,
+    ) -> None:
+        self.resolved = resolved
+        self._results: list[GraspLineResult] = []
+        cid, timeout_s = resolved.cell.cell_id, resolved.cell.zenoh.call_timeout_s
+        self.bench = SsgBenchClients(
+            arm=ArmClient(session, cid, "arm", timeout_s),
+            hand=ScoopHandClient(session, cid, "hand", timeout_s),
+            camera=DepthCameraClient(session, cid, "camera", timeout_s),
+            ft=ForceTorqueClient(session, cid, "ft", timeout_s),
+        )
+        super().__init__(
+            cid, session, runs_dir, self.bench, DEVICE_NAMES, PRIMITIVES_ORDER_MACHINE, "autonomous", say
+        )
+
+    def _order_view(self) -> list[dict[str, Any]]:
+        return [r.as_dict() for r in self._results]
+
+    def _start_order(self, body: dict[str, Any]) -> dict[str, Any]:
+        if "order" not in body:
+            raise Refused('start needs an order: {"order": [{"object", "primitive"?}, ...]}')
+        try:
+            order = PrimitivesOrderConfig.model_validate(body)
+        except ValidationError as e:
+            first = e.errors()[0]
+            where = ".".join(str(p) for p in first["loc"]) or "payload"
+            raise Refused(f"bad order: {where}: {first['msg']}") from None
+        lines = [PrimitiveLine(line.object, line.primitive) for line in order.order]
+        task, cell = self.resolved.task, self.resolved.cell
+        log = self._attach(RunLog(self.runs_dir))
+        log.write_config(
+            {
+                "kind": "primitives",
+                "task_file": str(self.resolved.path),
+                "task": task.model_dump(mode="json"),
+                "cell_file": str(self.resolved.cell_path),
+                "order": [line.model_dump() for line in order.order],
+            }
+        )
+        log.event("run_started", system="primitives", order=[r.model_dump() for r in order.order])
+        base = cell.arm.base_pose.xyz_m
+        grasp = PrimitiveGraspSettings(
+            seed=task.seed,
+            arm_base_xy_m=(base[0], base[1]),
+            workspace_hi_m=(min(cell.wall_face_x_m() - 0.02, 0.85), 0.27, 0.35),
+            dropoff_pose=dropoff_pose(cell),
+        )
+        with self._lock:
+            self._results = [GraspLineResult(line) for line in lines]
+
+        def on_progress(results: list[GraspLineResult]) -> None:
+            with self._lock:
+                self._results = list(results)
+
+        executor = PrimitivesOrder(
+            self.bench.arm,
+            self.bench.hand,
+            self.bench.camera,
+            self.resolved.chooser,
+            lines,
+            self.controller,
+            grasp,
+            OrderSettings(tuple(cell.arm.home_q_rad), wait_in_fault=True, time_limit_s=task.time_limit_s),
+            on_event=lambda name, data: _log_event(log, name, data),
+            on_progress=on_progress,
+        )
+        self._launch(log, time.monotonic, executor.run, lambda results: self._finish(log, results))
+        return {"run_id": log.run_id}
+
+    def _finish(self, log: RunLog, results: list[GraspLineResult]) -> dict[str, Any]:
+        with self._lock:
+            self._results = list(results)
+        lines = [r.as_dict() for r in results]
+        done = sum(r.outcome == "done" for r in results)
+        final = self.controller.state_name
+        success = final == "done" and done == len(results)
+        log.event("run_finished", success=success, done=done, lines=lines)
+        log.write_summary({"run_id": log.run_id, "success": success, "final_state": final, "lines": lines})
+        not_done = [f"{r.line.object}: {r.failed_in}: {r.reason}" for r in results if r.outcome != "done"]
+        return {"run_id": log.run_id, "success": success, "final_state": final, "not_done": not_done}
+
+
+def _log_event(log: RunLog, name: str, data: dict[str, Any]) -> None:
+    log.event(name, **data)
