@@ -106,8 +106,12 @@ def grasp_on_bench(
             w.add_step_hook(rec.sample, 1.0 / fps)
 
         def on_event(name: str, data: dict[str, Any]) -> None:
-            if name == "primitive_grasp_state" and data["outcome"] == "succeeded":
-                if data["state"] == "approach":
+            if name == "path_started":  # a chooser's path: the reach begins at its first pose
+                rec.mark_reach_start()
+            elif name == "primitive_grasp_state" and data["outcome"] == "succeeded":
+                if data["state"] == "perceive":  # an operator's reach begins as the grasp does
+                    rec.mark_reach_start()
+                elif data["state"] == "approach":
                     rec.mark()
                 elif data["state"] == "carry":
                     rec.stop()
@@ -153,6 +157,7 @@ def _episode(
         timestamps_s=t,
         state=state,
         pregrasp_frame=k,
+        reach_start_frame=rec.reach_start_frame,
         T_world_object=T_wo,
         lwh_m=report.frame.lwh_m,
         pregrasp=p,

@@ -5,7 +5,8 @@
                                    the sources, attempts made and kept
     <root>/meta/episodes.jsonl     one line per episode: episode_index, tasks, length, and ours:
                                    object, shape_class, source, user, strategy, held,
-                                   pregrasp_frame, T_world_object, lwh_m, pregrasp (p in {O})
+                                   pregrasp_frame, reach_start_frame, T_world_object, lwh_m,
+                                   pregrasp (p in {O})
     <root>/meta/tasks.jsonl        task_index, task ("grasp the <object>")
     <root>/data/chunk-000/episode_000000.parquet
                                    one row per frame: timestamp, frame_index, episode_index,
@@ -54,7 +55,8 @@ class Episode:
     """One demonstration: its object, source (``synthetic``, ``teleop``, ``freedrive``), user,
     the strategy a synthetic user meant (None for a person), whether the grasp held, the frames
     (time (s) and state (n, 11), ``STATE_NAMES``), the frame where the fingers closed, the
-    object's pose and box (m) and cloud (world, m), and the pre-grasp p in {O}."""
+    object's pose and box (m) and cloud (world, m), the pre-grasp p in {O}, and the frame where
+    the reach began (before it the arm brought the hand to the reach's start)."""
 
     object: str
     shape_class: str | None
@@ -69,6 +71,7 @@ class Episode:
     lwh_m: np.ndarray
     pregrasp: np.ndarray
     cloud_world_m: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype=np.float32))
+    reach_start_frame: int = 0
 
     def meta(self, index: int) -> dict[str, Any]:
         """The episode's line of ``episodes.jsonl``."""
@@ -83,6 +86,7 @@ class Episode:
             "strategy": self.strategy,
             "held": self.held,
             "pregrasp_frame": self.pregrasp_frame,
+            "reach_start_frame": self.reach_start_frame,
             "T_world_object": np.round(self.T_world_object, 6).tolist(),
             "lwh_m": np.round(self.lwh_m, 6).tolist(),
             "pregrasp": np.round(self.pregrasp, 6).tolist(),
@@ -194,6 +198,7 @@ def read_dataset(root: Path) -> list[Episode]:
                 timestamps_s=np.asarray(table.column("timestamp").to_numpy(), dtype=float),
                 state=np.asarray(table.column("observation.state").to_pylist(), dtype=float),
                 pregrasp_frame=int(m["pregrasp_frame"]),
+                reach_start_frame=int(m.get("reach_start_frame", 0)),
                 T_world_object=np.asarray(m["T_world_object"], dtype=float),
                 lwh_m=np.asarray(m["lwh_m"], dtype=float),
                 pregrasp=np.asarray(m["pregrasp"], dtype=float),

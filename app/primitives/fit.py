@@ -26,9 +26,9 @@ PATH_SAMPLES = 40  # frames of each demonstration's reach the trajectory model i
 
 
 def _reach(ep: Episode) -> np.ndarray:
-    """The reach (start to the fingers' closing) in its pre-grasp frame, resampled to
-    ``PATH_SAMPLES`` frames (c, (n, 6))."""
-    T = ep.tcp_poses()[: ep.pregrasp_frame + 1]
+    """The reach (from where it began to the fingers' closing) in its pre-grasp frame,
+    resampled to ``PATH_SAMPLES`` frames (c, (n, 6))."""
+    T = ep.tcp_poses()[min(ep.reach_start_frame, ep.pregrasp_frame) : ep.pregrasp_frame + 1]
     keep = np.unique(np.round(np.linspace(0, len(T) - 1, PATH_SAMPLES)).astype(int))
     return relative_path(T[keep], T[-1])
 

@@ -1,4 +1,5 @@
-"""The recorder of a demonstration's frames: at a fixed rate, the TCP pose in the world and the
+"""The recorder of a demonstration's frames (and of where its reach began and where the
+fingers closed): at a fixed rate, the TCP pose in the world and the
 hand's motors (dovetails, mean flexion, scoop), as the dataset's ``observation.state``
 (``app.primitives.dataset.STATE_NAMES``). A simulated cell calls ``sample`` from its world's
 step hook; a real one from its control loop (the freedrive recorder)."""
@@ -27,6 +28,7 @@ class FrameRecorder:
         self.times_s: list[float] = []
         self.states: list[np.ndarray] = []
         self.pregrasp_frame: int | None = None
+        self.reach_start_frame = 0
         self.recording = True
 
     def sample(self) -> None:
@@ -42,6 +44,11 @@ class FrameRecorder:
             )
         )
         self.times_s.append(self._clock())
+
+    def mark_reach_start(self) -> None:
+        """The reach begins now (the frames before it brought the hand to where it starts)."""
+        self.sample()
+        self.reach_start_frame = len(self.states) - 1
 
     def mark(self) -> None:
         """The fingers close now: the last frame is the pre-grasp."""

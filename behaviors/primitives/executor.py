@@ -198,6 +198,8 @@ class PrimitiveGrasp:
         slide = self._on_table(path[-1])
         try:
             r = self.arm.move_to_pose(first)
+            if rest:
+                self._emit("path_started", {})  # the reach proper begins here
             for k, T in enumerate(rest):
                 if r.status != "done":
                     break
