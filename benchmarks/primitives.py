@@ -62,7 +62,7 @@ def main() -> None:
         from scoopcell.planners.learning.voxel_cnn import VoxelCnn, predict
 
         torch.set_num_threads(1)
-        net = VoxelCnn(4, 32)
+        net = VoxelCnn(4, 32, in_channels=2)
         grids = [
             shape_grid(e.cloud_world_m, ObjectFrame(e.T_world_object, e.lwh_m))[None] for e in episodes[:50]
         ]

@@ -4,8 +4,10 @@ sphere, cylinder, hollow, cuboid — from its partial cloud, trained on the trai
 clouds from the cell's depth camera (the demonstrations'), augmented by turns about the
 vertical and shifts.
 
-The grid: centred on the object's box, its axes the object frame's (z up), its edge 1.25 × the
-box's largest size, so the grid holds the shape at any size. torch is imported here only."""
+The input: two grids centred on the object's box, their axes the object frame's (z up), one
+holding the shape in its proportions and one filled by it (``shape_grid``): a departure from
+the thesis's one grid — with one, a thin standing cylinder is a few voxels across and looks like
+a box. torch is imported here only."""
 
 from __future__ import annotations
 
@@ -21,17 +23,26 @@ from scoopcell.planners.primitives.object_model import SHAPES, ObjectFrame, Shap
 from scoopcell.vision.voxels import voxelise
 
 GRID = 32
-EDGE_SCALE = 1.25
+EDGE_SCALE = 1.15  # the grid's edge in box sizes
 MODEL_FILE = "shape_cnn.pt"
 
 
 def shape_grid(points_world_m: np.ndarray, frame: ObjectFrame, n: int = GRID) -> np.ndarray:
-    """The (n, n, n) occupancy grid of an object's points in its frame (see the module doc)."""
-    centre = (
-        frame.T_world_object[:3, :3] @ np.array([0.0, 0.0, frame.lwh_m[2] / 2]) + frame.T_world_object[:3, 3]
-    )
-    edge = EDGE_SCALE * float(np.max(frame.lwh_m))
-    return voxelise(points_world_m, centre, frame.T_world_object[:3, :3], edge, n)
+    """Two (n, n, n) occupancy grids of an object's points in its frame, stacked (2, n, n, n):
+    the first's edge ``EDGE_SCALE`` × the box's largest size (the shape in its proportions),
+    the second's axes each scaled by the box's size along it (a tall thin cylinder as many
+    voxels across as a squat one, so its round section shows). Both are turned half a turn
+    about z where needed so that the side the camera saw lies toward −x (a partial cloud's
+    points crowd on that side of its box): one object, one input."""
+    R = frame.T_world_object[:3, :3].copy()
+    centre = R @ np.array([0.0, 0.0, frame.lwh_m[2] / 2]) + frame.T_world_object[:3, 3]
+    if (np.asarray(points_world_m).mean(0) - centre) @ R[:, 0] > 0.0:
+        R[:, :2] *= -1.0
+    local = (np.asarray(points_world_m, dtype=float) - centre) @ R
+    size = np.maximum(frame.lwh_m, 1e-3)
+    whole = voxelise(local, np.zeros(3), np.eye(3), EDGE_SCALE * float(size.max()), n)
+    filled = voxelise(local / size, np.zeros(3), np.eye(3), EDGE_SCALE, n)
+    return np.stack([whole, filled])
 
 
 def augmented_grids(
@@ -108,7 +119,7 @@ class ShapeClassifier:
         path = model_dir / MODEL_FILE
         if not path.is_file():
             raise FileNotFoundError(f"{model_dir}: no {MODEL_FILE} (scoopcell primitives fit trains it)")
-        self.model = VoxelCnn(len(SHAPES), GRID)
+        self.model = VoxelCnn(len(SHAPES), GRID, in_channels=2)
         self.model.load_state_dict(torch.load(path, map_location="cpu", weights_only=True))
         self.model.eval()
 

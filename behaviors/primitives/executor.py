@@ -18,7 +18,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from scoopcell.devices.errors import MotionRejected
-from scoopcell.devices.interfaces import Arm, DepthCamera, RgbdFrame, ScoopHand
+from scoopcell.devices.interfaces import Arm, DepthCamera, MoveResult, RgbdFrame, ScoopHand
 from scoopcell.planners.primitives.choice import GraspChoice, GraspChooser, NoPrimitive
 from scoopcell.planners.primitives.object_model import ObjectFrame, object_frame
 from scoopcell.vision.point_cloud import crop_box, depth_to_points
@@ -185,8 +185,26 @@ class PrimitiveGrasp:
         tip = T_world_hand[:3, :3] @ np.array([self.s.scoop_length_m / 2, 0.0, 0.0]) + T_world_hand[:3, 3]
         return bool(tip[2] < self.s.table_tip_height_m and T_world_hand[2, 2] > 0.5)
 
+    def _to_start(self, T_start: np.ndarray) -> MoveResult:
+        """To the path's first pose: a joint move to above it (the highest of 15, 8, 0 cm the
+        arm reaches: a joint move swings the hand, low it would sweep the fingers through the
+        table or the tote), then straight down to it."""
+        for rise_m in (0.15, 0.08, 0.0):
+            above = np.array(T_start, dtype=float)
+            above[2, 3] += rise_m
+            try:
+                r = self.arm.move_to_pose(above)
+            except MotionRejected:
+                if rise_m == 0.0:
+                    raise
+                continue
+            if rise_m > 0.0 and r.status == "done":
+                r = self.arm.move_linear(T_start, self.s.approach_speed_m_s)
+            return r
+        raise AssertionError("unreachable")
+
     def _do_approach(self) -> tuple[str, str | None]:
-        """A joint move to the path's first kept waypoint, then straight lines through the rest
+        """To the path's first kept waypoint (``_to_start``), then straight lines through the rest
         (a joint move where a line is refused: a user's reach is no straight line either). A
         last leg that ends with the scoop's tip on the table is a slide pressing the table
         (``slide_force_n``: the wedge gets under the object only if pressed down), then the
@@ -197,7 +215,7 @@ class PrimitiveGrasp:
         first, *rest = (path[i] for i in keep)
         slide = self._on_table(path[-1])
         try:
-            r = self.arm.move_to_pose(first)
+            r = self._to_start(first)
             if rest:
                 self._emit("path_started", {})  # the reach proper begins here
             for k, T in enumerate(rest):

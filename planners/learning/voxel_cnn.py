@@ -16,26 +16,29 @@ from scoopcell.planners.learning.train_settings import TrainSettings
 
 
 class VoxelCnn(nn.Module):
-    """The network (see the module doc); ``forward`` gives raw scores (B, N) for grids (B, 32, 32, 32)."""
+    """The network (see the module doc); ``forward`` gives raw scores (B, N) for grids
+    (B, n, n, n), or (B, C, n, n, n) with ``in_channels`` C > 1 (several grids of one scene)."""
 
-    def __init__(self, n_outputs: int, grid: int = 32) -> None:
+    def __init__(self, n_outputs: int, grid: int = 32, in_channels: int = 1) -> None:
         super().__init__()
+        self.in_channels = in_channels
         self.features = nn.Sequential(
-            nn.Conv3d(1, 32, kernel_size=5, stride=2),
+            nn.Conv3d(in_channels, 32, kernel_size=5, stride=2),
             nn.LeakyReLU(0.1),
             nn.Conv3d(32, 32, kernel_size=3),
             nn.LeakyReLU(0.1),
             nn.MaxPool3d(2),
         )
         with torch.no_grad():
-            flat = self.features(torch.zeros(1, 1, grid, grid, grid)).numel()
+            flat = self.features(torch.zeros(1, in_channels, grid, grid, grid)).numel()
         self.head = nn.Sequential(
             nn.Flatten(), nn.Linear(flat, 128), nn.ReLU(), nn.Dropout(0.3), nn.Linear(128, n_outputs)
         )
 
     def forward(self, grids: torch.Tensor) -> torch.Tensor:
-        """Raw scores (B, N) of occupancy grids (B, n, n, n)."""
-        scores: torch.Tensor = self.head(self.features(grids.unsqueeze(1)))
+        """Raw scores (B, N) of occupancy grids (B, n, n, n) or (B, C, n, n, n)."""
+        x = grids.unsqueeze(1) if grids.dim() == 4 else grids
+        scores: torch.Tensor = self.head(self.features(x))
         return scores
 
 
@@ -54,9 +57,9 @@ def augment(grids: torch.Tensor, rng: np.random.Generator, max_shift: int) -> to
     out = grids.clone()
     for b in range(len(out)):
         sx, sy = (int(v) for v in rng.integers(-max_shift, max_shift + 1, 2))
-        out[b] = torch.roll(out[b], shifts=(sx, sy), dims=(0, 1))
+        out[b] = torch.roll(out[b], shifts=(sx, sy), dims=(-3, -2))
         if rng.random() < 0.5:
-            out[b] = torch.flip(out[b], dims=(1,))
+            out[b] = torch.flip(out[b], dims=(-2,))
     return out
 
 
@@ -67,8 +70,9 @@ def train_voxel_cnn(
     settings: TrainSettings | None = None,
     val_fraction: float = 0.2,
 ) -> TrainResult:
-    """Fit a VoxelCnn to ``grids`` (M, n, n, n) and ``targets`` (M, N) in [0, 1] (``bce``) or
-    class indices (M,) (``ce``); a seeded ``val_fraction`` is held out for the curve."""
+    """Fit a VoxelCnn to ``grids`` (M, n, n, n) or (M, C, n, n, n) and ``targets`` (M, N) in
+    [0, 1] (``bce``) or class indices (M,) (``ce``); a seeded ``val_fraction`` is held out for
+    the curve."""
     s = settings or TrainSettings()
     torch.manual_seed(s.seed)
     rng = np.random.default_rng(s.seed)
@@ -78,7 +82,7 @@ def train_voxel_cnn(
     n_val = round(val_fraction * len(X)) if len(X) >= 5 else 0
     val, train = order[:n_val], order[n_val:]
     n_out = Y.shape[1] if loss == "bce" else int(Y.max()) + 1
-    model = VoxelCnn(n_out, grids.shape[-1])
+    model = VoxelCnn(n_out, grids.shape[-1], 1 if grids.ndim == 4 else grids.shape[1])
     criterion: nn.Module = nn.BCEWithLogitsLoss() if loss == "bce" else nn.CrossEntropyLoss()
     opt = torch.optim.Adam(model.parameters(), lr=s.learning_rate, weight_decay=s.weight_decay)
     result = TrainResult(model)

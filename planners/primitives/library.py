@@ -54,6 +54,21 @@ class PrimitiveModels:
         )
 
 
+def above_table(
+    T_object_hand: np.ndarray, scoop_length_m: float, scoop_width_m: float, min_tip_height_m: float
+) -> np.ndarray:
+    """The pre-grasp raised where its scoop's tip (or, for a hand on its side, the scoop's lower
+    edge) would be deeper in the table (z = 0 of {O}) than ``min_tip_height_m``."""
+    T = np.array(T_object_hand, dtype=float)
+    corners = np.array(
+        [[s * scoop_length_m / 2, w * scoop_width_m / 2, 0.0] for s in (-1, 1) for w in (-1, 1)]
+    )
+    lowest = float(np.min(corners @ T[:3, :3].T[:, 2] + T[2, 3]))
+    if lowest < min_tip_height_m:
+        T[2, 3] += min_tip_height_m - lowest
+    return T
+
+
 @dataclass
 class PrimitivesChooser:
     """A ``GraspChooser`` over fitted ``PrimitiveModels``; the shape model asks ``classify``
@@ -62,6 +77,9 @@ class PrimitivesChooser:
     models: PrimitiveModels
     classify: ShapeClassifier | None = None
     path_samples: int = 20
+    scoop_length_m: float = 0.101
+    scoop_width_m: float = 0.070
+    min_tip_height_m: float = -0.004  # the scoop's tip may press the table this deep, no deeper
     last_class: str | None = field(default=None, init=False)
 
     def object_class(self, frame: ObjectFrame, points_world_m: np.ndarray) -> tuple[str, np.ndarray]:
@@ -98,6 +116,9 @@ class PrimitivesChooser:
             raise NoPrimitive(f"class {cls} has {len(prims)} primitives, not {primitive_index + 1}")
         p = prim.pregrasp(d)
         T_object_hand, dovetails = hand_pose(p)
+        T_object_hand = above_table(
+            T_object_hand, self.scoop_length_m, self.scoop_width_m, self.min_tip_height_m
+        )
         lim = self.models.max_dovetail_rad
         dovetails = (float(np.clip(dovetails[0], -lim, lim)), float(np.clip(dovetails[1], -lim, lim)))
         T_pre = frame.T_world_object @ T_object_hand

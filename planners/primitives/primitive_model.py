@@ -38,6 +38,7 @@ class Primitive:
     strategy: Strategy
     mixture: MixtureFit
     n_demos: int
+    d_range: tuple[np.ndarray, np.ndarray] | None = None  # the demonstrations' d, least and most
 
     @property
     def d_dim(self) -> int:
@@ -45,10 +46,15 @@ class Primitive:
         return int(self.mixture.means.shape[1]) - POSE_DIM
 
     def pregrasp(self, d: np.ndarray) -> np.ndarray:
-        """GMR: the pre-grasp p (8,) for object properties ``d`` (m)."""
+        """GMR: the pre-grasp p (8,) for object properties ``d`` (m), each taken within the
+        range the primitive's demonstrations spanned (a mixture's regression extrapolates
+        linearly and far: a box twice as tall as any demonstrated would put the hand under the
+        table)."""
         d = np.asarray(d, dtype=float).reshape(1, -1)
         if d.shape[1] != self.d_dim:
             raise ValueError(f"primitive {self.name} takes d of length {self.d_dim}, got {d.shape[1]}")
+        if self.d_range is not None:
+            d = np.clip(d, self.d_range[0], self.d_range[1])
         cols = np.arange(POSE_DIM, POSE_DIM + self.d_dim)
         return np.asarray(regress(self.mixture, cols, d)[0])
 
@@ -65,6 +71,7 @@ class Primitive:
             "strategy": self.strategy,
             "n_demos": self.n_demos,
             "mixture": self.mixture.to_json(),
+            "d_range": None if self.d_range is None else [r.tolist() for r in self.d_range],
         }
 
     @classmethod
@@ -80,7 +87,17 @@ class Primitive:
             strategy,  # type: ignore[arg-type]
             MixtureFit.from_json(mix),
             int(data["n_demos"]),  # type: ignore[call-overload]
+            _range(data.get("d_range")),
         )
+
+
+def _range(data: object) -> tuple[np.ndarray, np.ndarray] | None:
+    if not isinstance(data, list) or len(data) != 2:
+        return None
+    return np.asarray(data[0], dtype=float), np.asarray(data[1], dtype=float)
+
+
+PRIMITIVE_REG_COVAR = 0.05  # of each standardised variable's variance: a few demonstrations per component
 
 
 def fit_class_primitives(
@@ -103,17 +120,20 @@ def fit_class_primitives(
         return []
     features = P[:, [*ORIENTATION_COLUMNS, HEIGHT_COLUMN]]
     clusters = kmeans_by_silhouette(features, n_candidates, seed, min_cluster_size=min_demos)
-    found: list[tuple[Strategy, float, MixtureFit, int]] = []
+    found: list[tuple[Strategy, float, MixtureFit, int, tuple[np.ndarray, np.ndarray]]] = []
     for c in range(clusters.n):
         members = clusters.labels == c
         if members.sum() < min_demos:
             continue
         X = np.hstack([P[members], D[members]])
-        mix = fit_mixture_bic(X, k_candidates, seed, min_samples_per_component=min_demos)
+        mix = fit_mixture_bic(
+            X, k_candidates, seed, min_samples_per_component=min_demos, reg_covar=PRIMITIVE_REG_COVAR
+        )
         mean_p = (mix.weights[:, None] * mix.means).sum(0)[:POSE_DIM]
-        found.append((strategy_of(mean_p), float(mean_p[3]), mix, int(members.sum())))
+        d_range = (D[members].min(0), D[members].max(0))
+        found.append((strategy_of(mean_p), float(mean_p[3]), mix, int(members.sum()), d_range))
     found.sort(key=lambda f: (f[0], f[1]))
-    return [Primitive(object_class, i, s, mix, n) for i, (s, _, mix, n) in enumerate(found)]
+    return [Primitive(object_class, i, s, mix, n, r) for i, (s, _, mix, n, r) in enumerate(found)]
 
 
 @dataclass(frozen=True)
