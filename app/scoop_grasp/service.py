@@ -9,58 +9,30 @@ from pathlib import Path
 from typing import Any
 
 import zenoh
-from pydantic import ValidationError
 
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.scoop_grasp.run import bench_grasp_settings
-from scoopcell.app.scoop_grasp.sim_service import SsgBenchClients
 from scoopcell.app.scoop_grasp.task import GraspOrder, ResolvedGraspTask
-from scoopcell.app.services.cell_service import CellServiceBase, Printer, Refused
+from scoopcell.app.services.cell_service import Printer
+from scoopcell.app.services.ssg_order_service import SsgOrderService, log_event
 from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_ORDER_MACHINE
-from scoopcell.behaviors.scoop_grasp.order import (
-    GraspLine,
-    GraspLineResult,
-    GraspOrderSettings,
-    ScoopGraspOrder,
-)
-from scoopcell.devices.zenoh_client import ArmClient, DepthCameraClient, ForceTorqueClient, ScoopHandClient
-
-DEVICE_NAMES = ("arm", "hand", "camera", "ft")
+from scoopcell.behaviors.scoop_grasp.order import GraspLine, GraspOrderSettings, ScoopGraspOrder
 
 
-class ScoopGraspService(CellServiceBase):
+class ScoopGraspService(SsgOrderService):
     """The SSG bench on zenoh (see ``app.services.cell_service``)."""
-
-    start_fields = frozenset({"order"})
 
     def __init__(
         self, resolved: ResolvedGraspTask, session: zenoh.Session, runs_dir: Path, say: Printer | None = None
     ) -> None:
         self.resolved = resolved
-        self._results: list[GraspLineResult] = []
-        cid, timeout_s = resolved.cell.cell_id, resolved.cell.zenoh.call_timeout_s
-        self.bench = SsgBenchClients(
-            arm=ArmClient(session, cid, "arm", timeout_s),
-            hand=ScoopHandClient(session, cid, "hand", timeout_s),
-            camera=DepthCameraClient(session, cid, "camera", timeout_s),
-            ft=ForceTorqueClient(session, cid, "ft", timeout_s),
-        )
+        z = resolved.cell.zenoh
         super().__init__(
-            cid, session, runs_dir, self.bench, DEVICE_NAMES, SCOOP_GRASP_ORDER_MACHINE, "autonomous", say
+            resolved.cell.cell_id, z.call_timeout_s, session, runs_dir, SCOOP_GRASP_ORDER_MACHINE, say
         )
-
-    def _order_view(self) -> list[dict[str, Any]]:
-        return [r.as_dict() for r in self._results]
 
     def _start_order(self, body: dict[str, Any]) -> dict[str, Any]:
-        if "order" not in body:
-            raise Refused('start needs an order: {"order": [{"object", "plane"?}, ...]}')
-        try:
-            order = GraspOrder.model_validate(body)
-        except ValidationError as e:
-            first = e.errors()[0]
-            where = ".".join(str(p) for p in first["loc"]) or "payload"
-            raise Refused(f"bad order: {where}: {first['msg']}") from None
+        order = self._order_from(GraspOrder, body, '{"order": [{"object", "plane"?}, ...]}')
         lines = [GraspLine(line.object, line.plane) for line in order.order]
         task, cell = self.resolved.task, self.resolved.cell
         log = self._attach(RunLog(self.runs_dir))
@@ -80,13 +52,7 @@ class ScoopGraspService(CellServiceBase):
             wait_in_fault=True,
             time_limit_s=task.time_limit_s,
         )
-        with self._lock:
-            self._results = [GraspLineResult(line) for line in lines]
-
-        def on_progress(results: list[GraspLineResult]) -> None:
-            with self._lock:
-                self._results = list(results)
-
+        self._begin(lines)
         executor = ScoopGraspOrder(
             self.bench.arm,
             self.bench.hand,
@@ -95,24 +61,8 @@ class ScoopGraspService(CellServiceBase):
             lines,
             self.controller,
             settings,
-            on_event=lambda name, data: _log_event(log, name, data),
-            on_progress=on_progress,
+            on_event=lambda name, data: log_event(log, name, data),
+            on_progress=self._progress,
         )
         self._launch(log, time.monotonic, executor.run, lambda results: self._finish(log, results))
         return {"run_id": log.run_id}
-
-    def _finish(self, log: RunLog, results: list[GraspLineResult]) -> dict[str, Any]:
-        with self._lock:
-            self._results = list(results)
-        lines = [r.as_dict() for r in results]
-        done = sum(r.outcome == "done" for r in results)
-        final = self.controller.state_name
-        success = final == "done" and done == len(results)
-        log.event("run_finished", success=success, done=done, lines=lines)
-        log.write_summary({"run_id": log.run_id, "success": success, "final_state": final, "lines": lines})
-        not_done = [f"{r.line.object}: {r.failed_in}: {r.reason}" for r in results if r.outcome != "done"]
-        return {"run_id": log.run_id, "success": success, "final_state": final, "not_done": not_done}
-
-
-def _log_event(log: RunLog, name: str, data: dict[str, Any]) -> None:
-    log.event(name, **data)

@@ -12,23 +12,19 @@ from pathlib import Path
 from typing import Any
 
 import zenoh
-from pydantic import ValidationError
 
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.primitives.task import PrimitivesOrderConfig, PrimitivesTask
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
 from scoopcell.app.scoop_grasp.run import dropoff_pose
-from scoopcell.app.scoop_grasp.sim_service import SsgBenchClients
-from scoopcell.app.services.cell_service import CellServiceBase, Printer, Refused
-from scoopcell.behaviors.grasp_order import GraspLineResult, OrderSettings
+from scoopcell.app.services.cell_service import Printer
+from scoopcell.app.services.ssg_order_service import SsgOrderService, log_event
+from scoopcell.behaviors.grasp_order import OrderSettings
 from scoopcell.behaviors.primitives.executor import PrimitiveGraspSettings
 from scoopcell.behaviors.primitives.machine import PRIMITIVES_ORDER_MACHINE
 from scoopcell.behaviors.primitives.order import PrimitiveLine, PrimitivesOrder
-from scoopcell.devices.zenoh_client import ArmClient, DepthCameraClient, ForceTorqueClient, ScoopHandClient
 from scoopcell.planners.primitives.library import PrimitivesChooser
-
-DEVICE_NAMES = ("arm", "hand", "camera", "ft")
 
 
 @dataclass(frozen=True)
@@ -62,10 +58,8 @@ def load_primitives_task(path: Path) -> ResolvedPrimitivesTask:
     )
 
 
-class PrimitivesService(CellServiceBase):
+class PrimitivesService(SsgOrderService):
     """The SSG bench on zenoh, grasping with learned primitives (see ``app.services.cell_service``)."""
-
-    start_fields = frozenset({"order"})
 
     def __init__(
         self,
@@ -75,30 +69,13 @@ class PrimitivesService(CellServiceBase):
         say: Printer | None = None,
     ) -> None:
         self.resolved = resolved
-        self._results: list[GraspLineResult] = []
-        cid, timeout_s = resolved.cell.cell_id, resolved.cell.zenoh.call_timeout_s
-        self.bench = SsgBenchClients(
-            arm=ArmClient(session, cid, "arm", timeout_s),
-            hand=ScoopHandClient(session, cid, "hand", timeout_s),
-            camera=DepthCameraClient(session, cid, "camera", timeout_s),
-            ft=ForceTorqueClient(session, cid, "ft", timeout_s),
-        )
+        z = resolved.cell.zenoh
         super().__init__(
-            cid, session, runs_dir, self.bench, DEVICE_NAMES, PRIMITIVES_ORDER_MACHINE, "autonomous", say
+            resolved.cell.cell_id, z.call_timeout_s, session, runs_dir, PRIMITIVES_ORDER_MACHINE, say
         )
-
-    def _order_view(self) -> list[dict[str, Any]]:
-        return [r.as_dict() for r in self._results]
 
     def _start_order(self, body: dict[str, Any]) -> dict[str, Any]:
-        if "order" not in body:
-            raise Refused('start needs an order: {"order": [{"object", "primitive"?}, ...]}')
-        try:
-            order = PrimitivesOrderConfig.model_validate(body)
-        except ValidationError as e:
-            first = e.errors()[0]
-            where = ".".join(str(p) for p in first["loc"]) or "payload"
-            raise Refused(f"bad order: {where}: {first['msg']}") from None
+        order = self._order_from(PrimitivesOrderConfig, body, '{"order": [{"object", "primitive"?}, ...]}')
         lines = [PrimitiveLine(line.object, line.primitive) for line in order.order]
         task, cell = self.resolved.task, self.resolved.cell
         log = self._attach(RunLog(self.runs_dir))
@@ -119,13 +96,7 @@ class PrimitivesService(CellServiceBase):
             workspace_hi_m=(min(cell.wall_face_x_m() - 0.02, 0.85), 0.27, 0.35),
             dropoff_pose=dropoff_pose(cell),
         )
-        with self._lock:
-            self._results = [GraspLineResult(line) for line in lines]
-
-        def on_progress(results: list[GraspLineResult]) -> None:
-            with self._lock:
-                self._results = list(results)
-
+        self._begin(lines)
         executor = PrimitivesOrder(
             self.bench.arm,
             self.bench.hand,
@@ -135,24 +106,8 @@ class PrimitivesService(CellServiceBase):
             self.controller,
             grasp,
             OrderSettings(tuple(cell.arm.home_q_rad), wait_in_fault=True, time_limit_s=task.time_limit_s),
-            on_event=lambda name, data: _log_event(log, name, data),
-            on_progress=on_progress,
+            on_event=lambda name, data: log_event(log, name, data),
+            on_progress=self._progress,
         )
         self._launch(log, time.monotonic, executor.run, lambda results: self._finish(log, results))
         return {"run_id": log.run_id}
-
-    def _finish(self, log: RunLog, results: list[GraspLineResult]) -> dict[str, Any]:
-        with self._lock:
-            self._results = list(results)
-        lines = [r.as_dict() for r in results]
-        done = sum(r.outcome == "done" for r in results)
-        final = self.controller.state_name
-        success = final == "done" and done == len(results)
-        log.event("run_finished", success=success, done=done, lines=lines)
-        log.write_summary({"run_id": log.run_id, "success": success, "final_state": final, "lines": lines})
-        not_done = [f"{r.line.object}: {r.failed_in}: {r.reason}" for r in results if r.outcome != "done"]
-        return {"run_id": log.run_id, "success": success, "final_state": final, "not_done": not_done}
-
-
-def _log_event(log: RunLog, name: str, data: dict[str, Any]) -> None:
-    log.event(name, **data)

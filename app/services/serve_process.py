@@ -8,6 +8,7 @@ import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import zenoh
 
@@ -39,6 +40,19 @@ def _tray(
     return cell.cell_id, z, lambda s, say: TrayCellService(resolved, s, out, say=say, connect=list(z.connect))
 
 
+def _with_endpoints(
+    resolved: Any,
+    cell_id: str | None,
+    listen: list[str] | None,
+    connect: list[str] | None,
+    zenoh_config: str | None,
+) -> Any:
+    """A resolved task (a dataclass with ``cell``) with the command line's endpoints and cell id."""
+    z = resolved.cell.zenoh.with_endpoints(listen, connect, zenoh_config)
+    cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
+    return dataclasses.replace(resolved, cell=cell)
+
+
 def _scoop_grasp(
     path: Path,
     cell_id: str | None,
@@ -50,12 +64,13 @@ def _scoop_grasp(
     from scoopcell.app.scoop_grasp.service import ScoopGraspService
     from scoopcell.app.scoop_grasp.task import load_grasp_task
 
-    resolved = load_grasp_task(path)
-    z = resolved.cell.zenoh.with_endpoints(listen, connect, zenoh_config)
-    cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
-    resolved = dataclasses.replace(resolved, cell=cell)
+    resolved = _with_endpoints(load_grasp_task(path), cell_id, listen, connect, zenoh_config)
     out = Path(runs_dir or resolved.task.runs_dir)
-    return cell.cell_id, z, lambda s, say: ScoopGraspService(resolved, s, out, say=say)
+    return (
+        resolved.cell.cell_id,
+        resolved.cell.zenoh,
+        lambda s, say: ScoopGraspService(resolved, s, out, say=say),
+    )
 
 
 def _primitives(
@@ -68,12 +83,13 @@ def _primitives(
 ) -> ServicePlan:
     from scoopcell.app.services.primitives_service import PrimitivesService, load_primitives_task
 
-    resolved = load_primitives_task(path)
-    z = resolved.cell.zenoh.with_endpoints(listen, connect, zenoh_config)
-    cell = resolved.cell.model_copy(update={"zenoh": z, **({"cell_id": cell_id} if cell_id else {})})
-    resolved = dataclasses.replace(resolved, cell=cell)
+    resolved = _with_endpoints(load_primitives_task(path), cell_id, listen, connect, zenoh_config)
     out = Path(runs_dir or resolved.task.runs_dir)
-    return cell.cell_id, z, lambda s, say: PrimitivesService(resolved, s, out, say=say)
+    return (
+        resolved.cell.cell_id,
+        resolved.cell.zenoh,
+        lambda s, say: PrimitivesService(resolved, s, out, say=say),
+    )
 
 
 SERVICES: dict[str, Callable[..., ServicePlan]] = {

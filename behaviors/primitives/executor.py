@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from scoopcell.behaviors.ssg_moves import release_tipping, retreat_open
 from scoopcell.devices.errors import MotionRejected
 from scoopcell.devices.interfaces import Arm, DepthCamera, MoveResult, RgbdFrame, ScoopHand
 from scoopcell.planners.primitives.choice import GraspChoice, GraspChooser, NoPrimitive
@@ -283,20 +284,9 @@ class PrimitiveGrasp:
 
     def _do_release(self) -> tuple[str, str | None]:
         """Open the scoop, straighten the fingers and tip the scoop down so the object slides off."""
-        self.hand.open_scoop()
-        self.hand.extend_fingers()
-        T = self.arm.tcp_pose()
-        T[:3, :3] = Rotation.from_rotvec(T[:3, 1] * self.s.release_tilt_rad).as_matrix() @ T[:3, :3]
-        with contextlib.suppress(MotionRejected):
-            self.arm.move_to_pose(T, 0.3)
+        release_tipping(self.arm, self.hand, self.s.release_tilt_rad)
         return "succeeded", None
 
     def _do_retreat(self) -> tuple[str, str | None]:
-        self.arm.stop()
-        self.hand.open_scoop()
-        self.hand.extend_fingers()
-        T = self.arm.tcp_pose()
-        T[2, 3] += 0.08
-        with contextlib.suppress(MotionRejected):
-            self.arm.move_linear(T, 0.1)
+        retreat_open(self.arm, self.hand)
         return "succeeded", None

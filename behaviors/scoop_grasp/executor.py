@@ -13,9 +13,9 @@ from typing import Any, Literal
 
 import numpy as np
 import trimesh
-from scipy.spatial.transform import Rotation
 
-from scoopcell.devices.errors import DeviceError, MotionRejected
+from scoopcell.behaviors.ssg_moves import release_tipping, retreat_open
+from scoopcell.devices.errors import MotionRejected
 from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
 from scoopcell.planners.genetic import GASettings
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
@@ -378,21 +378,9 @@ class ScoopGrasp:
 
     def _do_release(self) -> tuple[str, str | None]:
         """Open the scoop, straighten the fingers and tip the scoop down so the object slides off."""
-        self.hand.open_scoop()
-        self.hand.extend_fingers()
-        T = self.arm.tcp_pose()
-        R_tip_down = Rotation.from_rotvec(T[:3, 1] * self.s.release_tilt_rad).as_matrix()
-        T[:3, :3] = R_tip_down @ T[:3, :3]
-        with contextlib.suppress(MotionRejected):
-            self.arm.move_to_pose(T, 0.3)
+        release_tipping(self.arm, self.hand, self.s.release_tilt_rad)
         return "succeeded", None
 
     def _do_retreat(self) -> tuple[str, str | None]:
-        self.arm.stop()
-        self.hand.open_scoop()
-        self.hand.extend_fingers()
-        T = self.arm.tcp_pose()
-        T[2, 3] += 0.08
-        with contextlib.suppress(DeviceError):  # nowhere to go above: stay, the hand open
-            self.arm.move_linear(T, 0.1)
+        retreat_open(self.arm, self.hand)
         return "succeeded", None
