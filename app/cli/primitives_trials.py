@@ -288,6 +288,19 @@ def summarise(results: list[PrimitiveTrialResult], loaded: Loaded) -> dict[str, 
     return out
 
 
+def _thesis_cell(obj: str, models: tuple[str, ...]) -> str:
+    """The thesis's row of Table 4.4 for ``obj``: each model's class and successes by strategy."""
+    th = THESIS_TABLE_4_4.get(obj)
+    if th is None:
+        return ""
+    parts = []
+    for a in models:
+        cls, *by = th[a]
+        rates = ", ".join(f"{s} {r}" for s, r in zip("ABC", by, strict=True) if r)
+        parts.append(f"{a} {cls}: {rates}")
+    return "; ".join(parts)
+
+
 def _cell(c: dict[str, int] | None) -> str:
     return "–" if not c or not c["trials"] else f"{c['success']}/{c['trials']}"
 
@@ -308,12 +321,7 @@ def write_outputs(
         for a in models:
             s = per[a]["by_strategy"]
             cells += [str(per[a]["class"]), _cell(s.get("A")), _cell(s.get("B")), _cell(s.get("C"))]
-        th = THESIS_TABLE_4_4.get(o)
-        thesis = (
-            "; ".join(f"{a}: {th[a][0]} {'/'.join(x or '–' for x in th[a][1:])}" for a in models)
-            if th
-            else ""
-        )
+        thesis = _thesis_cell(o, models)
         rows.append(f"| {o} | " + " | ".join(cells) + f" | {thesis} |")
     total = []
     for a in models:
