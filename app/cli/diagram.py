@@ -1,5 +1,6 @@
 """``scoopcell diagram``: the cell machine with each system's task machine nested in ``running``
-(``cell``: the tray's, ``scoop_grasp``: an order of scoop grasps) as mermaid, drawn by
+(``cell``: the tray's, ``scoop_grasp``: an order of scoop grasps, ``primitives``: an order of
+grasps with learned primitives) as mermaid, drawn by
 transitions' HierarchicalGraphMachine."""
 
 from __future__ import annotations
@@ -11,10 +12,15 @@ from transitions.extensions import HierarchicalGraphMachine
 
 from scoopcell.app.cli.common import EXIT_OK, Subparsers
 from scoopcell.behaviors.cell_machine import cell_machine
+from scoopcell.behaviors.primitives.machine import PRIMITIVES_ORDER_MACHINE
 from scoopcell.behaviors.scoop_grasp.machine import SCOOP_GRASP_ORDER_MACHINE
 from scoopcell.behaviors.tray.machine import TRAY_MACHINE
 
-MACHINES = {"cell": cell_machine(TRAY_MACHINE), "scoop_grasp": cell_machine(SCOOP_GRASP_ORDER_MACHINE)}
+MACHINES = {
+    "cell": cell_machine(TRAY_MACHINE),
+    "scoop_grasp": cell_machine(SCOOP_GRASP_ORDER_MACHINE),
+    "primitives": cell_machine(PRIMITIVES_ORDER_MACHINE),
+}
 
 
 class _Drawing:
