@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from scoopcell.app.cli.common import EXIT_BAD_INPUT, EXIT_OK, Subparsers
@@ -74,7 +75,7 @@ def generate_command(args: argparse.Namespace) -> int:
 
     config = find_config(Path(args.config))
     if args.workers is not None and args.workers < 1:
-        print("scoopcell: --workers must be at least 1")
+        print("scoopcell: --workers must be at least 1", file=sys.stderr)
         return EXIT_BAD_INPUT
     summary = generate_demos(config, Path(args.out), args.workers or default_workers(), args.ray)
     _print(summary, args.json)
@@ -84,10 +85,20 @@ def generate_command(args: argparse.Namespace) -> int:
 def record_command(args: argparse.Namespace) -> int:
     """``demos record``."""
     from scoopcell.app.cli.primitives_teleop import record_teleop
+    from scoopcell.app.config.objects import load_object_set, pick_objects
+    from scoopcell.app.primitives.teleop import FileKeys
 
+    objects = find_config(Path(args.objects))
+    pick_objects(load_object_set(objects), [args.object], "--object")  # ConfigError naming the known ones
+    if args.input is not None:
+        try:
+            list(FileKeys(Path(args.input)).presses())
+        except (OSError, ValueError) as e:
+            print(f"scoopcell: --input: {e}", file=sys.stderr)
+            return EXIT_BAD_INPUT
     summary = record_teleop(
         find_config(Path(args.cell)),
-        find_config(Path(args.objects)),
+        objects,
         args.object,
         Path(args.out),
         None if args.input is None else Path(args.input),
@@ -105,7 +116,7 @@ def fit_command(args: argparse.Namespace) -> int:
 
     dataset = Path(args.dataset)
     if not (dataset / "meta" / "episodes.jsonl").is_file():
-        print(f"scoopcell: {dataset}: not a demonstrations dataset (no meta/episodes.jsonl)")
+        print(f"scoopcell: {dataset}: not a demonstrations dataset (no meta/episodes.jsonl)", file=sys.stderr)
         return EXIT_BAD_INPUT
     summary = fit_command_body(dataset, Path(args.out), args.seed)
     if args.epochs > 0:

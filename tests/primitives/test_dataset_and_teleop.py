@@ -100,3 +100,13 @@ def test_a_recorded_teleoperation_replays_into_the_same_row(
     assert abs(meta["pregrasp"][5] - np.radians(10.0)) < 0.02  # the two 5° tips of the scoop
     first, replay = (read_dataset(tmp_path / d)[0] for d in ("first", "replay"))
     np.testing.assert_array_equal(first.state, replay.state)
+
+
+def test_record_and_fit_refuse_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "keys.jsonl"
+    bad.write_text('{"t_s": 0.0, "key": "w"}\nnot json\n')
+    assert main(["demos", "record", "--object", "apple", "--input", str(bad)]) == 2
+    assert "line 2" in capsys.readouterr().err
+    assert main(["demos", "record", "--object", "no_such_thing", "--input", str(bad)]) == 2
+    assert main(["primitives", "fit", str(tmp_path)]) == 2
+    assert "not a demonstrations dataset" in capsys.readouterr().err
