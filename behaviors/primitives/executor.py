@@ -204,8 +204,20 @@ class PrimitiveGrasp:
             return r
         raise AssertionError("unreachable")
 
+    def _to_first_reachable(self, poses: list[np.ndarray]) -> tuple[MoveResult, list[np.ndarray]]:
+        """To the first of ``poses`` (all but the last) the arm reaches (``_to_start``): a
+        path learned elsewhere may begin where this arm cannot be (behind its own base, say);
+        the poses still ahead. MotionRejected when none is reachable."""
+        for i, T in enumerate(poses[:-1]):
+            try:
+                return self._to_start(T), poses[i + 1 :]
+            except MotionRejected:
+                if i == len(poses) - 2:
+                    raise
+        return self._to_start(poses[-1]), []
+
     def _do_approach(self) -> tuple[str, str | None]:
-        """To the path's first kept waypoint (``_to_start``), then straight lines through the rest
+        """To the path's first reachable kept waypoint, then straight lines through the rest
         (a joint move where a line is refused: a user's reach is no straight line either). A
         last leg that ends with the scoop's tip on the table is a slide pressing the table
         (``slide_force_n``: the wedge gets under the object only if pressed down), then the
@@ -213,10 +225,10 @@ class PrimitiveGrasp:
         assert self.report.choice is not None
         path = self.report.choice.path_world
         keep = np.unique(np.round(np.linspace(0, len(path) - 1, self.s.path_waypoints)).astype(int))
-        first, *rest = (path[i] for i in keep)
+        poses = [path[i] for i in keep]
         slide = self._on_table(path[-1])
         try:
-            r = self._to_start(first)
+            r, rest = self._to_first_reachable(poses)
             if rest:
                 self._emit("path_started", {})  # the reach proper begins here
             for k, T in enumerate(rest):
