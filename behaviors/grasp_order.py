@@ -36,7 +36,9 @@ class OrderLine(Protocol):
 
     object: str
 
-    def as_dict(self) -> dict[str, Any]: ...
+    def as_dict(self) -> dict[str, Any]:
+        """The line as the run log shows it."""
+        ...
 
 
 class Grasp(Protocol):
@@ -45,7 +47,9 @@ class Grasp(Protocol):
 
     report: Any
 
-    def handlers(self) -> dict[str, Handler]: ...
+    def handlers(self) -> dict[str, Handler]:
+        """Each state's handler."""
+        ...
 
 
 GraspFactory = Callable[[Any, Arm, ScoopHand], Grasp]

@@ -185,6 +185,7 @@ class _TimedChooser:
         self.ms: float | None = None
 
     def choose(self, frame: Any, points: Any, primitive_index: int | None) -> Any:
+        """The inner chooser's choice, timed."""
         t0 = time.perf_counter()
         try:
             return self.inner.choose(frame, points, primitive_index)

@@ -38,7 +38,9 @@ KEYS = frozenset({*MOVES, *TURNS, "z", "x", "c", "q"})
 class KeySource(Protocol):
     """Where the operator's keys come from: an iterator of (time s, key)."""
 
-    def presses(self) -> Iterator[tuple[float, str]]: ...
+    def presses(self) -> Iterator[tuple[float, str]]:
+        """Each key pressed, with its time (s), as it comes."""
+        ...
 
 
 @dataclass
