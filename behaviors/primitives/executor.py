@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from scoopcell.behaviors.ssg_moves import release_tipping, retreat_open
+from scoopcell.behaviors.grippers.ssg_moves import release_tipping, retreat_open
 from scoopcell.devices.errors import MotionRejected
 from scoopcell.devices.interfaces import Arm, DepthCamera, MoveResult, RgbdFrame, ScoopHand
 from scoopcell.planners.primitives.choice import GraspChoice, GraspChooser, NoPrimitive

@@ -14,7 +14,7 @@ from typing import Any, Literal
 import numpy as np
 import trimesh
 
-from scoopcell.behaviors.ssg_moves import release_tipping, retreat_open
+from scoopcell.behaviors.grippers.ssg_moves import release_tipping, retreat_open
 from scoopcell.devices.errors import MotionRejected
 from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
 from scoopcell.planners.genetic import GASettings

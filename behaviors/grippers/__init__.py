@@ -1,0 +1,1 @@
+"""Behaviours of the grippers several systems use (the SSG's release and retreat)."""
