@@ -10,6 +10,7 @@ regression reads and answers in those units."""
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,13 +35,10 @@ class MixtureFit:
     covariances: np.ndarray
     labels: np.ndarray
 
+    @functools.cached_property
     def regressor(self) -> GMM:
         """The mixture as a ``gmr.GMM`` (for Gaussian Mixture Regression), made once."""
-        made: GMM | None = self.__dict__.get("_gmm")
-        if made is None:
-            made = GMM(self.k, priors=self.weights, means=self.means, covariances=self.covariances)
-            self.__dict__["_gmm"] = made
-        return made
+        return GMM(self.k, priors=self.weights, means=self.means, covariances=self.covariances)
 
     def to_json(self) -> dict[str, object]:
         """The mixture as plain lists (the labels are the training data's, left out)."""
@@ -157,4 +155,4 @@ def regress(fit: MixtureFit, input_columns: np.ndarray, x: np.ndarray) -> np.nda
     """Gaussian Mixture Regression (thesis Eq. 4.2–4.3): the conditional mean of the other
     columns given ``x`` at ``input_columns``; ``x`` (m, len(input_columns)) or one row."""
     X = np.atleast_2d(np.asarray(x, dtype=float))
-    return np.asarray(fit.regressor().predict(np.asarray(input_columns), X))
+    return np.asarray(fit.regressor.predict(np.asarray(input_columns), X))

@@ -148,7 +148,7 @@ class BoxClasses:
 
     def ranked(self, lwh_m: np.ndarray) -> list[str]:
         """Every class, the most responsible for the box first."""
-        reg = self.mixture.regressor()
+        reg = self.mixture.regressor
         resp = reg.to_responsibilities(np.asarray(lwh_m, dtype=float).reshape(1, 3))[0]
         names = self.names()
         return [names[i] for i in np.argsort(-resp, kind="stable")]

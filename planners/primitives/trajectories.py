@@ -8,6 +8,7 @@ runs from 0 (the demonstration's start) to 1 (the fingers close)."""
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,11 +67,16 @@ class TrajectoryModel:
     mixture: MixtureFit
     n_demos: int
 
+    @functools.cached_property
+    def _paths(self) -> dict[int, np.ndarray]:
+        """The regressed paths by sample count."""
+        return {}
+
     def path(self, n: int = 20) -> np.ndarray:
         """c(t) at ``n`` times from 0 to 1 (n, 6), in the pre-grasp frame; the last pose is the
         pre-grasp itself (the mixture's small residual there is removed by a linear blend).
         The model's only input is t, so the path of each n is regressed once and kept."""
-        cache: dict[int, np.ndarray] = self.__dict__.setdefault("_paths", {})
+        cache = self._paths
         if n not in cache:
             t = np.linspace(0.0, 1.0, n)
             c = regress(self.mixture, np.array([0]), t[:, None])
