@@ -319,6 +319,10 @@ class SimArm:
             status, self.world.time_s - t0, self.joint_state().q_rad, self.tcp_pose(), self.ft.wrench()
         )
 
+    def hold_current(self) -> None:
+        """Hold the measured joints (after the world has put the arm somewhere by hand)."""
+        self._hold, self._hold_sent = self.joint_state().q_rad, False
+
     def stop(self) -> None:
         """Stop the running motion at the next physics step (thread-safe)."""
         self._stop.set()

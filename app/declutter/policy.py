@@ -1,0 +1,89 @@
+"""The learned decluttering policy: the Q-network over a heightmap, greedy or ε-greedy, and
+its files (``model.pt``: the weights with the training config that made them)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from scipy.ndimage import binary_dilation
+
+from scoopcell.planners.declutter.actions import PixelAction, Primitive
+from scoopcell.planners.declutter.heightmap import Heightmap
+from scoopcell.planners.declutter.q_network import DeclutterQNet
+
+EXPLORE_NEAR_M = 0.05  # exploratory actions fall within this of something on the table
+
+
+@dataclass(frozen=True)
+class Decision:
+    """A chosen action, its Q value and whether it was an exploratory draw."""
+
+    action: PixelAction
+    q_value: float
+    explored: bool
+
+
+def heightmap_tensors(net: DeclutterQNet, hm: Heightmap) -> tuple[torch.Tensor, torch.Tensor]:
+    """The network's padded inputs from a heightmap."""
+    return net.prepare(
+        torch.from_numpy(np.ascontiguousarray(hm.color)), torch.from_numpy(hm.height_m.astype(np.float32))
+    )
+
+
+class QPolicy:
+    """Greedy (ε = 0) or ε-greedy choice over a ``DeclutterQNet``: the action of the largest
+    Q over primitives, orientations and pixels; with probability ε a random primitive,
+    orientation and pixel within ``EXPLORE_NEAR_M`` of the clutter (VPG explores over
+    primitives only; a random pixel of an empty table teaches nothing)."""
+
+    def __init__(self, net: DeclutterQNet) -> None:
+        self.net = net.eval()
+
+    @torch.no_grad()
+    def q_maps(self, hm: Heightmap) -> dict[str, np.ndarray]:
+        """Q maps (R, H, W) per primitive."""
+        c, d = heightmap_tensors(self.net, hm)
+        return {k: v.numpy() for k, v in self.net.q_maps(c, d).items()}
+
+    def choose(self, hm: Heightmap, epsilon: float = 0.0, rng: np.random.Generator | None = None) -> Decision:
+        """The action for the state ``hm``."""
+        maps = self.q_maps(hm)
+        if epsilon > 0.0 and rng is not None and rng.random() < epsilon:
+            prim: Primitive = self.net.primitives[int(rng.integers(len(self.net.primitives)))]  # type: ignore[assignment]
+            near = binary_dilation(
+                hm.occupied(), iterations=max(1, round(EXPLORE_NEAR_M / hm.workspace.resolution_m))
+            )
+            cells = np.argwhere(near) if near.any() else np.argwhere(np.ones_like(near))
+            r, c = cells[int(rng.integers(len(cells)))]
+            rot = int(rng.integers(self.net.n_rotations))
+            return Decision(PixelAction(prim, rot, int(r), int(c)), float(maps[prim][rot, r, c]), True)
+        best: tuple[float, PixelAction] | None = None
+        for prim_name, m in maps.items():
+            rot, r, c = np.unravel_index(int(np.argmax(m)), m.shape)
+            v = float(m[rot, r, c])
+            if best is None or v > best[0]:
+                best = (v, PixelAction(prim_name, int(rot), int(r), int(c)))  # type: ignore[arg-type]
+        assert best is not None
+        return Decision(best[1], best[0], False)
+
+
+def save_model(path: Path, net: DeclutterQNet, config: dict[str, Any]) -> None:
+    """Write the weights and the training config beside them (atomically)."""
+    tmp = path.with_suffix(".tmp")
+    torch.save({"state_dict": net.state_dict(), "primitives": list(net.primitives), "config": config}, tmp)
+    tmp.replace(path)
+
+
+def load_model(path: Path) -> tuple[DeclutterQNet, dict[str, Any]]:
+    """A saved policy's network (eval mode) and its training config; ValueError for a file that is not one."""
+    try:
+        blob = torch.load(path, map_location="cpu", weights_only=True)
+        net = DeclutterQNet(tuple(blob["primitives"]), width=int(blob["config"].get("width", 32)))
+        net.load_state_dict(blob["state_dict"])
+    except (KeyError, RuntimeError, TypeError, OSError) as e:
+        raise ValueError(f"{path}: not a declutter policy ({e})") from e
+    return net.eval(), dict(blob["config"])

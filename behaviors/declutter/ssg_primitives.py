@@ -1,0 +1,185 @@
+"""The Soft ScoopGripper's decluttering primitives (thesis ch. 5.2.2) over the Arm and
+ScoopHand interfaces.
+
+Grasp: the hand above the action's point with the scoop's heading β and the inclination α of
+``planners.declutter.ssg_rules`` (45° when the square behind the scoop is free, else
+orthogonal), the fingers' dovetails turned away from clutter by the hand mask; a straight
+descent that stops when the wrist feels the table or an object; the fingers flex until they
+stop, the scoop closes; the hand lifts. The hand's verdict: the finger motor loaded above a
+threshold and stopped short of where it stops on nothing (calibrated once, with the hand empty).
+
+Push: the fingers flexed, the scoop flat on the table at the action's point, a hybrid
+force–velocity straight move along the scoop's y (the push's direction β) pressing the table
+with a constant force along the scoop's z."""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from scoopcell.behaviors.declutter.primitives import ActionOutcome
+from scoopcell.behaviors.grippers.ssg_moves import release_tipping
+from scoopcell.devices.errors import MotionRejected
+from scoopcell.devices.interfaces import Arm, ScoopHand
+from scoopcell.planners.declutter.actions import PixelAction, heading
+from scoopcell.planners.declutter.heightmap import Heightmap
+from scoopcell.planners.declutter.ssg_rules import (
+    SsgGraspRules,
+    finger_dovetails,
+    grasp_frame,
+    lowest_point_lift_m,
+    scoop_inclination,
+)
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
+
+
+@dataclass(frozen=True)
+class SsgDeclutterSettings:
+    """Motion and verdict parameters (m, m/s, N, rad). ``bin_pose`` is T_world_H over the bin."""
+
+    home_q_rad: tuple[float, ...]
+    bin_pose: np.ndarray
+    approach_m: float = 0.10
+    descent_speed_m_s: float = 0.05
+    contact_force_n: float = 8.0
+    overshoot_m: float = 0.02  # a push's descent aims this far into the table
+    clearance_m: float = 0.004  # the checked descent ends with the hand's lowest point this high
+    slide_m: float = 0.02
+    slide_speed_m_s: float = 0.05
+    lift_m: float = 0.15
+    lift_speed_m_s: float = 0.25
+    grasp_load: float = 0.2  # finger motor load (fraction) that says "holding"
+    empty_flex_margin_rad: float = math.radians(8.0)
+    push_length_m: float = 0.10
+    push_force_n: float = 5.0
+    push_speed_m_s: float = 0.1
+    release_tilt_rad: float = math.radians(50.0)
+
+
+class SsgDeclutterPrimitives:
+    """Grasp and push with the SSG (see the module doc)."""
+
+    def __init__(
+        self,
+        arm: Arm,
+        hand: ScoopHand,
+        spec: SoftScoopGripperSpec,
+        settings: SsgDeclutterSettings,
+        rules: SsgGraspRules | None = None,
+    ) -> None:
+        self.arm, self.hand, self.spec, self.s = arm, hand, spec, settings
+        self.rules = rules or SsgGraspRules()
+        self._empty_flex_rad: float | None = None
+
+    def _calibrate_empty(self) -> float:
+        """The fingers' flexion when they close on nothing (the hand away from everything)."""
+        if self._empty_flex_rad is None:
+            st = self.hand.flex_fingers(1.0)
+            self._empty_flex_rad = float(np.mean(st.flex_rad))
+            self.hand.extend_fingers()
+        return self._empty_flex_rad
+
+    def tcp_m(self) -> np.ndarray:
+        """The TCP's position (world, m)."""
+        return np.asarray(self.arm.tcp_pose()[:3, 3])
+
+    def home(self) -> None:
+        """Back to the home joints (out of the camera's view), the hand open."""
+        self.arm.move_joints(np.asarray(self.s.home_q_rad))
+
+    def _above(self, T: np.ndarray) -> np.ndarray:
+        A = T.copy()
+        A[2, 3] += self.s.approach_m
+        return A
+
+    def grasp(self, action: PixelAction, hm: Heightmap) -> ActionOutcome:
+        """The grasp at ``action`` (see the module doc); ends lifted."""
+        empty = self._calibrate_empty()
+        tip = action.point_m(hm)
+        tip[2] = 0.0
+        alpha = scoop_inclination(hm, tip, action.yaw_rad, self.spec, self.rules)
+        T = grasp_frame(tip, action.yaw_rad, alpha, self.spec)
+        T[2, 3] += lowest_point_lift_m(T, self.spec, self.s.clearance_m)
+        theta_r, theta_l = finger_dovetails(hm, T, self.spec, self.rules)
+        details = {"alpha_rad": alpha, "dovetail_r_rad": theta_r, "dovetail_l_rad": theta_l}
+        self.hand.open_scoop(wait=False)
+        self.hand.extend_fingers(wait=False)
+        self.hand.set_dovetails(theta_r, theta_l)
+        try:
+            self.arm.move_to_pose(self._above(T))
+        except MotionRejected as e:
+            return ActionOutcome("grasp", False, reason=f"approach refused: {e}", details=details)
+        r = self.arm.guarded_move_linear(T, self.s.contact_force_n, self.s.descent_speed_m_s)
+        details["contact"] = float(r.status == "contact")
+        details["contact_z_m"] = float(r.T_world_tcp[2, 3])
+        details["target_z_m"] = float(T[2, 3])
+        # press on down to the table (a contact move: the checker's table is not in the way),
+        # the tilted scoop's tip sliding forward under what it meets
+        slide = self.s.slide_m if alpha < math.radians(60.0) else 0.005
+        end = self.arm.tcp_pose()
+        end[:2, 3] += slide * heading(action.yaw_rad)
+        with contextlib.suppress(MotionRejected):
+            self.arm.force_move_linear(
+                end, np.array([0.0, 0.0, -1.0]), self.s.contact_force_n, self.s.slide_speed_m_s
+            )
+        details["tcp_z_m"] = float(self.arm.tcp_pose()[2, 3])
+        self.hand.flex_fingers(1.0)
+        self.hand.close_scoop(1.0)
+        up = self.arm.tcp_pose()
+        up[2, 3] += self.s.lift_m
+        with contextlib.suppress(MotionRejected):
+            self.arm.move_linear(up, self.s.lift_speed_m_s)
+        st = self.hand.state()
+        flex = float(np.mean(st.flex_rad))
+        load = abs(float(st.load[2]))
+        details.update({"finger_load": load, "flex_rad": flex, "empty_flex_rad": empty})
+        held = load >= self.s.grasp_load and flex <= empty - self.s.empty_flex_margin_rad
+        return ActionOutcome("grasp", True, motor_success=held, details=details)
+
+    def push(self, action: PixelAction, hm: Heightmap) -> ActionOutcome:
+        """The push from ``action``'s point along β (see the module doc)."""
+        start = action.point_m(hm)
+        start[2] = self.spec.scoop_thickness_m
+        d = np.array([math.cos(action.yaw_rad), math.sin(action.yaw_rad), 0.0])
+        # the scoop flat, its y axis along the push: H's x is β − 90°
+        T = np.eye(4)
+        T[:3, :3] = Rotation.from_euler("z", action.yaw_rad - math.pi / 2).as_matrix()
+        T[:3, 3] = start
+        self.hand.open_scoop(wait=False)
+        self.hand.flex_fingers(1.0)
+        try:
+            self.arm.move_to_pose(self._above(T))
+        except MotionRejected as e:
+            return ActionOutcome("push", False, reason=f"approach refused: {e}")
+        down = T.copy()
+        down[2, 3] -= self.s.overshoot_m
+        self.arm.guarded_move_linear(down, self.s.contact_force_n, self.s.descent_speed_m_s)
+        end = self.arm.tcp_pose()
+        end[:3, 3] += d * self.s.push_length_m
+        try:
+            self.arm.force_move_linear(
+                end, np.array([0.0, 0.0, 1.0]), self.s.push_force_n, self.s.push_speed_m_s
+            )
+        except MotionRejected as e:
+            return ActionOutcome("push", False, reason=f"push refused: {e}")
+        finally:
+            up = self.arm.tcp_pose()
+            up[2, 3] += self.s.approach_m
+            with contextlib.suppress(MotionRejected):
+                self.arm.move_linear(up, self.s.lift_speed_m_s)
+            self.hand.extend_fingers(wait=False)
+        return ActionOutcome("push", True)
+
+    def release(self, over_bin: bool) -> None:
+        """Let go: over the bin (tipping the scoop so the object slides off) or here."""
+        if over_bin:
+            with contextlib.suppress(MotionRejected):
+                self.arm.move_to_pose(self.s.bin_pose)
+            release_tipping(self.arm, self.hand, self.s.release_tilt_rad)
+        else:
+            self.hand.open_scoop()
+            self.hand.extend_fingers()

@@ -1,0 +1,20 @@
+# Training of the parallel-jaw push-grasp policy (thesis ch. 5.3.2): scenes of 12 of the 21 training
+# objects of Table 5.1 dropped at random poses, a new scene when cleared or after 10 failed
+# actions in a row; the learner's constants are the thesis's (ch. 5.2.3).
+# scoopcell declutter train config/declutter/train_parallel_jaw_push_grasp.yaml --out models/declutter/parallel_jaw_push_grasp
+kind: declutter
+cell: ../cells/parallel_jaw_iiwa_declutter.yaml
+objects: ../objects/table_5_1.yaml
+training_objects: [apple, peach, orange, strawberry, tennis_ball, baseball, dolphin_plush, batman_plush,
+  small_cylinder, candy_tube, scotch_tape, spray_can, chips_can, blue_cup, red_cup, metal_mug,
+  pudding_box, gelatin_box, spring_clamp, lego_brick, plastic_funnel]
+primitives: [push, grasp]
+objects_per_scene: 12
+max_failures_in_row: 10
+transitions: 1200
+workers: 2
+seed: 0
+replay_per_step: 1
+checkpoint_every: 50
+learning:
+  epsilon_decay_steps: 800

@@ -1,0 +1,1 @@
+"""The simulated decluttering cell of thesis ch. 5: the arm with its gripper over a cluttered tabletop."""
