@@ -14,6 +14,7 @@ from importlib.metadata import PackageNotFoundError, version
 from scoopcell.app.cli import (
     calibrate,
     ctl,
+    declutter,
     design,
     device,
     diagram,
@@ -43,6 +44,7 @@ VERBS = (
     grasp,
     design,
     primitives,
+    declutter,
     sim,
     device,
     render,

@@ -9,7 +9,7 @@ from typing import Literal, get_args
 
 from scoopcell.app.config.loading import ConfigError, read_yaml
 
-SystemKind = Literal["tray", "scoop_grasp", "topology", "scoop_design", "primitives"]
+SystemKind = Literal["tray", "scoop_grasp", "topology", "scoop_design", "primitives", "declutter"]
 SYSTEM_KINDS: tuple[str, ...] = get_args(SystemKind)
 # The package's root: the repository in a checkout, site-packages/scoopcell when installed.
 PACKAGE_ROOT = Path(__file__).resolve().parents[2]

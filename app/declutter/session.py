@@ -103,10 +103,13 @@ class DeclutterSession:
             if w.in_bin(o) or not w.in_workspace(o, margin_m=0.05):
                 w.remove_object(o)
 
-    def drop_scene(self, objects: list[GraspObject], rng: np.random.Generator) -> None:
-        """A new training scene: the table cleared, ``objects`` dropped at random poses."""
+    def drop_scene(
+        self, objects: list[GraspObject], rng: np.random.Generator, area_fraction: float = 0.8
+    ) -> None:
+        """A new scene: the table cleared, ``objects`` dropped at random poses over the central
+        ``area_fraction`` of the workspace."""
         self.sim.world.clear_objects()
-        self.sim.world.drop_objects(objects, rng)
+        self.sim.world.drop_objects(objects, rng, area_fraction=area_fraction)
         self._tidy()
 
     def place_scene(self, entries: list[PlacedEntry]) -> None:

@@ -28,6 +28,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from scoopcell.app.config.kinds import PACKAGE_ROOT
 from scoopcell.app.declutter.config import TrainConfig, dump_yaml
 from scoopcell.app.declutter.figures import learning_curve, plot_learning_curve
 from scoopcell.app.declutter.policy import save_model
@@ -158,6 +159,19 @@ def _stop_workers(workers: list[tuple[mp.process.BaseProcess, Connection]]) -> N
         conn.close()
 
 
+def _portable(cfg: TrainConfig) -> TrainConfig:
+    """The config with paths inside the package made relative to it (a shipped model names
+    ``config/cells/...``, found from any directory by ``find_config``)."""
+
+    def rel(p: Path) -> Path:
+        try:
+            return p.resolve().relative_to(PACKAGE_ROOT)
+        except ValueError:
+            return p
+
+    return cfg.model_copy(update={"cell": rel(cfg.cell), "objects": rel(cfg.objects)})
+
+
 def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = True) -> TrainSummary:
     """Train to ``cfg.transitions`` (continuing a checkpoint in ``out`` when ``resume``)."""
     torch.set_num_threads(1)
@@ -167,7 +181,7 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         learner.restore(out)
     elif (out / "checkpoint.pt").exists():
         raise FileExistsError(f"{out} holds a training run: --resume continues it, or choose another --out")
-    (out / "train.yaml").write_text(dump_yaml(cfg))
+    (out / "train.yaml").write_text(dump_yaml(_portable(cfg)))
     log = (out / "transitions.jsonl").open("a", encoding="utf-8")
     t_start = time.time()
     workers = _start_workers(cfg, learner.step)

@@ -13,7 +13,12 @@ Why not VPG's DenseNet-121 pair: no ImageNet weights can be downloaded here, a D
 trained from scratch on a few thousand transitions overfits, and one decision (16 turns × 2
 primitives) of a DenseNet-121 pair takes ~2.7 s on one core of this machine. The trunk here
 is three 3×3 conv–BN–ReLU blocks, the first of stride 2, and a 2× max-pool (a receptive field of
-~6 cm at 3 mm per pixel, the scale of a grasp) — about 30 k parameters per primitive."""
+~6 cm at 3 mm per pixel, the scale of a grasp) — about 30 k parameters per primitive.
+
+Batch norm normalises with the statistics of the batch at hand, in training and in use alike
+(no running averages): the learner updates on one orientation of one heightmap, the policy
+evaluates 16 turned copies of the same heightmap, and both see the same per-channel
+statistics, so the Q value learned at a pixel is the one the policy reads there."""
 
 from __future__ import annotations
 
@@ -47,7 +52,9 @@ def rotate_batch(x: torch.Tensor, yaw_rad: torch.Tensor) -> torch.Tensor:
 
 def _block(c_in: int, c_out: int) -> nn.Sequential:
     return nn.Sequential(
-        nn.Conv2d(c_in, c_out, 3, padding=1, bias=False), nn.BatchNorm2d(c_out), nn.ReLU(inplace=True)
+        nn.Conv2d(c_in, c_out, 3, padding=1, bias=False),
+        nn.BatchNorm2d(c_out, track_running_stats=False),
+        nn.ReLU(inplace=True),
     )
 
 
@@ -58,7 +65,7 @@ class Trunk(nn.Module):
         super().__init__()
         self.net = nn.Sequential(
             nn.Conv2d(c_in, width // 2, 3, stride=2, padding=1, bias=False),
-            nn.BatchNorm2d(width // 2),
+            nn.BatchNorm2d(width // 2, track_running_stats=False),
             nn.ReLU(inplace=True),
             nn.MaxPool2d(2),
             _block(width // 2, width),
@@ -79,10 +86,10 @@ class PrimitiveFcn(nn.Module):
         self.color = Trunk(3, width)
         self.depth = Trunk(3, width)
         self.head = nn.Sequential(
-            nn.BatchNorm2d(2 * width),
+            nn.BatchNorm2d(2 * width, track_running_stats=False),
             nn.ReLU(inplace=True),
             nn.Conv2d(2 * width, width, 1, bias=False),
-            nn.BatchNorm2d(width),
+            nn.BatchNorm2d(width, track_running_stats=False),
             nn.ReLU(inplace=True),
             nn.Conv2d(width, 1, 1),
         )

@@ -35,7 +35,8 @@ class RankPrioritizedReplay:
         n = len(self._priority)
         if n == 0:
             return np.zeros(0)
-        order = np.argsort(-np.asarray(self._priority), kind="stable")
+        # by priority, the newest first among equals (a new transition outranks its ties)
+        order = np.lexsort((-np.arange(n), -np.asarray(self._priority)))
         ranks = np.empty(n)
         ranks[order] = np.arange(1, n + 1)
         w = ranks ** (-self.alpha)

@@ -29,7 +29,7 @@ class SsgGraspRules:
     tilted_rad: float = math.radians(45.0)
     orthogonal_rad: float = math.radians(90.0)
     clutter_height_m: float = 0.015
-    max_cluttered_fraction: float = 0.05
+    max_cluttered_fraction: float = 0.25
     dovetail_step_rad: float = math.radians(15.0)
     max_dovetail_rad: float = math.radians(60.0)
     tip_radius_m: float = 0.01

@@ -187,13 +187,17 @@ class DeclutterWorld(PhysicsWorld):
         return placed
 
     def drop_objects(
-        self, objects: list[GraspObject], rng: np.random.Generator, drop_height_m: float = 0.15
+        self,
+        objects: list[GraspObject],
+        rng: np.random.Generator,
+        drop_height_m: float = 0.15,
+        area_fraction: float = 0.8,
     ) -> None:
         """VPG's training scene: each object released above a uniformly random point of the
-        inner 80 % of the workspace at a random orientation, one after another, each let to
-        settle for 0.4 s; the last ones settle 1 s."""
+        central ``area_fraction`` of the workspace's side at a random orientation, one after
+        another, each let to settle for 0.4 s; the last ones settle 1 s."""
         ws = self.cell.workspace
-        half = 0.4 * ws.size_m
+        half = area_fraction * ws.size_m / 2
         cx, cy = ws.centre_xy_m
         for obj in objects:
             xy = np.array([cx, cy]) + rng.uniform(-half, half, 2)
