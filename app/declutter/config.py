@@ -1,6 +1,6 @@
 """The decluttering system's config files: a training file (which cell, objects, primitives,
 how many transitions, the learner's constants) and an evaluation file (the test cases, runs
-per scene, when a run ends). Paths are relative to the file."""
+per scene, when a run ends). Paths are relative to the file, or name a packaged config."""
 
 from __future__ import annotations
 
@@ -81,7 +81,12 @@ class EvalConfig(StrictModel):
 
 
 def _resolve(base: Path, p: Path) -> Path:
-    return p if p.is_absolute() else (base / p).resolve()
+    """A path of a config file: relative to the file, else a packaged one (``config/...``,
+    as a trained model's ``train.yaml`` names them)."""
+    if p.is_absolute():
+        return p
+    beside = base / p
+    return beside.resolve() if beside.exists() else find_config(p).resolve()
 
 
 def load_train_config(path: Path) -> TrainConfig:

@@ -5,8 +5,9 @@ Grasp: the hand above the action's point with the scoop's heading β and the inc
 ``planners.declutter.ssg_rules`` (45° when the square behind the scoop is free, else
 orthogonal), the fingers' dovetails turned away from clutter by the hand mask; a straight
 descent that stops when the wrist feels the table or an object; the fingers flex until they
-stop, the scoop closes; the hand lifts. The hand's verdict: the finger motor loaded above a
-threshold and stopped short of where it stops on nothing (calibrated once, with the hand empty).
+stop, the scoop closes; the hand lifts. The hand's verdict, read from the finger motor alone: the
+tendon stopped short of where it stops on nothing (calibrated once, with the hand empty) and
+still loaded above a threshold.
 
 Push: the fingers flexed, the scoop flat on the table at the action's point, a hybrid
 force–velocity straight move along the scoop's y (the push's direction β) pressing the table
@@ -52,7 +53,9 @@ class SsgDeclutterSettings:
     slide_speed_m_s: float = 0.05
     lift_m: float = 0.15
     lift_speed_m_s: float = 0.25
-    grasp_load: float = 0.2  # finger motor load (fraction) that says "holding"
+    grasp_load: float = (
+        0.1  # finger motor load (fraction) that, with the tendon stopped short, says "holding"
+    )
     empty_flex_margin_rad: float = math.radians(8.0)
     push_length_m: float = 0.10
     push_force_n: float = 5.0

@@ -4,8 +4,8 @@ from clutter by a 2D mask of the hand on the heightmap; and the hand's pose for 
 
 Frame H of the SSG: origin at the scoop's centre, x from the palm to the tip, z up from the
 plate (``planners.grippers.ssg``). A grasp at tip point q with yaw β and inclination α has
-``R_world_H = Rz(β) · Ry(α)``: the tip points along β and down by α; α = 90° holds the plate
-orthogonal to the table, the fingers then facing along β."""
+``R_world_H = Rz(β) · Ry(α)``: the tip points along β and down by α; α near 90° holds the plate
+nearly orthogonal to the table, the fingers then facing along β."""
 
 from __future__ import annotations
 
@@ -27,7 +27,9 @@ class SsgGraspRules:
     the dovetail step and limit of the finger mask, the fingertip's radius on the mask."""
 
     tilted_rad: float = math.radians(45.0)
-    orthogonal_rad: float = math.radians(90.0)
+    # "orthogonal": as steep as the iiwa reaches with the SSG's 45° mount over the whole
+    # workspace (89 % of the positions × 16 headings at 70°, 66 % at 90°)
+    orthogonal_rad: float = math.radians(70.0)
     clutter_height_m: float = 0.015
     max_cluttered_fraction: float = 0.25
     dovetail_step_rad: float = math.radians(15.0)
