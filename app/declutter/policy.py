@@ -15,7 +15,7 @@ from scoopcell.planners.declutter.actions import PixelAction, Primitive
 from scoopcell.planners.declutter.heightmap import Heightmap
 from scoopcell.planners.declutter.q_network import DeclutterQNet
 
-EXPLORE_NEAR_M = 0.05  # exploratory actions fall within this of something on the table
+EXPLORE_NEAR_M = 0.05  # exploratory actions fall on the free table within this of the clutter
 
 
 @dataclass(frozen=True)
@@ -37,8 +37,9 @@ def heightmap_tensors(net: DeclutterQNet, hm: Heightmap) -> tuple[torch.Tensor, 
 class QPolicy:
     """Greedy (ε = 0) or ε-greedy choice over a ``DeclutterQNet``: the action of the largest
     Q over primitives, orientations and pixels; with probability ε a random primitive,
-    orientation and pixel within ``EXPLORE_NEAR_M`` of the clutter (VPG explores over
-    primitives only; a random pixel of an empty table teaches nothing)."""
+    orientation and a free pixel of the table within ``EXPLORE_NEAR_M`` of the clutter, where a
+    hand can go down beside an object (VPG explores over primitives only; a random pixel of
+    an empty table teaches nothing, nor does one on top of a pile)."""
 
     def __init__(self, net: DeclutterQNet) -> None:
         self.net = net.eval()
@@ -63,10 +64,10 @@ class QPolicy:
             return Decision(PixelAction(prim, rot, int(r), int(c)), float(maps[prim][rot, r, c]), True)
         best: tuple[float, PixelAction] | None = None
         for prim_name, m in maps.items():
-            rot, r, c = np.unravel_index(int(np.argmax(m)), m.shape)
-            v = float(m[rot, r, c])
+            k, i, j = (int(v) for v in np.unravel_index(int(np.argmax(m)), m.shape))
+            v = float(m[k, i, j])
             if best is None or v > best[0]:
-                best = (v, PixelAction(prim_name, int(rot), int(r), int(c)))  # type: ignore[arg-type]
+                best = (v, PixelAction(prim_name, k, i, j))  # type: ignore[arg-type]
         assert best is not None
         return Decision(best[1], best[0], False)
 

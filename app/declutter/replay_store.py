@@ -43,14 +43,14 @@ class TransitionStore:
         acts = np.array(
             [[PRIMITIVES.index(a.primitive), a.rotation, a.row, a.col] for a in self.actions], dtype=np.int32
         ).reshape(-1, 4)
-        np.savez_compressed(
-            tmp,
-            **{k: np.asarray(v) for k, v in self.arrays.items()},
+        payload: dict[str, Any] = {k: np.asarray(v) for k, v in self.arrays.items()}
+        payload.update(
             actions=acts,
             rewards=np.asarray(self.rewards, dtype=np.float32),
             terminal=np.asarray(self.terminal, dtype=bool),
             priorities=np.asarray(self.replay.state(), dtype=np.float64),
         )
+        np.savez_compressed(tmp, **payload)
         tmp.replace(path)
 
     @classmethod
@@ -62,7 +62,7 @@ class TransitionStore:
                 store.arrays[k] = list(z[k])
             store.actions = [
                 PixelAction(PRIMITIVES[int(a[0])], int(a[1]), int(a[2]), int(a[3])) for a in z["actions"]
-            ]  # type: ignore[arg-type]
+            ]
             store.rewards = [float(r) for r in z["rewards"]]
             store.terminal = [bool(x) for x in z["terminal"]]
             store.replay.load(list(z["priorities"]))

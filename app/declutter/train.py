@@ -137,7 +137,7 @@ class Learner:
 
 def _start_workers(cfg: TrainConfig, first_step: int) -> list[tuple[mp.process.BaseProcess, Connection]]:
     ctx = mp.get_context("spawn")
-    out = []
+    out: list[tuple[mp.process.BaseProcess, Connection]] = []
     for w in range(cfg.workers):
         parent, child = ctx.Pipe()
         seed = cfg.seed * 1000 + 7919 * w + first_step  # a resumed run draws new scenes
@@ -197,8 +197,9 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
                 in_flight += 1
         conns = [c for _, c in workers]
         while in_flight:
-            for conn in wait(conns):
-                assert isinstance(conn, Connection)
+            for ready in wait(conns):
+                assert isinstance(ready, Connection)
+                conn = ready
                 kind, data = conn.recv()
                 in_flight -= 1
                 if kind == "error":

@@ -46,7 +46,7 @@ class SsgDeclutterSettings:
     bin_pose: np.ndarray
     approach_m: float = 0.10
     descent_speed_m_s: float = 0.05
-    contact_force_n: float = 8.0
+    contact_force_n: float = 12.0
     overshoot_m: float = 0.02  # a push's descent aims this far into the table
     clearance_m: float = 0.004  # the checked descent ends with the hand's lowest point this high
     slide_m: float = 0.02

@@ -75,7 +75,7 @@ def learn_step(
     q = net.q_maps(color, ddd, rotations=[action.rotation], primitive=action.primitive)[action.primitive][0]
     loss = executed_pixel_loss(q, action.row, action.col, target)
     optimizer.zero_grad()
-    loss.backward()
+    loss.backward()  # type: ignore[no-untyped-call]
     optimizer.step()
     net.eval()
     return float(loss.detach()), abs(float(q[action.row, action.col].detach()) - target)

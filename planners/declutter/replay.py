@@ -40,7 +40,7 @@ class RankPrioritizedReplay:
         ranks = np.empty(n)
         ranks[order] = np.arange(1, n + 1)
         w = ranks ** (-self.alpha)
-        return w / w.sum()
+        return np.asarray(w / w.sum(), dtype=float)
 
     def sample(self, rng: np.random.Generator, k: int = 1) -> np.ndarray:
         """``k`` indices drawn by rank (with replacement)."""

@@ -61,7 +61,7 @@ def _pixels_in_rect(
     a = px * along[0] + py * along[1]
     b = -px * along[1] + py * along[0]
     inside = (np.abs(a) <= half_len) & (np.abs(b) <= half_wid)
-    return hm.height_m[inside]
+    return np.asarray(hm.height_m[inside])
 
 
 def scoop_inclination(

@@ -109,6 +109,8 @@ class SceneObject:
 class DeclutterWorld(PhysicsWorld):
     """A seeded PyBullet decluttering cell built from a ``DeclutterCellSpec``."""
 
+    idx: DeclutterRobotIndices
+
     def __init__(
         self, cell: DeclutterCellSpec, seed: int = 0, gui: bool = False, cache_dir: Path | None = None
     ) -> None:
