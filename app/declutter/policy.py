@@ -9,13 +9,10 @@ from typing import Any
 
 import numpy as np
 import torch
-from scipy.ndimage import binary_dilation
 
 from scoopcell.planners.declutter.actions import PixelAction, Primitive
 from scoopcell.planners.declutter.heightmap import Heightmap
 from scoopcell.planners.declutter.q_network import DeclutterQNet
-
-EXPLORE_NEAR_M = 0.05  # exploratory actions fall on the free table within this of the clutter
 
 
 @dataclass(frozen=True)
@@ -37,9 +34,8 @@ def heightmap_tensors(net: DeclutterQNet, hm: Heightmap) -> tuple[torch.Tensor, 
 class QPolicy:
     """Greedy (ε = 0) or ε-greedy choice over a ``DeclutterQNet``: the action of the largest
     Q over primitives, orientations and pixels; with probability ε a random primitive,
-    orientation and a free pixel of the table within ``EXPLORE_NEAR_M`` of the clutter, where a
-    hand can go down beside an object (VPG explores over primitives only; a random pixel of
-    an empty table teaches nothing, nor does one on top of a pile)."""
+    orientation and a pixel of the clutter (VPG explores over primitives only, keeping the
+    argmax pixel; a random pixel of the empty table teaches nothing)."""
 
     def __init__(self, net: DeclutterQNet) -> None:
         self.net = net.eval()
@@ -55,10 +51,8 @@ class QPolicy:
         maps = self.q_maps(hm)
         if epsilon > 0.0 and rng is not None and rng.random() < epsilon:
             prim: Primitive = self.net.primitives[int(rng.integers(len(self.net.primitives)))]  # type: ignore[assignment]
-            near = binary_dilation(
-                hm.occupied(), iterations=max(1, round(EXPLORE_NEAR_M / hm.workspace.resolution_m))
-            )
-            cells = np.argwhere(near) if near.any() else np.argwhere(np.ones_like(near))
+            occupied = hm.occupied()
+            cells = np.argwhere(occupied if occupied.any() else np.ones_like(occupied))
             r, c = cells[int(rng.integers(len(cells)))]
             rot = int(rng.integers(self.net.n_rotations))
             return Decision(PixelAction(prim, rot, int(r), int(c)), float(maps[prim][rot, r, c]), True)

@@ -1,9 +1,9 @@
 """The Soft ScoopGripper's decluttering primitives (thesis ch. 5.2.2) over the Arm and
 ScoopHand interfaces.
 
-Grasp: the hand above the action's point with the scoop's heading β and the inclination α of
-``planners.declutter.ssg_rules`` (45° when the square behind the scoop is free, else
-orthogonal), the fingers' dovetails turned away from clutter by the hand mask; a straight
+Grasp at the action's point (where the object to take is): the scoop's heading β and the
+inclination α of ``planners.declutter.ssg_rules`` (45° when the square behind the scoop is
+free, else steep), its tip behind the point (``ssg_rules.tip_behind_m``), the fingers' dovetails turned away from clutter by the hand mask; a straight
 descent that stops when the wrist feels the table or an object; the fingers flex until they
 stop, the scoop closes; the hand lifts. The hand's verdict, read from the finger motor alone: the
 tendon stopped short of where it stops on nothing (calibrated once, with the hand empty) and
@@ -32,8 +32,8 @@ from scoopcell.planners.declutter.ssg_rules import (
     SsgGraspRules,
     finger_dovetails,
     grasp_frame,
+    grasp_tip,
     lowest_point_lift_m,
-    scoop_inclination,
 )
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 
@@ -102,9 +102,7 @@ class SsgDeclutterPrimitives:
     def grasp(self, action: PixelAction, hm: Heightmap) -> ActionOutcome:
         """The grasp at ``action`` (see the module doc); ends lifted."""
         empty = self._calibrate_empty()
-        tip = action.point_m(hm)
-        tip[2] = 0.0
-        alpha = scoop_inclination(hm, tip, action.yaw_rad, self.spec, self.rules)
+        tip, alpha = grasp_tip(hm, action.point_m(hm), action.yaw_rad, self.spec, self.rules)
         T = grasp_frame(tip, action.yaw_rad, alpha, self.spec)
         T[2, 3] += lowest_point_lift_m(T, self.spec, self.s.clearance_m)
         theta_r, theta_l = finger_dovetails(hm, T, self.spec, self.rules)

@@ -35,6 +35,7 @@ class SsgGraspRules:
     dovetail_step_rad: float = math.radians(15.0)
     max_dovetail_rad: float = math.radians(60.0)
     tip_radius_m: float = 0.01
+    tilted_tip_behind_m: float = 0.03  # a tilted scoop's tip this far behind the grasp point
 
 
 def grasp_frame(
@@ -62,6 +63,27 @@ def _pixels_in_rect(
     b = -px * along[1] + py * along[0]
     inside = (np.abs(a) <= half_len) & (np.abs(b) <= half_wid)
     return np.asarray(hm.height_m[inside])
+
+
+def tip_behind_m(alpha_rad: float, spec: SoftScoopGripperSpec, rules: SsgGraspRules) -> float:
+    """How far behind the grasp point (along −β) the scoop's tip goes down: a tilted scoop
+    slides its tip under the object from ``tilted_tip_behind_m`` behind; a steep one stands
+    behind the object with the fingers as far ahead, the point midway between plate and fingers."""
+    if alpha_rad <= rules.tilted_rad + 1e-9:
+        return rules.tilted_tip_behind_m
+    return spec.palm_height_m / 2 * math.sin(alpha_rad)
+
+
+def grasp_tip(
+    hm: Heightmap, point_m: np.ndarray, yaw_rad: float, spec: SoftScoopGripperSpec, rules: SsgGraspRules
+) -> tuple[np.ndarray, float]:
+    """The scoop's tip on the table (world, m) and the inclination α for a grasp of the object
+    at ``point_m`` with heading β: tilted when the square behind the tilted tip is free."""
+    d = np.array([math.cos(yaw_rad), math.sin(yaw_rad), 0.0])
+    base = np.array([point_m[0], point_m[1], 0.0])
+    tilted_tip = base - d * tip_behind_m(rules.tilted_rad, spec, rules)
+    alpha = scoop_inclination(hm, tilted_tip, yaw_rad, spec, rules)
+    return base - d * tip_behind_m(alpha, spec, rules), alpha
 
 
 def scoop_inclination(
