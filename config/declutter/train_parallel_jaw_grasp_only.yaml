@@ -11,10 +11,10 @@ training_objects: [apple, peach, orange, strawberry, tennis_ball, baseball, dolp
 primitives: [grasp]
 objects_per_scene: 12
 max_failures_in_row: 10
-transitions: 1200
-workers: 2
+transitions: 600
+workers: 1
 seed: 0
 replay_per_step: 1
 checkpoint_every: 50
 learning:
-  epsilon_decay_steps: 800
+  epsilon_decay_steps: 500

@@ -31,7 +31,7 @@ class SsgGraspRules:
     # workspace (89 % of the positions × 16 headings at 70°, 66 % at 90°)
     orthogonal_rad: float = math.radians(70.0)
     clutter_height_m: float = 0.015
-    max_cluttered_fraction: float = 0.25
+    max_cluttered_fraction: float = 0.5
     dovetail_step_rad: float = math.radians(15.0)
     max_dovetail_rad: float = math.radians(60.0)
     tip_radius_m: float = 0.01
