@@ -47,6 +47,12 @@ def register(sub: Subparsers) -> None:
         help="SSG bench: an object of the objects file to put on the table (repeatable)",
     )
     sim.add_argument("--objects", default=None, help="SSG bench: objects file (default: Table 3.3's)")
+    sim.add_argument(
+        "--case",
+        default=None,
+        help="declutter cell: the test-case file whose objects are put on the table "
+        "(default: config/declutter/test_cases/test-01-novel.txt)",
+    )
     sim.set_defaults(func=sim_command)
 
 
@@ -76,6 +82,8 @@ def sim_command(args: argparse.Namespace) -> int:
             zenoh_config=args.zenoh_config,
             connect=args.connect,
         )
+    if read_kind(path) == "declutter":
+        return _declutter_sim(path, args)
     if args.object:
         to_stderr(
             "scoopcell sim: --object places SSG bench objects; a tray cell's food comes from its task file"
@@ -89,6 +97,36 @@ def sim_command(args: argparse.Namespace) -> int:
         args.listen,
         args.gui,
         args.seed,
+        realtime=args.realtime,
+        say=to_stderr,
+        zenoh_config=args.zenoh_config,
+        connect=args.connect,
+    )
+
+
+def _declutter_sim(path: Path, args: argparse.Namespace) -> int:
+    """Serve a declutter cell with a test case on its table."""
+    from scoopcell.app.config.loading import ConfigError
+    from scoopcell.app.config.objects import load_object_set
+    from scoopcell.app.declutter.scenes import TestCaseError, read_test_case
+    from scoopcell.app.declutter.sim_process import run_declutter_sim_process
+
+    try:
+        objects = load_object_set(args.objects or find_config(Path("config/objects/table_5_1.yaml")))
+        case = read_test_case(
+            find_config(Path(args.case or "config/declutter/test_cases/test-01-novel.txt")), set(objects)
+        )
+    except (ConfigError, TestCaseError, OSError) as e:
+        to_stderr(str(e))
+        return EXIT_BAD_INPUT
+    return run_declutter_sim_process(
+        path,
+        args.cell_id,
+        args.listen,
+        args.gui,
+        args.seed,
+        objects,
+        case,
         realtime=args.realtime,
         say=to_stderr,
         zenoh_config=args.zenoh_config,

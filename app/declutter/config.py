@@ -12,6 +12,7 @@ from pydantic import Field, model_validator
 
 from scoopcell.app.config.kinds import find_config
 from scoopcell.app.config.loading import read_yaml, validate
+from scoopcell.devices.zenoh_config import ZenohSettings
 from scoopcell.planners.declutter.cell_spec import DeclutterCellSpec
 from scoopcell.planners.declutter.q_learning import LearningSettings
 from scoopcell.planners.specs import StrictModel
@@ -120,3 +121,42 @@ def load_cell(path: Path) -> DeclutterCellSpec:
 def dump_yaml(model: StrictModel) -> str:
     """A config as YAML (paths as strings)."""
     return yaml.safe_dump(model.model_dump(mode="json"), sort_keys=False)
+
+
+class DeclutterCellFile(DeclutterCellSpec):
+    """A declutter cell file: the cell's physical description plus how its processes meet on zenoh."""
+
+    cell_id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = "declutter1"
+    zenoh: ZenohSettings = ZenohSettings()
+
+
+def load_cell_file(path: Path) -> DeclutterCellFile:
+    """A declutter cell file with its zenoh settings; ConfigError naming the file and field."""
+    path = find_config(path)
+    return validate(DeclutterCellFile, read_yaml(path), path)
+
+
+class DeclutterTask(StrictModel):
+    """A served decluttering task (``config/tasks/declutter.yaml``): the cell (relative to the
+    file), the policy (a ``model.pt``, from the working directory or the package), where run
+    folders go and a time limit for an order."""
+
+    kind: Literal["declutter"]
+    cell: Path
+    policy: Path
+    runs_dir: str = "runs"
+    time_limit_s: Annotated[float, Field(gt=0.0)] = 900.0
+
+
+class DeclutterRequest(StrictModel):
+    """What ``start`` asks: at most ``max_actions`` actions, ending after
+    ``max_failures_in_row`` that took nothing."""
+
+    max_actions: Annotated[int, Field(ge=1, le=200)] = 30
+    max_failures_in_row: Annotated[int, Field(ge=1, le=50)] = 10
+
+
+class DeclutterOrderConfig(StrictModel):
+    """The ``start`` payload of a declutter service: ``{"order": {"max_actions"?, "max_failures_in_row"?}}``."""
+
+    order: DeclutterRequest

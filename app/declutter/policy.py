@@ -46,6 +46,10 @@ class QPolicy:
         c, d = heightmap_tensors(self.net, hm)
         return {k: v.numpy() for k, v in self.net.q_maps(c, d).items()}
 
+    def action_for(self, hm: Heightmap) -> PixelAction:
+        """The greedy action (an ``ActionChooser`` of the served order)."""
+        return self.choose(hm).action
+
     def choose(self, hm: Heightmap, epsilon: float = 0.0, rng: np.random.Generator | None = None) -> Decision:
         """The action for the state ``hm``."""
         maps = self.q_maps(hm)

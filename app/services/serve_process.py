@@ -92,10 +92,30 @@ def _primitives(
     )
 
 
+def _declutter(
+    path: Path,
+    cell_id: str | None,
+    listen: list[str] | None,
+    connect: list[str] | None,
+    runs_dir: str | None,
+    zenoh_config: str | None,
+) -> ServicePlan:
+    from scoopcell.app.services.declutter_service import DeclutterService, load_declutter_task
+
+    resolved = _with_endpoints(load_declutter_task(path), cell_id, listen, connect, zenoh_config)
+    out = Path(runs_dir or resolved.task.runs_dir)
+    return (
+        resolved.cell.cell_id,
+        resolved.cell.zenoh,
+        lambda s, say: DeclutterService(resolved, s, out, say=say),
+    )
+
+
 SERVICES: dict[str, Callable[..., ServicePlan]] = {
     "tray": _tray,
     "scoop_grasp": _scoop_grasp,
     "primitives": _primitives,
+    "declutter": _declutter,
 }
 
 

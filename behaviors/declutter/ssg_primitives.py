@@ -73,10 +73,12 @@ class SsgDeclutterPrimitives:
         spec: SoftScoopGripperSpec,
         settings: SsgDeclutterSettings,
         rules: SsgGraspRules | None = None,
+        empty_flex_rad: float | None = None,
     ) -> None:
+        """``empty_flex_rad``: the fingers' flexion closed on nothing, when already measured."""
         self.arm, self.hand, self.spec, self.s = arm, hand, spec, settings
         self.rules = rules or SsgGraspRules()
-        self._empty_flex_rad: float | None = None
+        self._empty_flex_rad: float | None = empty_flex_rad
 
     def _calibrate_empty(self) -> float:
         """The fingers' flexion when they close on nothing (the hand away from everything)."""
@@ -84,6 +86,11 @@ class SsgDeclutterPrimitives:
             st = self.hand.flex_fingers(1.0)
             self._empty_flex_rad = float(np.mean(st.flex_rad))
             self.hand.extend_fingers()
+        return self._empty_flex_rad
+
+    @property
+    def empty_flex_rad(self) -> float | None:
+        """The fingers' flexion closed on nothing (None until measured)."""
         return self._empty_flex_rad
 
     def tcp_m(self) -> np.ndarray:

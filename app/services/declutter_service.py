@@ -1,0 +1,119 @@
+"""The declutter system's cell service (``scoopcell serve`` of a ``kind: declutter`` task
+file): an order on ``start`` (``{"order": {"max_actions"?, "max_failures_in_row"?}}``), the
+learned policy's actions with the Soft ScoopGripper run by ``DeclutterOrder`` on the shared
+state runner, over the four device clients the SSG's services share."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import zenoh
+
+from scoopcell.app.config.kinds import find_config
+from scoopcell.app.config.loading import ConfigError, read_yaml, validate
+from scoopcell.app.declutter.config import (
+    DeclutterCellFile,
+    DeclutterOrderConfig,
+    DeclutterTask,
+    load_cell_file,
+)
+from scoopcell.app.declutter.policy import QPolicy, load_model
+from scoopcell.app.declutter.session import bin_release_pose
+from scoopcell.app.runs.run_log import RunLog
+from scoopcell.app.services.cell_service import Printer
+from scoopcell.app.services.ssg_order_service import SsgOrderService, log_event
+from scoopcell.behaviors.declutter.machine import DECLUTTER_ORDER_MACHINE
+from scoopcell.behaviors.declutter.order import DeclutterContext, DeclutterOrder
+from scoopcell.behaviors.declutter.ssg_primitives import SsgDeclutterSettings
+from scoopcell.behaviors.grasp_order import OrderSettings
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
+
+
+@dataclass(frozen=True)
+class ResolvedDeclutterTask:
+    """A declutter task with its cell file loaded and its policy."""
+
+    path: Path
+    task: DeclutterTask
+    cell: DeclutterCellFile
+    cell_path: Path
+    policy: QPolicy
+    policy_path: Path
+
+
+def load_declutter_task(path: Path) -> ResolvedDeclutterTask:
+    """Load and check the task, its cell and its policy (ConfigError naming file and field)."""
+    task = validate(DeclutterTask, read_yaml(path), path)
+    cell_path = (path.parent / task.cell).resolve()
+    cell = load_cell_file(cell_path)
+    if not isinstance(cell.gripper, SoftScoopGripperSpec):
+        raise ConfigError(f"{path}: field cell: a served declutter cell has the SSG (gripper.model: ssg)")
+    policy_path = find_config(task.policy)
+    try:
+        net, _ = load_model(policy_path)
+    except (ValueError, FileNotFoundError) as e:
+        raise ConfigError(f"{path}: field policy: {e}") from None
+    return ResolvedDeclutterTask(path, task, cell, cell_path, QPolicy(net), policy_path)
+
+
+class DeclutterService(SsgOrderService):
+    """The decluttering cell on zenoh (see ``app.services.cell_service``)."""
+
+    def __init__(
+        self,
+        resolved: ResolvedDeclutterTask,
+        session: zenoh.Session,
+        runs_dir: Path,
+        say: Printer | None = None,
+    ) -> None:
+        self.resolved = resolved
+        z = resolved.cell.zenoh
+        super().__init__(
+            resolved.cell.cell_id, z.call_timeout_s, session, runs_dir, DECLUTTER_ORDER_MACHINE, say
+        )
+
+    def _start_order(self, body: dict[str, Any]) -> dict[str, Any]:
+        req = self._order_from(
+            DeclutterOrderConfig, body, '{"order": {"max_actions"?, "max_failures_in_row"?}}'
+        ).order
+        cell, task = self.resolved.cell, self.resolved.task
+        assert isinstance(cell.gripper, SoftScoopGripperSpec)
+        log = self._attach(RunLog(self.runs_dir))
+        log.write_config(
+            {
+                "kind": "declutter",
+                "task_file": str(self.resolved.path),
+                "task": task.model_dump(mode="json"),
+                "cell_file": str(self.resolved.cell_path),
+                "policy": str(self.resolved.policy_path),
+                "order": req.model_dump(),
+            }
+        )
+        log.event("run_started", system="declutter", order=req.model_dump())
+        home = tuple(cell.arm.home_q_rad)
+        ctx = DeclutterContext(
+            camera=self.bench.camera,
+            chooser=self.resolved.policy,
+            workspace=cell.workspace,
+            spec=cell.gripper,
+            settings=SsgDeclutterSettings(home, np.asarray(bin_release_pose(cell))),
+            max_failures_in_row=req.max_failures_in_row,
+        )
+        self._begin([])
+        executor = DeclutterOrder(
+            self.bench.arm,
+            self.bench.hand,
+            ctx,
+            req.max_actions,
+            self.controller,
+            OrderSettings(home, wait_in_fault=True, time_limit_s=task.time_limit_s),
+            on_event=lambda name, data: log_event(log, name, data),
+            on_progress=self._progress,
+        )
+        self._begin([r.line for r in executor.results])
+        self._launch(log, time.monotonic, executor.run, lambda results: self._finish(log, results))
+        return {"run_id": log.run_id}
