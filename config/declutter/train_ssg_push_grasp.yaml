@@ -11,10 +11,10 @@ training_objects: [apple, peach, orange, strawberry, tennis_ball, baseball, dolp
 primitives: [push, grasp]
 objects_per_scene: 12
 max_failures_in_row: 10
-transitions: 600
+transitions: 400
 workers: 1
 seed: 0
 replay_per_step: 1
 checkpoint_every: 50
 learning:
-  epsilon_decay_steps: 500
+  epsilon_decay_steps: 300
