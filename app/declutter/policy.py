@@ -3,6 +3,7 @@ its files (``model.pt``: the weights with the training config that made them).""
 
 from __future__ import annotations
 
+import pickle
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -83,6 +84,6 @@ def load_model(path: Path) -> tuple[DeclutterQNet, dict[str, Any]]:
         blob = torch.load(path, map_location="cpu", weights_only=True)
         net = DeclutterQNet(tuple(blob["primitives"]), width=int(blob["config"].get("width", 32)))
         net.load_state_dict(blob["state_dict"])
-    except (KeyError, RuntimeError, TypeError, OSError) as e:
+    except (KeyError, RuntimeError, TypeError, OSError, EOFError, pickle.UnpicklingError) as e:
         raise ValueError(f"{path}: not a declutter policy ({e})") from e
     return net.eval(), dict(blob["config"])
