@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from scoopcell.planners.robot_models import ArmModel
+from scoopcell.planners.specs import ArmSpec, SafetyLimits
 
 
 class UnreachableError(ValueError):
@@ -160,3 +161,19 @@ def se3_from_matrix(T: np.ndarray) -> pin.SE3:
     U, _, Vt = np.linalg.svd(T[:3, :3])
     R = U @ Vt
     return pin.SE3(R, T[:3, 3].copy())
+
+
+def cell_arm_kinematics(
+    arm: ArmSpec, T_flange_tcp: np.ndarray, safety: SafetyLimits, model: ArmModel | None = None
+) -> ArmKinematics:
+    """The kinematics of a cell's arm (its model, base pose and joint limits) with a gripper's
+    TCP at ``T_flange_tcp``, in the world frame."""
+    from scoopcell.planners.robot_models import load_arm_model
+
+    return ArmKinematics(
+        model or load_arm_model(arm.model),
+        arm.base_pose.matrix(),
+        T_flange_tcp,
+        np.asarray(safety.joint_lower_rad),
+        np.asarray(safety.joint_upper_rad),
+    )

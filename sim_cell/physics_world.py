@@ -126,6 +126,21 @@ class PhysicsWorld:
         self._step_physics = bc.stepSimulation  # bound once: BulletClient builds a partial per lookup
         self._pacer: WallClockPacer | None = None
 
+    def set_arm_joints(self, q_rad: np.ndarray) -> None:
+        """Put the arm at ``q_rad`` at once, held there by its joints' position motors (at
+        their torque limits) until a trajectory is streamed, the wrist F/T joint sensing."""
+        bc, idx = self.bc, self.idx
+        for j, qi in zip(idx.arm_joints, q_rad, strict=True):
+            bc.resetJointState(self.robot, j, float(qi))
+        bc.setJointMotorControlArray(
+            self.robot,
+            list(idx.arm_joints),
+            pybullet.POSITION_CONTROL,
+            targetPositions=[float(v) for v in q_rad],
+            forces=list(idx.arm_max_force_nm),
+        )
+        bc.enableJointForceTorqueSensor(self.robot, idx.flange_joint, True)
+
     def pace_to_wall_clock(self, factor: float | None) -> None:
         """Pace simulated time to ``factor`` × the wall clock from now on (None: as fast as the
         CPU allows, the default)."""

@@ -53,6 +53,12 @@ def _with_endpoints(
     return dataclasses.replace(resolved, cell=cell)
 
 
+def _plan(resolved: Any, runs_dir: str | None, service: Callable[..., CellServiceBase]) -> ServicePlan:
+    """What serving a resolved SSG-cell task needs (its cell id, zenoh settings, service)."""
+    out = Path(runs_dir or resolved.task.runs_dir)
+    return resolved.cell.cell_id, resolved.cell.zenoh, lambda s, say: service(resolved, s, out, say=say)
+
+
 def _scoop_grasp(
     path: Path,
     cell_id: str | None,
@@ -65,12 +71,7 @@ def _scoop_grasp(
     from scoopcell.app.scoop_grasp.task import load_grasp_task
 
     resolved = _with_endpoints(load_grasp_task(path), cell_id, listen, connect, zenoh_config)
-    out = Path(runs_dir or resolved.task.runs_dir)
-    return (
-        resolved.cell.cell_id,
-        resolved.cell.zenoh,
-        lambda s, say: ScoopGraspService(resolved, s, out, say=say),
-    )
+    return _plan(resolved, runs_dir, ScoopGraspService)
 
 
 def _primitives(
@@ -84,12 +85,7 @@ def _primitives(
     from scoopcell.app.services.primitives_service import PrimitivesService, load_primitives_task
 
     resolved = _with_endpoints(load_primitives_task(path), cell_id, listen, connect, zenoh_config)
-    out = Path(runs_dir or resolved.task.runs_dir)
-    return (
-        resolved.cell.cell_id,
-        resolved.cell.zenoh,
-        lambda s, say: PrimitivesService(resolved, s, out, say=say),
-    )
+    return _plan(resolved, runs_dir, PrimitivesService)
 
 
 def _declutter(
@@ -103,12 +99,7 @@ def _declutter(
     from scoopcell.app.services.declutter_service import DeclutterService, load_declutter_task
 
     resolved = _with_endpoints(load_declutter_task(path), cell_id, listen, connect, zenoh_config)
-    out = Path(runs_dir or resolved.task.runs_dir)
-    return (
-        resolved.cell.cell_id,
-        resolved.cell.zenoh,
-        lambda s, say: DeclutterService(resolved, s, out, say=say),
-    )
+    return _plan(resolved, runs_dir, DeclutterService)
 
 
 SERVICES: dict[str, Callable[..., ServicePlan]] = {

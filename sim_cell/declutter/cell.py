@@ -6,15 +6,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from scoopcell.devices.interfaces import Gripper, ScoopHand
 from scoopcell.planners.collision import CollisionChecker, ToolGeometry, cell_obstacles
 from scoopcell.planners.declutter.cell_spec import DeclutterCellSpec
 from scoopcell.planners.grippers.parallel_jaw import ParallelJawToolGeometry
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec, SsgToolGeometry
-from scoopcell.planners.kinematics import ArmKinematics
-from scoopcell.planners.robot_models import load_arm_model
+from scoopcell.planners.kinematics import ArmKinematics, cell_arm_kinematics
 from scoopcell.sim_cell.backends import SimArm, SimForceTorque
 from scoopcell.sim_cell.declutter.world import DeclutterWorld
 from scoopcell.sim_cell.depth_camera import SimDepthCamera
@@ -40,13 +37,7 @@ class DeclutterSimCell:
 
 def declutter_kinematics(cell: DeclutterCellSpec) -> ArmKinematics:
     """Pinocchio kinematics of the cell's arm with its gripper's TCP, in the world frame."""
-    return ArmKinematics(
-        load_arm_model(cell.arm.model),
-        cell.arm.base_pose.matrix(),
-        cell.gripper.T_flange_tcp(),
-        np.asarray(cell.safety.joint_lower_rad),
-        np.asarray(cell.safety.joint_upper_rad),
-    )
+    return cell_arm_kinematics(cell.arm, cell.gripper.T_flange_tcp(), cell.safety)
 
 
 def build_declutter_sim_cell(

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pybullet
 from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.declutter.cell_spec import DeclutterCellSpec
@@ -147,17 +146,8 @@ class DeclutterWorld(PhysicsWorld):
         self._reset_arm(np.asarray(cell.arm.home_q_rad))
 
     def _reset_arm(self, q: np.ndarray) -> None:
+        self.set_arm_joints(q)
         bc, idx = self.bc, self.idx
-        for j, qi in zip(idx.arm_joints, q, strict=True):
-            bc.resetJointState(self.robot, j, float(qi))
-        bc.setJointMotorControlArray(
-            self.robot,
-            list(idx.arm_joints),
-            pybullet.POSITION_CONTROL,
-            targetPositions=list(map(float, q)),
-            forces=list(idx.arm_max_force_nm),
-        )
-        bc.enableJointForceTorqueSensor(self.robot, idx.flange_joint, True)
         g = self.cell.gripper
         friction = g.scoop_friction if isinstance(g, SoftScoopGripperSpec) else g.finger_friction
         for link in idx.hand_links:

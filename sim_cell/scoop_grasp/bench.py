@@ -5,12 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from scoopcell.planners.collision import CollisionChecker, cell_obstacles
 from scoopcell.planners.grippers.ssg import SsgToolGeometry
-from scoopcell.planners.kinematics import ArmKinematics
-from scoopcell.planners.robot_models import load_arm_model
+from scoopcell.planners.kinematics import ArmKinematics, cell_arm_kinematics
 from scoopcell.planners.scoop_grasp.bench_spec import SsgCellSpec
 from scoopcell.sim_cell.backends import SimArm, SimForceTorque
 from scoopcell.sim_cell.depth_camera import SimDepthCamera
@@ -37,13 +34,7 @@ class SsgSimCell:
 
 def ssg_kinematics(cell: SsgCellSpec) -> ArmKinematics:
     """Pinocchio kinematics of the bench's arm with the SSG's TCP (H), in the world frame."""
-    return ArmKinematics(
-        load_arm_model(cell.arm.model),
-        cell.arm.base_pose.matrix(),
-        cell.gripper.T_flange_tcp(),
-        np.asarray(cell.safety.joint_lower_rad),
-        np.asarray(cell.safety.joint_upper_rad),
-    )
+    return cell_arm_kinematics(cell.arm, cell.gripper.T_flange_tcp(), cell.safety)
 
 
 def build_ssg_sim_cell(

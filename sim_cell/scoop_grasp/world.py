@@ -8,7 +8,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pybullet
 from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.objects import GraspObject
@@ -107,17 +106,8 @@ class SsgWorld(PhysicsWorld):
         )
 
     def _reset_arm(self, q: np.ndarray) -> None:
+        self.set_arm_joints(q)
         bc, idx = self.bc, self.idx
-        for j, qi in zip(idx.arm_joints, q, strict=True):
-            bc.resetJointState(self.robot, j, float(qi))
-        bc.setJointMotorControlArray(
-            self.robot,
-            list(idx.arm_joints),
-            pybullet.POSITION_CONTROL,
-            targetPositions=list(map(float, q)),
-            forces=list(idx.arm_max_force_nm),
-        )
-        bc.enableJointForceTorqueSensor(self.robot, idx.flange_joint, True)
         g = self.cell.gripper
         # Bullet pads convex meshes with a 1 mm collision margin, which would round the
         # scoop's 0.2 mm wedge tip into a 2 mm bumper; the scoop and the objects get 0.1 mm.

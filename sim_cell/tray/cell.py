@@ -5,11 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from scoopcell.planners.collision import CollisionChecker, cell_obstacles
 from scoopcell.planners.grippers.dsg import DsgToolGeometry
-from scoopcell.planners.kinematics import ArmKinematics
+from scoopcell.planners.kinematics import ArmKinematics, cell_arm_kinematics
 from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
 from scoopcell.sim_cell.backends import SimArm, SimCamera, SimForceTorque
 from scoopcell.sim_cell.grippers.dsg_backend import SimGripper
@@ -34,16 +32,7 @@ class SimCell:
 
 def make_kinematics(cell: CellSpec, arm_model=None) -> ArmKinematics:
     """Pinocchio kinematics of the cell's arm with the gripper's TCP, in the world frame."""
-    from scoopcell.planners.robot_models import load_arm_model
-
-    model = arm_model or load_arm_model(cell.arm.model)
-    return ArmKinematics(
-        model,
-        cell.arm.base_pose.matrix(),
-        cell.gripper.T_flange_tcp(),
-        np.asarray(cell.safety.joint_lower_rad),
-        np.asarray(cell.safety.joint_upper_rad),
-    )
+    return cell_arm_kinematics(cell.arm, cell.gripper.T_flange_tcp(), cell.safety, arm_model)
 
 
 def build_sim_cell(

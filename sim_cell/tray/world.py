@@ -99,20 +99,10 @@ class SimWorld(PhysicsWorld):
         )
 
     def _reset_arm(self, q: np.ndarray) -> None:
-        for j, qi in zip(self.idx.arm_joints, q, strict=True):
-            self.bc.resetJointState(self.robot, j, float(qi))
-        # Arm joints hold their position until a trajectory is streamed.
-        self.bc.setJointMotorControlArray(
-            self.robot,
-            list(self.idx.arm_joints),
-            pybullet.POSITION_CONTROL,
-            targetPositions=list(map(float, q)),
-            forces=list(self.idx.arm_max_force_nm),
-        )
+        self.set_arm_joints(q)
         # Hinges are passive springs: switch off their default velocity motors.
         for j in self.idx.hinge_joints:
             self.bc.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0.0)
-        self.bc.enableJointForceTorqueSensor(self.robot, self.idx.flange_joint, True)
         for link in (*self.idx.scoop_links, *self.idx.finger_links):
             self.bc.changeDynamics(self.robot, link, lateralFriction=0.35)
 
