@@ -179,6 +179,7 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
     learner = Learner(cfg)
     if resume and (out / "checkpoint.pt").exists():
         learner.restore(out)
+        _set_aside_unlearned(out / "transitions.jsonl", learner.step)
     elif (out / "checkpoint.pt").exists():
         raise FileExistsError(f"{out} holds a training run: --resume continues it, or choose another --out")
     (out / "train.yaml").write_text(dump_yaml(_portable(cfg)))
@@ -234,6 +235,22 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
         curve = _write_curve(out)
     final = curve["grasp_success"][-1] if curve["grasp_success"] else None
     return TrainSummary(learner.step, final, time.time() - t_start, out)
+
+
+def _set_aside_unlearned(log: Path, step: int) -> None:
+    """Transitions logged after the last checkpoint (a run stopped between two) are not in
+    its replay: they move to ``transitions_after_checkpoint.jsonl`` (kept), and the log goes on
+    from the checkpoint's step."""
+    if not log.exists():
+        return
+    lines = [x for x in log.read_text().splitlines() if x.strip()]
+    keep = [x for x in lines if json.loads(x)["step"] <= step]
+    if len(keep) < len(lines):
+        with (log.parent / "transitions_after_checkpoint.jsonl").open("a") as f:
+            f.writelines(x + "\n" for x in lines[len(keep) :])
+        tmp = log.with_suffix(".tmp")
+        tmp.write_text("".join(x + "\n" for x in keep))
+        tmp.replace(log)
 
 
 def _write_curve(out: Path) -> dict[str, list[float]]:
