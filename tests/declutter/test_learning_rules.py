@@ -105,3 +105,18 @@ def test_new_transitions_get_the_largest_priority() -> None:
     assert r.rank_probabilities()[i] == pytest.approx(max(r.rank_probabilities()))
     with pytest.raises(ValueError):
         RankPrioritizedReplay().sample(np.random.default_rng(0))
+
+
+def test_a_resumed_run_sets_aside_what_its_checkpoint_never_learned(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """A run stopped between checkpoints: the log's rows after the checkpoint's step move to
+    their own file (nothing lost) and the log goes on from the checkpoint."""
+    import json
+
+    from scoopcell.app.declutter.train import _set_aside_unlearned
+
+    log = tmp_path / "transitions.jsonl"
+    log.write_text("".join(json.dumps({"step": k}) + "\n" for k in range(1, 8)))
+    _set_aside_unlearned(log, 5)
+    assert [json.loads(x)["step"] for x in log.read_text().splitlines()] == [1, 2, 3, 4, 5]
+    aside = tmp_path / "transitions_after_checkpoint.jsonl"
+    assert [json.loads(x)["step"] for x in aside.read_text().splitlines()] == [6, 7]
