@@ -19,9 +19,16 @@ from tests.conftest import ROOT, run_cli
 
 
 def test_every_shipped_task_trials_and_cell_file_names_a_known_system() -> None:
-    for folder in ("tasks", "trials", "cells", "design", "primitives"):
+    for folder in ("tasks", "trials", "cells", "design", "primitives", "declutter"):
         for path in sorted((ROOT / "config" / folder).glob("*.yaml")):
-            assert read_kind(path) in ("tray", "scoop_grasp", "topology", "scoop_design", "primitives"), path
+            assert read_kind(path) in (
+                "tray",
+                "scoop_grasp",
+                "topology",
+                "scoop_design",
+                "primitives",
+                "declutter",
+            ), path
 
 
 def test_a_file_without_a_kind_or_with_an_unknown_one_is_refused_naming_the_field(tmp_path: Path) -> None:

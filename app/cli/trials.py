@@ -89,7 +89,13 @@ def trials_command(args: argparse.Namespace) -> int:
         to_stderr(f"scoopcell trials: --record: {why}")
         return EXIT_BAD_INPUT
     path = find_config(Path(args.config))
-    campaign = campaign_for(read_kind(path))
+    kind = read_kind(path)
+    try:
+        campaign = campaign_for(kind)
+    except KeyError as e:
+        hint = " (its test runs with `scoopcell declutter eval`)" if kind == "declutter" else ""
+        to_stderr(f"scoopcell trials: {path}: {e.args[0]}{hint}")
+        return EXIT_BAD_INPUT
     out = Path(args.out) if args.out else Path("runs") / "trials" / path.stem
     items = args.items
     if args.menu is not None:
