@@ -177,7 +177,8 @@ def results_markdown(summary: dict[str, Any]) -> str:
     lines = [
         f"# Decluttering test ({kind.replace('_', '-')}), policy `{summary['policy']}`",
         "",
-        "Percent; ours beside thesis Table 5.2 (the thesis's scene k is our k-th test case, in file-name order).",
+        "Percent; ours beside thesis Table 5.2, the Soft ScoopGripper's row of the same strategy (the thesis tested no "
+        "parallel jaw; its scene k is our k-th test case, in file-name order).",
         "",
         "| test scene | runs | completion | action efficiency | grasp success | thesis completion | thesis action eff. | thesis grasp success |",
         "|---|---|---|---|---|---|---|---|",
