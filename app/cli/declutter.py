@@ -50,6 +50,12 @@ def register(sub: Subparsers) -> None:
     pl.add_argument("--seed", type=int, default=0, help="(default: %(default)s)")
     pl.add_argument("--json", action="store_true", help="print each action as a JSON line")
     pl.set_defaults(func=play_command)
+    cu = what.add_parser(
+        "curves", help="training runs' learning curves in one figure (thesis Fig. 5.5's layout)"
+    )
+    cu.add_argument("runs", nargs="+", help="training output folders (each with its transitions.jsonl)")
+    cu.add_argument("--out", required=True, help="the PNG to write")
+    cu.set_defaults(func=curves_command)
     mc = what.add_parser("make-case", help="a test-case file from a seeded drop of named objects")
     mc.add_argument("--cell", default="config/cells/ssg_iiwa_declutter.yaml", help="(default: %(default)s)")
     mc.add_argument("--objects", default="config/objects/table_5_1.yaml", help="(default: %(default)s)")
@@ -206,3 +212,21 @@ def make_case_command(args: argparse.Namespace) -> int:
     )
     print(f"{args.out}: {len(entries)} of {len(names)} objects on the table")
     return EXIT_OK if entries else EXIT_FAILED
+
+
+def curves_command(args: argparse.Namespace) -> int:
+    """``declutter curves``."""
+    from scoopcell.app.declutter.figures import learning_curve, plot_learning_curve
+
+    curves = {}
+    for d in map(Path, args.runs):
+        log = d / "transitions.jsonl"
+        if not log.is_file():
+            return _bad(f"{d}: no transitions.jsonl (not a training folder)")
+        rows = [json.loads(x) for x in log.read_text().splitlines() if x.strip()]
+        curves[d.name] = learning_curve(rows)
+    plot_learning_curve(curves, Path(args.out))
+    for name, c in curves.items():
+        last = c["grasp_success"][-1] if c["grasp_success"] else None
+        print(f"{name}: {len(c['step'])} grasps, final grasp success {last}")
+    return EXIT_OK

@@ -91,3 +91,6 @@ def test_training_resumes_from_its_checkpoint(trained: Path) -> None:
     )
     rows = [json.loads(x) for x in (trained / "transitions.jsonl").read_text().splitlines()]
     assert [r["step"] for r in rows] == list(range(1, 44))
+    fig = trained / "curves.png"
+    assert main(["declutter", "curves", str(trained), "--out", str(fig)]) == 0 and fig.stat().st_size > 10_000
+    assert main(["declutter", "curves", str(trained / "nowhere"), "--out", str(fig)]) == 2
