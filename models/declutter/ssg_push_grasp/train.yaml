@@ -1,0 +1,45 @@
+kind: declutter
+cell: config/cells/ssg_iiwa_declutter.yaml
+objects: config/objects/table_5_1.yaml
+training_objects:
+- apple
+- peach
+- orange
+- strawberry
+- tennis_ball
+- baseball
+- dolphin_plush
+- batman_plush
+- small_cylinder
+- candy_tube
+- scotch_tape
+- spray_can
+- chips_can
+- blue_cup
+- red_cup
+- metal_mug
+- pudding_box
+- gelatin_box
+- spring_clamp
+- lego_brick
+- plastic_funnel
+primitives:
+- push
+- grasp
+objects_per_scene: 12
+max_failures_in_row: 10
+transitions: 400
+workers: 1
+seed: 0
+width: 32
+replay_per_step: 1
+checkpoint_every: 50
+learning:
+  gamma: 0.5
+  lr: 0.0001
+  momentum: 0.9
+  weight_decay: 0.03125
+  epsilon_start: 0.5
+  epsilon_end: 0.1
+  epsilon_decay_steps: 300
+  target_update_steps: 50
