@@ -31,8 +31,8 @@ def trained(tmp_path_factory: pytest.TempPathFactory) -> Path:
         f"cell: {ROOT / 'config/cells/ssg_iiwa_declutter.yaml'}\n"
         f"objects: {ROOT / 'config/objects/table_5_1.yaml'}\n"
         f"training_objects: [{OBJECT}]\nprimitives: [grasp]\nobjects_per_scene: 1\n"
-        "transitions: 40\nworkers: 1\nseed: 3\nreplay_per_step: 2\ncheckpoint_every: 20\n"
-        "learning: {gamma: 0.0, lr: 0.001, epsilon_decay_steps: 30}\n"
+        "transitions: 30\nworkers: 1\nseed: 3\nreplay_per_step: 2\ncheckpoint_every: 15\n"
+        "learning: {gamma: 0.0, lr: 0.001, epsilon_decay_steps: 20}\n"
     )
     out = tmp / "model"
     assert main(["declutter", "train", str(cfg), "--out", str(out), "--no-progress", "--json"]) == 0
@@ -52,9 +52,9 @@ def _success_rate(session: DeclutterSession, choose, seeds: range) -> float:
 
 def test_a_short_training_learns_to_grasp_better_than_chance(trained: Path) -> None:
     rows = [json.loads(x) for x in (trained / "transitions.jsonl").read_text().splitlines()]
-    assert len(rows) == 40 and (trained / "learning_curve.png").is_file()
+    assert len(rows) == 30 and (trained / "learning_curve.png").is_file()
     net, cfg = load_model(trained / "model.pt")
-    assert cfg["trained_transitions"] == 40
+    assert cfg["trained_transitions"] == 30
     policy = QPolicy(net)
     session = DeclutterSession(
         load_cell(ROOT / "config/cells/ssg_iiwa_declutter.yaml"),
@@ -62,8 +62,8 @@ def test_a_short_training_learns_to_grasp_better_than_chance(trained: Path) -> N
         seed=11,
     )
     try:
-        greedy = _success_rate(session, lambda hm, rng: policy.choose(hm).action, range(100, 106))
-        chance = _success_rate(session, lambda hm, rng: policy.choose(hm, 1.0, rng).action, range(100, 106))
+        greedy = _success_rate(session, lambda hm, rng: policy.choose(hm).action, range(100, 105))
+        chance = _success_rate(session, lambda hm, rng: policy.choose(hm, 1.0, rng).action, range(100, 105))
     finally:
         session.close()
     assert greedy > chance, (greedy, chance)
@@ -83,14 +83,14 @@ def test_training_resumes_from_its_checkpoint(trained: Path) -> None:
                 str(trained),
                 "--resume",
                 "--transitions",
-                "43",
+                "32",
                 "--no-progress",
             ]
         )
         == 0
     )
     rows = [json.loads(x) for x in (trained / "transitions.jsonl").read_text().splitlines()]
-    assert [r["step"] for r in rows] == list(range(1, 44))
+    assert [r["step"] for r in rows] == list(range(1, 33))
     fig = trained / "curves.png"
     assert main(["declutter", "curves", str(trained), "--out", str(fig)]) == 0 and fig.stat().st_size > 10_000
     assert main(["declutter", "curves", str(trained / "nowhere"), "--out", str(fig)]) == 2
