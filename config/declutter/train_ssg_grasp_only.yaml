@@ -11,7 +11,7 @@ training_objects: [apple, peach, orange, strawberry, tennis_ball, baseball, dolp
 primitives: [grasp]
 objects_per_scene: 12
 max_failures_in_row: 10
-transitions: 1000
+transitions: 600
 workers: 2
 seed: 0
 replay_per_step: 1
