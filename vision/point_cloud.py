@@ -26,4 +26,4 @@ def depth_to_points(
 def crop_box(points: np.ndarray, lo_m: np.ndarray, hi_m: np.ndarray) -> np.ndarray:
     """The points inside the axis-aligned box [lo, hi] (m)."""
     lo, hi = np.asarray(lo_m), np.asarray(hi_m)
-    return points[np.all((points >= lo) & (points <= hi), axis=1)]
+    return np.asarray(points[np.all((points >= lo) & (points <= hi), axis=1)])

@@ -44,7 +44,9 @@ def wrapped_abs_rad(a: np.ndarray) -> np.ndarray:
 
 def alignment_term(hand_yaw_rad: np.ndarray, scoop_yaw_rad: np.ndarray, wall_yaw_rad: float) -> np.ndarray:
     """The scoop term of Eq. 6.1, 1 / (1 + |γh + γs − γc|): 1 with the scoop parallel to the wall."""
-    return 1.0 / (1.0 + wrapped_abs_rad(np.asarray(hand_yaw_rad) + np.asarray(scoop_yaw_rad) - wall_yaw_rad))
+    return np.asarray(
+        1.0 / (1.0 + wrapped_abs_rad(np.asarray(hand_yaw_rad) + np.asarray(scoop_yaw_rad) - wall_yaw_rad))
+    )
 
 
 def _unit(a: np.ndarray) -> np.ndarray:

@@ -116,7 +116,7 @@ def grasp_poses(
         T_P = np.eye(4)
         T_P[:3, :3] = R
         T_P[:3, 3] = origin_P + np.array([0.0, 0.0, lift_m])
-        return T_world_plane @ T_P
+        return np.asarray(T_world_plane @ T_P)
 
     clearance_z = geometry.scoop_length_m / 2 * np.sin(attack_rad) + 0.002
     return ScoopGraspPoses(

@@ -77,24 +77,24 @@ class ElementGrid:
         nodes = np.stack(
             [self.node_index(*(ids[:, a] + c[a] for a in range(self.dim))) for c in corners], axis=1
         )
-        return (nodes[:, :, None] * self.dim + np.arange(self.dim)).reshape(len(ids), -1)
+        return np.asarray((nodes[:, :, None] * self.dim + np.arange(self.dim)).reshape(len(ids), -1))
 
     @cached_property
     def element_centres_m(self) -> np.ndarray:
         """(n_elements, dim) centre of each element in the grid frame, metres."""
-        return (self.element_indices + 0.5) * self.element_size_m
+        return np.asarray((self.element_indices + 0.5) * self.element_size_m)
 
     def node_positions_m(self) -> np.ndarray:
         """(n_nodes, dim) position of each node in the grid frame, metres."""
         grids = np.meshgrid(*[np.arange(n) for n in self.node_shape], indexing="ij")
-        return np.stack([g.ravel(order="F") for g in grids], axis=1) * self.element_size_m
+        return np.asarray(np.stack([g.ravel(order="F") for g in grids], axis=1) * self.element_size_m)
 
 
 def _elasticity_matrix(dim: int, youngs_modulus_pa: float, poisson_ratio: float) -> np.ndarray:
     """Voigt elasticity matrix: plane stress in 2D, isotropic in 3D."""
     E, nu = youngs_modulus_pa, poisson_ratio
     if dim == 2:
-        return E / (1 - nu**2) * np.array([[1, nu, 0], [nu, 1, 0], [0, 0, (1 - nu) / 2]])
+        return np.asarray(E / (1 - nu**2) * np.array([[1, nu, 0], [nu, 1, 0], [0, 0, (1 - nu) / 2]]))
     lam, mu = E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
     D = np.zeros((6, 6))
     D[:3, :3] = lam
