@@ -16,6 +16,8 @@ from typing import Any, TextIO
 
 from tqdm import tqdm
 
+from scoopcell.app.campaigns.ray_cluster import ray_session
+
 
 class TrialTimeout(Exception):
     """A trial ran past its wall-clock limit (a hang is recorded, not waited on forever)."""
@@ -88,37 +90,13 @@ def run_campaign(
 def _ray_results(
     specs: list[Any], address: str, workers: int, temp_dir: Path | None, runner: Callable[[Any], Any]
 ) -> Iterator[Any]:
-    """Trials as Ray tasks, yielded as they finish. ``local`` starts a private instance bound to
-    127.0.0.1 with its temp files under ``temp_dir`` (default ``.cache/ray``), usage stats off,
-    and shuts it down afterwards; any other address joins that cluster."""
-    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-    os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
-    try:
-        import ray
-    except ImportError:
-        raise RuntimeError("--ray needs Ray: pip install 'scoopcell[ray]' (or run on --workers)") from None
-
-    local = address == "local"
-    if local:
-        tmp = (temp_dir or Path.cwd() / ".cache" / "ray").resolve()
-        tmp.mkdir(parents=True, exist_ok=True)
-        ray.init(
-            num_cpus=workers,
-            include_dashboard=False,
-            _node_ip_address="127.0.0.1",
-            _temp_dir=str(tmp),
-            log_to_driver=False,
-        )
-    else:
-        ray.init(address=address, log_to_driver=False)
-    try:
+    """Trials as Ray tasks (``app.campaigns.ray_cluster``), yielded as they finish."""
+    with ray_session(address, workers, temp_dir) as ray:
         remote = ray.remote(num_cpus=1)(runner)
         pending = [remote.remote(s) for s in specs]
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
             yield ray.get(done[0])
-    finally:
-        ray.shutdown()
 
 
 def default_workers() -> int:

@@ -23,6 +23,12 @@ def register(sub: Subparsers) -> None:
     tr.add_argument("--resume", action="store_true", help="continue the checkpoint in --out")
     tr.add_argument("--transitions", type=int, default=None, help="train to this many (default: the file's)")
     tr.add_argument("--workers", type=int, default=None, help="rollout processes (default: the file's)")
+    tr.add_argument(
+        "--ray",
+        default=None,
+        metavar="ADDRESS",
+        help="the rollout workers as Ray actors on a cluster ('local': a private one on this machine)",
+    )
     tr.add_argument("--no-progress", action="store_true", help="no progress bar")
     tr.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     tr.set_defaults(func=train_command)
@@ -94,7 +100,9 @@ def train_command(args: argparse.Namespace) -> int:
         return _bad("--transitions and --workers must be at least 1")
     cfg = cfg.model_copy(update=update)
     try:
-        s = train(cfg, Path(args.out), resume=args.resume, progress=not args.no_progress)
+        s = train(
+            cfg, Path(args.out), resume=args.resume, progress=not args.no_progress, ray_address=args.ray
+        )
     except FileExistsError as e:
         return _bad(str(e))
     summary = {

@@ -79,6 +79,25 @@ class SceneRunner:
         }
 
 
+class RolloutActor:
+    """A rollout worker as a Ray actor's body (``app.declutter.rollout_pools.RayRollouts``):
+    one simulated cell stepping with the weights it is sent."""
+
+    def __init__(self, cfg_json: str, seed: int) -> None:
+        torch.set_num_threads(1)
+        self.runner = SceneRunner(TrainConfig.model_validate_json(cfg_json), seed)
+
+    def act(self, weights: dict[str, Any] | None, epsilon: float) -> tuple[str, Any]:
+        """``("transition", data)``, or ``("error", traceback)`` when the step failed."""
+        try:
+            if weights is not None:
+                self.runner.net.load_state_dict(weights)
+                self.runner.net.eval()
+            return "transition", self.runner.step(float(epsilon))
+        except Exception:  # reported to the learner, which saves and stops
+            return "error", traceback.format_exc()
+
+
 def rollout_worker(conn: Connection, cfg_json: str, seed: int) -> None:
     """The worker's loop: ``("act", weights | None, epsilon)`` → ``("transition", data)``;
     ``("stop",)`` ends it; an exception is sent back as ``("error", traceback)``."""

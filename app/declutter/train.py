@@ -1,5 +1,5 @@
 """``scoopcell declutter train``: Q-learning of a decluttering policy (thesis ch. 5.2.3) from
-rollouts in parallel worker processes, seeded, with checkpoints and resume.
+rollouts in parallel worker processes or Ray actors (``rollout_pools``), seeded, with checkpoints and resume.
 
 The learner keeps the online network, the fixed target network (copied every
 ``target_update_steps`` updates) and the transition store. Each new transition is learned
@@ -14,13 +14,10 @@ from the prioritised replay. Files in the output folder:
 
 from __future__ import annotations
 
-import contextlib
 import copy
 import json
-import multiprocessing as mp
 import time
 from dataclasses import dataclass
-from multiprocessing.connection import Connection, wait
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +30,7 @@ from scoopcell.app.declutter.config import TrainConfig, dump_yaml
 from scoopcell.app.declutter.figures import learning_curve, plot_learning_curve
 from scoopcell.app.declutter.policy import save_model
 from scoopcell.app.declutter.replay_store import TransitionStore
-from scoopcell.app.declutter.rollout import rollout_worker
+from scoopcell.app.declutter.rollout_pools import ProcessRollouts, RayRollouts, RolloutPool
 from scoopcell.planners.declutter.actions import PixelAction
 from scoopcell.planners.declutter.q_learning import LearningSettings, learn_step, max_q, sgd, td_target
 from scoopcell.planners.declutter.q_network import DeclutterQNet
@@ -135,30 +132,6 @@ class Learner:
             )
 
 
-def _start_workers(cfg: TrainConfig, first_step: int) -> list[tuple[mp.process.BaseProcess, Connection]]:
-    ctx = mp.get_context("spawn")
-    out: list[tuple[mp.process.BaseProcess, Connection]] = []
-    for w in range(cfg.workers):
-        parent, child = ctx.Pipe()
-        seed = cfg.seed * 1000 + 7919 * w + first_step  # a resumed run draws new scenes
-        p = ctx.Process(target=rollout_worker, args=(child, cfg.model_dump_json(), seed), daemon=True)
-        p.start()
-        child.close()
-        out.append((p, parent))
-    return out
-
-
-def _stop_workers(workers: list[tuple[mp.process.BaseProcess, Connection]]) -> None:
-    for _, conn in workers:
-        with contextlib.suppress(BrokenPipeError, OSError):
-            conn.send(("stop",))
-    for p, conn in workers:
-        p.join(timeout=10)
-        if p.is_alive():
-            p.terminate()
-        conn.close()
-
-
 def _portable(cfg: TrainConfig) -> TrainConfig:
     """The config with paths inside the package made relative to it (a shipped model names
     ``config/cells/...``, found from any directory by ``find_config``)."""
@@ -172,8 +145,12 @@ def _portable(cfg: TrainConfig) -> TrainConfig:
     return cfg.model_copy(update={"cell": rel(cfg.cell), "objects": rel(cfg.objects)})
 
 
-def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = True) -> TrainSummary:
-    """Train to ``cfg.transitions`` (continuing a checkpoint in ``out`` when ``resume``)."""
+def train(
+    cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = True, ray_address: str | None = None
+) -> TrainSummary:
+    """Train to ``cfg.transitions`` (continuing a checkpoint in ``out`` when ``resume``), the
+    rollouts in local worker processes, or in Ray actors at ``ray_address`` (``local``: a
+    private instance on this machine)."""
     torch.set_num_threads(1)
     out.mkdir(parents=True, exist_ok=True)
     learner = Learner(cfg)
@@ -185,52 +162,50 @@ def train(cfg: TrainConfig, out: Path, resume: bool = False, progress: bool = Tr
     (out / "train.yaml").write_text(dump_yaml(_portable(cfg)))
     log = (out / "transitions.jsonl").open("a", encoding="utf-8")
     t_start = time.time()
-    workers = _start_workers(cfg, learner.step)
+    pool: RolloutPool = (
+        RayRollouts(cfg, learner.step, ray_address) if ray_address else ProcessRollouts(cfg, learner.step)
+    )
     bar = tqdm(
         total=cfg.transitions, initial=learner.step, desc="declutter train", disable=not progress, unit="act"
     )
     in_flight = 0
     try:
         weights = {k: v.clone() for k, v in learner.net.state_dict().items()}
-        for _, conn in workers:
+        for w in range(pool.size):
             if learner.step + in_flight < cfg.transitions:
-                conn.send(("act", weights, learner.s.epsilon(learner.step)))
+                pool.submit(w, weights, learner.s.epsilon(learner.step))
                 in_flight += 1
-        conns = [c for _, c in workers]
         while in_flight:
-            for ready in wait(conns):
-                assert isinstance(ready, Connection)
-                conn = ready
-                kind, data = conn.recv()
-                in_flight -= 1
-                if kind == "error":
-                    raise RuntimeError(f"a rollout worker failed:\n{data}")
-                info = data["info"]
-                a = info["action"]
-                action = PixelAction(a["primitive"], a["rotation"], a["row"], a["col"])
-                loss = learner.learn(data, action, float(info["reward"]))
-                info.update(
-                    {
-                        "step": learner.step,
-                        "loss": loss,
-                        "epsilon": learner.s.epsilon(learner.step - 1),
-                        "wall_s": time.time() - t_start,
-                    }
-                )
-                log.write(json.dumps(info, default=float) + "\n")
-                log.flush()
-                bar.update(1)
-                if learner.step % cfg.checkpoint_every == 0:
-                    learner.save(out)
-                    _write_curve(out)
-                if learner.step + in_flight < cfg.transitions:
-                    weights = {k: v.clone() for k, v in learner.net.state_dict().items()}
-                    conn.send(("act", weights, learner.s.epsilon(learner.step)))
-                    in_flight += 1
+            w, kind, data = pool.next_result()
+            in_flight -= 1
+            if kind == "error":
+                raise RuntimeError(f"a rollout worker failed:\n{data}")
+            info = data["info"]
+            a = info["action"]
+            action = PixelAction(a["primitive"], a["rotation"], a["row"], a["col"])
+            loss = learner.learn(data, action, float(info["reward"]))
+            info.update(
+                {
+                    "step": learner.step,
+                    "loss": loss,
+                    "epsilon": learner.s.epsilon(learner.step - 1),
+                    "wall_s": time.time() - t_start,
+                }
+            )
+            log.write(json.dumps(info, default=float) + "\n")
+            log.flush()
+            bar.update(1)
+            if learner.step % cfg.checkpoint_every == 0:
+                learner.save(out)
+                _write_curve(out)
+            if learner.step + in_flight < cfg.transitions:
+                weights = {k: v.clone() for k, v in learner.net.state_dict().items()}
+                pool.submit(w, weights, learner.s.epsilon(learner.step))
+                in_flight += 1
     finally:
         bar.close()
         log.close()
-        _stop_workers(workers)
+        pool.close()
         learner.save(out)
         curve = _write_curve(out)
     final = curve["grasp_success"][-1] if curve["grasp_success"] else None

@@ -94,3 +94,19 @@ def test_training_resumes_from_its_checkpoint(trained: Path) -> None:
     fig = trained / "curves.png"
     assert main(["declutter", "curves", str(trained), "--out", str(fig)]) == 0 and fig.stat().st_size > 10_000
     assert main(["declutter", "curves", str(trained / "nowhere"), "--out", str(fig)]) == 2
+
+
+def test_training_on_ray_actors_gives_the_runs_transitions(tmp_path: Path, trained: Path) -> None:
+    """The same seeded training with its rollout worker as a Ray actor on a private local
+    instance acts and learns as the process worker did: the same first transitions."""
+    pytest.importorskip("ray")
+    cfg = tmp_path / "train.yaml"
+    cfg.write_text((trained / "train.yaml").read_text())
+    out = tmp_path / "ray_model"
+    argv = ["declutter", "train", str(cfg), "--out", str(out), "--transitions", "4", "--no-progress"]
+    assert main([*argv, "--ray", "local"]) == 0
+    ray_rows = [json.loads(x) for x in (out / "transitions.jsonl").read_text().splitlines()]
+    proc_rows = [json.loads(x) for x in (trained / "transitions.jsonl").read_text().splitlines()][:4]
+    assert [r["step"] for r in ray_rows] == [1, 2, 3, 4]
+    assert [(r["action"], r["reward"]) for r in ray_rows] == [(r["action"], r["reward"]) for r in proc_rows]
+    assert (out / "model.pt").is_file() and (out / "checkpoint.pt").is_file()
