@@ -30,6 +30,21 @@ def add_table(bc: BulletClient, lateral_friction: float = 0.5, thickness_m: floa
     return body
 
 
+def make_compliant(
+    bc: BulletClient, body: int, lateral_friction: float, stiffness_n_m: float, damping_n_s_m: float
+) -> None:
+    """Make a static body's surface a damped spring (a laminate top, a painted board): a rigid
+    plate pressed on a rigid surface by a stiff position-controlled arm chatters, and a force
+    loop would hold a train of impulses instead of a steady force."""
+    bc.changeDynamics(
+        body,
+        -1,
+        lateralFriction=lateral_friction,
+        contactStiffness=stiffness_n_m,
+        contactDamping=damping_n_s_m,
+    )
+
+
 def add_box_obstacle(bc: BulletClient, spec: BoxObstacleSpec) -> int:
     """A static box (shelf board, pedestal) at its centre pose."""
     half = [s / 2 for s in spec.size_m]

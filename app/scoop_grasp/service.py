@@ -10,7 +10,6 @@ from typing import Any
 
 import zenoh
 
-from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.scoop_grasp.run import bench_grasp_settings
 from scoopcell.app.scoop_grasp.task import GraspOrder, ResolvedGraspTask
 from scoopcell.app.services.cell_service import Printer
@@ -35,17 +34,7 @@ class ScoopGraspService(SsgOrderService):
         order = self._order_from(GraspOrder, body, '{"order": [{"object", "plane"?}, ...]}')
         lines = [GraspLine(line.object, line.plane) for line in order.order]
         task, cell = self.resolved.task, self.resolved.cell
-        log = self._attach(RunLog(self.runs_dir))
-        log.write_config(
-            {
-                "kind": "scoop_grasp",
-                "task_file": str(self.resolved.path),
-                "task": task.model_dump(mode="json"),
-                "cell_file": str(self.resolved.cell_path),
-                "order": [line.model_dump() for line in order.order],
-            }
-        )
-        log.event("run_started", system="scoop_grasp", order=[r.model_dump() for r in order.order])
+        log = self._open_run(self.resolved, "scoop_grasp", [line.model_dump() for line in order.order])
         settings = GraspOrderSettings(
             bench_grasp_settings(cell, seed=task.seed, objective=task.objective),
             tuple(cell.arm.home_q_rad),

@@ -23,7 +23,6 @@ from scoopcell.app.declutter.config import (
 )
 from scoopcell.app.declutter.policy import QPolicy, load_model
 from scoopcell.app.declutter.session import bin_release_pose
-from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.services.cell_service import Printer
 from scoopcell.app.services.ssg_order_service import SsgOrderService, log_event
 from scoopcell.behaviors.declutter.machine import DECLUTTER_ORDER_MACHINE
@@ -82,18 +81,9 @@ class DeclutterService(SsgOrderService):
         ).order
         cell, task = self.resolved.cell, self.resolved.task
         assert isinstance(cell.gripper, SoftScoopGripperSpec)
-        log = self._attach(RunLog(self.runs_dir))
-        log.write_config(
-            {
-                "kind": "declutter",
-                "task_file": str(self.resolved.path),
-                "task": task.model_dump(mode="json"),
-                "cell_file": str(self.resolved.cell_path),
-                "policy": str(self.resolved.policy_path),
-                "order": req.model_dump(),
-            }
+        log = self._open_run(
+            self.resolved, "declutter", req.model_dump(), policy=str(self.resolved.policy_path)
         )
-        log.event("run_started", system="declutter", order=req.model_dump())
         home = tuple(cell.arm.home_q_rad)
         ctx = DeclutterContext(
             camera=self.bench.camera,

@@ -15,7 +15,6 @@ import zenoh
 
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.primitives.task import PrimitivesOrderConfig, PrimitivesTask
-from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
 from scoopcell.app.scoop_grasp.run import dropoff_pose
 from scoopcell.app.services.cell_service import Printer
@@ -78,17 +77,7 @@ class PrimitivesService(SsgOrderService):
         order = self._order_from(PrimitivesOrderConfig, body, '{"order": [{"object", "primitive"?}, ...]}')
         lines = [PrimitiveLine(line.object, line.primitive) for line in order.order]
         task, cell = self.resolved.task, self.resolved.cell
-        log = self._attach(RunLog(self.runs_dir))
-        log.write_config(
-            {
-                "kind": "primitives",
-                "task_file": str(self.resolved.path),
-                "task": task.model_dump(mode="json"),
-                "cell_file": str(self.resolved.cell_path),
-                "order": [line.model_dump() for line in order.order],
-            }
-        )
-        log.event("run_started", system="primitives", order=[r.model_dump() for r in order.order])
+        log = self._open_run(self.resolved, "primitives", [line.model_dump() for line in order.order])
         base = cell.arm.base_pose.xyz_m
         grasp = PrimitiveGraspSettings(
             seed=task.seed,

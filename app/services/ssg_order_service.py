@@ -5,7 +5,7 @@ its model, the view of the lines, and the run's summary when the order ends."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, Protocol, TypeVar
 
 import zenoh
 from pydantic import BaseModel, ValidationError
@@ -18,6 +18,19 @@ from scoopcell.devices.zenoh_client import ArmClient, DepthCameraClient, ForceTo
 
 DEVICE_NAMES = ("arm", "hand", "camera", "ft")
 Order = TypeVar("Order", bound=BaseModel)
+
+
+class ResolvedSsgTask(Protocol):
+    """What a run's config names of a served task: its file, the task, its cell file."""
+
+    @property
+    def path(self) -> Path: ...
+
+    @property
+    def task(self) -> BaseModel: ...
+
+    @property
+    def cell_path(self) -> Path: ...
 
 
 class SsgOrderService(CellServiceBase):
@@ -59,6 +72,23 @@ class SsgOrderService(CellServiceBase):
             first = e.errors()[0]
             where = ".".join(str(p) for p in first["loc"]) or "payload"
             raise Refused(f"bad order: {where}: {first['msg']}") from None
+
+    def _open_run(self, resolved: ResolvedSsgTask, system: str, order: Any, **extra: Any) -> RunLog:
+        """A new run's log, attached to the service, with its config (the system, the task
+        file and task, the cell file, ``extra``, the order) and its ``run_started`` event."""
+        log = self._attach(RunLog(self.runs_dir))
+        log.write_config(
+            {
+                "kind": system,
+                "task_file": str(resolved.path),
+                "task": resolved.task.model_dump(mode="json"),
+                "cell_file": str(resolved.cell_path),
+                **extra,
+                "order": order,
+            }
+        )
+        log.event("run_started", system=system, order=order)
+        return log
 
     def _begin(self, lines: list[Any]) -> None:
         with self._lock:

@@ -21,7 +21,7 @@ from scoopcell.planners.grippers.parallel_jaw import ParallelJawSpec
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 from scoopcell.planners.objects import GraspObject
 from scoopcell.planners.robot_models import load_arm_model
-from scoopcell.sim_cell.furniture import add_container, add_table
+from scoopcell.sim_cell.furniture import add_container, add_table, make_compliant
 from scoopcell.sim_cell.grippers import parallel_jaw_model, ssg_designed_scoop, ssg_model
 from scoopcell.sim_cell.grippers.dsg_model import GripperUrdfParts
 from scoopcell.sim_cell.object_bodies import COLLISION_MARGIN_M, create_object_body
@@ -118,12 +118,8 @@ class DeclutterWorld(PhysicsWorld):
         self.cache_dir = cache_dir or Path.cwd() / ".cache" / "models"
         bc = self.bc
         self.table = add_table(bc, lateral_friction=cell.table_friction, thickness_m=0.3)
-        bc.changeDynamics(
-            self.table,
-            -1,
-            lateralFriction=cell.table_friction,
-            contactStiffness=cell.surface_stiffness_n_m,
-            contactDamping=cell.surface_damping_n_s_m,
+        make_compliant(
+            bc, self.table, cell.table_friction, cell.surface_stiffness_n_m, cell.surface_damping_n_s_m
         )
         self.bin = add_container(bc, cell.bin)
         self.arm_model = load_arm_model(cell.arm.model)

@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 from scoopcell.planners.objects import GraspObject
 from scoopcell.planners.robot_models import load_arm_model
 from scoopcell.planners.scoop_grasp.bench_spec import SsgCellSpec
-from scoopcell.sim_cell.furniture import add_box_obstacle, add_container, add_table
+from scoopcell.sim_cell.furniture import add_box_obstacle, add_container, add_table, make_compliant
 from scoopcell.sim_cell.grippers import ssg_designed_scoop, ssg_model
 from scoopcell.sim_cell.grippers.ssg_designed_scoop import tile_contact_stiffness, tile_names
 from scoopcell.sim_cell.object_bodies import COLLISION_MARGIN_M, create_object_body
@@ -59,16 +59,9 @@ class SsgWorld(PhysicsWorld):
         bc = self.bc
         self.table = add_table(bc, lateral_friction=cell.table_friction, thickness_m=0.3)
         self.furniture = {f.name: add_box_obstacle(bc, f) for f in cell.furniture}
-        # The table and the wall are damped springs (a laminate top, a painted board): a rigid
-        # plate pressed on a rigid surface by a stiff position-controlled arm chatters, and the
-        # force loop would hold a train of impulses instead of a steady force.
-        for body in (self.table, *self.furniture.values()):
-            bc.changeDynamics(
-                body,
-                -1,
-                lateralFriction=cell.table_friction,
-                contactStiffness=cell.surface_stiffness_n_m,
-                contactDamping=cell.surface_damping_n_s_m,
+        for body in (self.table, *self.furniture.values()):  # damped springs, not rigid
+            make_compliant(
+                bc, body, cell.table_friction, cell.surface_stiffness_n_m, cell.surface_damping_n_s_m
             )
         self.containers = {c.name: add_container(bc, c) for c in cell.containers}
         self.arm_model = load_arm_model(cell.arm.model)
