@@ -216,10 +216,13 @@ def start_service(
     p_srv: int,
     serve_args: tuple[str, ...] = (),
     log_name: str = "serve.log",
+    cell_id: str | None = None,
 ) -> subprocess.Popen[bytes]:
-    """``scoopcell serve TASK`` on ``p_srv`` connected to the sim on ``p_sim``, waited for
-    (its log in ``tmp/log_name``)."""
+    """``scoopcell serve TASK`` on ``p_srv`` connected to the sim on ``p_sim`` (as ``cell_id``
+    when given, else the cell file's, ``cell1`` in the tests' files), waited for (its log in
+    ``tmp/log_name``)."""
     log = tmp / log_name
+    ident = ("--cell-id", cell_id) if cell_id else ()
     proc = scoopcell(
         "serve",
         str(task),
@@ -227,11 +230,12 @@ def start_service(
         f"tcp/127.0.0.1:{p_srv}",
         "--connect",
         f"tcp/127.0.0.1:{p_sim}",
+        *ident,
         *serve_args,
         log=log,
     )
     try:
-        wait_for_text(log, "commands on scoopcell/cell1/cmd/*")
+        wait_for_text(log, f"commands on scoopcell/{cell_id or 'cell1'}/cmd/*")
     except BaseException:
         stop(proc)
         raise
@@ -245,15 +249,20 @@ def start_sim_and_service(
     p_srv: int,
     sim_args: tuple[str, ...] = (),
     serve_args: tuple[str, ...] = (),
+    sim_target: Path | None = None,
+    cell_id: str | None = None,
 ) -> list[subprocess.Popen[bytes]]:
-    """``scoopcell sim TASK`` listening on ``p_sim`` and ``scoopcell serve TASK`` on ``p_srv``
-    connected to it, each waited for (logs in ``tmp``); the processes, sim first."""
+    """``scoopcell sim`` of ``sim_target`` (default: the task file) listening on ``p_sim`` and
+    ``scoopcell serve TASK`` on ``p_srv`` connected to it, both as ``cell_id`` when given, each
+    waited for (logs in ``tmp``); the processes, sim first."""
+    ident = ("--cell-id", cell_id) if cell_id else ()
+    target = str(sim_target or task)
     procs = [
-        scoopcell("sim", str(task), "--listen", f"tcp/127.0.0.1:{p_sim}", *sim_args, log=tmp / "sim.log")
+        scoopcell("sim", target, "--listen", f"tcp/127.0.0.1:{p_sim}", *ident, *sim_args, log=tmp / "sim.log")
     ]
     try:
         wait_for_text(tmp / "sim.log", "serving arm")
-        procs.append(start_service(tmp, task, p_sim, p_srv, serve_args))
+        procs.append(start_service(tmp, task, p_sim, p_srv, serve_args, cell_id=cell_id))
     except BaseException:
         for p in reversed(procs):
             stop(p)

@@ -14,7 +14,7 @@ from scoopcell.app.declutter.policy import save_model
 from scoopcell.planners.declutter.q_network import DeclutterQNet
 from tests.conftest import ROOT
 from tests.peers.zenoh_helpers import free_port
-from tests.supervision import Supervisor, peer, scoopcell, stop, wait_for_text
+from tests.supervision import Supervisor, peer, start_sim_and_service, stop
 
 CELL_ID = "declt"
 
@@ -32,33 +32,17 @@ def test_decluttering_served_paused_and_commanded(tmp_path: Path) -> None:
     task.write_text(
         f"kind: declutter\ncell: {ROOT / 'config/cells/ssg_iiwa_declutter.yaml'}\npolicy: {policy}\ntime_limit_s: 600\n"
     )
-    cell = scoopcell(
-        "sim",
-        "config/cells/ssg_iiwa_declutter.yaml",
-        "--case",
-        str(case),
-        "--cell-id",
-        CELL_ID,
-        "--listen",
-        f"tcp/127.0.0.1:{p_sim}",
-        log=tmp_path / "sim.log",
-    )
-    wait_for_text(tmp_path / "sim.log", "serving arm, hand, camera, ft")
-    srv = scoopcell(
-        "serve",
-        str(task),
-        "--cell-id",
-        CELL_ID,
-        "--runs-dir",
-        str(tmp_path / "runs"),
-        "--listen",
-        f"tcp/127.0.0.1:{p_srv}",
-        "--connect",
-        f"tcp/127.0.0.1:{p_sim}",
-        log=tmp_path / "serve.log",
+    procs = start_sim_and_service(
+        tmp_path,
+        task,
+        p_sim,
+        p_srv,
+        sim_args=("--case", str(case)),
+        serve_args=("--runs-dir", str(tmp_path / "runs")),
+        sim_target=ROOT / "config/cells/ssg_iiwa_declutter.yaml",
+        cell_id=CELL_ID,
     )
     try:
-        wait_for_text(tmp_path / "serve.log", f"commands on scoopcell/{CELL_ID}/cmd/*")
         s_sup, s_lab = peer(None, [p_srv]), peer(None, [p_sim])
         sup = Supervisor(s_sup, CELL_ID, s_lab)
         try:
@@ -85,7 +69,10 @@ def test_decluttering_served_paused_and_commanded(tmp_path: Path) -> None:
                 for x in (tmp_path / "runs" / summary["run_id"] / "events.jsonl").read_text().splitlines()
             ]
             states = [e["state"] for e in events if e["kind"] == "declutter_state"]
-            assert states[:2] == ["perceive", "decide"], states
+            # a pause that lands while the first perceive runs preempts it, and the resume
+            # perceives again: then a decision, whichever way the pause fell
+            first = states.index("decide")
+            assert first >= 1 and set(states[:first]) == {"perceive"}, states
             # the pause took effect between actions (the hand home and empty), not inside one
             moves = [e["state"] for e in events if e["kind"] == "transition"]
             k = moves.index("paused")
@@ -97,5 +84,5 @@ def test_decluttering_served_paused_and_commanded(tmp_path: Path) -> None:
             s_sup.close()
             s_lab.close()
     finally:
-        stop(srv)
-        stop(cell)
+        for p in reversed(procs):
+            stop(p)

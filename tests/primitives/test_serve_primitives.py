@@ -12,7 +12,7 @@ import pytest
 
 from tests.conftest import ROOT
 from tests.peers.zenoh_helpers import free_port
-from tests.supervision import Supervisor, peer, scoopcell, stop, wait_for_text
+from tests.supervision import Supervisor, peer, start_sim_and_service, stop
 
 CELL_ID = "primt"
 
@@ -25,37 +25,17 @@ def test_the_primitives_grasp_served_and_commanded(fitted: Path, tmp_path: Path)
         f"kind: primitives\ncell: {ROOT / 'config/cells/ssg_ur5_primitives.yaml'}\n"
         f"models: {fitted / 'models'}\napproach: bbox\nseed: 0\ntime_limit_s: 300\n"
     )
-    bench = scoopcell(
-        "sim",
-        "config/cells/ssg_ur5_primitives.yaml",
-        "--objects",
-        "config/objects/primitives_train.yaml",
-        "--object",
-        "apple",
-        "--cell-id",
-        CELL_ID,
-        "--seed",
-        "5",
-        "--listen",
-        f"tcp/127.0.0.1:{p_sim}",
-        log=tmp_path / "sim.log",
-    )
-    wait_for_text(tmp_path / "sim.log", "serving arm, hand, camera, ft")
-    srv = scoopcell(
-        "serve",
-        str(task),
-        "--cell-id",
-        CELL_ID,
-        "--runs-dir",
-        str(tmp_path / "runs"),
-        "--listen",
-        f"tcp/127.0.0.1:{p_srv}",
-        "--connect",
-        f"tcp/127.0.0.1:{p_sim}",
-        log=tmp_path / "serve.log",
+    procs = start_sim_and_service(
+        tmp_path,
+        task,
+        p_sim,
+        p_srv,
+        sim_args=("--objects", "config/objects/primitives_train.yaml", "--object", "apple", "--seed", "5"),
+        serve_args=("--runs-dir", str(tmp_path / "runs")),
+        sim_target=ROOT / "config/cells/ssg_ur5_primitives.yaml",
+        cell_id=CELL_ID,
     )
     try:
-        wait_for_text(tmp_path / "serve.log", f"commands on scoopcell/{CELL_ID}/cmd/*")
         s_sup, s_lab = peer(None, [p_srv]), peer(None, [p_sim])
         sup = Supervisor(s_sup, CELL_ID, s_lab)
         try:
@@ -85,5 +65,5 @@ def test_the_primitives_grasp_served_and_commanded(fitted: Path, tmp_path: Path)
             s_sup.close()
             s_lab.close()
     finally:
-        stop(srv)
-        stop(bench)
+        for p in reversed(procs):
+            stop(p)
