@@ -77,7 +77,7 @@ def test_decluttering_served_paused_and_commanded(tmp_path: Path) -> None:
             moves = [e["state"] for e in events if e["kind"] == "transition"]
             k = moves.index("paused")
             assert moves[k - 1] in ("running_perceive", "running_decide"), moves
-            assert "act" in states and states.count("perceive") <= 3
+            assert 1 <= states.count("act") <= 3  # the order's max_actions
             assert summary["final_state"] == "done", summary
         finally:
             sup.close()
