@@ -101,18 +101,17 @@ class RolloutActor:
 def rollout_worker(conn: Connection, cfg_json: str, seed: int) -> None:
     """The worker's loop: ``("act", weights | None, epsilon)`` → ``("transition", data)``;
     ``("stop",)`` ends it; an exception is sent back as ``("error", traceback)``."""
-    torch.set_num_threads(1)
     try:
-        runner = SceneRunner(TrainConfig.model_validate_json(cfg_json), seed)
+        actor = RolloutActor(cfg_json, seed)
         while True:
             msg = conn.recv()
             if msg[0] == "stop":
                 break
             _, weights, epsilon = msg
-            if weights is not None:
-                runner.net.load_state_dict(weights)
-                runner.net.eval()
-            conn.send(("transition", runner.step(float(epsilon))))
+            reply = actor.act(weights, epsilon)
+            conn.send(reply)
+            if reply[0] == "error":
+                break
     except (EOFError, KeyboardInterrupt):
         pass
     except Exception:  # reported to the learner, which saves and stops
