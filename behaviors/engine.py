@@ -15,8 +15,9 @@ a supervisor's resume or abort (or aborts at once without a supervisor).
 from __future__ import annotations
 
 import contextlib
+import threading
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -40,10 +41,24 @@ class Preempted(Exception):
 class CheckedDevice:
     """A device as the skills get it: before every motion in ``motions``, ``check`` runs (it
     raises Preempted when the cell has left its working states), so a skill halfway through
-    its sequence sends nothing more once the cell is in fault, aborting or estopped."""
+    its sequence sends nothing more once the cell is in fault, aborting or estopped.
 
-    def __init__(self, device: Any, motions: frozenset[str], check: Callable[[], None]) -> None:
+    With ``stop`` (the device's own stop), a watcher runs ``check`` every ``watch_period_s``
+    while a motion call is in flight and calls ``stop`` each time it fails, until the call
+    returns. That closes the gap between the check and the motion reaching the device: an
+    estop's stop that arrives before the motion starts would otherwise be forgotten by it,
+    and the motion would run to its end in an estopped cell."""
+
+    def __init__(
+        self,
+        device: Any,
+        motions: frozenset[str],
+        check: Callable[[], None],
+        stop: Callable[[], None] | None = None,
+        watch_period_s: float = 0.02,
+    ) -> None:
         self._device, self._motions, self._check = device, motions, check
+        self._stop, self._watch_period_s = stop, watch_period_s
 
     def __getattr__(self, name: str) -> Any:
         attr = getattr(self._device, name)
@@ -52,9 +67,34 @@ class CheckedDevice:
 
         def checked(*args: Any, **kwargs: Any) -> Any:
             self._check()
-            return attr(*args, **kwargs)
+            if self._stop is None:
+                return attr(*args, **kwargs)
+            with self._stopping_when_preempted(self._stop):
+                return attr(*args, **kwargs)
 
         return checked
+
+    @contextlib.contextmanager
+    def _stopping_when_preempted(self, stop: Callable[[], None]) -> Iterator[None]:
+        """While the body runs: stop the device whenever ``check`` says the cell left its
+        working states (a device error on that stop is ignored: the call's own result tells)."""
+        finished = threading.Event()
+
+        def watch() -> None:
+            while not finished.wait(self._watch_period_s):
+                try:
+                    self._check()
+                except Preempted:
+                    with contextlib.suppress(DeviceError):
+                        stop()
+
+        watcher = threading.Thread(target=watch, name="checked-device-watch", daemon=True)
+        watcher.start()
+        try:
+            yield
+        finally:
+            finished.set()
+            watcher.join()
 
 
 class TaskExecutor(Protocol):

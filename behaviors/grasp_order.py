@@ -159,7 +159,7 @@ class SsgGraspOrder:
             self._emit,
             clock,
         )
-        self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._runner.check)
+        self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._runner.check, stop=arm.stop)
         self.hand: ScoopHand = CheckedDevice(hand, HAND_MOTIONS, self._runner.check)
         self.results = [GraspLineResult(line) for line in lines]
         self._index = 0

@@ -101,7 +101,8 @@ class SimArm:
         self._t0 = 0.0
         self._hold = self.joint_state().q_rad
         self._hold_sent = False
-        self._stop = threading.Event()
+        self._stops = 0  # how many stops came so far (a motion ends when it changes)
+        self._stops_lock = threading.Lock()
         self._force_moving = False
         self._period_s = world.control_period_s
         self._settle_tol = settle_tolerance_rad
@@ -131,8 +132,11 @@ class SimArm:
             velocityGains=[1.0] * len(self._joints),
         )
 
-    def _execute(self, traj: JointTrajectory, guard: Callable[[], bool] | None = None) -> MoveResult:
-        self._stop.clear()
+    def _execute(
+        self, traj: JointTrajectory, stops_at_call: int, guard: Callable[[], bool] | None = None
+    ) -> MoveResult:
+        """Stream ``traj``; ``stopped`` if a stop came after the motion's call began (``stops_at_call``:
+        the stop count then), so a stop during the planning is not forgotten."""
         self._traj, self._t0 = traj, self.world.time_s
         status: MoveStatus = "done"
         goal = traj.sample(traj.duration_s).q_rad
@@ -140,7 +144,7 @@ class SimArm:
         while True:
             self.world.step()
             t = self.world.time_s - self._t0
-            if self._stop.is_set():
+            if self._stops != stops_at_call:
                 status = "stopped"
                 break
             if guard is not None and guard():
@@ -189,6 +193,9 @@ class SimArm:
 
     def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         """Jerk-limited time-optimal move to ``q_rad``; refused if beyond limits or colliding."""
+        return self._move_joints(q_rad, speed_scale, self._stops)
+
+    def _move_joints(self, q_rad: np.ndarray, speed_scale: float, stops_at_call: int) -> MoveResult:
         q_goal = np.asarray(q_rad, dtype=float)
         self._before_planning()
         try:
@@ -197,16 +204,17 @@ class SimArm:
             self.collision.check_path(traj)
         except (LimitViolation, CollisionError) as e:
             raise MotionRejected(str(e)) from e
-        return self._execute(traj)
+        return self._execute(traj, stops_at_call)
 
     def move_to_pose(self, T_world_tcp: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         """Joint-space move to the IK solution of ``T_world_tcp`` nearest the current joints."""
+        stops_at_call = self._stops
         self._check_target(T_world_tcp)
         try:
             q = self.kin.ik(T_world_tcp, self.joint_state().q_rad).q_rad
         except UnreachableError as e:
             raise MotionRejected(str(e)) from e
-        return self.move_joints(q, speed_scale)
+        return self._move_joints(q, speed_scale, stops_at_call)
 
     def plan_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> JointTrajectory:
         """The checked joint trajectory of a straight-line move (MotionRejected if impossible)."""
@@ -221,19 +229,23 @@ class SimArm:
 
     def move_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> MoveResult:
         """Straight-line TCP move at up to ``speed_m_s`` (default: the safety TCP speed)."""
-        return self._execute(self.plan_linear(T_world_tcp, speed_m_s))
+        stops_at_call = self._stops
+        return self._execute(self.plan_linear(T_world_tcp, speed_m_s), stops_at_call)
 
     def guarded_move_linear(
         self, T_world_tcp: np.ndarray, force_threshold_n: float, speed_m_s: float | None = None
     ) -> MoveResult:
         """Straight-line move that ends with ``contact`` once the wrist force exceeds the threshold."""
+        stops_at_call = self._stops
         check_force_threshold(force_threshold_n)
         traj = self.plan_linear(T_world_tcp, speed_m_s)
         self.ft.zero()
         self.ft.streaming = True
         self.world.request_fine_steps("arm_guarded_move", True)
         try:
-            return self._execute(traj, guard=lambda: self.ft.wrench().force_norm_n > force_threshold_n)
+            return self._execute(
+                traj, stops_at_call, guard=lambda: self.ft.wrench().force_norm_n > force_threshold_n
+            )
         finally:
             self.ft.streaming = False
             self.world.request_fine_steps("arm_guarded_move", False)
@@ -251,6 +263,7 @@ class SimArm:
         offset along ``normal_world`` by an offset whose rate is proportional to the force
         error (capped at ``compliance_speed_m_s``); the IK of that target is the joints' next
         set point. A contact move: obstacles are not checked, the offset is bounded instead."""
+        stops_at_call = self._stops
         check_force_threshold(force_n)
         if stop_force_n is not None:
             check_force_threshold(stop_force_n)
@@ -273,7 +286,6 @@ class SimArm:
         gain_m_s_per_n, compliance_speed, max_offset = 0.01, 0.05, 0.06
         offset, t = 0.0, 0.0
         status: MoveStatus = "done"
-        self._stop.clear()
         self.ft.streaming = True
         self.world.request_fine_steps("arm_force_move", True)
         t0 = self.world.time_s
@@ -286,7 +298,7 @@ class SimArm:
                 resisting = -float(F_world @ travel)  # what pushes back against the travel
                 if resisting0 is None:
                     resisting0 = max(resisting, 0.0)  # a move may start in contact
-                if self._stop.is_set():
+                if self._stops != stops_at_call:
                     status = "stopped"
                     break
                 if stop_force_n is not None and resisting - resisting0 > stop_force_n:
@@ -324,8 +336,10 @@ class SimArm:
         self._hold, self._hold_sent = self.joint_state().q_rad, False
 
     def stop(self) -> None:
-        """Stop the running motion at the next physics step (thread-safe)."""
-        self._stop.set()
+        """Stop the running motion at the next physics step, and a motion call still planning
+        (thread-safe); a motion called after the stop runs."""
+        with self._stops_lock:
+            self._stops += 1
 
     @property
     def moving(self) -> bool:

@@ -164,18 +164,21 @@ def test_the_panel_shows_the_cell_refuses_with_reasons_and_estops(
         watch = scoopcell(
             "ctl", "watch", "--until", "estopped", "--connect", sup_endpoint, log=tmp_path / "watch.log"
         )
-        wait_for_text(tmp_path / "watch.log", "cell cell1: running_", 30.0)  # it follows the cell
-        driver.find_element(By.ID, "estop").click()
-        assert _wait_text(driver, "cell-state", lambda t: t == "estopped", 10.0) == "estopped"
-        assert sup.state()["state"] == "estopped"
-        time.sleep(0.3)
-        q0 = _arm_q(sup)
-        time.sleep(0.5)
-        assert max(abs(a - b) for a, b in zip(q0, _arm_q(sup), strict=True)) < 1e-3
-        driver.save_screenshot(str(tmp_path / "panel.png"))
-        assert watch.wait(20) == 0
-        watched = (tmp_path / "watch.log").read_text()
-        assert "cell cell1: estopped" in watched and 'transition state="estopped"' in watched
+        try:
+            wait_for_text(tmp_path / "watch.log", "cell cell1: running_", 30.0)  # it follows the cell
+            driver.find_element(By.ID, "estop").click()
+            assert _wait_text(driver, "cell-state", lambda t: t == "estopped", 10.0) == "estopped"
+            assert sup.state()["state"] == "estopped"
+            time.sleep(0.3)
+            q0 = _arm_q(sup)
+            time.sleep(0.5)
+            assert max(abs(a - b) for a, b in zip(q0, _arm_q(sup), strict=True)) < 1e-3
+            driver.save_screenshot(str(tmp_path / "panel.png"))
+            assert watch.wait(20) == 0
+            watched = (tmp_path / "watch.log").read_text()
+            assert "cell cell1: estopped" in watched and 'transition state="estopped"' in watched
+        finally:
+            stop(watch)  # a failed assertion above must not leave it running into the next test
 
         driver.find_element(By.ID, "btn-reset").click()
         assert _wait_text(driver, "cell-state", lambda t: t == "idle", 30.0) == "idle"

@@ -169,7 +169,7 @@ class TrayAssembly:
         goes back into its source, to be found again by the scan); ``interrupted_state`` and
         ``in_hand`` say what the crashed controller was doing and with how many items."""
         self._runner = StateRunner(controller, self, RunnerSettings(), outcomes_from)  # replaced in run
-        self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._check)
+        self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._check, stop=arm.stop)
         self.gripper: Gripper = CheckedDevice(gripper, GRIPPER_MOTIONS, self._check)
         self.camera = camera
         self.cell = cell

@@ -8,7 +8,10 @@ import time
 import numpy as np
 import pytest
 
+from scoopcell.behaviors.cell_machine import CellController
+from scoopcell.behaviors.engine import CheckedDevice, Preempted
 from scoopcell.behaviors.top_down import T_world_tcp_down
+from scoopcell.behaviors.tray.machine import TRAY_MACHINE
 from scoopcell.devices.errors import MotionRejected
 from scoopcell.devices.interfaces import Arm, Camera, ForceTorqueSensor, Gripper
 from scoopcell.sim_cell.tray.cell import SimCell
@@ -165,3 +168,46 @@ def test_closed_scoops_carry_the_rated_payload(cell, items, tmp_path) -> None:
         assert after.opening_m < 0.01 and before.opening_m < 0.01  # the scoops did not part
     finally:
         sim.close()
+
+
+def test_an_estop_between_the_check_and_the_motion_still_stops_the_arm(sim) -> None:
+    """The race a supervisor's estop can win: the skill's check passes, the estop stops the
+    (still idle) arm, then the motion reaches the arm. The simulated arm, like a real one,
+    forgets a stop that came before its motion; the checked device must stop it anyway."""
+    ctl = CellController(stop_arm=sim.arm.stop, task_machine=TRAY_MACHINE)
+    assert ctl.command("start").ok
+    ctl.homed()
+    checks: list[str] = []
+
+    def check_then_estop() -> None:
+        if not ctl.working:
+            raise Preempted(ctl.state_name)
+        checks.append(ctl.state_name)
+        if len(checks) == 1:
+            assert ctl.command("estop").ok  # lands after the check, before the motion starts
+
+    arm = CheckedDevice(sim.arm, frozenset({"move_joints"}), check_then_estop, stop=sim.arm.stop)
+    q0 = sim.arm.joint_state().q_rad
+    result = arm.move_joints(q0 + np.array([-1.5, 0, 0, 0, 0, 0]), 0.5)
+    assert ctl.state == "estopped"
+    assert result.status == "stopped"
+    assert abs(result.q_rad[0] - q0[0]) < 0.75  # stopped on its way (this sim runs faster than real time)
+    with pytest.raises(Preempted):
+        arm.move_joints(q0)  # and nothing more is sent
+
+
+def test_a_stop_while_the_motion_is_planned_stops_it(sim: SimCell, monkeypatch) -> None:
+    """A stop that comes after the motion's call but before it streams (while the path is
+    checked) stops it: a withdrawn arm node or a supervisor's estop must not lose it."""
+    arm, check_path = sim.arm, sim.arm.collision.check_path
+
+    def stopped_while_checking(traj):  # type: ignore[no-untyped-def]
+        arm.stop()
+        return check_path(traj)
+
+    monkeypatch.setattr(arm.collision, "check_path", stopped_while_checking)
+    q0 = arm.joint_state().q_rad
+    result = arm.move_joints(q0 + np.array([-1.0, 0, 0, 0, 0, 0]), 0.5)
+    assert result.status == "stopped" and abs(result.q_rad[0] - q0[0]) < 0.01
+    monkeypatch.setattr(arm.collision, "check_path", check_path)
+    assert arm.move_joints(q0 + np.array([-0.2, 0, 0, 0, 0, 0]), 0.5).status == "done"  # the next one runs
