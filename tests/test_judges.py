@@ -5,7 +5,8 @@ every force 0, no filter) fails one of these tests.
 - tray pick judge ``hold_report``: test_judge.py (airborne in the scoops, beside, below) and
   here a meatball resting on the closed scoops (held, on the scoops) and a sausage pinched
   across the seam by the closing scoops (held, not on the scoops);
-- damage monitor ``SqueezeMonitor``: a sustained squeeze versus a brief knock;
+- damage monitor ``SqueezeMonitor``: a sustained squeeze versus a brief knock, and a clamp
+  counted once (the clamping force), not once per scoop;
 - place judge ``item_in_container``: inside the plate versus on the plate's rim and beside it;
 - scoop-grasp ``SsgWorld.held_in_hand``: a carried bowl (test_scoop_grasp_behavior.py) versus
   an object that slid off onto the drop-off floor.
@@ -16,6 +17,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from scoopcell.app.config.objects import load_object_set
@@ -23,7 +27,7 @@ from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.run import dropoff_pose
 from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 from scoopcell.sim_cell.tray.cell import SimCell
-from scoopcell.sim_cell.tray.judge import SqueezeMonitor, hold_report
+from scoopcell.sim_cell.tray.judge import SqueezeMonitor, hold_report, squeeze_force_n
 from scoopcell.sim_cell.tray.scenes import item_in_container
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -138,3 +142,48 @@ def test_an_object_that_slid_off_onto_the_dropoff_floor_is_not_held(tmp_path: Pa
         assert not sim.world.held_in_hand(placed, tcp, drop[2])
     finally:
         sim.close()
+
+
+def test_a_clamped_sausage_is_squeezed_by_the_clamping_force_not_by_both_scoops_together(
+    sim: SimCell,
+) -> None:
+    """Two scoops clamping with F from either side compress the sausage with F: the monitor
+    reads about half of the two scoops' summed contact force (what the judge read before),
+    and at least each scoop's own force."""
+    world = sim.world
+    sim.gripper.open(0.10)
+    sausage = world.spawn("sausage", (0.5, -0.15), 0.004, 0.0)
+    monitor = SqueezeMonitor(world, [sausage])
+    T = sim.arm.tcp_pose()
+    p = T[:3, :3] @ np.array([0.0, 0.0, -0.035]) + T[:3, 3]
+    upright = Rotation.from_euler("y", 90, degrees=True).as_quat().tolist()
+    world.bc.resetBasePositionAndOrientation(sausage.body, p.tolist(), upright)
+    sim.gripper.close(1.0)
+    world.advance(0.5)
+    contacts = world.bc.getContactPoints(bodyA=sausage.body, bodyB=world.robot)
+    by_scoop: dict[int, float] = {}
+    for c in contacts:
+        by_scoop[c[4]] = by_scoop.get(c[4], 0.0) + float(c[9])
+    assert len(by_scoop) == 2, f"not clamped by both scoops: {by_scoop}"
+    total_n = sum(by_scoop.values())
+    squeeze_n = squeeze_force_n(np.array([np.asarray(c[7]) * c[9] for c in contacts]))
+    assert max(by_scoop.values()) - 1e-6 <= squeeze_n <= 0.7 * total_n
+    assert monitor.peak_force_n[sausage.name] >= 0.8 * squeeze_n
+
+
+@given(
+    st.lists(
+        st.tuples(*[st.floats(-50, 50, allow_nan=False)] * 3).filter(lambda v: np.linalg.norm(v) > 1e-3),
+        min_size=1,
+        max_size=8,
+    ),
+    st.floats(0.01, 50.0),
+)
+def test_the_squeeze_lies_between_the_largest_force_and_their_sum(forces, pinch_n) -> None:  # type: ignore[no-untyped-def]
+    f = np.array(forces)
+    norms = np.linalg.norm(f, axis=1)
+    s = squeeze_force_n(f)
+    assert norms.max() - 1e-9 <= s <= norms.sum() + 1e-9
+    assert squeeze_force_n(np.array([[pinch_n, 0, 0], [-pinch_n, 0, 0]])) == pytest.approx(pinch_n)
+    assert squeeze_force_n(np.array([[0, 0, pinch_n]] * 2)) == pytest.approx(2 * pinch_n)
+    assert squeeze_force_n(np.zeros((0, 3))) == 0.0

@@ -76,16 +76,30 @@ def _inside_scoops(world: SimWorld, item: SpawnedItem) -> bool:
     )
 
 
+def squeeze_force_n(contact_forces_n: np.ndarray) -> float:
+    """The load that compresses a body under the contact forces ``contact_forces_n`` (k × 3,
+    N, any one frame): half of the forces' total magnitude plus half of their resultant's.
+    Two scoops pinching with F from both sides squeeze it with F (a force gauge between them
+    reads F), not 2F; one scoop pushing it into a wall, or lifting it, with F; k parallel
+    pushes with their sum. Never below the largest single force, never above the total."""
+    f = np.asarray(contact_forces_n, dtype=float).reshape(-1, 3)
+    if len(f) == 0:
+        return 0.0
+    return 0.5 * float(np.linalg.norm(f, axis=1).sum() + np.linalg.norm(f.sum(axis=0)))
+
+
 @dataclass
 class SqueezeMonitor:
-    """Records, per watched item, the largest squeeze by the robot (N): the total contact force
-    between item and gripper, low-pass filtered with ``time_constant_s`` every control period.
-    Food is damaged by pressure that lasts, not by the one-step force spikes a rigid-contact
-    solver produces when a plate touches down; the filter keeps the first and drops the second.
+    """Records, per watched item, the largest squeeze by the robot (N): ``squeeze_force_n``
+    of the item's normal contact forces with the gripper, low-pass filtered with
+    ``time_constant_s`` every control period. Food is damaged by pressure that lasts, not by
+    the one-step force spikes a rigid-contact solver produces when a plate touches down; the
+    filter keeps the first and drops the second.
 
     Pinned on both sides by tests/test_judges.py: a meatball resting on the scoops for a second
     peaks at its weight (the forces are counted); one thrown against a scoop wall peaks far
-    below its raw contact force (the filter)."""
+    below its raw contact force (the filter); a sausage clamped between the scoops peaks at
+    the clamping force, half the sum of the two scoops' forces."""
 
     world: SimWorld
     items: list[SpawnedItem]
@@ -104,10 +118,11 @@ class SqueezeMonitor:
     def _sample(self) -> None:
         bc, robot = self.world.bc, self.world.robot
         for it in self.items:
-            total = 0.0
-            for c in bc.getContactPoints(bodyA=it.body, bodyB=robot):
-                total += float(c[9])
-            f = self._filtered[it.name] + self._alpha * (total - self._filtered[it.name])
+            contacts = bc.getContactPoints(bodyA=it.body, bodyB=robot)
+            squeeze = (
+                squeeze_force_n(np.array([np.asarray(c[7]) * c[9] for c in contacts])) if contacts else 0.0
+            )
+            f = self._filtered[it.name] + self._alpha * (squeeze - self._filtered[it.name])
             self._filtered[it.name] = f
             if f > self.peak_force_n[it.name]:
                 self.peak_force_n[it.name] = f
