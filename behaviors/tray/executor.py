@@ -506,8 +506,10 @@ class TrayAssembly:
         assert p is not None and self._plan is not None
         p.attempts += 1
         src = self.cell.sources[p.line.source]
-        damage_n = self.cell.items.get(p.line.item).compliance.damage_force_n
-        gentle = gentle_pick_settings(self.s.pick, damage_n, self.cell.gripper)
+        item = self.cell.items.get(p.line.item)
+        gentle = gentle_pick_settings(
+            self.s.pick, item.compliance.damage_force_n, self.cell.gripper, item.side_contact_height_m
+        )
         try:
             try:
                 r = grasp(self.arm, self.gripper, self._plan, src, gentle)

@@ -63,14 +63,20 @@ def gentle_pick_settings(
     settings: PickSettings,
     damage_force_n: float,
     gripper: DoubleScoopGripperSpec,
+    side_contact_height_m: float = 0.0,
     margin: float = 0.7,
     min_slide_stop_n: float = 2.5,
 ) -> PickSettings:
     """``settings`` for food that is damaged by ``damage_force_n`` (N): the scoops close with
-    at most ``margin`` of that squeeze, and a wall slide stops when the push into the wall
-    reaches half of it — but not below ``min_slide_stop_n`` (N), where the floor's friction on
+    at most ``margin`` of that squeeze — on the lever a pinch at ``side_contact_height_m``
+    (m above the floor: how high the open scoops can touch the item's side) gives, when it is
+    shorter than a resting load's —, and a wall slide stops when the push into the wall
+    reaches half of it, but not below ``min_slide_stop_n`` (N), where the floor's friction on
     the sliding scoop would stop it. Never firmer than ``settings`` themselves."""
-    close = min(settings.close_effort, gripper.close_effort_for_squeeze(margin * damage_force_n))
+    close = min(
+        settings.close_effort,
+        gripper.close_effort_for_squeeze(margin * damage_force_n, side_contact_height_m),
+    )
     stop = min(settings.wall_floor_stop_n, max(0.5 * damage_force_n, min_slide_stop_n))
     return replace(settings, close_effort=close, wall_floor_stop_n=stop)
 

@@ -74,14 +74,25 @@ class DoubleScoopGripperSpec(StrictModel):
 
     @property
     def squeeze_lever_m(self) -> float:
-        """Distance from a finger's pivot to where food held between the scoops presses on it
-        (m): the finger's drop plus half the scoop's depth."""
+        """Distance from a finger's pivot to where food resting on a scoop presses on it (m):
+        the finger's drop plus half the scoop's depth."""
         return self.finger_drop_m + self.scoop_depth_m / 2
 
-    def close_effort_for_squeeze(self, force_n: float) -> float:
+    def pinch_lever_m(self, contact_height_m: float) -> float:
+        """Moment arm about a finger's pivot (m) of a force along the closing axis that an
+        item standing on the floor puts on a scoop at ``contact_height_m`` above the plates'
+        closed level (where the open, near-upright plates meet its side): the pivot's height
+        above that contact, and never below a third of the finger's drop. A brick's top edge
+        pinched 24 mm up presses the scoops on a 46 mm arm, not on the 100 mm of a load
+        resting on them: the same torque squeezes it twice as hard."""
+        return max(self.finger_drop_m - contact_height_m, self.finger_drop_m / 3)
+
+    def close_effort_for_squeeze(self, force_n: float, contact_height_m: float = 0.0) -> float:
         """The closing effort (fraction of the servos' stall torque) at which the scoops press
-        an item between them with at most ``force_n`` (N): each finger's torque over the lever."""
-        torque_nm = force_n * self.squeeze_lever_m
+        an item between them with at most ``force_n`` (N): each finger's torque over the
+        shorter of the two levers, resting and pinched at ``contact_height_m`` (m)."""
+        lever_m = min(self.squeeze_lever_m, self.pinch_lever_m(contact_height_m))
+        torque_nm = force_n * lever_m
         return torque_nm * self.tendon_ratio / self.servo.stall_torque_nm
 
     def tip_half_opening_m(self, open_rad: float) -> float:

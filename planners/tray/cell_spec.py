@@ -167,6 +167,13 @@ class ItemSpec(StrictModel):
             return float(self.thickness_m or 0.0)
         return float((self.size_m or (0.0, 0.0, 0.0))[2])
 
+    @property
+    def side_contact_height_m(self) -> float:
+        """How high above the floor a near-upright plate touches the item's side (m): a round
+        profile (sphere, lying cylinder) at its widest, half its height; a flat side (box,
+        disc) up to its top edge."""
+        return self.height_m / 2 if self.shape in ("sphere", "cylinder") else self.height_m
+
 
 class ItemCatalogue(StrictModel):
     """The items file: every food item the cell knows, by name."""

@@ -230,15 +230,26 @@ def test_a_row_of_touching_items_is_seen_as_its_items() -> None:
 
 
 def test_soft_food_is_closed_on_and_pushed_gently(cell: CellSpec) -> None:
-    """The closing effort squeezes soft food with at most 70 % of its damage force (torque over
-    the finger's lever), and a wall slide stops before half of it; firm food keeps the
-    settings, which are never exceeded."""
+    """The closing effort squeezes soft food with at most 70 % of its damage force — torque
+    over the shorter of the finger's levers: a load resting on the scoop (the drop plus half
+    the scoop's depth) and a pinch along the closing axis (the pivot's height above where the
+    plates touch the item's side) —, and a wall slide stops before half of it; firm food
+    keeps the settings, which are never exceeded."""
     base = PickSettings()
     g = cell.gripper
+
+    def squeeze_n(effort: float, contact_height_m: float) -> float:
+        lever_m = min(g.finger_drop_m + g.scoop_depth_m / 2, g.finger_drop_m - contact_height_m)
+        return effort * g.servo.stall_torque_nm / g.tendon_ratio / lever_m
+
     firm = gentle_pick_settings(base, 40.0, g)
     assert firm.close_effort == base.close_effort and firm.wall_floor_stop_n == base.wall_floor_stop_n
     soft = gentle_pick_settings(base, 5.0, g)
-    squeeze_n = soft.close_effort * g.servo.stall_torque_nm / g.tendon_ratio / g.squeeze_lever_m
-    assert squeeze_n == pytest.approx(0.7 * 5.0)
+    assert squeeze_n(soft.close_effort, 0.0) == pytest.approx(0.7 * 5.0)
     assert soft.close_effort < base.close_effort and soft.wall_floor_stop_n == 2.5
     assert gentle_pick_settings(base, 7.0, g).wall_floor_stop_n == 3.5
+    # A brick pinched at its top edge 24 mm up presses on a shorter lever still: a gentler
+    # close in proportion, the same squeeze.
+    brick = gentle_pick_settings(base, 5.0, g, side_contact_height_m=0.024)
+    assert squeeze_n(brick.close_effort, 0.024) == pytest.approx(0.7 * 5.0)
+    assert brick.close_effort < soft.close_effort
