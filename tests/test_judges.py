@@ -14,6 +14,7 @@ every force 0, no filter) fails one of these tests.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +30,7 @@ from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 from scoopcell.sim_cell.tray.cell import SimCell
 from scoopcell.sim_cell.tray.judge import SqueezeMonitor, hold_report, squeeze_force_n
 from scoopcell.sim_cell.tray.scenes import item_in_container
+from scoopcell.sim_cell.tray.world import SpawnedItem
 
 ROOT = Path(__file__).resolve().parents[1]
 SSG_CELL = ROOT / "config" / "cells" / "ssg_iiwa.yaml"
@@ -40,6 +42,21 @@ def _put(sim: SimCell, body: int, offset_tcp_m: tuple[float, float, float]) -> n
     p = T[:3, :3] @ np.asarray(offset_tcp_m) + T[:3, 3]
     sim.world.bc.resetBasePositionAndOrientation(body, p.tolist(), [0.0, 0.0, 0.0, 1.0])
     return T
+
+
+def _clamp_a_sausage(sim: SimCell, watch: Callable[[SpawnedItem], object] = lambda it: None) -> SpawnedItem:
+    """A sausage standing across the seam of the open scoops (``watch`` sees it spawned):
+    closing, their tips clamp it; half a second later."""
+    sim.gripper.open(0.10)
+    sausage = sim.world.spawn("sausage", (0.5, -0.15), 0.004, 0.0)
+    watch(sausage)
+    T = sim.arm.tcp_pose()
+    p = T[:3, :3] @ np.array([0.0, 0.0, -0.035]) + T[:3, 3]
+    upright = Rotation.from_euler("y", 90, degrees=True).as_quat().tolist()
+    sim.world.bc.resetBasePositionAndOrientation(sausage.body, p.tolist(), upright)
+    sim.gripper.close(1.0)
+    sim.world.advance(0.5)
+    return sausage
 
 
 def test_a_sustained_squeeze_counts_and_a_brief_knock_does_not(sim: SimCell) -> None:
@@ -84,15 +101,7 @@ def test_an_item_resting_on_the_scoops_is_on_them_and_one_clamped_between_them_i
     assert r.held and r.on_scoops, r
     world.bc.removeBody(resting.body)
     world.items_in_world.remove(resting)
-    # A sausage standing across the seam of the open scoops: closing, their tips clamp it.
-    sim.gripper.open(0.10)
-    sausage = world.spawn("sausage", (0.5, -0.15), 0.004, 0.0)
-    T = sim.arm.tcp_pose()
-    p = T[:3, :3] @ np.array([0.0, 0.0, -0.035]) + T[:3, 3]
-    upright = Rotation.from_euler("y", 90, degrees=True).as_quat().tolist()
-    world.bc.resetBasePositionAndOrientation(sausage.body, p.tolist(), upright)
-    sim.gripper.close(1.0)
-    world.advance(0.5)
+    sausage = _clamp_a_sausage(sim)
     r = hold_report(world, sausage)
     assert r.held and not r.on_scoops, r
     assert r.side_force_n > 2.0 * r.weight_n
@@ -151,15 +160,9 @@ def test_a_clamped_sausage_is_squeezed_by_the_clamping_force_not_by_both_scoops_
     reads about half of the two scoops' summed contact force (what the judge read before),
     and at least each scoop's own force."""
     world = sim.world
-    sim.gripper.open(0.10)
-    sausage = world.spawn("sausage", (0.5, -0.15), 0.004, 0.0)
-    monitor = SqueezeMonitor(world, [sausage])
-    T = sim.arm.tcp_pose()
-    p = T[:3, :3] @ np.array([0.0, 0.0, -0.035]) + T[:3, 3]
-    upright = Rotation.from_euler("y", 90, degrees=True).as_quat().tolist()
-    world.bc.resetBasePositionAndOrientation(sausage.body, p.tolist(), upright)
-    sim.gripper.close(1.0)
-    world.advance(0.5)
+    monitors: list[SqueezeMonitor] = []
+    sausage = _clamp_a_sausage(sim, lambda it: monitors.append(SqueezeMonitor(world, [it])))
+    monitor = monitors[0]
     contacts = world.bc.getContactPoints(bodyA=sausage.body, bodyB=world.robot)
     by_scoop: dict[int, float] = {}
     for c in contacts:
