@@ -43,11 +43,13 @@ class CheckedDevice:
     raises Preempted when the cell has left its working states), so a skill halfway through
     its sequence sends nothing more once the cell is in fault, aborting or estopped.
 
-    With ``stop`` (the device's own stop), a watcher runs ``check`` every ``watch_period_s``
+    With ``stop`` (the device's own stop), a watcher runs ``check`` every ``WATCH_PERIOD_S``
     while a motion call is in flight and calls ``stop`` each time it fails, until the call
     returns. That closes the gap between the check and the motion reaching the device: an
     estop's stop that arrives before the motion starts would otherwise be forgotten by it,
     and the motion would run to its end in an estopped cell."""
+
+    WATCH_PERIOD_S = 0.02  # s between the watcher's checks
 
     def __init__(
         self,
@@ -55,10 +57,8 @@ class CheckedDevice:
         motions: frozenset[str],
         check: Callable[[], None],
         stop: Callable[[], None] | None = None,
-        watch_period_s: float = 0.02,
     ) -> None:
-        self._device, self._motions, self._check = device, motions, check
-        self._stop, self._watch_period_s = stop, watch_period_s
+        self._device, self._motions, self._check, self._stop = device, motions, check, stop
 
     def __getattr__(self, name: str) -> Any:
         attr = getattr(self._device, name)
@@ -81,7 +81,7 @@ class CheckedDevice:
         finished = threading.Event()
 
         def watch() -> None:
-            while not finished.wait(self._watch_period_s):
+            while not finished.wait(self.WATCH_PERIOD_S):
                 try:
                     self._check()
                 except Preempted:
