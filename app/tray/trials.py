@@ -145,8 +145,8 @@ def classify_failure(res: TrialResult, events: list[str], seen_items: int) -> st
         return "plan_refused"  # no grasp was made: every strategy or motion was refused
     if res.picked == 0:
         return "not_picked"
-    if res.phase == "pick":
-        return "not_picked"  # some of the wanted items came along, not all
+    if res.phase == "pick" or res.placed >= res.picked:
+        return "not_picked"  # some of the wanted items came along, not all (and those were placed)
     return "missed_target" if "placed" in events else "dropped_in_transfer"
 
 

@@ -64,6 +64,33 @@ def _nearest_wall_normal(d: FoodDetection, half_size_m: tuple[float, float]) -> 
     return _nearest_wall(d.centre_m, half_size_m)[0]
 
 
+def top_face_area_m2(
+    d: FoodDetection, camera_height_m: float, nadir_m: tuple[float, float], item_height_m: float
+) -> float:
+    """The area (m²) of the top face of what ``d``'s outline holds. The outline is measured on
+    the floor plane, ``camera_height_m`` below the camera, whose nadir is at ``nadir_m`` (the
+    detection's frame). An item ``item_height_m`` tall shows there as its top face magnified by
+    s = H/(H − h) (it is nearer the camera), plus the strip of its side that faces the camera,
+    as wide as the top face's shift away from the nadir, r·(s − 1): a tall or thin item off
+    the nadir looks like more than one."""
+    H, h = camera_height_m, item_height_m
+    if h <= 0.0 or h >= 0.5 * H:
+        return d.area_m2
+    s = H / (H - h)
+    r = np.subtract(d.centre_m, nadir_m)
+    r_meas = float(np.hypot(r[0], r[1]))
+    strip_m2 = 0.0
+    if r_meas > 1e-6:
+        across = np.array([-r[1], r[0]]) / r_meas  # perpendicular to the way to the nadir
+        major = np.array([math.cos(d.angle_rad), math.sin(d.angle_rad)])
+        minor = np.array([-major[1], major[0]])
+        extent_m = d.length_m * abs(float(major @ across)) + d.width_m * abs(float(minor @ across))
+        # The outline's centre lies between the item's base and its shifted top face.
+        shift_m = r_meas * 2.0 / (1.0 + s) * (s - 1.0)
+        strip_m2 = shift_m * extent_m * (1.0 + s) / (2.0 * s)
+    return max(d.area_m2 - strip_m2, 0.5 * d.area_m2) / (s * s)
+
+
 def scan_source(
     camera: Camera,
     T_world_tcp: np.ndarray,
@@ -74,7 +101,8 @@ def scan_source(
 ) -> list[Sighting]:
     """Read one frame and return every item on the source's floor. The tool must look straight
     down with its x axis along the container's long side (so the camera axes are the
-    container's)."""
+    container's). Each sighting's detection carries the area of the top faces its outline
+    holds (``top_face_area_m2``), what the item counts compare with one item's."""
     frame = camera.read()
     T_wc = T_world_tcp @ T_tcp_camera
     centre_w = np.array([*source.centre_xy_m, source.floor_z_m])
@@ -94,6 +122,7 @@ def scan_source(
     )
     out = []
     for d in found:
+        d = replace(d, area_m2=top_face_area_m2(d, view.camera_height_m, view.camera_offset_m, item_height_m))
         centre = pixel_to_plane(d.centre_px, K, T_wc, source.floor_z_m + item_height_m / 2)
         long_yaw = None
         if d.width_m > 0 and d.length_m / d.width_m > elongation_ratio:

@@ -300,6 +300,14 @@ def test_each_shortfall_gets_its_class(phase, condition, picked, placed, damaged
     assert classify_failure(r, events, seen) == want
 
 
+@pytest.mark.parametrize(("picked", "placed", "want"), [(1, 1, "not_picked"), (3, 2, "missed_target")])
+def test_a_three_item_place_short_of_items_says_whether_they_were_never_picked(picked, placed, want) -> None:
+    """Of a three-item order, one came along and was placed: the shortfall is the two never
+    picked, not a miss of the target (before: 'missed_target' for both)."""
+    r = TrialResult(0, "place", "plate_n3", "x", 0, "bin_table", "plate", 3, picked=picked, placed=placed)
+    assert classify_failure(r, ["scanned", "in_hand", "over_target", "placed"], 3) == want
+
+
 def test_a_random_menu_is_drawn_from_the_seed_and_run(tmp_path: Path) -> None:
     """``--menu random:N`` draws N valid items of every family from the seed (the same seed, the
     same menu), writes them beside the results and runs the protocol on them; a malformed
