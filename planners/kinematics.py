@@ -154,6 +154,32 @@ class ArmKinematics:
             )
         return best
 
+    def ik_branches(
+        self,
+        T_world_tcp: np.ndarray,
+        q_seed_rad: np.ndarray,
+        rng: np.random.Generator | None = None,
+        tries: int = 24,
+        min_apart_rad: float = 0.2,
+    ) -> list[IkResult]:
+        """Distinct joint vectors reaching ``T_world_tcp`` (no two within ``min_apart_rad`` on
+        every joint), nearest ``q_seed_rad`` first: the seed's own solution and those from
+        ``tries`` random seeds within the limits. Empty when none converges."""
+        target = self._base_inv * pin.SE3(se3_from_matrix(T_world_tcp))
+        seed = np.asarray(q_seed_rad, dtype=float)
+        rng = rng or np.random.default_rng(0)
+        found = [self._solve_from(target, seed)]
+        found += [self._solve_from(target, rng.uniform(self.lower_rad, self.upper_rad)) for _ in range(tries)]
+        return _distinct([r for r in found if r is not None], seed, min_apart_rad)
+
+
+def _distinct(solutions: list[IkResult], seed: np.ndarray, min_apart_rad: float) -> list[IkResult]:
+    out: list[IkResult] = []
+    for r in sorted(solutions, key=lambda r: float(np.linalg.norm(r.q_rad - seed))):
+        if all(float(np.max(np.abs(r.q_rad - o.q_rad))) > min_apart_rad for o in out):
+            out.append(r)
+    return out
+
 
 def se3_from_matrix(T: np.ndarray) -> pin.SE3:
     """A pinocchio SE3 from a 4x4 homogeneous matrix (rotation re-orthonormalised)."""

@@ -4,6 +4,7 @@ and the wrist force/torque sensor.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 from collections.abc import Callable
 
@@ -207,14 +208,25 @@ class SimArm:
         return self._execute(traj, stops_at_call)
 
     def move_to_pose(self, T_world_tcp: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
-        """Joint-space move to the IK solution of ``T_world_tcp`` nearest the current joints."""
+        """Joint-space move to the IK solution of ``T_world_tcp`` nearest the current joints;
+        when the checked path there hits something, to the nearest other solution (another
+        elbow or wrist branch) whose path is clear."""
         stops_at_call = self._stops
         self._check_target(T_world_tcp)
+        q_now = self.joint_state().q_rad
         try:
-            q = self.kin.ik(T_world_tcp, self.joint_state().q_rad).q_rad
+            q = self.kin.ik(T_world_tcp, q_now).q_rad
         except UnreachableError as e:
             raise MotionRejected(str(e)) from e
-        return self._move_joints(q, speed_scale, stops_at_call)
+        try:
+            return self._move_joints(q, speed_scale, stops_at_call)
+        except MotionRejected as first:
+            for other in self.kin.ik_branches(T_world_tcp, q_now):
+                if float(np.max(np.abs(other.q_rad - q))) < 0.2:
+                    continue  # the branch that was refused
+                with contextlib.suppress(MotionRejected):
+                    return self._move_joints(other.q_rad, speed_scale, stops_at_call)
+            raise first
 
     def plan_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> JointTrajectory:
         """The checked joint trajectory of a straight-line move (MotionRejected if impossible)."""

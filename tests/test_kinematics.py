@@ -56,6 +56,25 @@ def test_ik_prefers_the_solution_nearest_the_current_joints(cell: CellSpec) -> N
     assert np.max(np.abs(res.q_rad - q_now)) < 0.3
 
 
+def test_ik_branches_are_distinct_solutions_nearest_first(cell: CellSpec) -> None:
+    """A UR5 pose has several elbow and wrist branches: each one found reaches the pose, no two
+    are the same, and the seed's own comes first (a joint move that the nearest branch's sweep
+    makes collide can take another)."""
+    kin = _kin("ur5", cell)
+    q_now = np.array([0.3, -1.2, 1.4, -1.8, -1.57, 0.2])
+    target = kin.fk(q_now)
+    branches = kin.ik_branches(target, q_now, np.random.default_rng(3))
+    assert len(branches) >= 2
+    assert np.max(np.abs(branches[0].q_rad - q_now)) < 1e-3
+    dists = [float(np.linalg.norm(b.q_rad - q_now)) for b in branches]
+    assert dists == sorted(dists)
+    for i, a in enumerate(branches):
+        dp, dr = _pose_error(kin.fk(a.q_rad), target)
+        assert dp < 1e-3 and dr < 1e-2
+        for b in branches[i + 1 :]:
+            assert np.max(np.abs(a.q_rad - b.q_rad)) > 0.2
+
+
 def test_ik_refuses_an_unreachable_target(cell: CellSpec) -> None:
     kin = _kin("ur5", cell)
     T = np.eye(4)

@@ -9,7 +9,7 @@ import json
 import math
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -39,7 +39,7 @@ from scoopcell.behaviors.tray.place_skills import TargetContainer
 from scoopcell.behaviors.tray.scan import SourceContainer
 from scoopcell.behaviors.tray.strategy_choice import choose_place
 from scoopcell.devices.zenoh_config import ZenohSettings, loopback_settings, make_zenoh_config
-from scoopcell.planners.specs import ContainerSpec
+from scoopcell.planners.specs import BoxObstacleSpec, ContainerSpec
 from scoopcell.planners.tray.cell_spec import CellSpec, ItemCatalogue
 from scoopcell.sim_cell.tray.cell import SimCell, build_sim_cell
 from scoopcell.sim_cell.tray.scenes import (
@@ -52,24 +52,59 @@ from scoopcell.sim_cell.tray.world import SimWorld, SpawnedItem
 
 Printer = Callable[[str], None]
 
+ROOF_SEARCH_M = 0.6  # a board higher than this over a container's floor leaves a top-down reach
 
-def source_container(c: ContainerSpec) -> SourceContainer:
-    """A box container of the cell config as the pick skills see it."""
+
+def source_container(
+    c: ContainerSpec, furniture: Sequence[BoxObstacleSpec] = (), base_xy_m: tuple[float, float] = (0.0, 0.0)
+) -> SourceContainer:
+    """A box container of the cell config as the pick skills see it. A furniture box over its
+    floor's centre, lower than ``ROOF_SEARCH_M`` above the floor, roofs it: it is reached from
+    the side that faces the robot's base (``base_xy_m``, world)."""
     sx, sy = c.inner_size_m or (0.0, 0.0)
+    long_yaw = c.pose.rpy_rad[2] + (0.0 if sx >= sy else math.pi / 2)
+    cx, cy, floor_z = c.pose.xyz_m
+    roofs = [
+        b
+        for b in furniture
+        if abs(b.pose.xyz_m[0] - cx) < b.size_m[0] / 2
+        and abs(b.pose.xyz_m[1] - cy) < b.size_m[1] / 2
+        and floor_z + c.wall_height_m < b.pose.xyz_m[2] - b.size_m[2] / 2 < floor_z + ROOF_SEARCH_M
+    ]
+    roof = min(roofs, key=lambda b: b.pose.xyz_m[2]) if roofs else None
+    to_base = np.array([base_xy_m[0] - cx, base_xy_m[1] - cy])
+    sides = [
+        np.array([math.cos(long_yaw + k * math.pi / 2), math.sin(long_yaw + k * math.pi / 2)])
+        for k in range(4)
+    ]
+    open_side = max(sides, key=lambda n: float(n @ to_base))
+    edge_in = 0.0
+    if roof is not None:  # the board's (axis-aligned) edge nearest the open side, along the way in
+        half = np.asarray(roof.size_m[:2]) / 2
+        offset = np.asarray(roof.pose.xyz_m[:2]) - np.array([cx, cy])
+        edge_in = float(-open_side @ offset - np.abs(open_side) @ half)
     return SourceContainer(
         name=c.name,
-        centre_xy_m=(c.pose.xyz_m[0], c.pose.xyz_m[1]),
-        floor_z_m=c.pose.xyz_m[2],
+        centre_xy_m=(cx, cy),
+        floor_z_m=floor_z,
         half_size_m=(max(sx, sy) / 2, min(sx, sy) / 2),
-        long_axis_yaw_rad=c.pose.rpy_rad[2] + (0.0 if sx >= sy else math.pi / 2),
+        long_axis_yaw_rad=long_yaw,
         floor_rgb=(c.rgba[0], c.rgba[1], c.rgba[2]),
         wall_height_m=c.wall_height_m,
+        roof_z_m=roof.pose.xyz_m[2] - roof.size_m[2] / 2 if roof is not None else None,
+        reach_in_xy=(float(-open_side[0]), float(-open_side[1])),
+        roof_edge_in_m=edge_in,
     )
 
 
 def tray_cell(cell: CellSpec, items: ItemCatalogue) -> TrayCell:
     """The executor's view of a cell config: sources, targets with their place strategies."""
-    sources = {c.name: source_container(c) for c in cell.containers if c.role == "source" and c.kind == "box"}
+    base_xy = (cell.arm.base_pose.xyz_m[0], cell.arm.base_pose.xyz_m[1])
+    sources = {
+        c.name: source_container(c, cell.furniture, base_xy)
+        for c in cell.containers
+        if c.role == "source" and c.kind == "box"
+    }
     targets = {c.name: TargetContainer.from_spec(c) for c in cell.containers if c.role == "target"}
     return TrayCell(
         home_q_rad=tuple(cell.arm.home_q_rad),

@@ -36,8 +36,18 @@ from scoopcell.behaviors.tray.pick_skills import (
     plan_free,
     plan_multi,
     plan_wall,
+    reach,
 )
 from scoopcell.behaviors.tray.place_skills import PlaceSettings, TargetContainer, over_container, place
+from scoopcell.behaviors.tray.reach_in import (
+    back_out_and_level,
+    level_tool_needed,
+    lift_along_pipe,
+    plan_reach_in,
+    reach_in_grasp,
+    reach_in_scan_pose,
+    reach_in_staging_pose,
+)
 from scoopcell.behaviors.tray.scan import (
     Sighting,
     SourceContainer,
@@ -263,6 +273,18 @@ class TrayAssembly:
         return next((p for p in self.progress if p.remaining > 0), None)
 
     def _go_home(self) -> None:
+        p = self._line()
+        src = self.cell.sources.get(p.line.source) if p is not None else None
+        if src is not None and src.roofed and src.roof_z_m is not None and level_tool_needed(self.arm):
+            # A tool tilted in under a board comes out along its pipe, turns level and rises
+            # over the board before the joint move (whose sweep would catch the shelf).
+            with contextlib.suppress(MotionRejected):
+                back_out_and_level(self.arm, src)
+                out = self.arm.tcp_pose()
+                out[:2, 3] -= 0.2 * np.asarray(src.reach_in_xy)  # away from the shelf, to the robot's side
+                self.arm.move_linear(out)
+                out[2, 3] = max(out[2, 3], src.roof_z_m + 0.15)  # and over the board's height
+                self.arm.move_linear(out)
         self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad)))
 
     def _recover(self) -> None:
@@ -387,6 +409,22 @@ class TrayAssembly:
         )
 
     # -- the states -------------------------------------------------------------------------
+    def _go_to_scan(self, src: SourceContainer) -> None:
+        """To where the palm camera looks into ``src``: straight down from above its centre; or,
+        when a shelf board roofs it, tilted in from its open side, by way of a staging pose in
+        front of the shelf and a straight line in."""
+        if not src.roofed:
+            self._check(
+                self._joint_move_via_home(
+                    T_world_tcp_down(
+                        (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
+                    )
+                )
+            )
+            return
+        self._check(self._joint_move_via_home(reach_in_staging_pose(src, self.s.pick)))
+        self._check(reach(self.arm, reach_in_scan_pose(src, self.s.pick)))
+
     def _do_home(self) -> str:
         self._go_home()
         return "succeeded"
@@ -398,11 +436,8 @@ class TrayAssembly:
         src = self.cell.sources[p.line.source]
         if self._cycle_t0 is None:
             self._cycle_t0 = self._clock()
-        above = T_world_tcp_down(
-            (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
-        )
         try:
-            self._check(self._joint_move_via_home(above))
+            self._go_to_scan(src)
         except MotionRejected as e:  # the cell's geometry, not a fault: resume would repeat it
             self._check()
             self._give_up_line(p, f"{src.name} is out of reach for the scan: {e}")
@@ -475,7 +510,9 @@ class TrayAssembly:
         )
         ref = tool_yaw(self.arm.tcp_pose())
         ps = self.s.pick
-        if choice.strategy == "free":
+        if src.roofed:
+            plan = plan_reach_in(choice.strategy, chosen, g, ps, src)
+        elif choice.strategy == "free":
             plan = plan_free(chosen[0], ref, g, ps)
         elif choice.strategy == "wall":
             plan = plan_wall(chosen[0], ref, g, ps, src)
@@ -512,9 +549,11 @@ class TrayAssembly:
         )
         try:
             try:
-                r = grasp(self.arm, self.gripper, self._plan, src, gentle)
+                r = (reach_in_grasp if self._plan.reach_in else grasp)(
+                    self.arm, self.gripper, self._plan, src, gentle
+                )
             except MotionRejected as e:
-                if self._plan.strategy in ("wall", "multi") or self._target is None:
+                if self._plan.strategy in ("wall", "multi") or self._target is None or self._plan.reach_in:
                     raise  # a wall grasp is for one item: a group stays a failed pick
                 # A top grasp whose open scoops would meet a wall: the wall grasp instead.
                 self._check()
@@ -536,14 +575,22 @@ class TrayAssembly:
         assert p is not None and self._plan is not None
         src = self.cell.sources[p.line.source]
         try:
-            self._check(lift(self.arm, src, self.s.pick))
+            if src.roofed:
+                self._check(lift_along_pipe(self.arm, self.s.pick.reach_in_lift_m))
+            else:
+                self._check(lift(self.arm, src, self.s.pick))
         except MotionRejected as e:
             self._check()
             self._count_failed_pick(f"no way up from the grasp: {e}")
             self.gripper.open(self.s.place.open_opening_m)
             return "failed"
         carried_n = self._carried_weight_n()  # before levelling: in the tare's orientation
-        levelled = level_tool(self.arm)
+        try:
+            levelled = back_out_and_level(self.arm, src) if src.roofed else level_tool(self.arm)
+        except MotionRejected as e:
+            self._check()
+            self._count_failed_pick(f"no way out from under the board: {e}")
+            return "failed"
         if levelled is not None:
             self._check(levelled)
         fraction = self._in_hand_fraction(p.line.item)
@@ -721,11 +768,8 @@ class TrayAssembly:
         scan pose above it) and check them there (``_check_claims``)."""
         for name in dict.fromkeys(u[1] for u in self._unverified):
             src = self.cell.sources[name]
-            above = T_world_tcp_down(
-                (*src.centre_xy_m, src.floor_z_m + self.s.pick.scan_height_m), src.long_axis_yaw_rad
-            )
             try:
-                self._check(self._joint_move_via_home(above))
+                self._go_to_scan(src)
             except MotionRejected:
                 self._check()
                 continue  # it was reached for the pick; if not now, the claim stands unchecked

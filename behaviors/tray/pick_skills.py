@@ -57,6 +57,16 @@ class PickSettings:
     wall_floor_stop_n: float = 4.0
     wall_slide_speed_m_s: float = 0.04
     wall_standoff_m: float = 0.015
+    # Under a shelf board (``reach_in``): the tool's tilt in from the open side, and the scan
+    # pose's height above the floor and distance in from the open side's wall.
+    reach_in_tilt_rad: float = math.radians(60.0)
+    reach_in_scan_tilt_rad: float = math.radians(35.0)  # less: the camera then sees the near floor
+    reach_in_scan_height_m: float = 0.15
+    reach_in_scan_inset_m: float = 0.03
+    reach_in_staging_m: float = 0.10
+    reach_in_lift_m: float = 0.05  # drawn back along the pipe after the grasp, before weighing
+    reach_in_approach_m: float = 0.03  # above the floor contact, under the board
+    reach_in_wrist_room_m: float = 0.04  # the wrist's reach beyond the flange, kept off the board
 
 
 def gentle_pick_settings(
@@ -93,6 +103,8 @@ class GraspPlan:
     wall_normal_in: tuple[float, float, float] | None = None
     tilt_rad: float = 0.0  # rotation about tool y; positive raises the tool's +x side
     item_half_across_m: float = 0.0
+    reach_in: bool = False  # reached in from a roofed container's open side (``reach_in``)
+    reach_in_depth_m: float = 0.0  # how far in the TCP may go then (from the floor's centre)
 
 
 def _across_m(s: Sighting) -> float:

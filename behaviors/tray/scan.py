@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from scoopcell.devices.interfaces import Camera
+from scoopcell.vision.floor_view import FloorView, look_down_at_floor
 from scoopcell.vision.food_detection import ContainerView, FoodDetection, detect_food
 from scoopcell.vision.hsv import HsvRange
 from scoopcell.vision.projection import pixel_to_plane
@@ -18,7 +19,8 @@ from scoopcell.vision.projection import pixel_to_plane
 class SourceContainer:
     """A source container as the pick skills see it, in the world frame (m, rad): its floor
     centre and height, inner half sizes along its long and short sides, the yaw of its long
-    side, its floor colour (0..1) and its wall height."""
+    side, its floor colour (0..1), its wall height, and for one under a shelf board the
+    board's underside and the way in."""
 
     name: str
     centre_xy_m: tuple[float, float]
@@ -27,6 +29,17 @@ class SourceContainer:
     long_axis_yaw_rad: float
     floor_rgb: tuple[float, float, float]
     wall_height_m: float
+    roof_z_m: float | None = None
+    reach_in_xy: tuple[float, float] = (0.0, 0.0)
+    roof_edge_in_m: float = 0.0
+
+    @property
+    def roofed(self) -> bool:
+        """Whether a board over the container (its underside at ``roof_z_m``, world z) keeps the
+        tool from looking down into it: it is reached from its open side, tilted in along
+        ``reach_in_xy`` (world, unit, from the open side inward); the board's front edge lies
+        ``roof_edge_in_m`` along it from the floor's centre (negative: before the centre)."""
+        return self.roof_z_m is not None
 
     def to_world_dir(self, v_local: np.ndarray) -> np.ndarray:
         """A container-frame direction (x along the long side) in the world frame."""
@@ -99,26 +112,40 @@ def scan_source(
     item_height_m: float,
     elongation_ratio: float = 1.6,
 ) -> list[Sighting]:
-    """Read one frame and return every item on the source's floor. The tool must look straight
-    down with its x axis along the container's long side (so the camera axes are the
-    container's). Each sighting's detection carries the area of the top faces its outline
-    holds (``top_face_area_m2``), what the item counts compare with one item's."""
+    """Read one frame and return every item on the source's floor. A camera that does not
+    look straight down with its x axis along the container's long side (one reaching in
+    under a shelf board) has its picture re-sampled to that view first
+    (``look_down_at_floor``). Each sighting's detection carries the area of the top faces its
+    outline holds (``top_face_area_m2``), what the item counts compare with one item's."""
     frame = camera.read()
-    T_wc = T_world_tcp @ T_tcp_camera
     centre_w = np.array([*source.centre_xy_m, source.floor_z_m])
+    fill = tuple(round(255 * v) for v in reversed(source.floor_rgb))
+    seen = look_down_at_floor(
+        FloorView(
+            frame.image_bgr,
+            frame.intrinsics.matrix(),
+            T_world_tcp @ T_tcp_camera,
+            np.asarray(frame.intrinsics.distortion, dtype=float),
+        ),
+        centre_w,
+        source.half_size_m,
+        source.long_axis_yaw_rad,
+        (fill[0], fill[1], fill[2]),
+    )
+    T_wc = seen.T_world_camera
     offset = (T_wc[:3, :3].T @ (T_wc[:3, 3] - centre_w))[:2]
     view = ContainerView(
         camera_height_m=float(T_wc[2, 3] - source.floor_z_m),
         half_size_m=source.half_size_m,
         camera_offset_m=(float(offset[0]), float(offset[1])),
     )
-    K = frame.intrinsics.matrix()
+    K = seen.K
     found = detect_food(
-        frame.image_bgr,
+        seen.image_bgr,
         K,
         view,
         HsvRange.for_surface(source.floor_rgb),
-        distortion=frame.intrinsics.distortion,
+        distortion=None if seen.distortion is None else tuple(float(v) for v in seen.distortion),
     )
     out = []
     for d in found:
