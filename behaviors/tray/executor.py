@@ -191,6 +191,7 @@ class TrayAssembly:
         self._clock = clock
         self._sightings: list[Sighting] = []
         self._sightings_of = ""  # the source they were seen in
+        self._last_source: SourceContainer | None = None  # the source the arm last went to
         # Claims not yet checked against the source: (line, source, items and outlines seen
         # there before the pick, where the picked item lay (world xy; None for a group), items
         # claimed).
@@ -273,19 +274,26 @@ class TrayAssembly:
         return next((p for p in self.progress if p.remaining > 0), None)
 
     def _go_home(self) -> None:
-        p = self._line()
-        src = self.cell.sources.get(p.line.source) if p is not None else None
-        if src is not None and src.roofed and src.roof_z_m is not None and level_tool_needed(self.arm):
-            # A tool tilted in under a board comes out along its pipe, turns level and rises
-            # over the board before the joint move (whose sweep would catch the shelf).
-            with contextlib.suppress(MotionRejected):
-                back_out_and_level(self.arm, src)
-                out = self.arm.tcp_pose()
-                out[:2, 3] -= 0.2 * np.asarray(src.reach_in_xy)  # away from the shelf, to the robot's side
-                self.arm.move_linear(out)
-                out[2, 3] = max(out[2, 3], src.roof_z_m + 0.15)  # and over the board's height
-                self.arm.move_linear(out)
+        src = self._last_source
+        if src is not None and src.roof_z_m is not None:
+            self._leave_shelf(src, src.roof_z_m)
         self._check(self.arm.move_joints(np.asarray(self.cell.home_q_rad)))
+
+    def _leave_shelf(self, src: SourceContainer, roof_z_m: float) -> None:
+        """Before a joint move home from near a roofed source (whose sweep would catch the
+        shelf): a tool tilted in comes out along its pipe and turns level, then goes straight
+        out to the robot's side and up over the board's height."""
+        with contextlib.suppress(MotionRejected):
+            if level_tool_needed(self.arm):
+                back_out_and_level(self.arm, src)
+            here = self.arm.tcp_pose()
+            near = float(np.hypot(*(here[:2, 3] - np.asarray(src.centre_xy_m)))) < 0.45
+            if not near or here[2, 3] >= roof_z_m + 0.15:
+                return
+            here[:2, 3] -= 0.2 * np.asarray(src.reach_in_xy)
+            self._check(reach(self.arm, here))
+            here[2, 3] = roof_z_m + 0.15
+            self._check(reach(self.arm, here))
 
     def _recover(self) -> None:
         """Back to a safe home before anything else moves (after a fault, an estop, a crash):
@@ -413,6 +421,7 @@ class TrayAssembly:
         """To where the palm camera looks into ``src``: straight down from above its centre; or,
         when a shelf board roofs it, tilted in from its open side, by way of a staging pose in
         front of the shelf and a straight line in."""
+        self._last_source = src
         if not src.roofed:
             self._check(
                 self._joint_move_via_home(

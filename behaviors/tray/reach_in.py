@@ -215,7 +215,7 @@ def back_out_and_level(
         return None
     d = _in_dir(source)
     back = -arm.tcp_pose()[:3, 2]
-    clear_z = source.floor_z_m + source.wall_height_m + 0.06
+    clear_z = source.floor_z_m + source.wall_height_m + 0.10  # the closed scoops turn level clear of it
     last: MotionRejected | None = None
     for _ in range(max(round(most_m / step_m), 1)):
         T = arm.tcp_pose()
