@@ -52,6 +52,9 @@ class FoodDetection:
     angle_rad: float
     wall_distance_m: float
     area_m2: float
+    # The area of the item's own pixels inside the outline (None: not measured): the outline
+    # is their convex hull, which also spans the gaps between items lying close together.
+    own_area_m2: float | None = None
 
 
 @dataclass(frozen=True)
@@ -227,6 +230,7 @@ def _measure(hull: np.ndarray, area_px: float, fg: np.ndarray, f: _FloorCrop) ->
         angle_rad=float(angle),
         wall_distance_m=float(wall),
         area_m2=area_px * m_per_px * m_per_px,
+        own_area_m2=float(m["m00"]) * m_per_px * m_per_px,
     )
 
 

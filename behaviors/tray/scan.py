@@ -104,6 +104,17 @@ def top_face_area_m2(
     return max(d.area_m2 - strip_m2, 0.5 * d.area_m2) / (s * s)
 
 
+def seen_as_top_faces(
+    d: FoodDetection, camera_height_m: float, nadir_m: tuple[float, float], item_height_m: float
+) -> FoodDetection:
+    """``d`` with its outline's area and its own pixels' area as the top faces they hold
+    (``top_face_area_m2``; the side strip the camera sees is foreground too)."""
+    top = top_face_area_m2(d, camera_height_m, nadir_m, item_height_m)
+    if d.own_area_m2 is None or d.area_m2 <= 0.0:
+        return replace(d, area_m2=top)
+    return replace(d, area_m2=top, own_area_m2=d.own_area_m2 * top / d.area_m2)
+
+
 def scan_source(
     camera: Camera,
     T_world_tcp: np.ndarray,
@@ -149,7 +160,7 @@ def scan_source(
     )
     out = []
     for d in found:
-        d = replace(d, area_m2=top_face_area_m2(d, view.camera_height_m, view.camera_offset_m, item_height_m))
+        d = seen_as_top_faces(d, view.camera_height_m, view.camera_offset_m, item_height_m)
         centre = pixel_to_plane(d.centre_px, K, T_wc, source.floor_z_m + item_height_m / 2)
         long_yaw = None
         if d.width_m > 0 and d.length_m / d.width_m > elongation_ratio:
@@ -221,6 +232,7 @@ def split_pile(
             width_m=item_short_m,
             wall_distance_m=max(gap_m - item_long_m / 2, 0.0),
             area_m2=d.area_m2 / k,
+            own_area_m2=None if d.own_area_m2 is None else d.own_area_m2 / k,
         )
         round_item = item_long_m <= 1.6 * item_short_m
         out.append(

@@ -41,11 +41,15 @@ def free_threshold_m(container_longest_side_m: float, gripper_max_opening_m: flo
 
 def item_count(d: FoodDetection, item_area_m2: float | None, item_box_m2: float | None = None) -> int:
     """How many items one detection holds: touching items merge into one outline (its convex
-    hull), which is one item's outline (``item_area_m2``) and about its footprint rectangle
-    (``item_box_m2``, default the outline) more for each further item — the hull bridges the
-    gaps between round ones, so dividing by one item's area would count two cookies as three."""
+    hull). Where the detection measured its own pixels, their area over one item's
+    (``item_area_m2``): the hull also spans the gaps between items, so two sticks lying a few
+    millimetres apart would count three. Else the outline, which is one item's outline and
+    about its footprint rectangle (``item_box_m2``, default the outline) more for each further
+    item — the hull bridges the gaps between round ones."""
     if not item_area_m2:
         return 1
+    if d.own_area_m2 is not None:
+        return max(1, round(d.own_area_m2 / item_area_m2))
     box = item_box_m2 or item_area_m2
     return max(1, 1 + round((d.area_m2 - item_area_m2) / box))
 

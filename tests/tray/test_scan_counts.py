@@ -50,6 +50,9 @@ def _counts(cell: CellSpec, items: ItemCatalogue, shape: dict, placed: list, tmp
         # Sticks along two walls, 10-13 cm off the nadir: one each (it was counted two, and the cell then
         # ran a target grasp to separate it from a neighbour that was not there).
         (STICK, [((-0.03, 0.103), 0.0), ((-0.13, -0.03), 1.5708)], [1, 1]),
+        # Two sticks 6 mm apart, seen as one outline: two (the outline's hull spans the gap;
+        # it was counted three, and the third stick left out of a three-item grasp).
+        (STICK, [((0.0, 0.05), 0.0), ((0.0, 0.068), 0.0)], [2]),
         # Two bricks side by side near a wall still count two.
         (BRICK, [((0.06, 0.07), 0.0), ((0.1005, 0.07), 0.0)], [2]),
     ],
