@@ -464,23 +464,35 @@ def _wall_grasp(
     reach(arm, level)
     above = _tilted(level, plan.tilt_rad)
     reach(arm, above)
-    touch = above.copy()
-    touch[2, 3] = tcp_z - 0.01
-    # Down to the floor as a contact move (the envelope check would refuse the wall's nearness):
-    # zero the sensor in free air first, in this orientation, then every force below (and the
-    # weighing of what the scoops carry, before the tool is levelled) is against that tare.
-    arm.guarded_move_linear(above, s.contact_force_n, s.descent_speed_m_s)
-    arm.force_move_linear(
-        touch, np.array([0.0, 0.0, -1.0]), 1.0, s.wall_slide_speed_m_s, stop_force_n=s.wall_floor_stop_n
+    return slide_on_floor(
+        arm, gripper, above, tcp_z, to_wall, plan.item_half_across_m * 2 + s.wall_standoff_m + 0.03, s
     )
+
+
+def slide_on_floor(
+    arm: Arm,
+    gripper: Gripper,
+    above: np.ndarray,
+    tcp_z_m: float,
+    direction: np.ndarray,
+    distance_m: float,
+    s: PickSettings,
+) -> MoveResult:
+    """From ``above`` (the tool tilted so one scoop lies flat): set the flat scoop on the floor,
+    the TCP then at ``tcp_z_m`` (world), slide it ``distance_m`` along ``direction`` (world,
+    unit) pressing the floor, until what it pushes stops it, and close. The floor is reached
+    as a contact move (the envelope check would refuse a wall's nearness): the sensor is
+    zeroed in free air first, in this orientation, and every force below (and the weighing of
+    what the scoops carry, before the tool is levelled) is against that tare."""
+    arm.guarded_move_linear(above, s.contact_force_n, s.descent_speed_m_s)
+    touch = above.copy()
+    touch[2, 3] = tcp_z_m - 0.01
+    down = np.array([0.0, 0.0, -1.0])
+    arm.force_move_linear(touch, down, 1.0, s.wall_slide_speed_m_s, stop_force_n=s.wall_floor_stop_n)
     slide = arm.tcp_pose()
-    slide[:3, 3] += to_wall * (plan.item_half_across_m * 2 + s.wall_standoff_m + 0.03)
+    slide[:3, 3] += np.asarray(direction, dtype=float) * max(distance_m, 0.0)
     r = arm.force_move_linear(
-        slide,
-        np.array([0.0, 0.0, -1.0]),
-        s.wall_force_n,
-        s.wall_slide_speed_m_s,
-        stop_force_n=s.wall_floor_stop_n,
+        slide, down, s.wall_force_n, s.wall_slide_speed_m_s, stop_force_n=s.wall_floor_stop_n
     )
     gripper.close(s.close_effort)
     return r

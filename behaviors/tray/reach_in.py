@@ -23,7 +23,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from scoopcell.behaviors.top_down import T_world_tcp_down
-from scoopcell.behaviors.tray.pick_skills import GraspPlan, PickSettings, level_tool, reach
+from scoopcell.behaviors.tray.pick_skills import GraspPlan, PickSettings, level_tool, reach, slide_on_floor
 from scoopcell.behaviors.tray.scan import Sighting, SourceContainer
 from scoopcell.behaviors.tray.strategy_choice import PickStrategy
 from scoopcell.devices.errors import MotionRejected
@@ -170,24 +170,8 @@ def reach_in_grasp(
     gripper.open(plan.opening_m)
     reach(arm, T_world_tcp_reach_in((tcp[0], tcp[1], height), source, phi))
     reach(arm, above)
-    arm.guarded_move_linear(above, s.contact_force_n, s.descent_speed_m_s)  # zeroes the wrist here
-    touch = above.copy()
-    touch[2, 3] = tcp_z - 0.01
-    arm.force_move_linear(
-        touch, np.array([0.0, 0.0, -1.0]), 1.0, s.wall_slide_speed_m_s, stop_force_n=s.wall_floor_stop_n
-    )
-    slide = arm.tcp_pose()
-    slide_m = min(back_m - behind + 0.01, plan.reach_in_depth_m - float((slide[:3, 3] - centre) @ d))
-    slide[:3, 3] += d * max(slide_m, 0.0)
-    r = arm.force_move_linear(
-        slide,
-        np.array([0.0, 0.0, -1.0]),
-        s.wall_force_n,
-        s.wall_slide_speed_m_s,
-        stop_force_n=s.wall_floor_stop_n,
-    )
-    gripper.close(s.close_effort)
-    return r
+    slide_m = min(back_m - behind + 0.01, plan.reach_in_depth_m - float((tcp - centre) @ d))
+    return slide_on_floor(arm, gripper, above, tcp_z, d, slide_m, s)
 
 
 def lift_along_pipe(arm: Arm, distance_m: float) -> MoveResult:
