@@ -12,6 +12,10 @@ against the far wall or the food beyond it, stops it; then both scoops close ove
 board keeps the arm from turning the tool level inside: it lifts tilted, backs out past the
 board and levels there.
 
+In the simulated roofed cell (``config/cells/dsg_ur5_roofed.yaml``) this does not pick yet: the
+slide pushes rolling food ahead of the wedge, and the far wall that would stop it lies beyond
+the reach the wrist leaves under the board (README, "The roofed pan").
+
 Frames: world (m, rad); tool x is the closing direction, z points along the pipe to the scoops.
 """
 
@@ -36,11 +40,16 @@ def _in_dir(source: SourceContainer) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def _half_depth_m(source: SourceContainer) -> float:
-    """The container's inner half size along the way in (m)."""
+def _half_sizes_m(source: SourceContainer) -> tuple[float, float]:
+    """The container's inner half sizes along the way in and across it (m)."""
     long_dir = source.to_world_dir(np.array([1.0, 0.0]))
-    along_long = abs(float(long_dir @ _in_dir(source)))
-    return source.half_size_m[0] if along_long > 0.5 else source.half_size_m[1]
+    in_along_long = abs(float(long_dir @ _in_dir(source))) > 0.5
+    hl, hs = source.half_size_m
+    return (hl, hs) if in_along_long else (hs, hl)
+
+
+def _half_depth_m(source: SourceContainer) -> float:
+    return _half_sizes_m(source)[0]
 
 
 def T_world_tcp_reach_in(
@@ -104,7 +113,7 @@ def plan_reach_in(
     near = int(np.argmin(depth))
     half_in = max(_extent_along(s, d) for s in chosen) / 2
     # Across: the group's middle, moved in so the scoops' width stays off the side walls.
-    half_across_room = _half_across_m(source) - gripper.scoop_width_m / 2 - 0.005
+    half_across_room = _half_sizes_m(source)[1] - gripper.scoop_width_m / 2 - 0.005
     a = float(np.clip((centres @ across).mean() - c0 @ across, -half_across_room, half_across_room))
     centre = c0 + across * a + d * (float(depth[near]) - c0 @ d)
     phi = settings.reach_in_tilt_rad
@@ -130,10 +139,6 @@ def _extent_along(s: Sighting, d: np.ndarray) -> float:
         return s.length_m
     a = abs(math.cos(s.long_axis_yaw_rad) * d[0] + math.sin(s.long_axis_yaw_rad) * d[1])
     return a * s.length_m + math.sqrt(max(1.0 - a * a, 0.0)) * s.width_m
-
-
-def _half_across_m(source: SourceContainer) -> float:
-    return source.half_size_m[1] if _half_depth_m(source) == source.half_size_m[0] else source.half_size_m[0]
 
 
 def reach_in_grasp(
