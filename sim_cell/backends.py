@@ -5,8 +5,10 @@ and the wrist force/torque sensor.
 from __future__ import annotations
 
 import contextlib
+import functools
 import threading
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pybullet
@@ -71,6 +73,22 @@ class SimForceTorque:
         return Wrench(force_n=w[:3].copy(), torque_nm=w[3:].copy(), stamp_s=self.world.time_s)
 
 
+def _counted_call(method: Callable[..., MoveResult]) -> Callable[..., MoveResult]:
+    """A SimArm motion method that counts itself in ``busy`` while it plans and runs."""
+
+    @functools.wraps(method)
+    def call(self: SimArm, *args: Any, **kwargs: Any) -> MoveResult:
+        with self._stops_lock:
+            self._calls += 1
+        try:
+            return method(self, *args, **kwargs)
+        finally:
+            with self._stops_lock:
+                self._calls -= 1
+
+    return call
+
+
 class SimArm:
     """The simulated arm: plans each motion, checks it against limits and obstacles, then
     streams it to the joints, stepping the world until it ends."""
@@ -103,6 +121,7 @@ class SimArm:
         self._hold = self.joint_state().q_rad
         self._hold_sent = False
         self._stops = 0  # how many stops came so far (a motion ends when it changes)
+        self._calls = 0  # motion calls in progress (planning or streaming)
         self._stops_lock = threading.Lock()
         self._force_moving = False
         self._period_s = world.control_period_s
@@ -192,6 +211,7 @@ class SimArm:
         """T_world_tcp of the measured configuration."""
         return self.kin.fk(self.joint_state().q_rad)
 
+    @_counted_call
     def move_joints(self, q_rad: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         """Jerk-limited time-optimal move to ``q_rad``; refused if beyond limits or colliding."""
         return self._move_joints(q_rad, speed_scale, self._stops)
@@ -207,6 +227,7 @@ class SimArm:
             raise MotionRejected(str(e)) from e
         return self._execute(traj, stops_at_call)
 
+    @_counted_call
     def move_to_pose(self, T_world_tcp: np.ndarray, speed_scale: float = 1.0) -> MoveResult:
         """Joint-space move to the IK solution of ``T_world_tcp`` nearest the current joints;
         when the checked path there hits something, to the nearest other solution (another
@@ -239,11 +260,13 @@ class SimArm:
             raise MotionRejected(str(e)) from e
         return traj
 
+    @_counted_call
     def move_linear(self, T_world_tcp: np.ndarray, speed_m_s: float | None = None) -> MoveResult:
         """Straight-line TCP move at up to ``speed_m_s`` (default: the safety TCP speed)."""
         stops_at_call = self._stops
         return self._execute(self.plan_linear(T_world_tcp, speed_m_s), stops_at_call)
 
+    @_counted_call
     def guarded_move_linear(
         self, T_world_tcp: np.ndarray, force_threshold_n: float, speed_m_s: float | None = None
     ) -> MoveResult:
@@ -262,6 +285,7 @@ class SimArm:
             self.ft.streaming = False
             self.world.request_fine_steps("arm_guarded_move", False)
 
+    @_counted_call
     def force_move_linear(
         self,
         T_world_tcp: np.ndarray,
@@ -357,6 +381,11 @@ class SimArm:
     def moving(self) -> bool:
         """Whether a motion is being streamed to the joints now."""
         return self._traj is not None or self._force_moving
+
+    @property
+    def busy(self) -> bool:
+        """Whether a motion call is in progress: still planning, or streaming."""
+        return self._calls > 0 or self.moving
 
     def wrench(self) -> Wrench:
         """The wrist wrench from the F/T sensor."""

@@ -54,8 +54,11 @@ class ServedSimCell:
                 self.sim.arm.stop()
             node.close()  # no new motion gets in; one that slipped in meanwhile is stopped too
             if name == "arm":
-                deadline = time.monotonic() + 5.0
-                while self.sim.arm.moving and time.monotonic() < deadline:
+                # Until no motion call is planning or streaming (one whose request was already
+                # in the node's hands when it closed starts after the first stop), and at
+                # least a moment for such a request to reach the arm.
+                t0 = time.monotonic()
+                while time.monotonic() < t0 + 5.0 and (self.sim.arm.busy or time.monotonic() < t0 + 0.2):
                     self.sim.arm.stop()
                     time.sleep(0.002)
 
