@@ -594,12 +594,15 @@ class TrayAssembly:
             self.gripper.open(self.s.place.open_opening_m)
             return "failed"
         carried_n = self._carried_weight_n()  # before levelling: in the tare's orientation
-        try:
-            levelled = back_out_and_level(self.arm, src) if src.roofed else level_tool(self.arm)
-        except MotionRejected as e:
-            self._check()
-            self._count_failed_pick(f"no way out from under the board: {e}")
-            return "failed"
+        if src.roofed:
+            try:
+                levelled = back_out_and_level(self.arm, src)
+            except MotionRejected as e:
+                self._check()
+                self._count_failed_pick(f"no way out from under the board: {e}")
+                return "failed"
+        else:
+            levelled = level_tool(self.arm)
         if levelled is not None:
             self._check(levelled)
         fraction = self._in_hand_fraction(p.line.item)
