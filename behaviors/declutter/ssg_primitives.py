@@ -1,13 +1,16 @@
 """The Soft ScoopGripper's decluttering primitives (thesis ch. 5.2.2) over the Arm and
 ScoopHand interfaces.
 
-Grasp at the action's point (where the object to take is): the scoop's heading β and the
-inclination α of ``planners.declutter.ssg_rules`` (45° when the square behind the scoop is
-free, else steep), its tip behind the point (``ssg_rules.tip_behind_m``), the fingers' dovetails turned away from clutter by the hand mask; a straight
-descent that stops when the wrist feels the table or an object; the fingers flex until they
-stop, the scoop closes; the hand lifts. The hand's verdict, read from the finger motor alone: the
-tendon stopped short of where it stops on nothing (calibrated once, with the hand empty) and
-still loaded above a threshold.
+Grasp at the action's point (on the object to take) with heading β, by the rules of
+``planners.declutter.ssg_rules``: the scoop's tip goes down on the free table just past the
+object's edge behind the point, as the heightmap shows it (``grasp_tip``); the inclination α is
+45° when the tilted scoop comes down clear of what lies behind, else steep; the fingers'
+dovetails start turned inward on an object narrower than their span and turn away from clutter
+by the hand mask. Then a straight descent that stops when the wrist feels the table or an
+object; a tilted scoop slides its tip along the table to just behind the point; the fingers
+flex until they stop, the scoop closes; the hand lifts. The hand's verdict, read from the
+finger motor alone: the tendon stopped short of where it stops on nothing (calibrated once,
+with the hand empty) and still loaded above a threshold.
 
 Push: the fingers flexed, the scoop flat on the table at the action's point, a hybrid
 force–velocity straight move along the scoop's y (the push's direction β) pressing the table
@@ -34,6 +37,8 @@ from scoopcell.planners.declutter.ssg_rules import (
     grasp_frame,
     grasp_tip,
     lowest_point_lift_m,
+    object_at,
+    tilted_slide_m,
 )
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 
@@ -109,10 +114,12 @@ class SsgDeclutterPrimitives:
     def grasp(self, action: PixelAction, hm: Heightmap) -> ActionOutcome:
         """The grasp at ``action`` (see the module doc); ends lifted."""
         empty = self._calibrate_empty()
-        tip, alpha = grasp_tip(hm, action.point_m(hm), action.yaw_rad, self.spec, self.rules)
+        point = action.point_m(hm)
+        tip, alpha = grasp_tip(hm, point, action.yaw_rad, self.spec, self.rules)
         T = grasp_frame(tip, action.yaw_rad, alpha, self.spec)
         T[2, 3] += lowest_point_lift_m(T, self.spec, self.s.clearance_m)
-        theta_r, theta_l = finger_dovetails(hm, T, self.spec, self.rules)
+        target = object_at(hm, point, self.rules)
+        theta_r, theta_l = finger_dovetails(hm, T, self.spec, self.rules, target, action.yaw_rad)
         details = {"alpha_rad": alpha, "dovetail_r_rad": theta_r, "dovetail_l_rad": theta_l}
         self.hand.open_scoop(wait=False)
         self.hand.extend_fingers(wait=False)
@@ -127,7 +134,12 @@ class SsgDeclutterPrimitives:
         details["target_z_m"] = float(T[2, 3])
         # press on down to the table (a contact move: the checker's table is not in the way),
         # the tilted scoop's tip sliding forward under what it meets
-        slide = self.s.slide_m if alpha < math.radians(60.0) else 0.005
+        slide = (
+            tilted_slide_m(tip, point, action.yaw_rad, self.s.slide_m, self.rules)
+            if alpha < math.radians(60.0)
+            else 0.005
+        )
+        details["slide_m"] = slide
         end = self.arm.tcp_pose()
         end[:2, 3] += slide * heading(action.yaw_rad)
         with contextlib.suppress(MotionRejected):

@@ -1,6 +1,12 @@
-"""The SSG's model-based choices inside a learned grasp (thesis ch. 5.2.2): the scoop's
-inclination α from the clutter behind the scoop, and each finger's dovetail turned away
-from clutter by a 2D mask of the hand on the heightmap; and the hand's pose for a grasp.
+"""The SSG's model-based choices inside a learned grasp (thesis ch. 5.2.2), all read from the
+heightmap: where the scoop's tip goes down (on free table just past the edge of the object at
+the grasp point, so that the learned pixel says which object and the rule says where its side
+is), the scoop's inclination α from what lies behind the tip (tilted when the tilted scoop comes
+down clear of it), each finger's dovetail (turned inward on an object narrower than the fingers'
+span, and away from clutter by a 2D mask of the extended fingertips); and the hand's pose.
+
+The thesis descends at the chosen pixel itself; putting the tip at the object's edge instead is
+this model's choice, so that one pixel on an object serves whatever the object's size.
 
 Frame H of the SSG: origin at the scoop's centre, x from the palm to the tip, z up from the
 plate (``planners.grippers.ssg``). A grasp at tip point q with yaw β and inclination α has
@@ -12,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -31,11 +38,21 @@ class SsgGraspRules:
     # workspace (89 % of the positions × 16 headings at 70°, 66 % at 90°)
     orthogonal_rad: float = math.radians(70.0)
     clutter_height_m: float = 0.015
-    max_cluttered_fraction: float = 0.5
+    palm_depth_m: float = 0.03  # the palm's footprint behind the plate's upper end
+    clearance_tolerance_m: float = 0.005  # how far the heightmap may rise into the scoop's path
     dovetail_step_rad: float = math.radians(15.0)
     max_dovetail_rad: float = math.radians(60.0)
     tip_radius_m: float = 0.01
     tilted_tip_behind_m: float = 0.03  # a tilted scoop's tip this far behind the grasp point
+    # where the heightmap shows the object's edge: the tip lands on the free table this far
+    # beyond it, found within ``max_tip_search_m`` of the grasp point along −β
+    tip_margin_m: float = 0.01
+    tip_band_m: float = 0.015
+    tip_side_margin_m: float = 0.01  # the band reaches this far past each side of the scoop
+    max_tip_search_m: float = 0.15
+    slide_end_behind_m: float = 0.01  # a tilted slide ends with the tip this far behind the point
+    # a height step this large between neighbouring pixels separates two objects
+    object_edge_step_m: float = 0.02
 
 
 def grasp_frame(
@@ -66,39 +83,106 @@ def _pixels_in_rect(
 
 
 def tip_behind_m(alpha_rad: float, spec: SoftScoopGripperSpec, rules: SsgGraspRules) -> float:
-    """How far behind the grasp point (along −β) the scoop's tip goes down: a tilted scoop
-    slides its tip under the object from ``tilted_tip_behind_m`` behind; a steep one stands
-    behind the object with the fingers as far ahead, the point midway between plate and fingers."""
+    """How far behind the grasp point (along −β) the scoop's tip goes down when the heightmap
+    shows no free table within reach behind it: a tilted scoop slides its tip under the object
+    from ``tilted_tip_behind_m`` behind; a steep one stands behind the object with the fingers as
+    far ahead, the point midway between plate and fingers."""
     if alpha_rad <= rules.tilted_rad + 1e-9:
         return rules.tilted_tip_behind_m
     return spec.palm_height_m / 2 * math.sin(alpha_rad)
+
+
+def free_table_behind_m(
+    hm: Heightmap, point_m: np.ndarray, yaw_rad: float, spec: SoftScoopGripperSpec, rules: SsgGraspRules
+) -> float | None:
+    """How far behind ``point_m`` (along −β, m) the heightmap first shows free table under the
+    scoop's tip: a band as wide as the scoop (and ``tip_side_margin_m`` on each side) and
+    ``tip_band_m`` deep, its centre inside the
+    workspace, with no pixel above the clutter height. Beyond the workspace the camera's map
+    shows nothing, which is not free table (objects lie across its edge). 0 when the point
+    itself is on free table; None when no such band lies within ``max_tip_search_m``."""
+    d = heading(yaw_rad)
+    step = hm.workspace.resolution_m
+    half_band = rules.tip_band_m / 2
+    for k in range(int(rules.max_tip_search_m / step) + 1):
+        s = k * step
+        centre = np.asarray(point_m[:2], dtype=float) - d * (s + half_band)
+        try:
+            hm.workspace.world_to_pixel(centre)
+        except ValueError:
+            return None
+        h = _pixels_in_rect(hm, centre, d, half_band, spec.scoop_width_m / 2 + rules.tip_side_margin_m)
+        if float(h.max()) <= rules.clutter_height_m:
+            return s
+    return None
 
 
 def grasp_tip(
     hm: Heightmap, point_m: np.ndarray, yaw_rad: float, spec: SoftScoopGripperSpec, rules: SsgGraspRules
 ) -> tuple[np.ndarray, float]:
     """The scoop's tip on the table (world, m) and the inclination α for a grasp of the object
-    at ``point_m`` with heading β: tilted when the square behind the tilted tip is free."""
+    at ``point_m`` with heading β. The tip goes down on the free table ``tip_margin_m`` beyond the
+    object's edge behind the point, as the heightmap shows it (so the scoop meets the object's
+    side, not its top, whatever its size); tilted when the square behind that tip is free, else
+    steep. With no free table in reach, the fixed offsets of ``tip_behind_m``."""
     d = np.array([math.cos(yaw_rad), math.sin(yaw_rad), 0.0])
     base = np.array([point_m[0], point_m[1], 0.0])
+    free = free_table_behind_m(hm, point_m, yaw_rad, spec, rules)
+    if free is not None:
+        tip = base - d * (free + rules.tip_margin_m)
+        return tip, scoop_inclination(hm, tip, yaw_rad, spec, rules)
     tilted_tip = base - d * tip_behind_m(rules.tilted_rad, spec, rules)
     alpha = scoop_inclination(hm, tilted_tip, yaw_rad, spec, rules)
     return base - d * tip_behind_m(alpha, spec, rules), alpha
 
 
+def tilted_slide_m(
+    tip_m: np.ndarray, point_m: np.ndarray, yaw_rad: float, min_slide_m: float, rules: SsgGraspRules
+) -> float:
+    """How far a tilted scoop slides its tip along β on the table (m): from where it went down
+    to ``slide_end_behind_m`` behind the grasp point, at least ``min_slide_m``."""
+    behind = float(np.dot(np.asarray(point_m[:2]) - np.asarray(tip_m[:2]), heading(yaw_rad)))
+    return max(min_slide_m, behind - rules.slide_end_behind_m)
+
+
+def scoop_clears(
+    hm: Heightmap,
+    tip_xy_m: np.ndarray,
+    yaw_rad: float,
+    alpha_rad: float,
+    spec: SoftScoopGripperSpec,
+    rules: SsgGraspRules,
+) -> bool:
+    """Whether the scoop, inclined by α with its tip down at ``tip_xy_m``, comes down without
+    meeting what the heightmap shows behind the tip: every pixel under the plate is lower than
+    the plate's underside there (s·tan α at distance s behind the tip), and under the palm
+    (``palm_depth_m`` past the plate's end) lower than the plate's top end, within
+    ``clearance_tolerance_m``. Outside the workspace counts as free."""
+    d = heading(yaw_rad)
+    plate_m = spec.scoop_length_m * math.cos(alpha_rad)
+    depth = plate_m + rules.palm_depth_m
+    centre = np.asarray(tip_xy_m[:2], dtype=float) - d * depth / 2
+    ws = hm.workspace
+    n = ws.pixels
+    rows, cols = np.indices((n, n))
+    x0, y0 = ws.origin_xy_m
+    px = x0 + (cols + 0.5) * ws.resolution_m - centre[0]
+    py = y0 + (rows + 0.5) * ws.resolution_m - centre[1]
+    a = px * d[0] + py * d[1]
+    b = -px * d[1] + py * d[0]
+    inside = (np.abs(a) <= depth / 2) & (np.abs(b) <= spec.scoop_width_m / 2)
+    behind = depth / 2 - a[inside]  # distance behind the tip (m)
+    underside = np.minimum(behind, plate_m) * math.tan(alpha_rad)
+    return bool(np.all(hm.height_m[inside] <= underside + rules.clearance_tolerance_m))
+
+
 def scoop_inclination(
     hm: Heightmap, tip_xy_m: np.ndarray, yaw_rad: float, spec: SoftScoopGripperSpec, rules: SsgGraspRules
 ) -> float:
-    """α: tilted when the square the tilted scoop and palm cover behind the tip is free of
-    clutter (outside the workspace counts as free), else orthogonal."""
-    d = heading(yaw_rad)
-    depth = spec.scoop_length_m * math.cos(rules.tilted_rad) + 0.03  # the plate's and palm's footprint
-    centre = np.asarray(tip_xy_m[:2]) - d * depth / 2
-    h = _pixels_in_rect(hm, centre, d, depth / 2, spec.scoop_width_m / 2)
-    if h.size == 0:
-        return rules.tilted_rad
-    cluttered = float(np.mean(h > rules.clutter_height_m))
-    return rules.tilted_rad if cluttered <= rules.max_cluttered_fraction else rules.orthogonal_rad
+    """α: tilted when the tilted scoop comes down at ``tip_xy_m`` clear of what lies behind it
+    (``scoop_clears``), else orthogonal (the thesis's "obstacle-free or cluttered")."""
+    clear = scoop_clears(hm, tip_xy_m, yaw_rad, rules.tilted_rad, spec, rules)
+    return rules.tilted_rad if clear else rules.orthogonal_rad
 
 
 def fingertip_points_H(
@@ -130,14 +214,74 @@ def _tip_hits(hm: Heightmap, T_world_H: np.ndarray, pts_H: np.ndarray, radius_m:
     return False
 
 
+def object_at(hm: Heightmap, point_m: np.ndarray, rules: SsgGraspRules) -> np.ndarray:
+    """The pixels of the object at ``point_m`` (bool H×W): the heightmap's connected region above
+    the clutter height that holds the point, split from its neighbours where the height steps by
+    more than ``object_edge_step_m`` between adjacent pixels, and grown over its own rim. Empty
+    when the point is on free table."""
+    h = hm.height_m.astype(np.float32)
+    occupied = h > rules.clutter_height_m
+    kernel = np.ones((3, 3), np.uint8)
+    step = cv2.dilate(h, kernel) - cv2.erode(h, kernel)
+    smooth = (occupied & (step <= rules.object_edge_step_m)).astype(np.uint8)
+    _, labels = cv2.connectedComponents(smooth, connectivity=4)
+    try:
+        r, c = hm.workspace.world_to_pixel(np.asarray(point_m[:2]))
+    except ValueError:
+        return np.zeros_like(occupied)
+    r0, r1, c0, c1 = max(r - 2, 0), r + 3, max(c - 2, 0), c + 3
+    near = labels[r0:r1, c0:c1]
+    if not near.any():
+        return np.zeros_like(occupied)
+    ids, counts = np.unique(near[near > 0], return_counts=True)
+    region = (labels == ids[np.argmax(counts)]).astype(np.uint8)
+    return (cv2.dilate(region, kernel, iterations=2) > 0) & occupied
+
+
+def width_across_m(hm: Heightmap, region: np.ndarray, yaw_rad: float) -> float:
+    """The extent (m) of a heightmap region across heading β (along the scoop's width)."""
+    rows, cols = np.nonzero(region)
+    if rows.size == 0:
+        return 0.0
+    ws = hm.workspace
+    x0, y0 = ws.origin_xy_m
+    x = x0 + (cols + 0.5) * ws.resolution_m
+    y = y0 + (rows + 0.5) * ws.resolution_m
+    lateral = -x * math.sin(yaw_rad) + y * math.cos(yaw_rad)
+    return float(lateral.max() - lateral.min()) + ws.resolution_m
+
+
+def converging_dovetail_rad(width_m: float, spec: SoftScoopGripperSpec) -> float:
+    """How far each finger turns inward (rad, ≥ 0) so that its curling tip comes down on an
+    object ``width_m`` across instead of past its side: its tip aimed at a quarter of the
+    object's width from the middle when the object is narrower than the fingers' span, else 0."""
+    if width_m <= 0.0 or width_m >= 2 * spec.finger_offset_m:
+        return 0.0
+    return math.atan2(spec.finger_offset_m - width_m / 4, spec.finger_axis_height_m)
+
+
 def finger_dovetails(
-    hm: Heightmap, T_world_H: np.ndarray, spec: SoftScoopGripperSpec, rules: SsgGraspRules
+    hm: Heightmap,
+    T_world_H: np.ndarray,
+    spec: SoftScoopGripperSpec,
+    rules: SsgGraspRules,
+    target: np.ndarray | None = None,
+    yaw_rad: float = 0.0,
 ) -> tuple[float, float]:
     """(θR, θL): each finger turned outward (θR > 0, θL < 0) in steps until its extended tip,
-    where the descent brings it, misses the clutter on the heightmap; at most ``max_dovetail_rad``."""
+    where the descent brings it, misses the clutter on the heightmap; at most ``max_dovetail_rad``.
+    The extended tip lies on the dovetail's axis, so a finger whose tip would land on clutter
+    turns all the way out.
+    ``target`` (bool H×W, ``object_at``): the object to grasp at heading ``yaw_rad``. It does not
+    count as clutter (the fingers close over it), and when it is narrower than the fingers' span
+    they start turned inward (``converging_dovetail_rad``) so that they close on it."""
+    start = 0.0
+    if target is not None and target.any():
+        hm = Heightmap(hm.color, np.where(target, 0.0, hm.height_m).astype(np.float32), hm.workspace)
+        start = -converging_dovetail_rad(width_across_m(hm, target, yaw_rad), spec)
     out = []
     for side, sign in (("r", 1.0), ("l", -1.0)):
-        theta = 0.0
+        theta = start
         while theta < rules.max_dovetail_rad - 1e-9 and _tip_hits(
             hm, T_world_H, fingertip_points_H(spec, side, sign * theta), rules.tip_radius_m
         ):

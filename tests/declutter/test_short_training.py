@@ -17,7 +17,7 @@ from scoopcell.app.declutter.policy import QPolicy, load_model
 from scoopcell.app.declutter.session import DeclutterSession
 from tests.conftest import ROOT
 
-OBJECT = "tennis_ball"
+OBJECT = "spray_can"
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,117 @@
+"""The SSG grasp's model-based rules on heightmaps (thesis ch. 5.2.2): where the scoop's tip
+goes down, which pixels are the object to take, and how the fingers' dovetails turn."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from scoopcell.planners.declutter.actions import heading
+from scoopcell.planners.declutter.heightmap import Heightmap, WorkspaceSpec
+from scoopcell.planners.declutter.ssg_rules import (
+    SsgGraspRules,
+    finger_dovetails,
+    fingertip_points_H,
+    free_table_behind_m,
+    grasp_frame,
+    grasp_tip,
+    object_at,
+)
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
+
+WS = WorkspaceSpec()
+SPEC = SoftScoopGripperSpec()
+RULES = SsgGraspRules()
+
+
+def scene(*boxes: tuple[float, float, float, float, float]) -> Heightmap:
+    """A heightmap of axis-aligned boxes (centre x, y, half x, half y, height; world, m)."""
+    h = np.zeros((WS.pixels, WS.pixels), np.float32)
+    rows, cols = np.indices(h.shape)
+    x0, y0 = WS.origin_xy_m
+    x = x0 + (cols + 0.5) * WS.resolution_m
+    y = y0 + (rows + 0.5) * WS.resolution_m
+    for cx, cy, hx, hy, z in boxes:
+        inside = (np.abs(x - cx) <= hx) & (np.abs(y - cy) <= hy)
+        h[inside] = np.maximum(h[inside], z)
+    return Heightmap(np.zeros((*h.shape, 3), np.uint8), h, WS)
+
+
+def height_at(hm: Heightmap, xy: np.ndarray) -> float:
+    r, c = WS.world_to_pixel(xy)
+    return float(hm.height_m[r, c])
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    half_len_m=st.floats(0.01, 0.07),
+    half_wid_m=st.floats(0.01, 0.05),
+    k=st.integers(0, 15),
+)
+def test_the_tip_goes_down_on_free_table_just_past_the_objects_edge(
+    half_len_m: float, half_wid_m: float, k: int
+) -> None:
+    """Whatever the object's size and the heading, the tip lands on the table behind the
+    object, not on its top, and no farther than the margin and a band past its edge."""
+    cx, cy = WS.centre_xy_m
+    hm = scene((cx, cy, half_len_m, half_wid_m, 0.05))
+    yaw = k * math.pi / 8
+    point = np.array([cx, cy, 0.05])
+    tip, _alpha = grasp_tip(hm, point, yaw, SPEC, RULES)
+    assert height_at(hm, tip[:2]) == 0.0
+    d = heading(yaw)
+    # the box's extent along −β from its centre
+    edge = abs(d[0]) * half_len_m + abs(d[1]) * half_wid_m
+    behind = float(np.dot(point[:2] - tip[:2], d))
+    assert edge - 0.005 <= behind <= edge + RULES.tip_margin_m + RULES.tip_band_m + 2 * WS.resolution_m
+
+
+def test_on_free_table_the_tip_goes_down_at_the_point() -> None:
+    cx, cy = WS.centre_xy_m
+    hm = scene((cx + 0.1, cy, 0.02, 0.02, 0.05))
+    assert free_table_behind_m(hm, np.array([cx, cy, 0.0]), 0.0, SPEC, RULES) == 0.0
+
+
+def test_an_object_longer_than_the_search_gets_the_fixed_offset() -> None:
+    """No free table within reach behind the point: the tip goes the fixed distance behind."""
+    cx, cy = WS.centre_xy_m
+    hm = scene((cx, cy, 0.14, 0.05, 0.04))
+    point = np.array([cx + 0.12, cy, 0.04])  # 26 cm of object behind it
+    assert free_table_behind_m(hm, point, 0.0, SPEC, RULES) is None
+    tip, alpha = grasp_tip(hm, point, 0.0, SPEC, RULES)
+    assert alpha > RULES.tilted_rad  # cluttered behind: steep
+    assert tip[0] < point[0]
+
+
+def test_the_object_at_the_point_is_split_from_a_taller_neighbour() -> None:
+    cx, cy = WS.centre_xy_m
+    hm = scene((cx, cy, 0.02, 0.02, 0.03), (cx + 0.05, cy, 0.03, 0.03, 0.09))
+    region = object_at(hm, np.array([cx, cy]), RULES)
+    _rows, cols = np.nonzero(region)
+    x = WS.origin_xy_m[0] + (cols + 0.5) * WS.resolution_m
+    assert region.sum() > 0
+    assert x.max() < cx + 0.03  # none of the neighbour beyond the step
+    assert not object_at(hm, np.array([cx - 0.1, cy]), RULES).any()  # free table: nothing
+
+
+def test_fingers_turn_in_on_a_narrow_object_and_away_from_a_neighbour() -> None:
+    cx, cy = WS.centre_xy_m
+    point = np.array([cx, cy, 0.04])
+    narrow = scene((cx, cy, 0.02, 0.015, 0.04))
+    tip, alpha = grasp_tip(narrow, point, 0.0, SPEC, RULES)
+    T = grasp_frame(tip, 0.0, alpha, SPEC)
+    r, lft = finger_dovetails(narrow, T, SPEC, RULES, object_at(narrow, point, RULES), 0.0)
+    assert r < 0 < lft  # both tips aimed inward, at the object
+    wide = scene((cx, cy, 0.02, 0.045, 0.04))
+    tip, alpha = grasp_tip(wide, point, 0.0, SPEC, RULES)
+    T = grasp_frame(tip, 0.0, alpha, SPEC)
+    assert finger_dovetails(wide, T, SPEC, RULES, object_at(wide, point, RULES), 0.0) == (0.0, 0.0)
+    # a tall neighbour where the right finger's extended tip comes down: that finger turns out
+    tip_H = fingertip_points_H(SPEC, "r", 0.0)[0]
+    fingertip = T[:3, :3] @ tip_H + T[:3, 3]
+    crowded = scene((cx, cy, 0.02, 0.045, 0.04), (fingertip[0], fingertip[1] + 0.01, 0.015, 0.015, 0.12))
+    r, lft = finger_dovetails(crowded, T, SPEC, RULES, object_at(crowded, point, RULES), 0.0)
+    assert r > 0 and lft == 0.0
