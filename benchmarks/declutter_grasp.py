@@ -1,0 +1,111 @@
+"""How often the decluttering grasp primitive holds when its action is drawn at random, as the
+policy's exploration draws it (thesis ch. 5); prints one JSON object. This is the floor a
+learned policy starts from: the rate its first transitions teach.
+
+- isolated: each training object dropped alone (seeded), then grasped at its centre pixel from
+  ``--headings`` evenly spaced orientations; per object and in all.
+- clutter: ``--scenes`` seeded 12-object training scenes, each grasped ``--grasps`` times at a
+  random pixel of the clutter with a random orientation (the scene put back before each grasp).
+
+A grasp counts as held when the physics says so (the object touching only the hand after the
+lift); the hand's own verdict (finger motor) is counted beside it.
+
+Usage: .venv/bin/python benchmarks/declutter_grasp.py [--cell FILE] [--headings 4] [--scenes 4]
+[--grasps 6] [--seed 7]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
+
+from scoopcell.app.config.objects import load_object_set  # noqa: E402
+from scoopcell.app.declutter.config import load_cell, load_train_config  # noqa: E402
+from scoopcell.app.declutter.scenes import PlacedEntry, random_scene  # noqa: E402
+from scoopcell.app.declutter.session import DeclutterSession  # noqa: E402
+from scoopcell.planners.declutter.actions import PixelAction  # noqa: E402
+
+CLUTTER_HEIGHT_M = 0.015  # a pixel this high is clutter (as the exploration's draw)
+
+
+def _grasp(
+    sess: DeclutterSession, entries: list[PlacedEntry], row: int, col: int, k: int
+) -> tuple[bool, bool, bool]:
+    """(held, hand says held, executed) of one grasp on the scene ``entries``."""
+    sess.place_scene(entries)
+    hm = sess.observe()
+    result, _ = sess.execute(PixelAction("grasp", k, row, col), hm)
+    return result.physics_success, result.motor_success, result.executed
+
+
+def isolated(sess: DeclutterSession, names: list[str], headings: int, rng: np.random.Generator) -> dict:
+    """Each object alone, grasped at its centre pixel from ``headings`` orientations."""
+    per: dict[str, int] = {}
+    motor = 0
+    for name in names:
+        sess.drop_scene([sess.objects[name]], rng, area_fraction=0.3)
+        entries = sess.scene_entries()
+        if not entries:
+            continue
+        row, col = sess.cell.workspace.world_to_pixel(np.asarray(entries[0].position_m[:2]))
+        per[name] = 0
+        for k in range(0, 16, 16 // headings):
+            held, said, _ = _grasp(sess, entries, row, col, k)
+            per[name] += int(held)
+            motor += int(said)
+        print(f"isolated {name}: {per[name]}/{headings}", file=sys.stderr, flush=True)
+    return {"held": sum(per.values()), "of": len(per) * headings, "motor_held": motor, "per_object": per}
+
+
+def clutter(
+    sess: DeclutterSession, names: list[str], scenes: int, grasps: int, rng: np.random.Generator
+) -> dict:
+    """Random grasps (a pixel of the clutter, an orientation) on seeded 12-object scenes."""
+    held = motor = executed = n = 0
+    for s in range(scenes):
+        sess.drop_scene(random_scene(sess.objects, names, 12, rng), rng)
+        entries = sess.scene_entries()
+        for _ in range(grasps):
+            sess.place_scene(entries)
+            occupied = np.argwhere(sess.observe().height_m > CLUTTER_HEIGHT_M)
+            if len(occupied) == 0:
+                break
+            row, col = occupied[int(rng.integers(len(occupied)))]
+            h, m, e = _grasp(sess, entries, int(row), int(col), int(rng.integers(16)))
+            held, motor, executed, n = held + int(h), motor + int(m), executed + int(e), n + 1
+        print(f"clutter scene {s}: {held}/{n} so far", file=sys.stderr, flush=True)
+    return {"held": held, "of": n, "motor_held": motor, "executed": executed}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--train-config", type=Path, default=ROOT / "config/declutter/train_ssg_grasp_only.yaml")
+    ap.add_argument("--headings", type=int, default=4)
+    ap.add_argument("--scenes", type=int, default=4)
+    ap.add_argument("--grasps", type=int, default=6)
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--skip-isolated", action="store_true")
+    a = ap.parse_args()
+    cfg = load_train_config(a.train_config)
+    sess = DeclutterSession(load_cell(cfg.cell), load_object_set(cfg.objects), seed=0)
+    try:
+        rng = np.random.default_rng(a.seed)
+        out: dict = {"cell": str(cfg.cell), "seed": a.seed}
+        if not a.skip_isolated:
+            out["isolated"] = isolated(sess, list(cfg.training_objects), a.headings, rng)
+        out["clutter"] = clutter(sess, list(cfg.training_objects), a.scenes, a.grasps, rng)
+    finally:
+        sess.close()
+    print(json.dumps(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
