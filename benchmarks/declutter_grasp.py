@@ -32,8 +32,6 @@ from scoopcell.app.declutter.scenes import PlacedEntry, random_scene  # noqa: E4
 from scoopcell.app.declutter.session import DeclutterSession  # noqa: E402
 from scoopcell.planners.declutter.actions import PixelAction  # noqa: E402
 
-CLUTTER_HEIGHT_M = 0.015  # a pixel this high is clutter (as the exploration's draw)
-
 
 def _grasp(
     sess: DeclutterSession, entries: list[PlacedEntry], row: int, col: int, k: int
@@ -74,7 +72,7 @@ def clutter(
         entries = sess.scene_entries()
         for _ in range(grasps):
             sess.place_scene(entries)
-            occupied = np.argwhere(sess.observe().height_m > CLUTTER_HEIGHT_M)
+            occupied = np.argwhere(sess.observe().occupied())  # as the exploration's draw
             if len(occupied) == 0:
                 break
             row, col = occupied[int(rng.integers(len(occupied)))]

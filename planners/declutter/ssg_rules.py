@@ -66,10 +66,12 @@ def grasp_frame(
     return T
 
 
-def _pixels_in_rect(
+def _rect_coords(
     hm: Heightmap, centre_xy: np.ndarray, along: np.ndarray, half_len: float, half_wid: float
-) -> np.ndarray:
-    """Heights of the pixels whose centres lie in a rectangle (world, m) of the table."""
+) -> tuple[np.ndarray, np.ndarray]:
+    """The pixels whose centres lie in a rectangle of the table (world, m) centred at
+    ``centre_xy`` with its length along ``along``: a bool H×W mask, and each such pixel's
+    coordinate along ``along`` from the centre (m)."""
     ws = hm.workspace
     n = ws.pixels
     rows, cols = np.indices((n, n))
@@ -79,6 +81,14 @@ def _pixels_in_rect(
     a = px * along[0] + py * along[1]
     b = -px * along[1] + py * along[0]
     inside = (np.abs(a) <= half_len) & (np.abs(b) <= half_wid)
+    return inside, a[inside]
+
+
+def _pixels_in_rect(
+    hm: Heightmap, centre_xy: np.ndarray, along: np.ndarray, half_len: float, half_wid: float
+) -> np.ndarray:
+    """Heights of the pixels whose centres lie in a rectangle (world, m) of the table."""
+    inside, _ = _rect_coords(hm, centre_xy, along, half_len, half_wid)
     return np.asarray(hm.height_m[inside])
 
 
@@ -162,16 +172,8 @@ def scoop_clears(
     plate_m = spec.scoop_length_m * math.cos(alpha_rad)
     depth = plate_m + rules.palm_depth_m
     centre = np.asarray(tip_xy_m[:2], dtype=float) - d * depth / 2
-    ws = hm.workspace
-    n = ws.pixels
-    rows, cols = np.indices((n, n))
-    x0, y0 = ws.origin_xy_m
-    px = x0 + (cols + 0.5) * ws.resolution_m - centre[0]
-    py = y0 + (rows + 0.5) * ws.resolution_m - centre[1]
-    a = px * d[0] + py * d[1]
-    b = -px * d[1] + py * d[0]
-    inside = (np.abs(a) <= depth / 2) & (np.abs(b) <= spec.scoop_width_m / 2)
-    behind = depth / 2 - a[inside]  # distance behind the tip (m)
+    inside, a = _rect_coords(hm, centre, d, depth / 2, spec.scoop_width_m / 2)
+    behind = depth / 2 - a  # distance behind the tip (m)
     underside = np.minimum(behind, plate_m) * math.tan(alpha_rad)
     return bool(np.all(hm.height_m[inside] <= underside + rules.clearance_tolerance_m))
 
