@@ -27,7 +27,7 @@ primitives:
 - grasp
 objects_per_scene: 12
 max_failures_in_row: 10
-transitions: 600
+transitions: 2000
 workers: 2
 seed: 0
 width: 32
