@@ -28,8 +28,8 @@ primitives:
 - grasp
 objects_per_scene: 12
 max_failures_in_row: 10
-transitions: 400
-workers: 1
+transitions: 1500
+workers: 2
 seed: 0
 width: 32
 replay_per_step: 1
@@ -41,5 +41,5 @@ learning:
   weight_decay: 0.03125
   epsilon_start: 0.5
   epsilon_end: 0.1
-  epsilon_decay_steps: 300
+  epsilon_decay_steps: 800
   target_update_steps: 50
