@@ -10,6 +10,11 @@ ROOMS := app behaviors vision devices sim_cell planners
 # (tests/leak_guard.py), and the run is killed a minute later.
 TEST_TIMEOUT_S ?= 2400
 
+# numpy picks its SIMD kernels by CPU (AVX2 or AVX-512 on x86-64), and their last-bit
+# differences grow over a simulated grasp into another outcome on a few marginal trials. The
+# suite runs numpy's AVX2 kernels on every x86-64 machine, so a seeded test gives one result.
+NUMPY_SIMD := $(if $(filter x86_64,$(shell uname -m)),NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL AVX512_SPR")
+
 .PHONY: run test typecheck lint bench clean system-deps
 
 $(STAMP): pyproject.toml
@@ -41,7 +46,7 @@ test: $(STAMP) system-deps
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(MAKE) --no-print-directory typecheck
-	timeout --signal=USR1 --kill-after=60 $(TEST_TIMEOUT_S) $(BIN)/python -m pytest
+	$(NUMPY_SIMD) timeout --signal=USR1 --kill-after=60 $(TEST_TIMEOUT_S) $(BIN)/python -m pytest
 
 # mypy reads the package through a link named scoopcell to the repository (the editable
 # install's import hook is invisible to it): strict on planners, vision, devices (pyproject.toml).

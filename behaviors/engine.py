@@ -49,7 +49,9 @@ class CheckedDevice:
     estop's stop that arrives before the motion starts would otherwise be forgotten by it,
     and the motion would run to its end in an estopped cell."""
 
-    WATCH_PERIOD_S = 0.02  # s between the watcher's checks
+    # s between the watcher's checks: a simulated arm runs a 2 s move in ~25 ms of wall time
+    # on a fast machine, so a slower watch let such a move finish in an estopped cell
+    WATCH_PERIOD_S = 0.005
 
     def __init__(
         self,
@@ -81,12 +83,14 @@ class CheckedDevice:
         finished = threading.Event()
 
         def watch() -> None:
-            while not finished.wait(self.WATCH_PERIOD_S):
+            while True:
                 try:
                     self._check()
                 except Preempted:
                     with contextlib.suppress(DeviceError):
                         stop()
+                if finished.wait(self.WATCH_PERIOD_S):
+                    return
 
         watcher = threading.Thread(target=watch, name="checked-device-watch", daemon=True)
         watcher.start()

@@ -50,14 +50,16 @@ def _hand(emu: DynamixelBusEmulator, **kw) -> DynamixelScoopHand:  # type: ignor
 def test_the_dovetails_and_tendons_go_to_their_calibrated_goals(bus: DynamixelBusEmulator) -> None:
     with _hand(bus) as h:
         assert isinstance(h, ScoopHand)
+        # a move returns once every motor is within the driver's position tolerance of its goal
+        at_goal_rad = h.config.position_tolerance_ticks / PER_RAD + 1e-6
         s = h.set_dovetails(-0.5, 0.8)
         assert bus.motors[1].get("goal", 4) == round(2048 - 0.5 * PER_RAD)
         assert bus.motors[2].get("goal", 4) == round(2048 - 0.8 * PER_RAD)
-        assert s.dovetail_rad == pytest.approx((-0.5, 0.8), abs=0.01)
+        assert s.dovetail_rad == pytest.approx((-0.5, 0.8), abs=at_goal_rad)
         s = h.close_scoop(1.0)
-        assert s.scoop_rad == pytest.approx(SoftScoopGripperSpec().scoop_max_close_rad, abs=0.01)
+        assert s.scoop_rad == pytest.approx(SoftScoopGripperSpec().scoop_max_close_rad, abs=at_goal_rad)
         s = h.open_scoop()
-        assert abs(s.scoop_rad) < 0.01
+        assert abs(s.scoop_rad) < at_goal_rad
 
 
 def test_the_finger_tendon_stalls_on_an_object_at_its_effort_limit(bus: DynamixelBusEmulator) -> None:
