@@ -31,16 +31,27 @@ from scoopcell.app.declutter.config import load_cell, load_train_config  # noqa:
 from scoopcell.app.declutter.scenes import PlacedEntry, random_scene  # noqa: E402
 from scoopcell.app.declutter.session import DeclutterSession  # noqa: E402
 from scoopcell.planners.declutter.actions import PixelAction  # noqa: E402
+from scoopcell.planners.declutter.ssg_rules import free_table_behind_m  # noqa: E402
 
 
-def _grasp(
-    sess: DeclutterSession, entries: list[PlacedEntry], row: int, col: int, k: int
-) -> tuple[bool, bool, bool]:
-    """(held, hand says held, executed) of one grasp on the scene ``entries``."""
+def _grasp(sess: DeclutterSession, entries: list[PlacedEntry], row: int, col: int, k: int) -> dict:
+    """One grasp on the scene ``entries``: held (physics), the hand's verdict, executed, whether
+    the heightmap showed free table for the tip behind the pixel (``free_table_behind_m``), and
+    whether the descent stopped over 2 cm above its target (on something, not the table)."""
     sess.place_scene(entries)
     hm = sess.observe()
-    result, _ = sess.execute(PixelAction("grasp", k, row, col), hm)
-    return result.physics_success, result.motor_success, result.executed
+    action = PixelAction("grasp", k, row, col)
+    p = sess.primitives
+    free = free_table_behind_m(hm, action.point_m(hm), action.yaw_rad, p.spec, p.rules)  # type: ignore[union-attr]
+    result, _ = sess.execute(action, hm)
+    d = result.details
+    return {
+        "held": result.physics_success,
+        "said": result.motor_success,
+        "executed": result.executed,
+        "free_band": free is not None,
+        "stopped_high": result.executed and d.get("contact_z_m", 0.0) - d.get("target_z_m", 0.0) > 0.02,
+    }
 
 
 def isolated(sess: DeclutterSession, names: list[str], headings: int, rng: np.random.Generator) -> dict:
@@ -55,9 +66,9 @@ def isolated(sess: DeclutterSession, names: list[str], headings: int, rng: np.ra
         row, col = sess.cell.workspace.world_to_pixel(np.asarray(entries[0].position_m[:2]))
         per[name] = 0
         for k in range(0, 16, 16 // headings):
-            held, said, _ = _grasp(sess, entries, row, col, k)
-            per[name] += int(held)
-            motor += int(said)
+            g = _grasp(sess, entries, row, col, k)
+            per[name] += int(g["held"])
+            motor += int(g["said"])
         print(f"isolated {name}: {per[name]}/{headings}", file=sys.stderr, flush=True)
     return {"held": sum(per.values()), "of": len(per) * headings, "motor_held": motor, "per_object": per}
 
@@ -65,8 +76,10 @@ def isolated(sess: DeclutterSession, names: list[str], headings: int, rng: np.ra
 def clutter(
     sess: DeclutterSession, names: list[str], scenes: int, grasps: int, rng: np.random.Generator
 ) -> dict:
-    """Random grasps (a pixel of the clutter, an orientation) on seeded 12-object scenes."""
+    """Random grasps (a pixel of the clutter, an orientation) on seeded 12-object scenes; with
+    how many found no free table for the tip behind the pixel, and how those fared."""
     held = motor = executed = n = 0
+    no_band = {"executed": 0, "held": 0, "stopped_high": 0}
     for s in range(scenes):
         sess.drop_scene(random_scene(sess.objects, names, 12, rng), rng)
         entries = sess.scene_entries()
@@ -76,10 +89,15 @@ def clutter(
             if len(occupied) == 0:
                 break
             row, col = occupied[int(rng.integers(len(occupied)))]
-            h, m, e = _grasp(sess, entries, int(row), int(col), int(rng.integers(16)))
-            held, motor, executed, n = held + int(h), motor + int(m), executed + int(e), n + 1
+            g = _grasp(sess, entries, int(row), int(col), int(rng.integers(16)))
+            held, motor, n = held + int(g["held"]), motor + int(g["said"]), n + 1
+            executed += int(g["executed"])
+            if g["executed"] and not g["free_band"]:
+                no_band["executed"] += 1
+                no_band["held"] += int(g["held"])
+                no_band["stopped_high"] += int(g["stopped_high"])
         print(f"clutter scene {s}: {held}/{n} so far", file=sys.stderr, flush=True)
-    return {"held": held, "of": n, "motor_held": motor, "executed": executed}
+    return {"held": held, "of": n, "motor_held": motor, "executed": executed, "no_free_band": no_band}
 
 
 def main() -> int:
