@@ -10,8 +10,8 @@ learned policy starts from: the rate its first transitions teach.
 A grasp counts as held when the physics says so (the object touching only the hand after the
 lift); the hand's own verdict (finger motor) is counted beside it.
 
-Usage: .venv/bin/python benchmarks/declutter_grasp.py [--cell FILE] [--headings 4] [--scenes 4]
-[--grasps 6] [--seed 7]
+Usage: .venv/bin/python benchmarks/declutter_grasp.py [--train-config FILE] [--headings 4]
+[--scenes 4] [--grasps 6] [--seed 7] [--skip-isolated]
 """
 
 from __future__ import annotations
@@ -33,11 +33,14 @@ from scoopcell.app.declutter.session import DeclutterSession  # noqa: E402
 from scoopcell.planners.declutter.actions import PixelAction  # noqa: E402
 from scoopcell.planners.declutter.ssg_rules import free_table_behind_m  # noqa: E402
 
+STOPPED_HIGH_M = 0.02  # a descent that ended this far above its target stopped on something
+
 
 def _grasp(sess: DeclutterSession, entries: list[PlacedEntry], row: int, col: int, k: int) -> dict:
     """One grasp on the scene ``entries``: held (physics), the hand's verdict, executed, whether
     the heightmap showed free table for the tip behind the pixel (``free_table_behind_m``), and
-    whether the descent stopped over 2 cm above its target (on something, not the table)."""
+    whether the descent stopped over ``STOPPED_HIGH_M`` above its target (on something, not the
+    table). The scene is put back and seen afresh first."""
     sess.place_scene(entries)
     hm = sess.observe()
     action = PixelAction("grasp", k, row, col)
@@ -50,7 +53,8 @@ def _grasp(sess: DeclutterSession, entries: list[PlacedEntry], row: int, col: in
         "said": result.motor_success,
         "executed": result.executed,
         "free_band": free is not None,
-        "stopped_high": result.executed and d.get("contact_z_m", 0.0) - d.get("target_z_m", 0.0) > 0.02,
+        "stopped_high": result.executed
+        and d.get("contact_z_m", 0.0) - d.get("target_z_m", 0.0) > STOPPED_HIGH_M,
     }
 
 
