@@ -352,10 +352,17 @@ class SimArm:
                 T[:3, :3] = (R0 * Rotation.from_rotvec(rotvec * s_path)).as_matrix()
                 T[:3, 3] = p0 + (p1 - p0) * s_path + offset * n
                 try:
-                    q = self.kin.ik(T, q).q_rad
+                    q_next = self.kin.ik(T, q).q_rad
                 except UnreachableError:
                     status = "stopped"
                     break
+                # A joint at its limit makes the IK answer on another branch (the wrist turned
+                # through 2 rad, the arm slammed across in one period): a real controller
+                # faults on that speed, so the move ends where it is instead.
+                if np.any(np.abs(q_next - q) > 2.0 * self.limits.max_velocity * self._period_s):
+                    status = "stopped"
+                    break
+                q = q_next
                 self._hold, self._hold_sent = q, False
                 self.world.advance(self._period_s)
         finally:

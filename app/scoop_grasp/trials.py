@@ -71,6 +71,8 @@ class GraspOverrides(StrictModel):
     contact_force_n: Annotated[float, Field(gt=0.0, le=50.0)] | None = None
     slide_force_n: Annotated[float, Field(gt=0.0, le=50.0)] | None = None
     slide_speed_m_s: Annotated[float, Field(gt=0.0, le=0.5)] | None = None
+    slide_stop_n: Annotated[float, Field(gt=0.0, le=500.0)] | None = None
+    tuck_stop_n: Annotated[float, Field(gt=0.0, le=500.0)] | None = None
     attack_rad: Annotated[float, Field(ge=0.0, le=0.5)] | None = None
     clearance_m: Annotated[float, Field(ge=0.0, le=0.1)] | None = None
     overtravel_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None

@@ -50,6 +50,11 @@ class ScoopGraspSettings:
     contact_force_n: float = 3.0
     slide_force_n: float = 25.0
     slide_speed_m_s: float = 0.05
+    # The slide and the tuck end where the force against their travel rises this much above
+    # its start (N): the fingers landed on the object, or the wedge jammed on one pinned at a
+    # wall. Pressing on, the stiff arm crushes it (a bowl's rim into the table at 440 N).
+    slide_stop_n: float | None = 50.0
+    tuck_stop_n: float | None = 25.0
     attack_rad: float = math.radians(8.0)  # tip down: the wedge leads and presses into the mat
     clearance_m: float = 0.02
     overtravel_m: float = 0.08  # the object is pushed ahead as the wedge gets under it
@@ -287,9 +292,16 @@ class ScoopGrasp:
     def _do_slide(self) -> tuple[str, str | None]:
         assert self._poses is not None
         r = self.arm.force_move_linear(
-            self._poses.T_slide_end, -self._poses.normal_world, self.s.slide_force_n, self.s.slide_speed_m_s
+            self._poses.T_slide_end,
+            -self._poses.normal_world,
+            self.s.slide_force_n,
+            self.s.slide_speed_m_s,
+            stop_force_n=self.s.slide_stop_n,
         )
-        return ("succeeded", None) if r.status == "done" else ("failed", f"slide ended {r.status}")
+        # Stopped by resistance, the wedge is as far under as it goes: the fingers close there.
+        return (
+            ("succeeded", None) if r.status in ("done", "contact") else ("failed", f"slide ended {r.status}")
+        )
 
     def _do_flex(self) -> tuple[str, str | None]:
         assert self._poses is not None
@@ -320,7 +332,11 @@ class ScoopGrasp:
             T[:3, 3] += self.s.tuck_m * u / np.linalg.norm(u)
             with contextlib.suppress(MotionRejected):
                 self.arm.force_move_linear(
-                    T, -self._poses.normal_world, self.s.slide_force_n, self.s.slide_speed_m_s / 2
+                    T,
+                    -self._poses.normal_world,
+                    self.s.slide_force_n,
+                    self.s.slide_speed_m_s / 2,
+                    stop_force_n=self.s.tuck_stop_n,
                 )
         if self.s.close_scoop and not self._slender:
             self.hand.close_scoop(self.s.cage_effort)

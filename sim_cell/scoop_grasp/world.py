@@ -109,6 +109,14 @@ class SsgWorld(PhysicsWorld):
         )
         for link in idx.finger_links:
             bc.changeDynamics(self.robot, link, lateralFriction=g.finger_friction)
+        # Friction anchors: Bullet keeps each contact's friction anchored where it began instead
+        # of re-anchoring it every step. Without them a pinched object drifted out of the hand
+        # well inside its friction cone (a 118 g mug held at about 10 N by finger and scoop,
+        # 1.2 N of weight, slid out during the lift); anchored, the Coulomb limit still holds
+        # (an object slips once |f_t| > mu f_n). Exp. 1 went 96 -> 101/110 and Exp. 2 81 -> 88/198
+        # with this alone (README, the scoop grasp's figures).
+        for link in (*idx.finger_links, idx.scoop_link, idx.palm_link, *idx.scoop_tile_links):
+            bc.changeDynamics(self.robot, link, frictionAnchor=1)
         for link, k_n_m in zip(idx.scoop_tile_links, self._tile_stiffness().values(), strict=True):
             bc.changeDynamics(
                 self.robot, link, lateralFriction=g.scoop_friction, collisionMargin=COLLISION_MARGIN_M
@@ -154,6 +162,9 @@ class SsgWorld(PhysicsWorld):
             self.cache_dir,
             lateral_friction,
         )
+        # The object's contacts anchored too (the hand's are, see ``_reset_arm``): on the table
+        # and on the hand it holds by static friction without drifting.
+        self.bc.changeDynamics(body, -1, frictionAnchor=1)
         placed = PlacedObject(body, obj)
         self.objects.append(placed)
         return placed

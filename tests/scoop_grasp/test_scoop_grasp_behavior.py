@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
-from scoopcell.app.scoop_grasp.run import against_wall_xy, dropoff_pose
+from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings, dropoff_pose
 from scoopcell.app.scoop_grasp.sim_service import SsgBenchClients, connect_ssg_bench, serve_ssg_bench
 from scoopcell.app.scoop_grasp.trials import (
     load_ssg_trials,
@@ -200,3 +200,73 @@ def test_experiment_1_runs_on_an_objects_file_of_meshes() -> None:
     results = [run_ssg_trial(s) for s in specs]
     assert all(r.error is None for r in results), [r.error for r in results]
     assert sum(r.success for r in results) >= 4, [(r.object, r.failed_in, r.contacts) for r in results]
+
+
+def _wall_grasp_peaks(spec_index: int, **overrides: float | None) -> tuple[float, float, str | None]:
+    """Rerun Exp. 2 trial ``spec_index`` on its seeded bench (with grasp ``overrides``) and
+    return the largest push of the object on the table and wall together (N), the TCP's
+    fastest speed over one physics step (m/s) and the state the grasp failed in."""
+    path = ROOT / "config" / "trials" / "ssg_exp2.yaml"
+    spec = plan_ssg_trials(load_ssg_trials(path), path)[spec_index]
+    cell = load_ssg_cell(CELL)
+    sim = build_ssg_sim_cell(cell, seed=spec.seed)
+    try:
+        obj = load_object_set()[spec.object]
+        placed = sim.world.place_object(
+            obj, against_wall_xy(cell, obj, spec.xy_m, spec.yaw_rad), spec.yaw_rad, spec.object_friction
+        )
+        sim.world.advance(0.5)
+        w = sim.world
+        walls = [w.table, *w.furniture.values()]
+        peak_n, peak_m_s = [0.0], [0.0]
+        last: list[tuple[float, np.ndarray]] = []
+
+        def watch() -> None:
+            f = sum(c[9] for b in walls for c in w.bc.getContactPoints(placed.body, b))
+            peak_n[0] = max(peak_n[0], f)
+            p = sim.arm.tcp_pose()[:3, 3]
+            if last and w.time_s > last[0][0]:
+                peak_m_s[0] = max(
+                    peak_m_s[0], float(np.linalg.norm(p - last[0][1])) / (w.time_s - last[0][0])
+                )
+            last[:] = [(w.time_s, p)]
+
+        w.add_step_hook(watch)
+        settings = bench_grasp_settings(
+            cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000, **overrides
+        )
+        rep = run_single_grasp(
+            sim.arm,
+            sim.hand,
+            sim.camera,
+            cell.gripper.geometry(),
+            settings,
+            tuple(cell.arm.home_q_rad),
+            clock=lambda: w.time_s,
+            object_name=spec.object,
+        )
+        return peak_n[0], peak_m_s[0], rep.failed_in
+    finally:
+        sim.close()
+
+
+def test_a_slide_that_lands_the_fingers_on_the_object_stops_instead_of_crushing_it() -> None:
+    """Exp. 2, down the wall, the metal bowl (trial 55): the bowl reaches farther from the wall
+    than the fingers stand from the scoop, so the fingers land on its rim. Without a stop on
+    the force against the travel the stiff arm drove on and pressed the bowl into the table at
+    over 400 N; the slide now ends where the resistance rises 50 N above its start."""
+    crushed_n, _, _ = _wall_grasp_peaks(55, slide_stop_n=None, tuck_stop_n=None)
+    assert crushed_n > 300.0  # what pressing on does
+    stopped_n, _, failed_in = _wall_grasp_peaks(55)
+    assert stopped_n < 100.0, (stopped_n, crushed_n)
+    assert failed_in not in ("slide", "flex", "cage")  # a stop on force is the slide's end, not a failure
+
+
+def test_a_force_move_that_drives_a_joint_into_its_limit_stops_instead_of_slamming_the_arm() -> None:
+    """Exp. 2 trial 151 (a mug against the wall, the table slide): the tuck's line needed the
+    wrist's last joint past its limit, the IK answered on another branch 2 rad away, and the
+    arm slammed across in one period (the TCP at 13 m/s), crushing the mug into the wall at
+    660 N. The force move now ends there."""
+    wall_n, tcp_m_s, _ = _wall_grasp_peaks(151)
+    assert tcp_m_s < 1.0, tcp_m_s
+    assert wall_n < 100.0, wall_n

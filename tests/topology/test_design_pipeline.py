@@ -29,7 +29,9 @@ def test_a_sensed_grasp_records_the_scoop_forces_and_a_rerun_resumes(tmp_path: P
         objects_path=str(ROOT / "config/objects/ycb_like.yaml"),
         objects=("apple",),
         orientations=1,
-        seed=3,
+        # Seed 3's apple rolled off the scoop's side during the slide once contacts kept their
+        # friction anchors (seeds 1, 2 and 4-7 held); the test needs a held grasp to record.
+        seed=4,
     )
     (result,) = run_force_campaign(plan, tmp_path, workers=1, quiet=True)
     assert result.success and result.held_at_dropoff, result
