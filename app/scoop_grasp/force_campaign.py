@@ -27,7 +27,6 @@ import numpy as np
 from scoopcell.app.campaigns.engine import TrialProgress, run_campaign
 from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
-from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.planners.contact_grid import ForceGrid
 from scoopcell.planners.grippers.scoop_plate_design import ScoopPlateDesign
 
@@ -133,7 +132,7 @@ def _sensed_grasp(
     spec: ForceTrialSpec, sim: Any, cell: Any
 ) -> tuple[ForceTrialResult, dict[str, np.ndarray]]:
     """Place the object, mount the sensors, run the grasp; the result and the recorded maps."""
-    from scoopcell.app.scoop_grasp.run import bench_grasp_settings
+    from scoopcell.app.scoop_grasp.run import bench_grasp_settings, grasp_in_sim
     from scoopcell.sim_cell.plate_force_sensor import PlateForceSensor, PlateSensorMount
 
     p = spec.plan
@@ -164,18 +163,11 @@ def _sensed_grasp(
             sensor.stop()
 
     settings = bench_grasp_settings(cell, plane="table", objective="f_o2", seed=spec.seed % 10_000)
-    rep = run_single_grasp(
-        sim.arm,
-        sim.hand,
-        sim.camera,
-        cell.gripper.geometry(),
-        settings,
-        tuple(cell.arm.home_q_rad),
-        on_event=on_event,
-        held=lambda: sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], floor_z),
-        clock=lambda: sim.world.time_s,
-        object_name=spec.object,
-    )
+
+    def held() -> bool:
+        return bool(sim.world.held_in_hand(placed, sim.arm.tcp_pose()[:3, 3], floor_z))
+
+    rep = grasp_in_sim(sim, cell, settings, spec.object, on_event=on_event, held=held)
     sensor.stop()
     rec = sensor.recording
     result = ForceTrialResult(

@@ -27,7 +27,7 @@ from scoopcell.app.runs.recording_sources import DeviceStreamRecorder, open_run_
 from scoopcell.app.runs.run_log import RunLog
 from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
 from scoopcell.app.scoop_grasp.sim_service import connect_ssg_bench, serve_ssg_bench
-from scoopcell.behaviors.scoop_grasp.executor import PlaneName, ScoopGraspSettings
+from scoopcell.behaviors.scoop_grasp.executor import PlaneName, ScoopGraspReport, ScoopGraspSettings
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config
 from scoopcell.planners.objects import GraspObject
@@ -53,6 +53,31 @@ def bench_grasp_settings(cell: SsgCellFile, **overrides: Any) -> ScoopGraspSetti
     the carry to its drop-off; ``overrides`` set any other field."""
     base = cell.arm.base_pose.xyz_m
     return ScoopGraspSettings(arm_base_xy_m=(base[0], base[1]), dropoff_pose=dropoff_pose(cell), **overrides)
+
+
+def grasp_in_sim(
+    sim: SsgSimCell,
+    cell: SsgCellFile,
+    settings: ScoopGraspSettings,
+    object_name: str,
+    on_event: Callable[[str, dict[str, Any]], None] | None = None,
+    held: Callable[[], bool] | None = None,
+    camera: Any = None,
+) -> ScoopGraspReport:
+    """One scoop grasp on a simulated bench, on its own arm, hand and camera (``camera``
+    instead, e.g. a recording wrapper), timed by the simulated clock, from the bench's home."""
+    return run_single_grasp(
+        sim.arm,
+        sim.hand,
+        camera if camera is not None else sim.camera,
+        cell.gripper.geometry(),
+        settings,
+        tuple(cell.arm.home_q_rad),
+        on_event=on_event,
+        held=held,
+        clock=lambda: sim.world.time_s,
+        object_name=object_name,
+    )
 
 
 def against_wall_xy(

@@ -33,7 +33,6 @@ from scoopcell.app.runs.recording_sources import TrialRecording
 from scoopcell.app.runs.voxel_files import save_voxels
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.scene_voxels import scene_voxels
-from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.planners.grippers.scoop_part import ScoopParams
 from scoopcell.planners.specs import StrictModel
 
@@ -272,7 +271,7 @@ def _contact_probe(sim: Any, placed: Any, contacts: list[str]) -> Callable[[str,
 
 def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     """Build the bench, place the object, run the scoop grasp, judge by the physics."""
-    from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
+    from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings, grasp_in_sim
     from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     t0 = time.perf_counter()
@@ -312,18 +311,8 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
                 rec.on_task_event(name, data)
             probe(name, data)
 
-        rep = run_single_grasp(
-            sim.arm,
-            sim.hand,
-            rec.camera(sim.camera) if rec else sim.camera,
-            cell.gripper.geometry(),
-            settings,
-            tuple(cell.arm.home_q_rad),
-            on_event=note,
-            held=held,
-            clock=lambda: sim.world.time_s,
-            object_name=spec.object,
-        )
+        camera = rec.camera(sim.camera) if rec else None
+        rep = grasp_in_sim(sim, cell, settings, spec.object, on_event=note, held=held, camera=camera)
         return SsgTrialResult(
             index=spec.index,
             object=spec.object,

@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
-from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings, dropoff_pose
+from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings, dropoff_pose, grasp_in_sim
 from scoopcell.app.scoop_grasp.sim_service import SsgBenchClients, connect_ssg_bench, serve_ssg_bench
 from scoopcell.app.scoop_grasp.trials import (
     load_ssg_trials,
@@ -235,16 +235,7 @@ def _wall_grasp_peaks(spec_index: int, **overrides: float | None) -> tuple[float
         settings = bench_grasp_settings(
             cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000, **overrides
         )
-        rep = run_single_grasp(
-            sim.arm,
-            sim.hand,
-            sim.camera,
-            cell.gripper.geometry(),
-            settings,
-            tuple(cell.arm.home_q_rad),
-            clock=lambda: w.time_s,
-            object_name=spec.object,
-        )
+        rep = grasp_in_sim(sim, cell, settings, spec.object)
         return peak_n[0], peak_m_s[0], rep.failed_in
     finally:
         sim.close()
