@@ -351,15 +351,8 @@ class SimArm:
                 T = np.eye(4)
                 T[:3, :3] = (R0 * Rotation.from_rotvec(rotvec * s_path)).as_matrix()
                 T[:3, 3] = p0 + (p1 - p0) * s_path + offset * n
-                try:
-                    q_next = self.kin.ik(T, q).q_rad
-                except UnreachableError:
-                    status = "stopped"
-                    break
-                # A joint at its limit makes the IK answer on another branch (the wrist turned
-                # through 2 rad, the arm slammed across in one period): a real controller
-                # faults on that speed, so the move ends where it is instead.
-                if np.any(np.abs(q_next - q) > 2.0 * self.limits.max_velocity * self._period_s):
+                q_next = self._next_set_point(T, q)
+                if q_next is None:
                     status = "stopped"
                     break
                 q = q_next
@@ -373,6 +366,19 @@ class SimArm:
         return MoveResult(
             status, self.world.time_s - t0, self.joint_state().q_rad, self.tcp_pose(), self.ft.wrench()
         )
+
+    def _next_set_point(self, T_world_tcp: np.ndarray, q_rad: np.ndarray) -> np.ndarray | None:
+        """The joints (rad) for the next period's TCP target, from ``q_rad``; None where the arm
+        cannot follow: out of reach, or the IK answered on another branch — a joint at its
+        limit, the wrist turned through 2 rad in one period and the arm slammed across (a
+        real controller faults on that speed)."""
+        try:
+            q_next = self.kin.ik(T_world_tcp, q_rad).q_rad
+        except UnreachableError:
+            return None
+        if np.any(np.abs(q_next - q_rad) > 2.0 * self.limits.max_velocity * self._period_s):
+            return None
+        return np.asarray(q_next)
 
     def hold_current(self) -> None:
         """Hold the measured joints (after the world has put the arm somewhere by hand)."""
