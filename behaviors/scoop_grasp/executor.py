@@ -336,9 +336,7 @@ class ScoopGrasp:
                     -self._poses.normal_world,
                     self.s.slide_force_n,
                     self.s.slide_speed_m_s / 2,
-                    # toward a wall the object leans on, resistance is the wall holding it while
-                    # the wedge gets under: the tuck pushes as hard as the slide did
-                    stop_force_n=self.s.slide_stop_n if self._at_wall else self.s.tuck_stop_n,
+                    stop_force_n=self.s.tuck_stop_n,
                 )
         if self.s.close_scoop and not self._slender:
             self.hand.close_scoop(self.s.cage_effort)
