@@ -115,6 +115,11 @@ class ConvexBody:
             inside[idx] = (flat[idx] @ self.A.T - self.b).max(axis=1) <= 0.0
         return inside.reshape(pts.shape[:-1])
 
+    def within(self, pts: np.ndarray, margin_m: float) -> np.ndarray:
+        """Whether each point (…, 3) is inside the hull grown by ``margin_m`` (every plane
+        pushed out by it: a point that close to a face, or a little farther off an edge)."""
+        return np.asarray((pts @ self.A.T - self.b).max(axis=-1) <= margin_m)
+
     def inward_normal(self, pts: np.ndarray) -> np.ndarray:
         """The inward normal of the facet nearest each point (…, 3) inside the hull."""
         depth = pts @ self.A.T - self.b

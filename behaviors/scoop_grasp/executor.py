@@ -67,7 +67,6 @@ class ScoopGraspSettings:
     slender_ratio: float = 1.5  # taller than this times its narrowest width: the scoop stays open
     curl_for_tall: bool = True  # on the table, objects taller than the fingers: slide with them curled
     back_off_m: float = 0.02  # against the slide before the lift (an object pinned by the scoop drags)
-    wall_back_off_m: float = 0.05  # the same, on the table toward a wall the object leans on
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5  # of the joint limits, where the straight carry is not possible
     carry_speed_m_s: float = 0.1
@@ -125,7 +124,6 @@ class ScoopGrasp:
         self._poses: ScoopGraspPoses | None = None
         self._tall = False
         self._slender = False
-        self._at_wall = False
 
     def handlers(self) -> dict[str, Callable[[], tuple[str, str | None]]]:
         """Each state's handler: it returns the outcome and, when not ``succeeded``, why."""
@@ -196,7 +194,6 @@ class ScoopGrasp:
             ]
             if walls:  # straight at the wall it leans on: the wall holds it while the wedge gets under
                 hint, at_wall = -walls[0].normal, True
-        self._at_wall = at_wall
         T_wp = sliding_frame(plane.normal, plane.offset_m, hull, hint)
         obj = object_in_plane(self._name, hull, T_wp)
         plan = plan_on_bench(
@@ -344,12 +341,14 @@ class ScoopGrasp:
 
     def _do_lift(self) -> tuple[str, str | None]:
         """Back off against the slide, then straight up: an object the scoop pushed against a
-        wall, lifted there, drags on the wall and is pulled out of the hand (the table toward a
-        wall: 12/44 carried with a 2 cm back-off, 25/44 with 5 cm)."""
+        wall, lifted there, drags on the wall and is pulled out of the hand. Not far: an object
+        that leans on the wall stays there while the scoop backs out from under it (the table
+        toward a wall, seeds 3302 / 9302: 66 / 70 of 99 carried with 5 cm, 71 / 71 with 3 cm,
+        73 / 72 with 2 cm)."""
         assert self._poses is not None
         n = self._poses.normal_world
         u = self._poses.T_slide_end[:3, 0] - (self._poses.T_slide_end[:3, 0] @ n) * n
-        back_m = self.s.wall_back_off_m if self._at_wall else self.s.back_off_m
+        back_m = self.s.back_off_m
         if back_m > 0.0 and np.linalg.norm(u) > 1e-6:
             T = self.arm.tcp_pose()
             T[:3, 3] += 0.002 * n - back_m * u / np.linalg.norm(u)

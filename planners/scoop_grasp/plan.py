@@ -115,6 +115,11 @@ class ScoopGraspModel:
     # of its foot the scoop carries): on the table, where the scoop lifts it; not down a wall,
     # where the object stands on the table and the fingers press it against the scoop.
     carried_on_scoop: bool = True
+    # Whether the fingers, straight, must be clear of the object where the slide ends: down a
+    # wall they slide extended at the palm's height, and land on an object that stands out
+    # from the wall further than that (the slide stops there, the scoop not yet beside it). On
+    # the table an object taller than them is slid under curled fingers.
+    fingers_clear_on_slide: bool = False
 
     def __post_init__(self) -> None:
         hull = self.obj.mesh.convex_hull
@@ -213,6 +218,7 @@ class ScoopGraspModel:
             (verts_S[..., 0].min(-1) >= -g.scoop_length_m / 2)
             & self._tip_first(X)
             & (self._rests_on_scoop(X, grid_O) if self.carried_on_scoop else True)
+            & (self._fingers_clear(pts_O) if self.fingers_clear_on_slide else True)
         )
         n_contacts = valid.sum(1)
         ok = feasible & (n_contacts >= 2)
@@ -225,6 +231,13 @@ class ScoopGraspModel:
             "contact_normals": normals,  # inward (a hard-finger G uses the points only)
             "contact_valid": valid,
         }
+
+    def _fingers_clear(self, pts_O: np.ndarray) -> np.ndarray:
+        """Whether both straight fingers (flex step 0 of ``pts_O``, object frame) stay half a
+        phalanx's thickness clear of the object's hull."""
+        straight = pts_O[:, :, 0]  # (P, 2, K, 3)
+        clash = self._body.within(straight, self.geometry.finger_width_m / 2)
+        return np.asarray(~clash.any(axis=(1, 2)))
 
     def _foot_in_S(self, X: np.ndarray) -> np.ndarray:
         """The foot outline's points (P, K, 2) in S for every individual."""
@@ -304,7 +317,12 @@ def plan_scoop_grasp(
     table bounds). The model is in the plane's frame, so the table and a wall differ only in
     the bounds and in how the plan is executed."""
     t0 = time.perf_counter()
-    model = ScoopGraspModel(obj, geometry or SoftScoopGripperGeometry(), carried_on_scoop=plane != "wall")
+    model = ScoopGraspModel(
+        obj,
+        geometry or SoftScoopGripperGeometry(),
+        carried_on_scoop=plane != "wall",
+        fingers_clear_on_slide=plane == "wall",
+    )
     lo, hi = (bounds or ScoopGraspBounds()).arrays()
     result: GAResult = maximise(model.fitness(objective), lo, hi, seed=seed, settings=settings)
     e = model.evaluate(result.x[None])

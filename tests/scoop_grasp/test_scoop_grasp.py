@@ -13,7 +13,7 @@ import trimesh
 from scoopcell.app.config.objects import load_object_set
 from scoopcell.planners.genetic import maximise
 from scoopcell.planners.grasp_quality import gii, gii_batch, grasp_matrix, grasp_matrix_batch
-from scoopcell.planners.scoop_grasp.plan import ScoopGraspModel, plan_scoop_grasp
+from scoopcell.planners.scoop_grasp.plan import ScoopGraspBounds, ScoopGraspModel, plan_scoop_grasp
 from tests.conftest import run_cli
 
 
@@ -83,6 +83,30 @@ def test_poses_that_push_the_object_aside_or_leave_it_overhanging_are_infeasible
     assert e["gii"][1] == e["gii"][2] == 0.0
     box = ScoopGraspModel(load_object_set()["gelatin_box"])
     assert box.evaluate(np.array([[0.0, 0.0, 0.06, 0.0, 0.0]]))["feasible"].tolist() == [False]
+
+
+def test_down_a_wall_no_feasible_pose_has_the_straight_fingers_in_the_object() -> None:
+    """Down a wall the fingers slide extended, 85 mm off the wall: a pose that ends with them
+    inside an object standing out further (the 182 mm pasta pack, on its 65 x 114 mm face on
+    the wall) is one where they landed on it and the slide stopped short. Checked against
+    the exact distance of each straight finger's axis to the box."""
+    obj = load_object_set()["pasta_pack"]  # in the wall's frame: z out of the wall
+    loose = ScoopGraspModel(obj, carried_on_scoop=False)
+    strict = ScoopGraspModel(obj, carried_on_scoop=False, fingers_clear_on_slide=True)
+    lo, hi = ScoopGraspBounds(d_m=(0.0, 0.15), gamma_rad=(-math.pi / 6, math.pi / 6)).arrays()
+    X = np.random.default_rng(7).uniform(lo, hi, size=(400, 5))
+    was, now = loose.evaluate(X)["feasible"], strict.evaluate(X)["feasible"]
+    assert not (now & ~was).any()  # the rule only removes poses
+    assert (was & ~now).sum() > 20  # and here it removes many
+    straight = strict.to_object(X, strict.finger_points(X))[:, :, 0].reshape(len(X), -1, 3)
+    lo_m, hi_m = obj.mesh.bounds  # a box: its exact distance, not the planner's planes
+    q = np.abs(straight - (lo_m + hi_m) / 2) - (hi_m - lo_m) / 2
+    dist = np.linalg.norm(np.maximum(q, 0.0), axis=-1) + np.minimum(q.max(axis=-1), 0.0)
+    nearest = dist.min(axis=1)
+    half = strict.geometry.finger_width_m / 2
+    assert (nearest[now] > half).all()  # every pose kept: both fingers clear of it
+    # every pose dropped: a finger within a phalanx's half-thickness of it (√3 of that off a corner)
+    assert (nearest[was & ~now] <= half * math.sqrt(3) + 1e-9).all()
 
 
 @pytest.mark.parametrize("name", ["apple", "chips_can", "gelatin_box"])

@@ -242,13 +242,15 @@ def _wall_grasp_peaks(spec_index: int, **overrides: float | None) -> tuple[float
 
 
 def test_a_slide_that_lands_the_fingers_on_the_object_stops_instead_of_crushing_it() -> None:
-    """Exp. 2, down the wall, the metal bowl (trial 55): the bowl reaches farther from the wall
-    than the fingers stand from the scoop, so the fingers land on its rim. Without a stop on
-    the force against the travel the stiff arm drove on and pressed the bowl into the table at
-    over 400 N; the slide now ends where the resistance rises 50 N above its start."""
-    crushed_n, _, _ = _wall_grasp_peaks(55, slide_stop_n=None, tuck_stop_n=None)
-    assert crushed_n > 300.0  # what pressing on does
-    stopped_n, _, failed_in = _wall_grasp_peaks(55)
+    """Exp. 2, down the wall, the gelatin box (trial 66): the plan leaves the straight fingers
+    clear of it, but the wedge entering between box and wall pushes the box out under them
+    and they land on its top. Without a stop on the force against the travel the stiff arm
+    drove on and pressed the box into the table at over 200 N (the metal bowl's rim, before
+    the plan kept the fingers clear of it, at 440 N); the slide now ends where the
+    resistance rises 50 N above its start."""
+    crushed_n, _, _ = _wall_grasp_peaks(66, slide_stop_n=None, tuck_stop_n=None)
+    assert crushed_n > 150.0  # what pressing on does
+    stopped_n, _, failed_in = _wall_grasp_peaks(66)
     assert stopped_n < 100.0, (stopped_n, crushed_n)
     assert failed_in not in ("slide", "flex", "cage")  # a stop on force is the slide's end, not a failure
 
