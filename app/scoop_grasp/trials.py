@@ -33,6 +33,7 @@ from scoopcell.app.runs.recording_sources import TrialRecording
 from scoopcell.app.runs.voxel_files import save_voxels
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.scene_voxels import scene_voxels
+from scoopcell.app.scoop_grasp.wall_sides import side_on_wall_yaws
 from scoopcell.planners.grippers.scoop_part import ScoopParams
 from scoopcell.planners.specs import StrictModel
 
@@ -50,15 +51,18 @@ THESIS_TABLE_3_4: dict[str, tuple[str, str, str]] = {
     "chips_can": ("9/10", "9/9", "9/9"),
     "plastic_funnel": ("8/10", "7/9", "9/9"),
 }
+SIDE_YAW_JITTER_RAD = math.radians(3.0)  # a side laid on the wall by hand: not exactly flat
 THESIS_TOTALS: dict[str, str] = {"exp1": "94/110", "wall": "56/99", "table": "85/99"}
 
 
 class SsgCondition(StrictModel):
-    """One condition: where the object is (free on the table, or against the wall) and the
-    plane the scoop slides on."""
+    """One condition: where the object is — free on the table; against the wall at any yaw
+    (``against_wall``: a box may touch it with a corner, a long object with an end); or with
+    a side of its footprint flat on the wall (``side_on_wall``, as the thesis placed them: the
+    distinct orientations in turn, ±3° each) — and the plane the scoop slides on."""
 
     name: Annotated[str, Field(pattern=r"^[a-z0-9_]+$")]
-    placement: Literal["free", "against_wall"]
+    placement: Literal["free", "against_wall", "side_on_wall"]
     plane: Literal["table", "wall", "auto"]
 
 
@@ -207,11 +211,18 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
     objects = str(objects_path(cfg, path))
     rng = np.random.default_rng(cfg.seed)
     specs: list[SsgTrialSpec] = []
+    known = (
+        load_object_set(Path(objects)) if any(c.placement == "side_on_wall" for c in cfg.conditions) else {}
+    )
     for cond in cfg.conditions:
         for name in cfg.object_names():
             offset = rng.uniform(0.0, math.pi / k)
+            sides = side_on_wall_yaws(known[name]) if cond.placement == "side_on_wall" else ()
             for t in range(k):
                 jitter = rng.uniform(-cfg.xy_jitter_m, cfg.xy_jitter_m, 2)
+                yaw = offset + t * math.pi / k
+                if sides:
+                    yaw = sides[t % len(sides)] + rng.uniform(-SIDE_YAW_JITTER_RAD, SIDE_YAW_JITTER_RAD)
                 specs.append(
                     SsgTrialSpec(
                         index=len(specs),
@@ -222,7 +233,7 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
                         objective=cfg.objective,
                         seed=int(rng.integers(0, 2**31)),
                         xy_m=(float(cx + jitter[0]), float(cy + jitter[1])),
-                        yaw_rad=float(offset + t * math.pi / k),
+                        yaw_rad=float(yaw),
                         cell_path=cell_path,
                         object_friction=cfg.object_friction,
                         objects_path=objects,
@@ -288,7 +299,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     try:
         obj = load_object_set(spec.objects_path)[spec.object]
         xy = spec.xy_m
-        if spec.placement == "against_wall":
+        if spec.placement != "free":
             xy = against_wall_xy(cell, obj, xy, spec.yaw_rad)
         placed = sim.world.place_object(obj, xy, spec.yaw_rad, lateral_friction=spec.object_friction)
         sim.world.advance(0.5)
