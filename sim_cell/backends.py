@@ -352,8 +352,8 @@ class SimArm:
                 T[:3, :3] = (R0 * Rotation.from_rotvec(rotvec * s_path)).as_matrix()
                 T[:3, 3] = p0 + (p1 - p0) * s_path + offset * n
                 q_next = self._next_set_point(T, q)
-                if q_next is None:
-                    status = "stopped"
+                if q_next is None:  # the line leaves the arm's joints: short of the goal
+                    status = "blocked"
                     break
                 q = q_next
                 self._hold, self._hold_sent = q, False

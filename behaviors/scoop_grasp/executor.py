@@ -295,9 +295,12 @@ class ScoopGrasp:
             self.s.slide_speed_m_s,
             stop_force_n=self.s.slide_stop_n,
         )
-        # Stopped by resistance, the wedge is as far under as it goes: the fingers close there.
+        # Stopped by resistance, or where the line leaves the arm's joints (``blocked``), the
+        # wedge is as far under as it goes: the fingers close there.
         return (
-            ("succeeded", None) if r.status in ("done", "contact") else ("failed", f"slide ended {r.status}")
+            ("succeeded", None)
+            if r.status in ("done", "contact", "blocked")
+            else ("failed", f"slide ended {r.status}")
         )
 
     def _do_flex(self) -> tuple[str, str | None]:

@@ -10,6 +10,7 @@ import json
 import math
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -202,10 +203,13 @@ def test_experiment_1_runs_on_an_objects_file_of_meshes() -> None:
     assert sum(r.success for r in results) >= 4, [(r.object, r.failed_in, r.contacts) for r in results]
 
 
-def _wall_grasp_peaks(spec_index: int, **overrides: float | None) -> tuple[float, float, str | None]:
+def _wall_grasp_peaks(
+    spec_index: int, force_moves: list[str] | None = None, **overrides: float | None
+) -> tuple[float, float, str | None]:
     """Rerun Exp. 2 trial ``spec_index`` on its seeded bench (with grasp ``overrides``) and
     return the largest push of the object on the table and wall together (N), the TCP's
-    fastest speed over one physics step (m/s) and the state the grasp failed in."""
+    fastest speed over one physics step (m/s) and the state the grasp failed in; the arm's
+    force moves' end statuses go to ``force_moves``."""
     path = ROOT / "config" / "trials" / "ssg_exp2.yaml"
     spec = plan_ssg_trials(load_ssg_trials(path), path)[spec_index]
     cell = load_ssg_cell(CELL)
@@ -232,6 +236,15 @@ def _wall_grasp_peaks(spec_index: int, **overrides: float | None) -> tuple[float
             last[:] = [(w.time_s, p)]
 
         w.add_step_hook(watch)
+        force_move = sim.arm.force_move_linear
+
+        def noted(*args: Any, **kwargs: Any) -> Any:
+            r = force_move(*args, **kwargs)
+            if force_moves is not None:
+                force_moves.append(r.status)
+            return r
+
+        sim.arm.force_move_linear = noted  # type: ignore[method-assign]
         settings = bench_grasp_settings(
             cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000, **overrides
         )
@@ -259,7 +272,10 @@ def test_a_force_move_that_drives_a_joint_into_its_limit_stops_instead_of_slammi
     """Exp. 2 trial 151 (a mug against the wall, the table slide): the tuck's line needed the
     wrist's last joint past its limit, the IK answered on another branch 2 rad away, and the
     arm slammed across in one period (the TCP at 13 m/s), crushing the mug into the wall at
-    660 N. The force move now ends there."""
-    wall_n, tcp_m_s, _ = _wall_grasp_peaks(151)
+    660 N. The force move now ends there, ``blocked`` (short of its goal), not ``stopped``
+    (the status of an estop's stop, which the cell's engine takes for a preemption)."""
+    statuses: list[str] = []
+    wall_n, tcp_m_s, _ = _wall_grasp_peaks(151, statuses)
     assert tcp_m_s < 1.0, tcp_m_s
     assert wall_n < 100.0, wall_n
+    assert "blocked" in statuses and "stopped" not in statuses, statuses
