@@ -193,13 +193,19 @@ def choose_plane(
     return max(scores, key=scores.__getitem__), scores
 
 
-def complete_on_planes(scene: Scene) -> Scene:
+def complete_on_planes(scene: Scene, wall_near_m: float = 0.02) -> Scene:
     """A camera sees an object from one side; the planes it touches hide the rest. Add the
-    object's points projected onto each touched plane (its footprint on the table, its face
-    on a wall) and rebuild the hull: the hull then reaches the surfaces it rests on."""
+    object's points projected onto each touched plane and rebuild the hull: the hull then
+    reaches the surfaces it rests on. On the table, every point (its footprint: it stands on
+    it); on a wall, only the points within ``wall_near_m`` of it (m): a box flush on the wall
+    gets its hidden back face, a box or a banana touching it with a corner or an end gets that
+    corner, not a wedge of phantom volume from its whole outline to the wall."""
     pts = [scene.object_points]
     for i in scene.touched:
         p = scene.planes[i]
-        pts.append(scene.object_points - np.outer(p.distance_m(scene.object_points), p.normal))
+        near = scene.object_points
+        if p.kind == "wall":
+            near = near[p.distance_m(near) <= wall_near_m]
+        pts.append(near - np.outer(p.distance_m(near), p.normal))
     allp = np.vstack(pts)
     return Scene(scene.planes, scene.object_points, trimesh.convex.convex_hull(allp), list(scene.touched))
