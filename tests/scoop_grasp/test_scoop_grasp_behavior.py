@@ -269,13 +269,35 @@ def test_a_slide_that_lands_the_fingers_on_the_object_stops_instead_of_crushing_
 
 
 def test_a_force_move_that_drives_a_joint_into_its_limit_stops_instead_of_slamming_the_arm() -> None:
-    """Exp. 2 trial 151 (a mug against the wall, the table slide): the tuck's line needed the
-    wrist's last joint past its limit, the IK answered on another branch 2 rad away, and the
-    arm slammed across in one period (the TCP at 13 m/s), crushing the mug into the wall at
-    660 N. The force move now ends there, ``blocked`` (short of its goal), not ``stopped``
-    (the status of an estop's stop, which the cell's engine takes for a preemption)."""
-    statuses: list[str] = []
-    wall_n, tcp_m_s, _ = _wall_grasp_peaks(151, statuses)
-    assert tcp_m_s < 1.0, tcp_m_s
-    assert wall_n < 100.0, wall_n
-    assert "blocked" in statuses and "stopped" not in statuses, statuses
+    """A force move whose line turns the wrist 1.2 rad past where its last joint can go (Exp. 2
+    trial 151's tuck did so before the wall's completion changed its plan): the IK answers on
+    another branch, which once slammed the arm across in one control period (the TCP at
+    13 m/s, a mug crushed into the wall at 660 N). The move now ends there, ``blocked`` (short
+    of its goal), not ``stopped`` (an estop's status, which the engine takes for a
+    preemption); a quarter turn less, the other joints take it up and it ends ``done``."""
+    cell = load_ssg_cell(CELL)
+    sim = build_ssg_sim_cell(cell, seed=0)
+    try:
+        w, arm = sim.world, sim.arm
+        q_home = arm.joint_state().q_rad.copy()
+        fastest, last = [0.0], [(w.time_s, arm.tcp_pose()[:3, 3])]
+
+        def watch() -> None:
+            p, (t0, p0) = arm.tcp_pose()[:3, 3], last[0]
+            if w.time_s > t0:
+                fastest[0] = max(fastest[0], float(np.linalg.norm(p - p0)) / (w.time_s - t0))
+            last[0] = (w.time_s, p)
+
+        w.add_step_hook(watch)
+        ends = {}
+        for turn_rad in (-0.9, -1.2):
+            q = q_home.copy()
+            q[6] += turn_rad
+            ends[turn_rad] = arm.force_move_linear(arm.kin.fk(q), np.array([0.0, 0.0, 1.0]), 1.0, 0.05)
+            arm.move_joints(q_home)
+        assert ends[-0.9].status == "done"
+        assert ends[-1.2].status == "blocked"
+        assert abs(ends[-1.2].q_rad[6] - arm.kin.lower_rad[6]) < 0.05  # at the limit, not past it
+        assert fastest[0] < 1.0, fastest[0]  # no slam
+    finally:
+        sim.close()
