@@ -129,8 +129,9 @@ class Arm(Protocol):
         along it — a scoop sliding down a wall or along a floor in contact. Ends ``contact``
         when the force against the direction of travel rises ``stop_force_n`` above what it
         was at the start (if given; a slide may start in contact), ``blocked`` where the line
-        leaves what the arm's joints can follow, ``done`` at the end of the line. The sensor is not zeroed (the move may start in
-        contact): forces are read against the last tare (``guarded_move_linear`` zeroes)."""
+        leaves what the arm's joints can follow, ``done`` at the end of the line. The sensor is
+        not zeroed (the move may start in contact): forces are read against the last tare
+        (``guarded_move_linear`` zeroes)."""
         ...
 
     def stop(self) -> None:
