@@ -529,7 +529,7 @@ class TrayAssembly:
             plan, target = best_target_plan(self._sightings, ref, g, ps, src, self._tried_xy_m)
             chosen = [target]
         else:
-            plan = plan_multi(chosen, ref, g, ps, src)
+            plan = plan_multi(chosen, ref, g, ps, src, spec.footprint_m[0])
         seen = sum(item_count(s.detection, spec.top_area_m2, spec.footprint_box_m2) for s in chosen)
         self._in_hand = min(seen, wanted) if choice.strategy == "multi" else 1
         self._plan = plan

@@ -107,12 +107,6 @@ class GraspPlan:
     reach_in_depth_m: float = 0.0  # how far in the TCP may go then (from the floor's centre)
 
 
-def _across_m(s: Sighting) -> float:
-    """The item's size across the closing direction (its width if elongated: the long axis is
-    put along the scoops' width)."""
-    return s.width_m if s.long_axis_yaw_rad is not None else s.length_m
-
-
 def _yaw_for(s: Sighting, reference_yaw_rad: float) -> float:
     """Tool yaw for one item: an elongated item's long axis along tool y (the scoops' width)."""
     if s.long_axis_yaw_rad is None:
@@ -125,14 +119,25 @@ def flat_opening_m(gripper: DoubleScoopGripperSpec) -> float:
     return 2.0 * gripper.tip_half_opening_m(gripper.flat_sweep_rad)
 
 
+def opening_for_m(extent_m: float, margin_m: float, gripper: DoubleScoopGripperSpec) -> float:
+    """The tip opening for an item ``extent_m`` long along the closing direction: the extent
+    and a margin each side within the tips' flat sweep (the margin shrunk to fit it); an item
+    too long for that sweep with 5 mm each side gets the margin beyond it, up to the widest
+    opening — the tips then start a little above the floor and meet it before they reach the
+    item's ends (m)."""
+    flat = flat_opening_m(gripper)
+    if extent_m + 2 * margin_m <= flat or extent_m + 0.01 <= flat:
+        return min(extent_m + 2 * margin_m, flat)
+    return min(extent_m + 2 * margin_m, 2.0 * gripper.tip_half_opening_m(gripper.max_open_rad))
+
+
 def plan_free(
     s: Sighting, reference_yaw_rad: float, gripper: DoubleScoopGripperSpec, settings: PickSettings
 ) -> GraspPlan:
     """Top grasp centred on a single free item."""
-    opening = min(_across_m(s) + 2 * settings.opening_margin_m, flat_opening_m(gripper))
-    return GraspPlan(
-        "free", (float(s.centre_m[0]), float(s.centre_m[1])), _yaw_for(s, reference_yaw_rad), opening
-    )
+    yaw = _yaw_for(s, reference_yaw_rad)
+    opening = opening_for_m(_across_toward(s, yaw), settings.opening_margin_m, gripper)
+    return GraspPlan("free", (float(s.centre_m[0]), float(s.centre_m[1])), yaw, opening)
 
 
 def plan_multi(
@@ -141,10 +146,13 @@ def plan_multi(
     gripper: DoubleScoopGripperSpec,
     settings: PickSettings,
     source: SourceContainer,
+    item_long_m: float = 0.0,
 ) -> GraspPlan:
-    """One top grasp under a group: centred on the group's extent, opened to span it, closing
-    across its narrower side — or, where the open fingers would not fit the container that way,
-    along the container's sides."""
+    """One top grasp under a group of items ``item_long_m`` long (m): centred on the group's
+    extent, opened to span it, closing across its narrower side (elongated items: their long
+    axes along the scoops' width, as one's would lie) — or, where the group sticks out of one
+    grasp that way (``_overhang_m``) or the open fingers would not fit the container, along
+    the other heading or the container's sides."""
     pts = np.array([g.centre_m[:2] for g in group])
     elongated = [g for g in group if g.long_axis_yaw_rad is not None]
     if elongated:
@@ -156,26 +164,32 @@ def plan_multi(
         preferred = nearest_equivalent_yaw(math.atan2(minor[1], minor[0]), reference_yaw_rad)
     else:
         preferred = reference_yaw_rad
-    plans = [
-        _multi_at(group, pts, yaw, gripper, settings)
-        for yaw in (preferred, reference_yaw_rad, reference_yaw_rad + math.pi / 2)
-    ]
+    yaws = (preferred, reference_yaw_rad, reference_yaw_rad + math.pi / 2, preferred + math.pi / 2)
+    plans = [_multi_at(group, pts, yaw, gripper, settings) for yaw in yaws]
+
+    # First the headings that keep the whole group within one grasp (between the scoops' side
+    # walls, within the widest opening): a row of touching items seen as one outline has the
+    # row's long axis, not an item's, and across it the walls come down on the outer items.
+    # Each at its full opening, moved in from a wall, or narrowed to 5 mm beyond the group.
+    def overhang_m(plan: GraspPlan) -> float:
+        return _overhang_m(group, pts, plan.yaw_rad, gripper, settings, item_long_m)
+
+    for plan in plans:
+        span_x, _ = _group_span_m(group, pts, plan.yaw_rad)
+        if overhang_m(plan) == 0.0:
+            placed = _placed_in(plan, pts, gripper, settings, source, span_x + 0.01)
+            if placed is not None:
+                return placed
+    plans.sort(key=overhang_m)
     for plan in plans:
         if _fits(
             np.asarray(plan.centre_xy_m), plan.yaw_rad, _envelope(gripper, plan.opening_m, source), source
         ):
             return plan
-    # Near a wall: the same opening, moved toward the container's centre along the closing
-    # direction by up to the opening's margin (the tips still land beyond the group).
-    inward = np.asarray(source.centre_xy_m) - pts.mean(axis=0)
     for plan in plans:
-        x_axis = np.array([math.cos(plan.yaw_rad), math.sin(plan.yaw_rad)])
-        toward = math.copysign(1.0, float(inward @ x_axis))
-        envelope = _envelope(gripper, plan.opening_m, source)
-        for step in np.arange(0.0025, settings.opening_margin_m + 1e-9, 0.0025):
-            centre = np.asarray(plan.centre_xy_m) + x_axis * toward * step
-            if _fits(centre, plan.yaw_rad, envelope, source):
-                return replace(plan, centre_xy_m=(float(centre[0]), float(centre[1])))
+        placed = _placed_in(plan, pts, gripper, settings, source, plan.opening_m)
+        if placed is not None:
+            return placed
     # Nowhere fits the full opening: the widest opening that fits, in any of the directions
     # (a narrower grasp that takes most of the group beats a refused one).
     best = plans[0]
@@ -188,6 +202,37 @@ def plan_multi(
                     best = replace(plan, opening_m=w)
                 break
     return best
+
+
+def _placed_in(
+    plan: GraspPlan,
+    pts: np.ndarray,
+    gripper: DoubleScoopGripperSpec,
+    settings: PickSettings,
+    source: SourceContainer,
+    min_opening_m: float,
+) -> GraspPlan | None:
+    """``plan`` where its open fingers fit the container: as it is; near a wall, moved toward
+    the container's centre along the closing direction by up to the opening's margin (the tips
+    still land beyond the group); or narrowed in 5 mm steps down to ``min_opening_m``. None
+    when none of these fits."""
+    centre = np.asarray(plan.centre_xy_m)
+    if _fits(centre, plan.yaw_rad, _envelope(gripper, plan.opening_m, source), source):
+        return plan
+    inward = np.asarray(source.centre_xy_m) - pts.mean(axis=0)
+    x_axis = np.array([math.cos(plan.yaw_rad), math.sin(plan.yaw_rad)])
+    toward = math.copysign(1.0, float(inward @ x_axis))
+    envelope = _envelope(gripper, plan.opening_m, source)
+    for step in np.arange(0.0025, settings.opening_margin_m + 1e-9, 0.0025):
+        moved = centre + x_axis * toward * step
+        if _fits(moved, plan.yaw_rad, envelope, source):
+            return replace(plan, centre_xy_m=(float(moved[0]), float(moved[1])))
+    w = plan.opening_m - 0.005
+    while w >= min_opening_m:
+        if _fits(centre, plan.yaw_rad, _envelope(gripper, w, source), source):
+            return replace(plan, opening_m=w)
+        w -= 0.005
+    return None
 
 
 def _envelope(
@@ -220,6 +265,46 @@ def _multi_at(
     max_open = 2.0 * gripper.tip_half_opening_m(gripper.max_open_rad)
     opening = min(hi_x - lo_x + 2 * settings.opening_margin_m, max_open)
     return GraspPlan("multi", (float(centre[0]), float(centre[1])), yaw, opening)
+
+
+def _group_span_m(group: list[Sighting], pts: np.ndarray, yaw: float) -> tuple[float, float]:
+    """The group's extent (m) along the closing direction at heading ``yaw`` and across it."""
+    x_axis = np.array([math.cos(yaw), math.sin(yaw)])
+    y_axis = np.array([-x_axis[1], x_axis[0]])
+    half_x = np.array([_across_toward(g, yaw) / 2 for g in group])
+    half_y = np.array([_across_toward(g, yaw + math.pi / 2) / 2 for g in group])
+    ax, ay = pts @ x_axis, pts @ y_axis
+    return float(np.max(ax + half_x) - np.min(ax - half_x)), float(np.max(ay + half_y) - np.min(ay - half_y))
+
+
+def _item_length_seen_m(s: Sighting, item_long_m: float) -> float:
+    """One item's length as the outline ``s`` shows it (m): the outline's length, or its width
+    where that is nearer the item's length ``item_long_m`` (a row of items lying side by side
+    across their long axes: the row is long, each item as long as the row is wide)."""
+    if item_long_m > 0.0 and abs(s.width_m - item_long_m) < abs(s.length_m - item_long_m):
+        return s.width_m
+    return s.length_m
+
+
+def _overhang_m(
+    group: list[Sighting],
+    pts: np.ndarray,
+    yaw: float,
+    gripper: DoubleScoopGripperSpec,
+    settings: PickSettings,
+    item_long_m: float = 0.0,
+) -> float:
+    """How far (m) the group at heading ``yaw`` sticks out of what one grasp covers: across the
+    closing direction, beyond the room between the scoops' side walls — or, for an item
+    (``item_long_m`` long) that is longer than that room, beyond 5 mm more than the item as it
+    is seen (its ends then press on the walls, as they do when it is taken alone: 100 mm celery
+    sticks between walls 96 mm apart are held, scooped end-on they are pushed off); along it,
+    beyond the widest opening less its margins. 0 when the group lies within both."""
+    span_x, span_y = _group_span_m(group, pts, yaw)
+    longest_item_m = max(_item_length_seen_m(g, item_long_m) for g in group)
+    room_m = max(gripper.scoop_inner_width_m, longest_item_m + 0.005)
+    max_open = 2.0 * gripper.tip_half_opening_m(gripper.max_open_rad) - 2 * settings.opening_margin_m
+    return max(span_y - room_m, 0.0) + max(span_x - max_open, 0.0)
 
 
 def _fits(
@@ -265,30 +350,37 @@ def plan_target(
     container, to keep the neighbours out of the region the closing plates sweep (out to
     their outer edges along the closing direction, the scoops' width across it): a neighbour
     there is pushed in with the target or jams the scoops half closed. Cost: the neighbours'
-    overlap with that region (m, summed), plus 100 when no direction fits."""
+    overlap with that region (m, summed), ten times what the item itself sticks out of the
+    open tips or the scoops' width, plus 100 when no direction fits the container."""
     c = np.asarray(target.centre_m[:2], dtype=float)
     half_w = gripper.scoop_width_m / 2
+    yaws = [reference_yaw_rad + k * math.pi / 24 for k in range(24)]
     if target.long_axis_yaw_rad is not None:
-        # Across the item (its long axis along the scoops' width), or along it: the thin wedge
-        # tips slide under its ends, and its neighbours, lying beside it, stay off the plates.
+        # First across the item (its long axis along the scoops' width), or along it: the thin
+        # wedge tips slide under its ends, and its neighbours, lying beside it, stay off the
+        # plates; other headings only where they keep the neighbours clearer.
         across = _yaw_for(target, reference_yaw_rad)
-        yaws = [across, across + math.pi / 2]
-    else:
-        yaws = [reference_yaw_rad + k * math.pi / 24 for k in range(24)]
+        yaws = [across, across + math.pi / 2, *yaws]
     best: tuple[float, float, np.ndarray, float] | None = None
     for yaw in yaws:
         size = _across_toward(target, yaw)
         half_y = _across_toward(target, yaw + math.pi / 2) / 2
-        opening = min(size + 2 * settings.target_margin_m, flat_opening_m(gripper))
+        opening = opening_for_m(size, settings.target_margin_m, gripper)
         open_rad = gripper.open_angle_for_width(opening)
         envelope = _envelope(gripper, opening, source)
         sweep = plate_sweep_half_m(gripper, open_rad)
         x_axis = np.array([math.cos(yaw), math.sin(yaw)])
         y_axis = np.array([-x_axis[1], x_axis[0]])
         max_shift = max(half_w - half_y - settings.target_side_margin_m, 0.0)
+        # Longer than the open tips leave room for, the tips come down on its ends; wider than
+        # the scoops, their borders on its sides: either squeezes it instead of scooping it.
+        misfit = 10.0 * (
+            max(size + 2 * settings.target_side_margin_m - opening, 0.0)
+            + max(2 * half_y - gripper.scoop_inner_width_m, 0.0)
+        )
         for shift in np.linspace(-max_shift, max_shift, 2 * int(max_shift / 0.005) + 1):
             centre = c + y_axis * shift
-            cost = 0.0 if _fits(centre, yaw, envelope, source) else 100.0
+            cost = misfit + (0.0 if _fits(centre, yaw, envelope, source) else 100.0)
             for o in others:
                 d = np.asarray(o.centre_m[:2]) - centre
                 pen_x = sweep + _across_toward(o, yaw) / 2 - abs(float(d @ x_axis))

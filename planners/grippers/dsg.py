@@ -73,6 +73,11 @@ class DoubleScoopGripperSpec(StrictModel):
         return T
 
     @property
+    def scoop_inner_width_m(self) -> float:
+        """The room between a scoop's two side walls (m), across the closing direction."""
+        return self.scoop_width_m - 2.0 * self.wall_thickness_m
+
+    @property
     def squeeze_lever_m(self) -> float:
         """Distance from a finger's pivot to where food resting on a scoop presses on it (m):
         the finger's drop plus half the scoop's depth."""

@@ -253,3 +253,47 @@ def test_soft_food_is_closed_on_and_pushed_gently(cell: CellSpec) -> None:
     brick = gentle_pick_settings(base, 5.0, g, side_contact_height_m=0.024)
     assert squeeze_n(brick.close_effort, 0.024) == pytest.approx(0.7 * 5.0)
     assert brick.close_effort < soft.close_effort
+
+
+def _bar(x: float, y: float, length: float, width: float, yaw: float) -> Sighting:
+    det = FoodDetection((0.0, 0.0), (x, y), length, width, yaw, 0.05, length * width)
+    return Sighting(np.array([x, y, 0.01]), yaw, length, width, 0.05, np.array([1.0, 0.0, 0.0]), det)
+
+
+def _extent_along(s: Sighting, yaw: float) -> float:
+    a = s.long_axis_yaw_rad - yaw
+    return abs(math.cos(a)) * s.length_m + abs(math.sin(a)) * s.width_m
+
+
+def test_a_target_longer_than_the_flat_opening_lies_between_the_open_tips(cell: CellSpec) -> None:
+    """A 92 x 38 mm brick between two others lying side by side 30 mm apart (the trials'
+    target layout): whichever way the grasp closes, the open tips come down beyond the brick's
+    ends (wider than the tips' flat sweep if need be) and the scoops' width spans it — a tip
+    landing on its end squeezes the brick instead of scooping it."""
+    g, s = cell.gripper, PickSettings()
+    for yaw in (0.0, 0.7, 2.0):
+        across = np.array([-math.sin(yaw), math.cos(yaw)])
+        target = _bar(0.0, 0.0, 0.092, 0.038, yaw)
+        others = [_bar(*(k * 0.068 * across), 0.092, 0.038, yaw) for k in (-1, 1)]
+        plan, _ = plan_target(target, others, 0.0, g, s, BIN)
+        assert _extent_along(target, plan.yaw_rad) + 2 * s.target_side_margin_m <= plan.opening_m
+        assert _extent_along(target, plan.yaw_rad + math.pi / 2) <= g.scoop_width_m
+
+
+def test_a_row_of_items_seen_as_one_outline_is_grasped_along_the_row(cell: CellSpec) -> None:
+    """Three 58 x 32 mm bricks side by side make one 105 x 58 mm outline: across the row the
+    scoops (100 mm wide) would come down with their side walls on the outer bricks, so the
+    grasp closes along the row, opened beyond it, the bricks' lengths across the scoops'
+    width."""
+    g, s = cell.gripper, PickSettings()
+    big = SourceContainer("pan", (0.0, 0.0), 0.0, (0.25, 0.25), 0.0, (0.9, 0.9, 0.9), 0.05)
+    for yaw in (0.0, 0.6):
+        pile = _bar(0.0, 0.0, 0.105, 0.058, yaw)
+        plan = plan_multi([pile], 0.0, g, s, big, item_long_m=0.058)
+        assert _extent_along(pile, plan.yaw_rad + math.pi / 2) <= g.scoop_width_m
+        assert plan.opening_m >= _extent_along(pile, plan.yaw_rad) + 0.01
+        # Three 100 mm sticks side by side (a 102 x 40 mm outline) are no row: their lengths
+        # stay along the scoops' width, as one stick's would, pressed between the side walls.
+        sticks = _bar(0.0, 0.0, 0.102, 0.040, yaw)
+        plan = plan_multi([sticks], 0.0, g, s, big, item_long_m=0.100)
+        assert abs(math.sin(plan.yaw_rad - yaw)) == pytest.approx(1.0, abs=1e-6)
