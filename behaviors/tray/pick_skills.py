@@ -351,7 +351,8 @@ def plan_target(
     their outer edges along the closing direction, the scoops' width across it): a neighbour
     there is pushed in with the target or jams the scoops half closed. Cost: the neighbours'
     overlap with that region (m, summed), ten times what the item itself sticks out of the
-    open tips or the scoops' width, plus 100 when no direction fits the container."""
+    open tips or the room between the scoops' side walls, plus 100 when no direction fits the
+    container."""
     c = np.asarray(target.centre_m[:2], dtype=float)
     half_w = gripper.scoop_width_m / 2
     yaws = [reference_yaw_rad + k * math.pi / 24 for k in range(24)]
