@@ -119,16 +119,19 @@ def flat_opening_m(gripper: DoubleScoopGripperSpec) -> float:
     return 2.0 * gripper.tip_half_opening_m(gripper.flat_sweep_rad)
 
 
+def widest_opening_m(gripper: DoubleScoopGripperSpec) -> float:
+    """The tip opening with the fingers fully open (m)."""
+    return 2.0 * gripper.tip_half_opening_m(gripper.max_open_rad)
+
+
 def opening_for_m(extent_m: float, margin_m: float, gripper: DoubleScoopGripperSpec) -> float:
     """The tip opening for an item ``extent_m`` long along the closing direction: the extent
     and a margin each side within the tips' flat sweep (the margin shrunk to fit it); an item
     too long for that sweep with 5 mm each side gets the margin beyond it, up to the widest
     opening — the tips then start a little above the floor and meet it before they reach the
     item's ends (m)."""
-    flat = flat_opening_m(gripper)
-    if extent_m + 2 * margin_m <= flat or extent_m + 0.01 <= flat:
-        return min(extent_m + 2 * margin_m, flat)
-    return min(extent_m + 2 * margin_m, 2.0 * gripper.tip_half_opening_m(gripper.max_open_rad))
+    cap = flat_opening_m(gripper) if extent_m + 0.01 <= flat_opening_m(gripper) else widest_opening_m(gripper)
+    return min(extent_m + 2 * margin_m, cap)
 
 
 def plan_free(
@@ -254,27 +257,34 @@ def _multi_at(
 ) -> GraspPlan:
     x_axis = np.array([math.cos(yaw), math.sin(yaw)])
     y_axis = np.array([-x_axis[1], x_axis[0]])
-    half = np.array([_across_toward(g, yaw) / 2 for g in group])
-    half_along = np.array([_across_toward(g, yaw + math.pi / 2) / 2 for g in group])
-    ax, ay = pts @ x_axis, pts @ y_axis
-    lo_x, hi_x = float(np.min(ax - half)), float(np.max(ax + half))
-    lo_y, hi_y = float(np.min(ay - half_along)), float(np.max(ay + half_along))
+    lo_x, hi_x, lo_y, hi_y = _group_bounds_m(group, pts, yaw)
     centre = x_axis * (lo_x + hi_x) / 2 + y_axis * (lo_y + hi_y) / 2
     # A group wider than the tips' flat sweep gets a wider opening: the tips start a little
     # above the floor and meet it as they close, pushing the outer items in.
-    max_open = 2.0 * gripper.tip_half_opening_m(gripper.max_open_rad)
-    opening = min(hi_x - lo_x + 2 * settings.opening_margin_m, max_open)
+    opening = min(hi_x - lo_x + 2 * settings.opening_margin_m, widest_opening_m(gripper))
     return GraspPlan("multi", (float(centre[0]), float(centre[1])), yaw, opening)
 
 
-def _group_span_m(group: list[Sighting], pts: np.ndarray, yaw: float) -> tuple[float, float]:
-    """The group's extent (m) along the closing direction at heading ``yaw`` and across it."""
+def _group_bounds_m(group: list[Sighting], pts: np.ndarray, yaw: float) -> tuple[float, float, float, float]:
+    """The group's extent (m) at heading ``yaw``: lowest and highest along the closing
+    direction (tool x), then across it (tool y), in world-xy coordinates along those axes."""
     x_axis = np.array([math.cos(yaw), math.sin(yaw)])
     y_axis = np.array([-x_axis[1], x_axis[0]])
     half_x = np.array([_across_toward(g, yaw) / 2 for g in group])
     half_y = np.array([_across_toward(g, yaw + math.pi / 2) / 2 for g in group])
     ax, ay = pts @ x_axis, pts @ y_axis
-    return float(np.max(ax + half_x) - np.min(ax - half_x)), float(np.max(ay + half_y) - np.min(ay - half_y))
+    return (
+        float(np.min(ax - half_x)),
+        float(np.max(ax + half_x)),
+        float(np.min(ay - half_y)),
+        float(np.max(ay + half_y)),
+    )
+
+
+def _group_span_m(group: list[Sighting], pts: np.ndarray, yaw: float) -> tuple[float, float]:
+    """The group's extent (m) along the closing direction at heading ``yaw`` and across it."""
+    lo_x, hi_x, lo_y, hi_y = _group_bounds_m(group, pts, yaw)
+    return hi_x - lo_x, hi_y - lo_y
 
 
 def _item_length_seen_m(s: Sighting, item_long_m: float) -> float:
@@ -303,7 +313,7 @@ def _overhang_m(
     span_x, span_y = _group_span_m(group, pts, yaw)
     longest_item_m = max(_item_length_seen_m(g, item_long_m) for g in group)
     room_m = max(gripper.scoop_inner_width_m, longest_item_m + 0.005)
-    max_open = 2.0 * gripper.tip_half_opening_m(gripper.max_open_rad) - 2 * settings.opening_margin_m
+    max_open = widest_opening_m(gripper) - 2 * settings.opening_margin_m
     return max(span_y - room_m, 0.0) + max(span_x - max_open, 0.0)
 
 
