@@ -130,6 +130,13 @@ def test_the_scoop_grasp_served_and_commanded_like_the_tray(tmp_path: Path) -> N
             assert st["last_summary"]["run_id"] == st["run_id"]
             assert not st["last_summary"]["success"] and st["last_summary"]["final_state"] == "idle"
             assert _still(arm)
+            # The aborted grasp may leave the bowl anywhere (tipped, half lifted): a fresh bench
+            # for the next order, so that it starts from the same scene whatever the machine's load.
+            arm.disconnect()
+            stop(bench)
+            bench = _bench(p_sim, tmp_path / "sim1.log")
+            sup.wait_for(lambda s: all(d["present"] for d in s["devices"].values()), 30, "devices back")
+            arm = ArmClient(s_lab, CELL_ID, "arm")
 
             # Estop mid-grasp stops the arm at once; only reset leaves it.
             assert sup.cmd("start", BOWL)["ok"]
