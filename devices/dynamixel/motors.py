@@ -151,20 +151,21 @@ class DynamixelMotors:
         """Until the motors are at their goals or have stopped moving (held back by a load)."""
         ids = list(ids or self.goal)
         deadline = self._clock() + self.wait_timeout_s
-        last: dict[int, int] = {}
+        since: dict[int, int] = {}  # the positions when it was last seen moving
         moved_at = self._clock()
         while self._clock() < deadline:
             pos = self.positions(ids)
             if all(abs(pos[i] - self.goal[i]) <= self.tolerance for i in ids):
                 return
             short = [i for i in ids if abs(pos[i] - self.goal[i]) > self.tolerance]
-            # Moving: the motor says so (its Moving flag), or its position changed since the
-            # last poll. A loaded machine can poll faster than a slow motor ticks.
-            if not last or any(abs(pos[i] - last[i]) > 1 for i in ids) or self._moving(short):
+            # Moving: the motor says so (its Moving flag), or its position changed since it was
+            # last seen moving — not only since the last poll: a loaded machine can poll faster
+            # than a slow motor ticks, one tick a poll.
+            if not since or any(abs(pos[i] - since[i]) > 1 for i in ids) or self._moving(short):
                 moved_at = self._clock()
+                since = pos
             elif self._clock() - moved_at >= self.stall_s:
                 return  # stalled on what the hand holds: the effort limit holds it
-            last = pos
             time.sleep(0.01)
         raise DeviceError(f"{what} did not settle within {self.wait_timeout_s:.1f} s")
 
