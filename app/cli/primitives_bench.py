@@ -15,11 +15,11 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from scoopcell.app.config.objects import load_object_set
+from scoopcell.app.primitives.bench_settings import grasp_settings
 from scoopcell.app.primitives.dataset import Episode
 from scoopcell.app.primitives.recorder import FrameRecorder
-from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
-from scoopcell.app.scoop_grasp.run import dropoff_pose
-from scoopcell.behaviors.primitives.executor import PrimitiveGraspReport, PrimitiveGraspSettings
+from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+from scoopcell.behaviors.primitives.executor import PrimitiveGraspReport
 from scoopcell.behaviors.primitives.order import run_primitive_grasp
 from scoopcell.devices.interfaces import Arm, ScoopHand
 from scoopcell.planners.primitives.choice import GraspChooser
@@ -44,21 +44,6 @@ class Placement:
         """A seeded placement within ``jitter_m`` of the object area, any yaw."""
         dx, dy = rng.uniform(-jitter_m, jitter_m, 2)
         return cls(float(dx), float(dy), float(rng.uniform(-math.pi, math.pi)))
-
-
-def grasp_settings(
-    cell: SsgCellFile, seed: int, primitive_index: int | None = None
-) -> PrimitiveGraspSettings:
-    """The primitives grasp's settings for this bench: the object frame's sign from its arm's
-    base, the cloud cropped in front of the wall, the carry to its drop-off."""
-    base = cell.arm.base_pose.xyz_m
-    return PrimitiveGraspSettings(
-        seed=seed,
-        arm_base_xy_m=(base[0], base[1]),
-        workspace_hi_m=(min(cell.wall_face_x_m() - 0.02, 0.85), 0.27, 0.35),
-        dropoff_pose=dropoff_pose(cell),
-        primitive_index=primitive_index,
-    )
 
 
 @dataclass

@@ -23,6 +23,7 @@ from scoopcell.planners.primitives.object_model import ObjectFrame
 from scoopcell.planners.primitives.pregrasp import hand_pose
 
 SCOOP_LENGTH_M = 0.101  # the SSG's scoop (its length sets the templates' reach)
+FINGER_UNDERSIDE_M = 0.085  # the SSG's extended fingers' underside above its scoop
 STRATEGIES = ("A", "B", "C")
 
 
@@ -55,16 +56,22 @@ class UserStyle:
         )
 
 
-def applicable(strategy: str, lwh_m: np.ndarray) -> bool:
-    """Whether a user would try ``strategy`` on a box [l, w, h]: A on anything the fingers can
-    reach over (up to twice the scoop's length high), B on anything, C on objects taller than
-    twice their narrow side and than 15 cm (a hand on its side needs room under its wrist)."""
-    length, _, h = (float(v) for v in lwh_m)
+def applicable(strategy: str, lwh_m: np.ndarray, phi_rad: float = 0.0) -> bool:
+    """Whether a user would try ``strategy`` on a box [l, w, h] approached along ``phi_rad``
+    of its frame: A on anything the fingers can reach over (up to twice the scoop's length
+    high); B on anything but an object standing taller than the extended fingers that is
+    deeper along the approach than the scoop is long (it cannot stand on the scoop, and the
+    fingers cannot cage it); C on objects taller than twice their narrow side and than 15 cm
+    (a hand on its side needs room under its wrist)."""
+    length, w, h = (float(v) for v in lwh_m)
     if strategy == "A":
         return h < 2 * SCOOP_LENGTH_M
     if strategy == "C":
         return h > max(0.15, 2 * length)
-    return strategy == "B"
+    if strategy == "B":
+        depth = abs(math.cos(phi_rad)) * length + abs(math.sin(phi_rad)) * w
+        return not (h > FINGER_UNDERSIDE_M and depth > SCOOP_LENGTH_M)
+    return False
 
 
 def template_pregrasp(
@@ -160,8 +167,11 @@ class SyntheticUser:
     ) -> GraspChoice:
         """The user's grasp of the perceived object (``primitive_index`` is not asked of a user)."""
         if self.strategy is None:
-            self.strategy = str(self.rng.choice([s for s in STRATEGIES if applicable(s, frame.lwh_m)]))
-        if not applicable(self.strategy, frame.lwh_m):
+            tried = [s for s in STRATEGIES if applicable(s, frame.lwh_m, self.phi_rad)]
+            if not tried:
+                raise NoPrimitive(f"a user would try nothing on a box {frame.lwh_m.round(3)} from here")
+            self.strategy = str(self.rng.choice(tried))
+        if not applicable(self.strategy, frame.lwh_m, self.phi_rad):
             raise NoPrimitive(
                 f"a user would not try strategy {self.strategy} on a box {frame.lwh_m.round(3)}"
             )

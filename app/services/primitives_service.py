@@ -14,13 +14,12 @@ from typing import Any
 import zenoh
 
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
+from scoopcell.app.primitives.bench_settings import grasp_settings
 from scoopcell.app.primitives.task import PrimitivesOrderConfig, PrimitivesTask
 from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
-from scoopcell.app.scoop_grasp.run import dropoff_pose
 from scoopcell.app.services.cell_service import Printer
 from scoopcell.app.services.ssg_order_service import SsgOrderService, log_event
 from scoopcell.behaviors.grasp_order import OrderSettings
-from scoopcell.behaviors.primitives.executor import PrimitiveGraspSettings
 from scoopcell.behaviors.primitives.machine import PRIMITIVES_ORDER_MACHINE
 from scoopcell.behaviors.primitives.order import PrimitiveLine, PrimitivesOrder
 from scoopcell.planners.primitives.library import PrimitivesChooser
@@ -78,13 +77,7 @@ class PrimitivesService(SsgOrderService):
         lines = [PrimitiveLine(line.object, line.primitive) for line in order.order]
         task, cell = self.resolved.task, self.resolved.cell
         log = self._open_run(self.resolved, "primitives", [line.model_dump() for line in order.order])
-        base = cell.arm.base_pose.xyz_m
-        grasp = PrimitiveGraspSettings(
-            seed=task.seed,
-            arm_base_xy_m=(base[0], base[1]),
-            workspace_hi_m=(min(cell.wall_face_x_m() - 0.02, 0.85), 0.27, 0.35),
-            dropoff_pose=dropoff_pose(cell),
-        )
+        grasp = grasp_settings(cell, task.seed)
         self._begin(lines)
         executor = PrimitivesOrder(
             self.bench.arm,

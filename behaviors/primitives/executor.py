@@ -8,6 +8,7 @@ object to the drop-off."""
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import time
 from collections.abc import Callable
@@ -56,6 +57,16 @@ class PrimitiveGraspSettings:
     carry_speed_m_s: float = 0.1
     release_tilt_rad: float = math.radians(40.0)
     dropoff_pose: np.ndarray | None = None  # T_world_tcp the hand carries the object to
+    finger_underside_m: float = 0.085  # the extended fingers' underside above the scoop (the hand's spec)
+    tall_margin_m: float = 0.003  # an object within this of the fingers' underside counts as tall
+    # the tall-object grasp is for a scoop slid under the object, pitched less than this tip
+    # down; a steeper one only props its foot (strategy A: tall objects held 2/56 that way,
+    # 6/56 with straight fingers; strategy B 45/56 against 23/56)
+    slid_under_max_pitch_rad: float = math.radians(20.0)
+    slender_ratio: float = 1.5  # standing taller than this × its narrow side: the scoop stays open
+    tall_tilt_back_rad: float = math.radians(10.0)  # past level, tip up, under a tall object
+    tall_overtravel_m: float = 0.04  # the slide on past the pre-grasp under a tall object
+    slide_stop_n: float = 50.0  # the slide ends where the force against it rises this much
 
 
 @dataclass
@@ -129,6 +140,8 @@ class PrimitiveGrasp:
         self._clock = clock
         self.report = PrimitiveGraspReport()
         self.object_points: np.ndarray | None = None
+        self._tall = False  # slid under from the table and taller than the fingers' underside
+        self._slender = False  # tall, and taller than slender_ratio × its narrow side
 
     def handlers(self) -> dict[str, Callable[[], tuple[str, str | None]]]:
         """Each state's handler: it returns the outcome and, when not ``succeeded``, why."""
@@ -163,6 +176,11 @@ class PrimitiveGrasp:
         except NoPrimitive as e:
             return "failed", str(e)
         self.report.choice = choice
+        l_m, w_m, h_m = (float(v) for v in self.report.frame.lwh_m)
+        T_pre = choice.T_world_pregrasp
+        slid_under = self._on_table(T_pre) and -T_pre[2, 0] < math.sin(self.s.slid_under_max_pitch_rad)
+        self._tall = slid_under and h_m + self.s.tall_margin_m > self.s.finger_underside_m
+        self._slender = self._tall and h_m > self.s.slender_ratio * min(l_m, w_m)
         self._emit(
             "primitive",
             {
@@ -170,15 +188,21 @@ class PrimitiveGrasp:
                 "primitive": choice.primitive,
                 "strategy": choice.strategy,
                 "pregrasp_m": np.round(choice.T_world_pregrasp[:3, 3], 4).tolist(),
+                "tall": self._tall,
+                "slender": self._slender,
             },
         )
         return "succeeded", None
 
     def _do_set_fingers(self) -> tuple[str, str | None]:
+        """Scoop open, fingers straight on the chosen dovetails; curled against the palm for a
+        tall object (their tips would push it over)."""
         assert self.report.choice is not None
         self.hand.open_scoop()
         self.hand.extend_fingers()
         self.hand.set_dovetails(*self.report.choice.dovetails_rad)
+        if self._tall:
+            self.hand.flex_fingers(self.s.flex_effort)
         return "succeeded", None
 
     def _on_table(self, T_world_hand: np.ndarray) -> bool:
@@ -235,9 +259,7 @@ class PrimitiveGrasp:
                 if r.status != "done":
                     break
                 if slide and k == len(rest) - 1:
-                    r = self.arm.force_move_linear(
-                        T, np.array([0.0, 0.0, -1.0]), self.s.slide_force_n, self.s.slide_speed_m_s
-                    )
+                    r = self._slide_to(T)
                     continue
                 try:
                     r = self.arm.move_linear(T, self.s.approach_speed_m_s)
@@ -254,15 +276,62 @@ class PrimitiveGrasp:
                 self.arm.move_linear(T, 0.02)
         return "succeeded", None
 
+    def _slide_to(self, T_world_hand: np.ndarray) -> MoveResult:
+        """The last leg on the table, pressing it; under a tall object on by
+        ``tall_overtravel_m`` along the leg's heading (a standing object is pushed ahead of the
+        wedge until it stands on the scoop against the curled fingers), ended where the
+        resistance rises by ``slide_stop_n`` (fingers or palm met the object: on, it is crushed)."""
+        T = np.array(T_world_hand, dtype=float)
+        if self._tall and self.s.tall_overtravel_m > 0.0:
+            heading = T[:3, 3] - self.arm.tcp_pose()[:3, 3]
+            heading[2] = 0.0
+            if np.linalg.norm(heading) > 1e-6:
+                T[:3, 3] += self.s.tall_overtravel_m * heading / np.linalg.norm(heading)
+        r = self.arm.force_move_linear(
+            T,
+            np.array([0.0, 0.0, -1.0]),
+            self.s.slide_force_n,
+            self.s.slide_speed_m_s,
+            stop_force_n=self.s.slide_stop_n,
+        )
+        # stopped by resistance, or where the line leaves the arm's joints: as far as it goes
+        return dataclasses.replace(r, status="done") if r.status in ("contact", "blocked") else r
+
     def _do_flex(self) -> tuple[str, str | None]:
-        self.hand.flex_fingers(self.s.flex_effort)
+        if not self._tall:  # a tall object's fingers are already curled: it leans on them
+            self.hand.flex_fingers(self.s.flex_effort)
         return "succeeded", None
 
     def _do_close_scoop(self) -> tuple[str, str | None]:
-        self.hand.close_scoop(self.s.scoop_effort)
+        if not self._slender:  # under a slender standing object the closing scoop topples it
+            self.hand.close_scoop(self.s.scoop_effort)
         return "succeeded", None
 
+    def _carry_pose(self, T_world_hand: np.ndarray) -> np.ndarray:
+        """The pose the object is carried in at this position: the scoop level
+        (``level_pose``), tipped back by ``tall_tilt_back_rad`` under a tall object."""
+        T = level_pose(T_world_hand)
+        if self._tall:
+            T[:3, :3] = T[:3, :3] @ Rotation.from_euler("y", -self.s.tall_tilt_back_rad).as_matrix()
+        return T
+
+    def _tilt_back(self) -> None:
+        """Under a tall object, before it leaves the table: the scoop turned to its carry pose
+        about its back edge (the tip rises, the back edge stays), 5 mm up."""
+        T = self.arm.tcp_pose()
+        half = np.array([self.s.scoop_length_m / 2, 0.0, 0.0])
+        back_edge = T[:3, 3] - T[:3, :3] @ half
+        G = self._carry_pose(T)
+        G[:3, 3] = back_edge + G[:3, :3] @ half + np.array([0.0, 0.0, 0.005])
+        try:
+            self.arm.move_linear(G, 0.03)
+        except MotionRejected:
+            with contextlib.suppress(MotionRejected):
+                self.arm.move_to_pose(G, 0.1)
+
     def _do_lift(self) -> tuple[str, str | None]:
+        if self._tall:
+            self._tilt_back()
         T = self.arm.tcp_pose()
         T[2, 3] += self.s.lift_m
         try:
@@ -272,15 +341,15 @@ class PrimitiveGrasp:
         return ("succeeded", None) if r.status == "done" else ("failed", f"the lift ended {r.status}")
 
     def _do_level(self) -> tuple[str, str | None]:
-        """The scoop turned perpendicular to gravity (a joint move: a pure rotation)."""
-        r = self.arm.move_to_pose(level_pose(self.arm.tcp_pose()), 0.3)
+        """The scoop turned to its carry pose (``_carry_pose``; a joint move: a pure rotation)."""
+        r = self.arm.move_to_pose(self._carry_pose(self.arm.tcp_pose()), 0.3)
         return ("succeeded", None) if r.status == "done" else ("failed", f"levelling ended {r.status}")
 
     def _do_carry(self) -> tuple[str, str | None]:
         """To above the drop-off in a straight line, the scoop level (a slow joint move where the
         line is beyond the arm); then the judge, where there is one."""
         if self.s.dropoff_pose is not None:
-            goal = level_pose(self.arm.tcp_pose())  # the heading kept: the object is not swung
+            goal = self._carry_pose(self.arm.tcp_pose())  # the heading kept: the object is not swung
             goal[:3, 3] = np.asarray(self.s.dropoff_pose)[:3, 3]
             try:
                 r = self.arm.move_linear(goal, self.s.carry_speed_m_s)
