@@ -93,10 +93,12 @@ def grasp_on_bench(
         def on_event(name: str, data: dict[str, Any]) -> None:
             if name == "path_started":  # a chooser's path: the reach begins at its first pose
                 rec.mark_reach_start()
+            elif name == "path_end":  # the chosen path's end: the executor's own slide on follows
+                rec.mark()
             elif name == "primitive_grasp_state" and data["outcome"] == "succeeded":
                 if data["state"] == "perceive":  # an operator's reach begins as the grasp does
                     rec.mark_reach_start()
-                elif data["state"] == "approach":
+                elif data["state"] == "approach" and rec.pregrasp_frame is None:
                     rec.mark()
                 elif data["state"] == "carry":
                     rec.stop()

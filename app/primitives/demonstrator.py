@@ -56,22 +56,17 @@ class UserStyle:
         )
 
 
-def applicable(strategy: str, lwh_m: np.ndarray, phi_rad: float = 0.0) -> bool:
-    """Whether a user would try ``strategy`` on a box [l, w, h] approached along ``phi_rad``
-    of its frame: A on anything the fingers can reach over (up to twice the scoop's length
-    high); B on anything but an object standing taller than the extended fingers that is
-    deeper along the approach than the scoop is long (it cannot stand on the scoop, and the
-    fingers cannot cage it); C on objects taller than twice their narrow side and than 15 cm
-    (a hand on its side needs room under its wrist)."""
-    length, w, h = (float(v) for v in lwh_m)
+def applicable(strategy: str, lwh_m: np.ndarray) -> bool:
+    """Whether a user would try ``strategy`` on a box [l, w, h]: A on anything the extended
+    fingers pass over (lower than their underside above the scoop: on the five training objects
+    taller than that, 1 of 40 strategy-A attempts held), B on anything, C on objects taller than twice their narrow side
+    and than 15 cm (a hand on its side needs room under its wrist)."""
+    length, _, h = (float(v) for v in lwh_m)
     if strategy == "A":
-        return h < 2 * SCOOP_LENGTH_M
+        return h < FINGER_UNDERSIDE_M
     if strategy == "C":
         return h > max(0.15, 2 * length)
-    if strategy == "B":
-        depth = abs(math.cos(phi_rad)) * length + abs(math.sin(phi_rad)) * w
-        return not (h > FINGER_UNDERSIDE_M and depth > SCOOP_LENGTH_M)
-    return False
+    return strategy == "B"
 
 
 def template_pregrasp(
@@ -167,11 +162,8 @@ class SyntheticUser:
     ) -> GraspChoice:
         """The user's grasp of the perceived object (``primitive_index`` is not asked of a user)."""
         if self.strategy is None:
-            tried = [s for s in STRATEGIES if applicable(s, frame.lwh_m, self.phi_rad)]
-            if not tried:
-                raise NoPrimitive(f"a user would try nothing on a box {frame.lwh_m.round(3)} from here")
-            self.strategy = str(self.rng.choice(tried))
-        if not applicable(self.strategy, frame.lwh_m, self.phi_rad):
+            self.strategy = str(self.rng.choice([s for s in STRATEGIES if applicable(s, frame.lwh_m)]))
+        if not applicable(self.strategy, frame.lwh_m):
             raise NoPrimitive(
                 f"a user would not try strategy {self.strategy} on a box {frame.lwh_m.round(3)}"
             )

@@ -51,7 +51,8 @@ class FrameRecorder:
         self.reach_start_frame = len(self.states) - 1
 
     def mark(self) -> None:
-        """The fingers close now: the last frame is the pre-grasp."""
+        """The fingers close now (or the chosen path ends, for a tall object the fingers were
+        curled for): the last frame is the pre-grasp."""
         self.sample()
         self.pregrasp_frame = len(self.states) - 1
 

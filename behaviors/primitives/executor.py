@@ -60,8 +60,8 @@ class PrimitiveGraspSettings:
     finger_underside_m: float = 0.085  # the extended fingers' underside above the scoop (the hand's spec)
     tall_margin_m: float = 0.003  # an object within this of the fingers' underside counts as tall
     # the tall-object grasp is for a scoop slid under the object, pitched less than this tip
-    # down; a steeper one only props its foot (strategy A: tall objects held 2/56 that way,
-    # 6/56 with straight fingers; strategy B 45/56 against 23/56)
+    # down; a steeper one only props its foot (seven training objects, 4 users × 2 directions:
+    # strategy A held 2/56 with the tall grasp, 6/56 without; strategy B 45/56 against 23/56)
     slid_under_max_pitch_rad: float = math.radians(20.0)
     slender_ratio: float = 1.5  # standing taller than this × its narrow side: the scoop stays open
     tall_tilt_back_rad: float = math.radians(10.0)  # past level, tip up, under a tall object
@@ -277,25 +277,33 @@ class PrimitiveGrasp:
         return "succeeded", None
 
     def _slide_to(self, T_world_hand: np.ndarray) -> MoveResult:
-        """The last leg on the table, pressing it; under a tall object on by
-        ``tall_overtravel_m`` along the leg's heading (a standing object is pushed ahead of the
-        wedge until it stands on the scoop against the curled fingers), ended where the
-        resistance rises by ``slide_stop_n`` (fingers or palm met the object: on, it is crushed)."""
+        """The last leg on the table, pressing it, ended where the resistance rises by
+        ``slide_stop_n`` (fingers or palm met the object: on, it is crushed) or where the line
+        leaves the arm's joints — as far as it goes, ``done`` either way. Under a tall object a
+        slide that reached the path's end (``path_end`` is emitted there) goes on by
+        ``tall_overtravel_m`` along the leg's heading: a standing object is pushed ahead of the
+        wedge until it stands on the scoop against the curled fingers."""
         T = np.array(T_world_hand, dtype=float)
-        if self._tall and self.s.tall_overtravel_m > 0.0:
-            heading = T[:3, 3] - self.arm.tcp_pose()[:3, 3]
-            heading[2] = 0.0
-            if np.linalg.norm(heading) > 1e-6:
-                T[:3, 3] += self.s.tall_overtravel_m * heading / np.linalg.norm(heading)
-        r = self.arm.force_move_linear(
-            T,
+        heading = T[:3, 3] - self.arm.tcp_pose()[:3, 3]
+        heading[2] = 0.0
+        r = self._press_to(T)
+        on = self._tall and self.s.tall_overtravel_m > 0.0 and np.linalg.norm(heading) > 1e-6
+        if on and r.status == "done":
+            self._emit("path_end", {})
+            T[:3, 3] += self.s.tall_overtravel_m * heading / np.linalg.norm(heading)
+            r = self._press_to(T)
+        return dataclasses.replace(r, status="done") if r.status in ("contact", "blocked") else r
+
+    def _press_to(self, T_world_hand: np.ndarray) -> MoveResult:
+        """A force move to ``T_world_hand`` pressing the table with ``slide_force_n``, stopped
+        by ``slide_stop_n`` of resistance (``contact``)."""
+        return self.arm.force_move_linear(
+            T_world_hand,
             np.array([0.0, 0.0, -1.0]),
             self.s.slide_force_n,
             self.s.slide_speed_m_s,
             stop_force_n=self.s.slide_stop_n,
         )
-        # stopped by resistance, or where the line leaves the arm's joints: as far as it goes
-        return dataclasses.replace(r, status="done") if r.status in ("contact", "blocked") else r
 
     def _do_flex(self) -> tuple[str, str | None]:
         if not self._tall:  # a tall object's fingers are already curled: it leans on them
@@ -346,8 +354,8 @@ class PrimitiveGrasp:
         return ("succeeded", None) if r.status == "done" else ("failed", f"levelling ended {r.status}")
 
     def _do_carry(self) -> tuple[str, str | None]:
-        """To above the drop-off in a straight line, the scoop level (a slow joint move where the
-        line is beyond the arm); then the judge, where there is one."""
+        """To above the drop-off in a straight line in the carry pose (``_carry_pose``; a slow
+        joint move where the line is beyond the arm); then the judge, where there is one."""
         if self.s.dropoff_pose is not None:
             goal = self._carry_pose(self.arm.tcp_pose())  # the heading kept: the object is not swung
             goal[:3, 3] = np.asarray(self.s.dropoff_pose)[:3, 3]
