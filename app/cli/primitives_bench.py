@@ -15,7 +15,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from scoopcell.app.config.objects import load_object_set
-from scoopcell.app.primitives.bench_settings import grasp_settings
+from scoopcell.app.config.primitives_grasp import grasp_settings
 from scoopcell.app.primitives.dataset import Episode
 from scoopcell.app.primitives.recorder import FrameRecorder
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell

@@ -14,7 +14,7 @@ from typing import Any
 import zenoh
 
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
-from scoopcell.app.primitives.bench_settings import grasp_settings
+from scoopcell.app.config.primitives_grasp import grasp_settings
 from scoopcell.app.primitives.task import PrimitivesOrderConfig, PrimitivesTask
 from scoopcell.app.scoop_grasp.bench_file import SsgCellFile, load_ssg_cell
 from scoopcell.app.services.cell_service import Printer

@@ -1,5 +1,7 @@
 """The primitives grasp's settings for an SSG bench file: what the executor reads from the
-cell (the arm's base, the wall, the drop-off, the hand's fingers) rather than from defaults."""
+cell (the arm's base, the wall, the drop-off, the hand's fingers) rather than from defaults.
+In the composition root: the bench file is the scoop-grasp system's, the grasp the
+primitives system's."""
 
 from __future__ import annotations
 
