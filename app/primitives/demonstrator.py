@@ -58,9 +58,10 @@ class UserStyle:
 
 def applicable(strategy: str, lwh_m: np.ndarray) -> bool:
     """Whether a user would try ``strategy`` on a box [l, w, h]: A on anything the extended
-    fingers pass over (lower than their underside above the scoop: on the five training objects
-    taller than that, 1 of 40 strategy-A attempts held), B on anything, C on objects taller than twice their narrow side
-    and than 15 cm (a hand on its side needs room under its wrist)."""
+    fingers pass over (lower than their underside above the scoop: on the five training
+    objects taller than that, 1 of 40 strategy-A attempts held), B on anything, C on objects
+    taller than twice their narrow side and than 15 cm (a hand on its side needs room under
+    its wrist)."""
     length, _, h = (float(v) for v in lwh_m)
     if strategy == "A":
         return h < FINGER_UNDERSIDE_M

@@ -3,7 +3,15 @@ interfaces: the object's cloud from the fixed RGB-D camera gives its frame {O} a
 ``GraspChooser`` (the learned primitives, or a synthetic demonstrator) gives the pre-grasp, the
 dovetails and the approach path; the arm follows the path, the fingers flex until they touch,
 the scoop closes, the hand lifts and turns the scoop level against gravity and carries the
-object to the drop-off."""
+object to the drop-off.
+
+An object standing taller than the extended fingers' underside, under a scoop slid in nearly
+flat, is grasped as the ch. 3 scoop grasp does it (``behaviors.scoop_grasp.executor``): the
+fingers curl against the palm before the approach (straight, their tips meet its side and push
+it over), the slide goes on a few cm past the path's end until the object stands on the scoop
+against them, a slender one is not squeezed by the closing scoop (it would topple it over the
+palm), and the lift first turns the scoop level and a little past it, tip up, about its back
+edge, so the object leans back on palm and fingers instead of sliding off the tip."""
 
 from __future__ import annotations
 
