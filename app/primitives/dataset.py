@@ -56,8 +56,9 @@ class Episode:
     the strategy a synthetic user meant (None for a person), whether the grasp held, the frames
     (time (s) and state (n, 11), ``STATE_NAMES``), the frame where the fingers closed (for an
     object taller than the fingers, which are curled before the reach, where the chosen path
-    ended), the object's pose and box (m) and cloud (world, m), the pre-grasp p in {O}, and the frame where
-    the reach began (before it the arm brought the hand to the reach's start)."""
+    ended), the object's pose and box (m) and cloud (world, m), the pre-grasp p in {O}, and
+    the frame where the reach began (before it the arm brought the hand to the reach's
+    start)."""
 
     object: str
     shape_class: str | None
