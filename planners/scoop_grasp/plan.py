@@ -120,6 +120,13 @@ class ScoopGraspModel:
     # from the wall further than that (the slide stops there, the scoop not yet beside it). On
     # the table an object taller than them is slid under curled fingers.
     fingers_clear_on_slide: bool = False
+    # Whether the object stands on a floor ahead of the slide (down a wall: the table), which
+    # the hand cannot pass: the scoop's corners and the straight fingertips stay within
+    # ``floor_tolerance_m`` of the object's farthest point along the slide. Without it the GA
+    # plans the scoop's centre level with a mug's (d = 0) that the table holds 2 cm higher,
+    # where one finger misses.
+    floor_ahead: bool = False
+    floor_tolerance_m: float = 0.003
 
     def __post_init__(self) -> None:
         hull = self.obj.mesh.convex_hull
@@ -134,6 +141,7 @@ class ScoopGraspModel:
         ys = (np.arange(ny) + 0.5) / ny * g.scoop_width_m - g.scoop_width_m / 2
         self._grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), -1).reshape(-1, 2)
         self._foot_outline, self._foot_eq = _foot_polygon(hull.vertices, g.foot_height_m)
+        self._floor_x_m = float(hull.vertices[:, 0].max())
         self.evaluations = 0
 
     # -- pieces ---------------------------------------------------------------------------
@@ -219,6 +227,7 @@ class ScoopGraspModel:
             & self._tip_first(X)
             & (self._rests_on_scoop(X, grid_O) if self.carried_on_scoop else True)
             & (self._fingers_clear(pts_O) if self.fingers_clear_on_slide else True)
+            & (self._above_floor(X, pts_O) if self.floor_ahead else True)
         )
         n_contacts = valid.sum(1)
         ok = feasible & (n_contacts >= 2)
@@ -238,6 +247,18 @@ class ScoopGraspModel:
         straight = pts_O[:, :, 0]  # (P, 2, K, 3)
         clash = self._body.within(straight, self.geometry.finger_width_m / 2)
         return np.asarray(~clash.any(axis=(1, 2)))
+
+    def _above_floor(self, X: np.ndarray, pts_O: np.ndarray) -> np.ndarray:
+        """Whether the scoop's four corners and the straight fingers (flex step 0 of
+        ``pts_O``, object frame) stay short of the floor the object stands on, the plane
+        x = the hull's largest x in the object frame (``floor_tolerance_m`` to spare: the
+        tips press into it)."""
+        g = self.geometry
+        half_l, half_w = g.scoop_length_m / 2, g.scoop_width_m / 2
+        corners = np.array([[sx * half_l, sy * half_w, 0.0] for sx in (-1, 1) for sy in (-1, 1)])
+        corners_O = self.to_object(X, np.broadcast_to(corners, (len(X), 4, 3)))
+        reach = np.maximum(corners_O[..., 0].max(-1), pts_O[:, :, 0, :, 0].max(axis=(1, 2)))
+        return np.asarray(reach <= self._floor_x_m + self.floor_tolerance_m)
 
     def _foot_in_S(self, X: np.ndarray) -> np.ndarray:
         """The foot outline's points (P, K, 2) in S for every individual."""
@@ -322,6 +343,7 @@ def plan_scoop_grasp(
         geometry or SoftScoopGripperGeometry(),
         carried_on_scoop=plane != "wall",
         fingers_clear_on_slide=plane == "wall",
+        floor_ahead=plane == "wall",
     )
     lo, hi = (bounds or ScoopGraspBounds()).arrays()
     result: GAResult = maximise(model.fitness(objective), lo, hi, seed=seed, settings=settings)

@@ -13,7 +13,14 @@ import trimesh
 from scoopcell.app.config.objects import load_object_set
 from scoopcell.planners.genetic import maximise
 from scoopcell.planners.grasp_quality import gii, gii_batch, grasp_matrix, grasp_matrix_batch
-from scoopcell.planners.scoop_grasp.plan import ScoopGraspBounds, ScoopGraspModel, plan_scoop_grasp
+from scoopcell.planners.objects import GraspObject
+from scoopcell.planners.scoop_grasp.plan import (
+    VARIABLES,
+    BenchBounds,
+    ScoopGraspBounds,
+    ScoopGraspModel,
+    plan_scoop_grasp,
+)
 from tests.conftest import run_cli
 
 
@@ -107,6 +114,39 @@ def test_down_a_wall_no_feasible_pose_has_the_straight_fingers_in_the_object() -
     assert (nearest[now] > half).all()  # every pose kept: both fingers clear of it
     # every pose dropped: a finger within a phalanx's half-thickness of it (√3 of that off a corner)
     assert (nearest[was & ~now] <= half * math.sqrt(3) + 1e-9).all()
+
+
+def test_down_a_wall_the_plan_keeps_the_hand_above_the_table_the_object_stands_on() -> None:
+    """Down a wall the slide ends where the straight fingertips or the scoop meet the table:
+    a plan with the scoop's centre level with a standing mug's (d = 0) is one the bench
+    cannot take (it stops 2 cm higher, and one finger then misses the mug). In the wall's
+    frame x points down: the table is the plane x = the mug's lowest point."""
+    mesh = trimesh.creation.cylinder(radius=0.04, height=0.082, sections=32)
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [0, 1, 0]))  # axis along x
+    mesh.apply_translation([0.0, 0.0, 0.04])  # touching the wall (z = 0), centred on x and y
+    mug = GraspObject("mug_on_wall", 0.118, (80.0, 82.0), mesh)
+    floor_x = float(mesh.bounds[1][0])
+    bounds = BenchBounds().wall
+    lo, hi = bounds.arrays()
+    X = np.random.default_rng(3).uniform(lo, hi, size=(400, 5))
+    blind = ScoopGraspModel(mug, carried_on_scoop=False, fingers_clear_on_slide=True)
+    aware = ScoopGraspModel(mug, carried_on_scoop=False, fingers_clear_on_slide=True, floor_ahead=True)
+    was, now = blind.evaluate(X)["feasible"], aware.evaluate(X)["feasible"]
+    assert not (now & ~was).any() and (was & ~now).sum() > 20  # it only removes poses, many here
+
+    def reach_x(model: ScoopGraspModel, x: np.ndarray) -> float:  # the hand's lowest point, object frame
+        g = model.geometry
+        tip_x = -g.scoop_length_m / 2 + g.finger_length_m  # the straight fingertips, in S
+        pts = [[tip_x, s * g.finger_offset_m, g.palm_height_m] for s in (-1, 1)]
+        pts += [[g.scoop_length_m / 2, s * g.scoop_width_m / 2, 0.0] for s in (-1, 1)]  # the tip's corners
+        return float(model.to_object(x, np.array([pts]))[0, :, 0].max())
+
+    for seed in range(3):
+        plan = plan_scoop_grasp(mug, plane="wall", seed=seed, bounds=bounds)
+        x = np.array([[plan.x[k] for k in VARIABLES]])
+        assert plan.fitness > 0.0
+        assert reach_x(aware, x) <= floor_x + aware.floor_tolerance_m + 1e-9, plan.x
+        assert plan.x["d_m"] > 0.01  # the scoop's centre stands well above the mug's
 
 
 @pytest.mark.parametrize("name", ["apple", "chips_can", "gelatin_box"])
