@@ -19,14 +19,17 @@ from scoopcell.app.config.objects import load_object_set, pick_objects
 from scoopcell.app.scoop_design.design_scoops import ScoopDesignPlan, design_scoops
 from scoopcell.app.scoop_design.selection import (
     SelectionDataError,
+    choose_scoop,
     load_selection,
     predicted_success,
+    selection_scoop_params,
     train_selection,
 )
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.force_campaign import ForceCampaignPlan, run_force_campaign
 from scoopcell.app.topology.config import TopologyConfig, load_topology_config
 from scoopcell.app.topology.pipeline import design_topology
+from scoopcell.planners.grippers.scoop_part import ScoopParams
 from scoopcell.planners.learning.train_settings import TrainSettings
 from scoopcell.planners.objects import ObjectsFileError
 from scoopcell.planners.topology.scoop_plate import ScoopPlate
@@ -160,14 +163,25 @@ def select_command(args: argparse.Namespace) -> int:
             scoop=ORIGINAL,
             voxels_path=str(grid),
         )
-        capture_scene_grid(spec)
+        parts = {s: ScoopParams.of(v) for s, v in selection_scoop_params(model_dir).items() if s in scoops}
+        plannable = capture_scene_grid(spec, parts)
         predicted = predicted_success(model, scoops, load_voxels(grid))
-    best = max(predicted, key=lambda s: predicted[s])
-    result = {"hand": args.hand, "object": args.object, "predicted": predicted, "choice": best}
+    best = choose_scoop(predicted, plannable)
+    result = {
+        "hand": args.hand,
+        "object": args.object,
+        "predicted": predicted,
+        "plannable": plannable,
+        "choice": best,
+    }
     print(
         json.dumps(result)
         if args.json
-        else "\n".join(f"{s}: {p:.2f}" for s, p in predicted.items()) + f"\nchoice: {best}"
+        else "\n".join(
+            f"{s}: {p:.2f}" + ("" if plannable.get(s, True) else " (no feasible pose)")
+            for s, p in predicted.items()
+        )
+        + f"\nchoice: {best}"
     )
     return EXIT_OK
 

@@ -19,6 +19,7 @@ import json
 import math
 import time
 import traceback
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -31,6 +32,7 @@ from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.config.objects import load_object_set, pick_objects
 from scoopcell.app.scoop_design.selection import (
     SelectionDataError,
+    choose_scoop,
     load_selection,
     predicted_success,
     selection_scoop_params,
@@ -168,6 +170,7 @@ class ScoopDesignTrialResult:
     voxels_path: str | None
     predicted: str | None = None  # JSON {scoop: p}
     error: str | None = None
+    plannable: str | None = None  # JSON {scoop: whether the planner found a pose with it}
 
 
 def plan(loaded: Loaded, path: Path, per_condition: int | None) -> list[ScoopDesignTrialSpec]:
@@ -225,26 +228,31 @@ def plan(loaded: Loaded, path: Path, per_condition: int | None) -> list[ScoopDes
     return specs
 
 
-def _choose(spec: ScoopDesignTrialSpec) -> tuple[SsgTrialSpec, dict[str, float]]:
-    """The CNN's scoop for this trial's scene: the scene built with the original scoop, its
-    grid captured (the camera sees the object and the wall, not the hand), the best scoop."""
+def _choose(spec: ScoopDesignTrialSpec) -> tuple[SsgTrialSpec, dict[str, float], dict[str, bool]]:
+    """The scoop for this trial's scene: the scene built with the original scoop, its grid
+    captured (the camera sees the object and the wall, not the hand) and each scoop's plan
+    tried; the CNN's best among the plannable ones (``choose_scoop``)."""
     from scoopcell.app.runs.voxel_files import load_voxels
 
     probe = replace(spec.ssg, scoop=ORIGINAL, scoop_part=None)
     grid_path = Path(str(spec.ssg.voxels_path))
-    capture_scene_grid(probe)
+    plannable = capture_scene_grid(probe, {s: ScoopParams.of(p) for s, p in spec.scoops})
     model, scoops = load_selection(Path(str(spec.model_dir)))
     predicted = predicted_success(model, scoops, load_voxels(grid_path))
-    best = max(predicted, key=lambda s: predicted[s])
+    best = choose_scoop(predicted, plannable)
     part = dict(spec.scoops)[best]
-    return replace(spec.ssg, scoop=best, scoop_part=part), predicted
+    return replace(spec.ssg, scoop=best, scoop_part=part), predicted, plannable
 
 
-def capture_scene_grid(spec: SsgTrialSpec) -> None:
-    """Build the bench, place the object against the wall and save the scene's grid."""
+def capture_scene_grid(spec: SsgTrialSpec, parts: Mapping[str, ScoopParams] | None = None) -> dict[str, bool]:
+    """Build the bench, place the object against the wall and save the scene's grid (where
+    ``spec.voxels_path`` is set); with
+    ``parts``, whether the scoop grasp's planner finds a feasible pre-grasp pose in that scene
+    with each scoop mounted (perception and the GA, seeded as the trial's grasp: nothing moves)."""
     from scoopcell.app.runs.voxel_files import save_voxels
     from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
     from scoopcell.app.scoop_grasp.scene_voxels import scene_voxels
+    from scoopcell.behaviors.scoop_grasp.executor import ScoopGrasp
     from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     cell = load_ssg_cell(Path(spec.cell_path))
@@ -257,7 +265,15 @@ def capture_scene_grid(spec: SsgTrialSpec) -> None:
         settings = bench_grasp_settings(
             cell, plane=spec.plane, objective=spec.objective, seed=spec.seed % 10_000
         )
-        save_voxels(Path(str(spec.voxels_path)), scene_voxels(sim.camera, settings))
+        if spec.voxels_path is not None:
+            save_voxels(Path(spec.voxels_path), scene_voxels(sim.camera, settings))
+        plannable = {}
+        for name, part in (parts or {}).items():
+            geometry = cell.gripper.with_scoop_part(part).geometry()
+            grasp = ScoopGrasp(sim.arm, sim.hand, sim.camera, geometry, settings, object_name=spec.object)
+            states = grasp.handlers()
+            plannable[name] = states["perceive"]()[0] == "succeeded" and states["plan"]()[0] == "succeeded"
+        return plannable
     finally:
         sim.close()
 
@@ -266,10 +282,11 @@ def run_trial(spec: ScoopDesignTrialSpec) -> ScoopDesignTrialResult:
     """One trial in a worker: choose the scoop (the CNN's condition), then the grasp."""
     t0 = time.perf_counter()
     predicted: dict[str, float] | None = None
+    plannable: dict[str, bool] | None = None
     try:
         ssg = spec.ssg
         if spec.model_dir is not None:
-            ssg, predicted = _choose(spec)
+            ssg, predicted, plannable = _choose(spec)
         ssg = replace(ssg, record_path=spec.record_path)
         r: SsgTrialResult = run_ssg_trial(ssg)
         return ScoopDesignTrialResult(
@@ -284,6 +301,7 @@ def run_trial(spec: ScoopDesignTrialSpec) -> ScoopDesignTrialResult:
             ssg.voxels_path,
             json.dumps(predicted) if predicted else None,
             r.error,
+            json.dumps(plannable) if plannable else None,
         )
     except Exception as e:  # a crashed trial is a failed trial, reported
         err = f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=3)}"
@@ -299,6 +317,7 @@ def run_trial(spec: ScoopDesignTrialSpec) -> ScoopDesignTrialResult:
             None,
             json.dumps(predicted) if predicted else None,
             f"{err} ({time.perf_counter() - t0:.1f} s)",
+            json.dumps(plannable) if plannable else None,
         )
 
 

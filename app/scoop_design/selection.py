@@ -8,6 +8,7 @@ settings, the dataset), ``curve.json`` and ``curve.png`` (loss per epoch, train 
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -121,6 +122,17 @@ def load_selection(model_dir: Path) -> tuple[VoxelCnn, list[str]]:
     model.load_state_dict(torch.load(model_dir / "model.pt", weights_only=True))
     model.eval()
     return model, list(cfg["scoops"])
+
+
+def choose_scoop(predicted: Mapping[str, float], plannable: Mapping[str, bool] | None = None) -> str:
+    """The scoop to mount: the CNN's highest estimate among the scoops the scoop-grasp planner
+    finds a feasible pre-grasp pose with (``plannable``; a scoop it does not list counts as
+    plannable) — the CNN learnt rates, not geometry, and ranks a scoop whose plate cannot
+    reach the object; the highest estimate overall where none is plannable."""
+    if not predicted:
+        raise ValueError("no scoops to choose from")
+    ok = [s for s in predicted if (plannable or {}).get(s, True)]
+    return max(ok or list(predicted), key=lambda s: predicted[s])
 
 
 def predicted_success(model: VoxelCnn, scoops: list[str], grid: np.ndarray) -> dict[str, float]:

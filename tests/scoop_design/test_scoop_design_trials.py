@@ -92,6 +92,9 @@ def test_every_scoop_then_the_cnns_choice(tmp_path: Path, capsys: pytest.Capture
     assert main(select) == 0
     picked = json.loads(capsys.readouterr().out)
     assert set(picked["predicted"]) == {"OS", "1A"} and picked["choice"] in ("OS", "1A")
+    assert set(picked["plannable"]) == {"OS", "1A"}
+    best_plannable = [s for s in ("OS", "1A") if picked["plannable"][s]]
+    assert picked["choice"] == max(best_plannable or ["OS", "1A"], key=lambda s: picked["predicted"][s])
     assert all(0.0 <= p <= 1.0 for p in picked["predicted"].values())
     cnn = _trials_file(tmp_path, "exp2", selection="cnn", model_dir=str(model))
     assert (
@@ -104,6 +107,7 @@ def test_every_scoop_then_the_cnns_choice(tmp_path: Path, capsys: pytest.Capture
     trials = json.loads((tmp_path / "exp2" / "results.json").read_text())["trials"]
     chosen = next(t for t in trials if t["condition"] == "optimal")
     assert set(json.loads(chosen["predicted"])) == {"OS", "1A"}
+    assert set(json.loads(chosen["plannable"])) == {"OS", "1A"}
     assert "Thesis, Experiment 2" in (tmp_path / "exp2" / "results.md").read_text()
 
 
@@ -116,3 +120,38 @@ def test_scoop_design_trials_refuse_a_missing_design(
     no_model = _trials_file(tmp_path, "nomodel", selection="cnn", model_dir=str(tmp_path / "none"))
     assert main(["trials", str(no_model), "--quiet"]) == 2
     assert "no trained selection CNN" in capsys.readouterr().err
+
+
+def test_the_choice_skips_a_scoop_the_planner_finds_no_pose_with() -> None:
+    """The brown box (100 x 145 x 65 mm) with its 100 mm side across the wall stands out
+    farther than the original scoop's fingers (85 mm off the plate): the scoop grasp's planner
+    finds no pose with it, and does with a plate 30 mm farther from them. The CNN ranks by
+    learnt rates; the choice skips the scoop the planner cannot use."""
+    from scoopcell.app.cli.scoop_design_trials import ORIGINAL, capture_scene_grid
+    from scoopcell.app.scoop_design.selection import choose_scoop
+    from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+    from scoopcell.app.scoop_grasp.trials import SsgTrialSpec
+    from scoopcell.planners.grippers.scoop_part import ORIGINAL_SSG_SCOOP, ScoopParams
+
+    cell_path = CONFIG / "cells" / "ssg_iiwa.yaml"
+    spec = SsgTrialSpec(
+        0,
+        "brown_box",
+        "select",
+        "against_wall",
+        "wall",
+        "f_o2",
+        5,
+        load_ssg_cell(cell_path).object_area_xy_m,
+        0.0,
+        str(cell_path),
+        0.5,
+        str(CONFIG / "objects" / "scoop_design_test.yaml"),
+        scoop=ORIGINAL,
+        voxels_path=None,
+    )
+    wide = ScoopParams(ORIGINAL_SSG_SCOOP.dx_m + 0.03, 0.0, 0.101, 0.07, 0.0)
+    plannable = capture_scene_grid(spec, {"OS": ORIGINAL_SSG_SCOOP, "wide": wide})
+    assert plannable == {"OS": False, "wide": True}
+    assert choose_scoop({"OS": 0.9, "wide": 0.2}, plannable) == "wide"
+    assert choose_scoop({"OS": 0.9, "wide": 0.2}, {"OS": False, "wide": False}) == "OS"  # none: the CNN's
