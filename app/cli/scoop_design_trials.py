@@ -246,9 +246,9 @@ def _choose(spec: ScoopDesignTrialSpec) -> tuple[SsgTrialSpec, dict[str, float],
 
 def capture_scene_grid(spec: SsgTrialSpec, parts: Mapping[str, ScoopParams] | None = None) -> dict[str, bool]:
     """Build the bench, place the object against the wall and save the scene's grid (where
-    ``spec.voxels_path`` is set); with
-    ``parts``, whether the scoop grasp's planner finds a feasible pre-grasp pose in that scene
-    with each scoop mounted (perception and the GA, seeded as the trial's grasp: nothing moves)."""
+    ``spec.voxels_path`` is set). With ``parts``, say for each scoop whether the scoop grasp's
+    planner finds a feasible pre-grasp pose in that scene with it mounted (perception and the
+    GA, seeded as the trial's grasp: nothing moves)."""
     from scoopcell.app.runs.voxel_files import save_voxels
     from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings
     from scoopcell.app.scoop_grasp.scene_voxels import scene_voxels
