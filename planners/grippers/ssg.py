@@ -72,8 +72,10 @@ class SoftScoopGripperSpec(StrictModel):
         """This hand with the scoop x̂ = ``part`` (thesis ch. 6) in place of its own: the plate
         l × w; δx farther from H than the ``original`` scoop's puts the plate as much farther
         from the fingers; δy and γs (the top-grasp frame's y and yaw, ``top_grasp_hand``) are
-        H's −y offset and a turn about H's x. The scoop's tendon is left as it is: the trials
-        of this chapter do not pull it (a passive scoop)."""
+        H's −y offset and a turn about H's x. The scoop's tendon is left as it is, and the
+        ch. 6 trials pull it as the ch. 3 grasp does — a departure: the thesis's printed scoops
+        hang on a passive hinge. Left open, the original scoop's wall grasps of Exp. 2 held 25
+        of 99 against 35 closed (2026-12-24)."""
         return self.model_copy(
             update={
                 "scoop_length_m": part.length_m,
