@@ -18,12 +18,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
+from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 from scoopcell.planners.primitives.choice import GraspChoice, NoPrimitive
 from scoopcell.planners.primitives.object_model import ObjectFrame
 from scoopcell.planners.primitives.pregrasp import hand_pose
 
-SCOOP_LENGTH_M = 0.101  # the SSG's scoop (its length sets the templates' reach)
-FINGER_UNDERSIDE_M = 0.085  # the SSG's extended fingers' underside above its scoop
+_SSG = SoftScoopGripperSpec()  # the hand the synthetic users demonstrate with, as specified
+SCOOP_LENGTH_M = _SSG.scoop_length_m  # its scoop's length sets the templates' reach
+FINGER_UNDERSIDE_M = _SSG.palm_height_m  # its extended fingers' underside above the scoop
 STRATEGIES = ("A", "B", "C")
 
 
