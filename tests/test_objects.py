@@ -35,7 +35,7 @@ def test_table_3_3_objects_rest_on_the_floor_with_their_listed_sizes() -> None:
         lo, hi = o.mesh.bounds
         assert lo[2] == pytest.approx(0.0, abs=1e-9)
         assert (lo[:2] + hi[:2]) == pytest.approx([0.0, 0.0], abs=1e-9)
-        assert o.is_convex
+        assert o.is_convex == (o.name != "metal_bowl")  # the bowl is a cup: hollow
 
 
 def _write(tmp_path: Path, text: str) -> Path:

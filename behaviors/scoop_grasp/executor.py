@@ -20,8 +20,21 @@ from scoopcell.devices.interfaces import Arm, DepthCamera, ScoopHand
 from scoopcell.planners.genetic import GASettings
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
 from scoopcell.planners.objects import GraspObject
-from scoopcell.planners.scoop_grasp.plan import BenchBounds, ScoopGraspPlan, plan_on_bench, plan_scoop_grasp
-from scoopcell.planners.scoop_grasp.poses import ScoopGraspPoses, grasp_poses, object_in_plane, sliding_frame
+from scoopcell.planners.scoop_grasp.plan import (
+    BenchBounds,
+    ScoopGraspPlan,
+    SeenClearance,
+    plan_on_bench,
+    plan_scoop_grasp,
+)
+from scoopcell.planners.scoop_grasp.poses import (
+    ScoopGraspPoses,
+    T_world_object,
+    grasp_poses,
+    object_in_plane,
+    sliding_frame,
+)
+from scoopcell.vision.free_space import DepthView
 from scoopcell.vision.point_cloud import crop_box, depth_to_points
 from scoopcell.vision.scene_segmentation import Scene, choose_plane, complete_on_planes, segment_scene
 
@@ -120,6 +133,7 @@ class ScoopGrasp:
         self._name = object_name
         self.report = ScoopGraspReport()
         self._scene: Scene | None = None
+        self._view: DepthView | None = None
         self._plane_index: int | None = None
         self._poses: ScoopGraspPoses | None = None
         self._tall = False
@@ -145,6 +159,7 @@ class ScoopGrasp:
     # -- states ---------------------------------------------------------------------------
     def _do_perceive(self) -> tuple[str, str | None]:
         frame = self.camera.read_rgbd()
+        self._view = DepthView(frame.depth_m, frame.intrinsics.matrix(), frame.T_world_camera)
         pts = depth_to_points(frame.depth_m, frame.intrinsics.matrix(), frame.T_world_camera)
         pts = crop_box(pts, np.asarray(self.s.workspace_lo_m), np.asarray(self.s.workspace_hi_m))
         try:
@@ -197,7 +212,15 @@ class ScoopGrasp:
         T_wp = sliding_frame(plane.normal, plane.offset_m, hull, hint)
         obj = object_in_plane(self._name, hull, T_wp)
         plan = plan_on_bench(
-            obj, self.s.objective, plane.kind, at_wall, self.s.seed, self.g, self.s.bounds, self.s.ga
+            obj,
+            self.s.objective,
+            plane.kind,
+            at_wall,
+            self.s.seed,
+            self.g,
+            self.s.bounds,
+            self.s.ga,
+            self._seen_clearance(T_world_object(hull, T_wp)),
         )
         self.report.plan = plan
         if plan.fitness <= 0.0:
@@ -223,6 +246,14 @@ class ScoopGrasp:
         )
         self._emit("plan", {"x": plan.x, "fitness": plan.fitness, "time_s": plan.time_s})
         return "succeeded", None
+
+    def _seen_clearance(self, T_world_obj: np.ndarray) -> SeenClearance | None:
+        """``DepthView.clearance_m`` of the perceived frame, for object-frame points."""
+        view = self._view
+        if view is None:
+            return None
+        R, t = T_world_obj[:3, :3], T_world_obj[:3, 3]
+        return lambda pts_O: view.clearance_m(pts_O @ R.T + t)
 
     def _taller_than_fingers(self, height_m: float) -> bool:
         g = self.g

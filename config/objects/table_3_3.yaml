@@ -1,7 +1,9 @@
 # The eleven objects of thesis Table 3.3 (Experiments 1 and 2 of ch. 3.3) with their listed
-# sizes (size_mm, as the table gives them) and masses. All are primitives: the hollow ones
-# (mug, bowl, funnel) are their outsides, which is all the grasp analysis reads. The funnel
-# lies on its rim (the thesis does not say how it lay; it does not stay up on a 25 mm spout).
+# sizes (size_mm, as the table gives them) and masses. All are primitives. The metal bowl is a
+# cup (hollow, 2 mm walls): the camera sees into it, and down a wall the fingers go into it
+# and press its walls from inside. The mug and the funnel are still their outsides (not tried
+# hollow). The funnel lies on its rim (the thesis does not say how it lay; it does not stay up
+# on a 25 mm spout).
 # Every object rolls against a 5 mm lever (rolling_friction_m, the default): the primitives
 # would roll far more freely than the real things (an apple has flat spots, a banana is bent).
 # Frames and shapes: planners/objects.py.
@@ -18,8 +20,8 @@ objects:
      size_mm: [65, 114, 182], rgba: [0.2, 0.3, 0.8, 1]}
   - {name: metal_mug, shape: cylinder, radius_m: 0.040, length_m: 0.082, mass_kg: 0.118,
      size_mm: [80, 82], rgba: [0.7, 0.7, 0.75, 1]}
-  - {name: metal_bowl, shape: frustum, bottom_radius_m: 0.040, top_radius_m: 0.0795, height_m: 0.053,
-     mass_kg: 0.147, size_mm: [159, 53], rgba: [0.75, 0.75, 0.8, 1]}
+  - {name: metal_bowl, shape: cup, bottom_radius_m: 0.040, top_radius_m: 0.0795, height_m: 0.053,
+     wall_m: 0.002, mass_kg: 0.147, size_mm: [159, 53], rgba: [0.75, 0.75, 0.8, 1]}
   - {name: gelatin_box, shape: box, size_m: [0.028, 0.085, 0.073], mass_kg: 0.097,
      size_mm: [28, 85, 73], rgba: [0.8, 0.2, 0.5, 1]}
   - {name: screwdriver, shape: cylinder, radius_m: 0.0155, length_m: 0.215, axis: x, sections: 16, mass_kg: 0.0984,

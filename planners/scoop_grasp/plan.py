@@ -20,6 +20,9 @@ from scoopcell.planners.hand_closure import ConvexBody
 from scoopcell.planners.objects import GraspObject
 
 Objective = Literal["f_o1", "f_o2"]
+# Object-frame points (…, 3) → how far (m) each lies in front of the surface the camera saw
+# along its ray (> 0 seen through, < 0 hidden behind it; NaN unknown): ``DepthView.clearance_m``.
+SeenClearance = Callable[[np.ndarray], np.ndarray]
 
 
 VARIABLES = ("theta_r_rad", "theta_l_rad", "d_m", "gamma_rad", "alpha_rad")
@@ -127,6 +130,20 @@ class ScoopGraspModel:
     # where one finger misses.
     floor_ahead: bool = False
     floor_tolerance_m: float = 0.003
+    # What the camera saw (``SeenClearance``): the hull fills a bowl's cavity, where fingers go
+    # in. Where the camera saw through the hull (by ``free_margin_m``) is free; a finger meets
+    # the object at a seen surface or at the hull's faces (``surface_band_m`` deep), not in
+    # the hidden depths of the hull (a cavity's part behind its near rim). None: the hull.
+    seen_clearance: SeenClearance | None = None
+    free_margin_m: float = 0.003
+    surface_band_m: float = 0.01
+    # Whether the fingers and the scoop must squeeze the object between them: down a wall the
+    # table goes at the lift and nothing else holds it. The pushes (the scoop's along its
+    # normal, each finger's along its flexing motion at its contact) must cancel to within what
+    # friction ``squeeze_friction`` takes up. Fingers flexed sideways inside a bowl, both a
+    # little away from the scoop, push it off the scoop when lifted.
+    squeeze_balanced: bool = False
+    squeeze_friction: float = 0.3
 
     def __post_init__(self) -> None:
         hull = self.obj.mesh.convex_hull
@@ -188,7 +205,7 @@ class ScoopGraspModel:
         g = self.geometry
         pts_S = self.finger_points(X)
         pts_O = self.to_object(X, pts_S)
-        inside = self._body.inside(pts_O)  # (P, 2, Q, K)
+        inside = self._meets(pts_O)  # (P, 2, Q, K)
         below = pts_S[..., 2] < 0.0  # a phalanx that reaches the scoop first stops there
         hit_q = inside.any(-1)  # (P, 2, Q)
         blocked = below.any(-1)
@@ -225,12 +242,14 @@ class ScoopGraspModel:
         feasible = (
             (verts_S[..., 0].min(-1) >= -g.scoop_length_m / 2)
             & self._tip_first(X)
-            & (self._rests_on_scoop(X, grid_O) if self.carried_on_scoop else True)
+            & (self._rests_on_scoop(X, grid_O) if self.carried_on_scoop else self._foot_on_scoop(X))
             & (self._fingers_clear(pts_O) if self.fingers_clear_on_slide else True)
             & (self._above_floor(X, pts_O) if self.floor_ahead else True)
         )
         n_contacts = valid.sum(1)
         ok = feasible & (n_contacts >= 2)
+        if self.squeeze_balanced:
+            ok &= self._squeezes(pts_O, qi, ki, touches)
         return {
             "gii": np.where(ok, g_ii, 0.0),
             "area_ratio": np.where(feasible, area_ratio, 0.0),
@@ -241,11 +260,59 @@ class ScoopGraspModel:
             "contact_valid": valid,
         }
 
+    def _squeezes(self, pts_O: np.ndarray, qi: np.ndarray, ki: np.ndarray, touches: np.ndarray) -> np.ndarray:
+        """Whether the pushes at the contacts balance (see ``squeeze_balanced``): some convex
+        combination of the unit pushes has a norm within μ/√(1+μ²). The scoop pushes along
+        +z; a finger that came from outside the hull along the inward normal of the hull's
+        face it met; one that was inside the hull (in the space the camera saw through, or
+        touching as it starts) along its contact point's motion from flex step ``qi`` on."""
+        P, Q = len(pts_O), pts_O.shape[2]
+        pi, fi = np.meshgrid(np.arange(P), np.arange(2), indexing="ij")
+        q0 = np.minimum(qi, Q - 2)
+        at, nxt, prev = (
+            pts_O[pi, fi, q0, ki],
+            pts_O[pi, fi, q0 + 1, ki],
+            pts_O[pi, fi, np.maximum(qi - 1, 0), ki],
+        )
+        motion = nxt - at
+        motion /= np.maximum(np.linalg.norm(motion, axis=-1, keepdims=True), 1e-12)
+        from_outside = (qi > 0) & ~self._body.inside(prev)
+        push = np.where(from_outside[..., None], self._body.inward_normal(pts_O[pi, fi, qi, ki]), motion)
+        pushes = np.concatenate(
+            [np.broadcast_to([0.0, 0.0, 1.0], (P, 1, 3)), push], 1
+        )  # object frame: z = S's z
+        n = 20
+        a, b = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+        keep = a + b <= n
+        w = np.stack([a[keep], b[keep], n - a[keep] - b[keep]], 1) / n  # (W, 3) on the simplex
+        usable = np.concatenate([np.ones((P, 1), bool), touches], 1)  # (P, 3)
+        allowed = np.all((w[None] == 0.0) | usable[:, None], axis=-1)  # (P, W)
+        residual = np.linalg.norm(np.einsum("wc,pcj->pwj", w, pushes), axis=-1)
+        mu = self.squeeze_friction
+        return np.asarray(np.where(allowed, residual, np.inf).min(-1) <= mu / math.sqrt(1 + mu * mu))
+
+    def _meets(self, pts_O: np.ndarray) -> np.ndarray:
+        """Whether a finger at each point (…, 3, object frame) touches the object: inside its
+        hull and, with ``seen_clearance``, neither where the camera saw through nor deeper than
+        ``surface_band_m`` inside the hull away from any seen surface."""
+        inside = self._body.inside(pts_O)
+        if self.seen_clearance is None:
+            return inside
+        c = self.seen_clearance(pts_O)
+        band = self.surface_band_m
+        free = np.nan_to_num(c, nan=-np.inf) > self.free_margin_m
+        seen_surface = np.nan_to_num(c, nan=-np.inf) >= -band
+        deep = self._body.within(pts_O, -band)
+        return np.asarray(inside & ~free & (seen_surface | ~deep))
+
     def _fingers_clear(self, pts_O: np.ndarray) -> np.ndarray:
         """Whether both straight fingers (flex step 0 of ``pts_O``, object frame) stay half a
         phalanx's thickness clear of the object's hull."""
         straight = pts_O[:, :, 0]  # (P, 2, K, 3)
-        clash = self._body.within(straight, self.geometry.finger_width_m / 2)
+        half_m = self.geometry.finger_width_m / 2
+        clash = self._body.within(straight, half_m)
+        if self.seen_clearance is not None:  # unknown is not free: the fingers go round it
+            clash &= ~(np.nan_to_num(self.seen_clearance(straight), nan=-np.inf) > half_m)
         return np.asarray(~clash.any(axis=(1, 2)))
 
     def _above_floor(self, X: np.ndarray, pts_O: np.ndarray) -> np.ndarray:
@@ -259,6 +326,15 @@ class ScoopGraspModel:
         corners_O = self.to_object(X, np.broadcast_to(corners, (len(X), 4, 3)))
         reach = np.maximum(corners_O[..., 0].max(-1), pts_O[:, :, 0, :, 0].max(axis=(1, 2)))
         return np.asarray(reach <= self._floor_x_m + self.floor_tolerance_m)
+
+    def _foot_on_scoop(self, X: np.ndarray) -> np.ndarray:
+        """Whether some of the object's foot lies on the scoop (S, x-y): where the object does
+        not rest on it, it must at least touch it. Down a wall, a funnel on its rim touches the
+        wall only at its rim's foot; a plan with the scoop above that presses on nothing."""
+        foot = self._foot_in_S(X)
+        g = self.geometry
+        on = (np.abs(foot[..., 0]) <= g.scoop_length_m / 2) & (np.abs(foot[..., 1]) <= g.scoop_width_m / 2)
+        return np.asarray(on.any(-1))
 
     def _foot_in_S(self, X: np.ndarray) -> np.ndarray:
         """The foot outline's points (P, K, 2) in S for every individual."""
@@ -333,10 +409,15 @@ def plan_scoop_grasp(
     geometry: SoftScoopGripperGeometry | None = None,
     bounds: ScoopGraspBounds | None = None,
     settings: GASettings | None = None,
+    seen_clearance: SeenClearance | None = None,
 ) -> ScoopGraspPlan:
     """Run the GA for one object on one sliding plane within ``bounds`` (default: the bench's
     table bounds). The model is in the plane's frame, so the table and a wall differ only in
-    the bounds and in how the plan is executed."""
+    the bounds and in how the plan is executed. ``seen_clearance``: what the camera saw of the
+    object (``ScoopGraspModel.seen_clearance``), used down a wall, where the straight fingers
+    must pass beside the object or into it (a bowl); on the table the fingers come down on the
+    object from above and the hull serves (carved there too, Exp. 1 went from 104 to 100/110
+    and the table toward a wall from 86 to 85/99: not kept)."""
     t0 = time.perf_counter()
     model = ScoopGraspModel(
         obj,
@@ -344,6 +425,8 @@ def plan_scoop_grasp(
         carried_on_scoop=plane != "wall",
         fingers_clear_on_slide=plane == "wall",
         floor_ahead=plane == "wall",
+        squeeze_balanced=plane == "wall",
+        seen_clearance=seen_clearance if plane == "wall" else None,
     )
     lo, hi = (bounds or ScoopGraspBounds()).arrays()
     result: GAResult = maximise(model.fitness(objective), lo, hi, seed=seed, settings=settings)
@@ -371,13 +454,14 @@ def plan_on_bench(
     geometry: SoftScoopGripperGeometry | None = None,
     bounds: BenchBounds | None = None,
     settings: GASettings | None = None,
+    seen_clearance: SeenClearance | None = None,
 ) -> ScoopGraspPlan:
     """The plan the bench executes: the GA within each of ``bounds.candidates(plane,
     at_wall)`` in turn until one gives a feasible plan (the last one's plan otherwise, with
     fitness 0)."""
     plan: ScoopGraspPlan | None = None
     for b in (bounds or BenchBounds()).candidates(plane, at_wall):
-        plan = plan_scoop_grasp(obj, objective, plane, seed, geometry, bounds=b, settings=settings)
+        plan = plan_scoop_grasp(obj, objective, plane, seed, geometry, b, settings, seen_clearance)
         if plan.fitness > 0.0:
             break
     assert plan is not None

@@ -20,7 +20,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
-from scoopcell.planners.objects import GraspObject, rest_on_floor
+from scoopcell.planners.objects import GraspObject
 
 
 def plane_frame(normal: np.ndarray, point_m: np.ndarray, slide_hint: np.ndarray) -> np.ndarray:
@@ -48,12 +48,21 @@ def sliding_frame(
     return plane_frame(n, foot, slide_hint)
 
 
+def T_world_object(hull_world: trimesh.Trimesh, T_world_plane: np.ndarray) -> np.ndarray:
+    """The pose (4x4, world) of the GA's object frame: P moved to under the hull's bounding
+    box's centre, its z = 0 at the hull's lowest point (``object_in_plane``'s frame)."""
+    v = trimesh.transform_points(np.asarray(hull_world.vertices), np.linalg.inv(T_world_plane))
+    lo, hi = v.min(0), v.max(0)
+    T = np.asarray(T_world_plane, dtype=float).copy()
+    T[:3, 3] = T_world_plane[:3, :3] @ np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]]) + T[:3, 3]
+    return T
+
+
 def object_in_plane(name: str, hull_world: trimesh.Trimesh, T_world_plane: np.ndarray) -> GraspObject:
-    """The hull in P, resting on z = 0 and centred on P's z axis (the GA's object frame; the
-    mass is not used by the planner)."""
+    """The hull in P, resting on z = 0 and centred on P's z axis (the GA's object frame,
+    ``T_world_object``; the mass is not used by the planner)."""
     mesh = hull_world.copy()
-    mesh.apply_transform(np.linalg.inv(T_world_plane))
-    mesh = rest_on_floor(mesh)
+    mesh.apply_transform(np.linalg.inv(T_world_object(hull_world, T_world_plane)))
     return GraspObject(name=name, mass_kg=0.0, size_mm=tuple(float(v) * 1e3 for v in mesh.extents), mesh=mesh)
 
 
