@@ -20,7 +20,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
-from scoopcell.planners.objects import GraspObject
+from scoopcell.planners.objects import GraspObject, rest_on_floor
 
 
 def plane_frame(normal: np.ndarray, point_m: np.ndarray, slide_hint: np.ndarray) -> np.ndarray:
@@ -62,7 +62,8 @@ def object_in_plane(name: str, hull_world: trimesh.Trimesh, T_world_plane: np.nd
     """The hull in P, resting on z = 0 and centred on P's z axis (the GA's object frame,
     ``T_world_object``; the mass is not used by the planner)."""
     mesh = hull_world.copy()
-    mesh.apply_transform(np.linalg.inv(T_world_object(hull_world, T_world_plane)))
+    mesh.apply_transform(np.linalg.inv(T_world_plane))
+    mesh = rest_on_floor(mesh)  # = T_world_object's frame, to rounding
     return GraspObject(name=name, mass_kg=0.0, size_mm=tuple(float(v) * 1e3 for v in mesh.extents), mesh=mesh)
 
 

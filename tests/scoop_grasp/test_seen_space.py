@@ -130,3 +130,29 @@ def test_down_a_wall_fingers_that_push_the_object_off_the_scoop_are_no_grasp() -
             assert not now.any()
         else:  # pressing it on the scoop: kept
             assert now.sum() > 0.8 * was.sum()
+
+
+def test_down_a_wall_the_scoop_touches_the_foot_of_what_it_grasps() -> None:
+    """A bowl against the wall touches it with its rim only, at the top (its foot on the wall):
+    a scoop that has slid on past the rim, or that stops above it, presses on nothing. No
+    feasible pose leaves the foot off the scoop (the object frame: x down the wall)."""
+    bowl = load_object_set()["metal_bowl"].mesh.copy()
+    bowl.apply_translation([float(bowl.bounds[1][0]), 0.0, 0.0])  # rim on the wall x = 0
+    hull = bowl.convex_hull
+    T_wp = sliding_frame(np.array([1.0, 0.0, 0.0]), 0.0, hull, np.array([0.0, 0.0, -1.0]))
+    obj = object_in_plane("bowl", hull, T_wp)
+    model = ScoopGraspModel(obj, carried_on_scoop=False)  # the foot alone decides here
+    lo, hi = BenchBounds().wall.arrays()
+    X = np.random.default_rng(2).uniform(lo, hi, size=(6000, 5))
+    feasible = model.evaluate(X)["feasible"]
+    v = obj.mesh.vertices
+    foot = v[v[:, 2] <= 0.008]  # what touches the wall, object frame
+    c, s = np.cos(X[:, 3]), np.sin(X[:, 3])  # S: the object turned by γ, its centre d ahead
+    x_S = c[:, None] * foot[:, 0] - s[:, None] * foot[:, 1] + X[:, 2:3]
+    y_S = s[:, None] * foot[:, 0] + c[:, None] * foot[:, 1]
+    g = model.geometry
+    gap = np.hypot(
+        np.maximum(np.abs(x_S) - g.scoop_length_m / 2, 0), np.maximum(np.abs(y_S) - g.scoop_width_m / 2, 0)
+    ).min(-1)
+    assert feasible.sum() > 100 and (gap > 0.01).sum() > 100  # many poses, many off the rim
+    assert np.all(gap[feasible] <= 0.003)
