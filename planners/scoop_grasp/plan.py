@@ -298,12 +298,14 @@ class ScoopGraspModel:
         inside = self._body.inside(pts_O)
         if self.seen_clearance is None:
             return inside
-        c = self.seen_clearance(pts_O)
-        band = self.surface_band_m
-        free = np.nan_to_num(c, nan=-np.inf) > self.free_margin_m
-        seen_surface = np.nan_to_num(c, nan=-np.inf) >= -band
-        deep = self._body.within(pts_O, -band)
-        return np.asarray(inside & ~free & (seen_surface | ~deep))
+        band = self.free_margin_m, self.surface_band_m
+        c = np.full(inside.shape, -np.inf)  # only the points inside the hull are asked
+        c[inside] = np.nan_to_num(self.seen_clearance(pts_O[inside]), nan=-np.inf)
+        seen_surface = (c >= -band[1]) & (c <= band[0])
+        hidden = inside & (c < -band[1])  # behind what was seen: the hull's own faces only
+        deep = np.zeros_like(inside)
+        deep[hidden] = self._body.within(pts_O[hidden], -band[1])
+        return np.asarray(seen_surface | (hidden & ~deep))
 
     def _fingers_clear(self, pts_O: np.ndarray) -> np.ndarray:
         """Whether both straight fingers (flex step 0 of ``pts_O``, object frame) stay half a
