@@ -1,6 +1,7 @@
 # The test objects of thesis ch. 6.3 with their published sizes and masses: Table 6.2's three
 # (Experiment 1) and Table 6.3's ten (Experiments 2 and 3), as the nearest primitives (the clamp
-# a flat box of its extents, the plush an ellipsoid, the bowl and mug their outsides).
+# a flat box of its extents, the plush an ellipsoid, the mug its outside, the bowl a cup: hollow,
+# 2 mm walls, as Table 3.3's metal bowl).
 objects:
   # Table 6.2
   - {name: tennis_ball, shape: sphere, radius_m: 0.0325, mass_kg: 0.0594, size_mm: [65], rgba: [0.8, 0.9, 0.2, 1]}
@@ -9,7 +10,7 @@ objects:
   # Table 6.3
   - {name: clamp, shape: box, size_m: [0.085, 0.110, 0.030], mass_kg: 0.059, rgba: [0.9, 0.5, 0.1, 1]}
   - {name: banana, shape: capsule, radius_m: 0.0175, length_m: 0.160, axis: x, mass_kg: 0.066, size_mm: [35, 160], rgba: [0.95, 0.85, 0.2, 1]}
-  - {name: bowl, shape: frustum, bottom_radius_m: 0.040, top_radius_m: 0.0775, height_m: 0.055, mass_kg: 0.147, size_mm: [155, 55], rgba: [0.8, 0.2, 0.2, 1]}
+  - {name: bowl, shape: cup, bottom_radius_m: 0.040, top_radius_m: 0.0775, height_m: 0.055, wall_m: 0.002, mass_kg: 0.147, size_mm: [155, 55], rgba: [0.8, 0.2, 0.2, 1]}
   - {name: brown_box, shape: box, size_m: [0.100, 0.145, 0.065], mass_kg: 0.076, rgba: [0.6, 0.4, 0.2, 1]}
   - {name: screwdriver, shape: cylinder, radius_m: 0.0175, length_m: 0.210, axis: x, mass_kg: 0.0984, size_mm: [35, 210], rgba: [0.2, 0.3, 0.8, 1]}
   - {name: metal_mug, shape: cylinder, radius_m: 0.045, length_m: 0.080, mass_kg: 0.118, size_mm: [90, 80], rgba: [0.7, 0.7, 0.75, 1]}
