@@ -144,6 +144,9 @@ def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path:
         assert x + verts[:, 0].max() == pytest.approx(cell.wall_face_x_m() - 0.001, abs=1e-9)
     results = [run_ssg_trial(s) for s in specs]
     assert all(r.error is None for r in results), [r.error for r in results]
+    # The bowl stands out of the wall past the straight fingers; its perceived hull is solid,
+    # but the camera saw into it: the executor hands the planner that, and a pose is found.
+    assert results[0].failed_in != "plan", results[0].reason
     summary = summarise_ssg(results, cfg)
     for key in ("wall", "table", "total"):
         assert summary[key]["trials"] == (4 if key == "total" else 2)
