@@ -139,7 +139,7 @@ class ScoopGraspModel:
     surface_band_m: float = 0.01
     # Whether the fingers and the scoop must squeeze the object between them: down a wall the
     # table goes at the lift and nothing else holds it. The pushes (the scoop's along its
-    # normal, each finger's along its flexing motion at its contact) must cancel to within what
+    # normal, each finger's into the face it meets: ``_squeezes``) must cancel to within what
     # friction ``squeeze_friction`` takes up. Fingers flexed sideways inside a bowl, both a
     # little away from the scoop, push it off the scoop when lifted.
     squeeze_balanced: bool = False
@@ -298,13 +298,13 @@ class ScoopGraspModel:
         inside = self._body.inside(pts_O)
         if self.seen_clearance is None:
             return inside
-        band = self.free_margin_m, self.surface_band_m
+        margin, band = self.free_margin_m, self.surface_band_m
         c = np.full(inside.shape, -np.inf)  # only the points inside the hull are asked
         c[inside] = np.nan_to_num(self.seen_clearance(pts_O[inside]), nan=-np.inf)
-        seen_surface = (c >= -band[1]) & (c <= band[0])
-        hidden = inside & (c < -band[1])  # behind what was seen: the hull's own faces only
+        seen_surface = (c >= -band) & (c <= margin)
+        hidden = inside & (c < -band)  # behind what was seen: the hull's own faces only
         deep = np.zeros_like(inside)
-        deep[hidden] = self._body.within(pts_O[hidden], -band[1])
+        deep[hidden] = self._body.within(pts_O[hidden], -band)
         return np.asarray(seen_surface | (hidden & ~deep))
 
     def _fingers_clear(self, pts_O: np.ndarray) -> np.ndarray:
