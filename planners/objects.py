@@ -330,11 +330,18 @@ def _mesh_from_file(e: MeshObject, base_dir: Path, where: str) -> trimesh.Trimes
     return mesh
 
 
+def floor_offset_m(mesh: trimesh.Trimesh) -> np.ndarray:
+    """The translation (m) that centres ``mesh`` on the z axis (bounding box) with its lowest
+    point on z = 0."""
+    lo, hi = mesh.bounds
+    return np.array([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
+
+
 def rest_on_floor(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     """A copy centred on the z axis (bounding box) with its lowest point on z = 0."""
-    lo, hi = mesh.bounds
+    offset = floor_offset_m(mesh)
     mesh = mesh.copy()
-    mesh.apply_translation([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
+    mesh.apply_translation(offset)
     return mesh
 
 

@@ -24,6 +24,7 @@ class DepthView:
         # The nearest surface within a pixel either way: a point beside a silhouette's edge is
         # judged against the nearer side; a pixel next to one with no return is unknown.
         object.__setattr__(self, "_near_m", minimum_filter(np.where(d > 0.0, d, 0.0), size=3, mode="nearest"))
+        object.__setattr__(self, "_T_camera_world", np.linalg.inv(self.T_world_camera))
 
     def clearance_m(self, points_world: np.ndarray) -> np.ndarray:
         """How far (m, along the optical axis) each point (…, 3, world) lies in front of the
@@ -31,7 +32,7 @@ class DepthView:
         perhaps solid). NaN where unknown: outside the image, behind the camera, or a pixel
         without depth."""
         p = np.asarray(points_world, dtype=float)
-        T_cw = np.linalg.inv(self.T_world_camera)
+        T_cw: np.ndarray = self._T_camera_world  # type: ignore[attr-defined]
         pc = p @ T_cw[:3, :3].T + T_cw[:3, 3]
         z = pc[..., 2]
         with np.errstate(divide="ignore", invalid="ignore"):

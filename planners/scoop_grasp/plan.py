@@ -28,6 +28,16 @@ SeenClearance = Callable[[np.ndarray], np.ndarray]
 VARIABLES = ("theta_r_rad", "theta_l_rad", "d_m", "gamma_rad", "alpha_rad")
 
 
+def _simplex_grid(n: int) -> np.ndarray:
+    """Every weight triple (W, 3) on the simplex in steps of 1/n."""
+    a, b = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+    keep = a + b <= n
+    return np.stack([a[keep], b[keep], n - a[keep] - b[keep]], 1) / n
+
+
+_SIMPLEX_3 = _simplex_grid(20)  # the squeeze test's weights of the scoop's and two fingers' pushes
+
+
 @dataclass(frozen=True)
 class ScoopGraspBounds:
     """Box bounds of x. d from the finger's reach; the dovetails turn up to 120° each way; γ
@@ -281,10 +291,7 @@ class ScoopGraspModel:
         pushes = np.concatenate(
             [np.broadcast_to([0.0, 0.0, 1.0], (P, 1, 3)), push], 1
         )  # object frame: z = S's z
-        n = 20
-        a, b = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
-        keep = a + b <= n
-        w = np.stack([a[keep], b[keep], n - a[keep] - b[keep]], 1) / n  # (W, 3) on the simplex
+        w = _SIMPLEX_3
         usable = np.concatenate([np.ones((P, 1), bool), touches], 1)  # (P, 3)
         allowed = np.all((w[None] == 0.0) | usable[:, None], axis=-1)  # (P, W)
         residual = np.linalg.norm(np.einsum("wc,pcj->pwj", w, pushes), axis=-1)

@@ -20,7 +20,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.grippers.ssg import SoftScoopGripperGeometry
-from scoopcell.planners.objects import GraspObject, rest_on_floor
+from scoopcell.planners.objects import GraspObject, floor_offset_m, rest_on_floor
 
 
 def plane_frame(normal: np.ndarray, point_m: np.ndarray, slide_hint: np.ndarray) -> np.ndarray:
@@ -51,11 +51,11 @@ def sliding_frame(
 def T_world_object(hull_world: trimesh.Trimesh, T_world_plane: np.ndarray) -> np.ndarray:
     """The pose (4x4, world) of the GA's object frame: P moved to under the hull's bounding
     box's centre, its z = 0 at the hull's lowest point (``object_in_plane``'s frame)."""
-    v = trimesh.transform_points(np.asarray(hull_world.vertices), np.linalg.inv(T_world_plane))
-    lo, hi = v.min(0), v.max(0)
-    T = np.asarray(T_world_plane, dtype=float).copy()
-    T[:3, 3] = T_world_plane[:3, :3] @ np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]]) + T[:3, 3]
-    return T
+    hull_P = hull_world.copy()
+    hull_P.apply_transform(np.linalg.inv(T_world_plane))
+    T_P_object = np.eye(4)
+    T_P_object[:3, 3] = -floor_offset_m(hull_P)
+    return np.asarray(T_world_plane @ T_P_object)
 
 
 def object_in_plane(name: str, hull_world: trimesh.Trimesh, T_world_plane: np.ndarray) -> GraspObject:
