@@ -72,7 +72,10 @@ def test_the_finger_tendon_stalls_on_an_object_at_its_effort_limit(bus: Dynamixe
         assert s.flex_rad[0] < SoftScoopGripperSpec().max_flex_rad - 0.3  # held back, not at the stop
         assert abs(s.load[2]) == pytest.approx(0.4, abs=0.01)  # pressing at its PWM limit
         bus.motors[3].obstacle_ticks = None
-        assert max(h.extend_fingers().flex_rad) < 0.01
+        # Straight again, to the driver's own at-goal tolerance (15 ticks, 0.046 rad on this
+        # tendon): wait() returns once within it, and a loaded machine polls it 5 ticks short.
+        at_goal_rad = h.config.position_tolerance_ticks / (0.5 * PER_RAD) + 1e-6
+        assert max(h.extend_fingers().flex_rad) <= at_goal_rad
 
 
 def test_bad_commands_are_refused_before_anything_moves(bus: DynamixelBusEmulator) -> None:
