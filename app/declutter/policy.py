@@ -82,7 +82,10 @@ def load_model(path: Path) -> tuple[DeclutterQNet, dict[str, Any]]:
     """A saved policy's network (eval mode) and its training config; ValueError for a file that is not one."""
     try:
         blob = torch.load(path, map_location="cpu", weights_only=True)
-        net = DeclutterQNet(tuple(blob["primitives"]), width=int(blob["config"].get("width", 32)))
+        cfg = blob["config"]
+        net = DeclutterQNet(
+            tuple(blob["primitives"]), width=int(cfg.get("width", 32)), trunk=cfg.get("trunk", "compact")
+        )
         net.load_state_dict(blob["state_dict"])
     except (KeyError, RuntimeError, TypeError, OSError, EOFError, pickle.UnpicklingError) as e:
         raise ValueError(f"{path}: not a declutter policy ({e})") from e

@@ -32,7 +32,13 @@ from scoopcell.app.declutter.policy import save_model
 from scoopcell.app.declutter.replay_store import TransitionStore
 from scoopcell.app.declutter.rollout_pools import ProcessRollouts, RayRollouts, RolloutPool
 from scoopcell.planners.declutter.actions import PixelAction
-from scoopcell.planners.declutter.q_learning import LearningSettings, learn_step, max_q, sgd, td_target
+from scoopcell.planners.declutter.q_learning import (
+    LearningSettings,
+    learn_step,
+    make_optimizer,
+    max_q,
+    td_target,
+)
 from scoopcell.planners.declutter.q_network import DeclutterQNet
 
 
@@ -53,9 +59,9 @@ class Learner:
         self.cfg = cfg
         self.s: LearningSettings = cfg.learning.settings()
         torch.manual_seed(cfg.seed)
-        self.net = DeclutterQNet(tuple(cfg.primitives), width=cfg.width).eval()
+        self.net = DeclutterQNet(tuple(cfg.primitives), width=cfg.width, trunk=cfg.trunk).eval()
         self.target = copy.deepcopy(self.net).eval()
-        self.opt = sgd(self.net, self.s)
+        self.opt = make_optimizer(self.net, self.s)
         self.store = TransitionStore()
         self.rng = np.random.default_rng(cfg.seed)
         self.step = 0

@@ -4,10 +4,12 @@ ScoopHand interfaces.
 Grasp at the action's point (on the object to take) with heading β, by the rules of
 ``planners.declutter.ssg_rules``: the scoop's tip goes down on the free table just past the
 object's edge behind the point, as the heightmap shows it (``grasp_tip``); the inclination α is
-45° when the tilted scoop comes down clear of what lies behind, else steep; the fingers'
+15° under a low object and 45° under a taller one when that scoop comes down clear of what
+lies behind, else steep; the fingers'
 dovetails start turned inward on an object narrower than their span and turn away from clutter
 by the hand mask. Then a straight descent that stops when the wrist feels the table or an
-object; a tilted scoop slides its tip along the table to just behind the point; the fingers
+object; a tilted scoop slides its tip along the table to just behind the point (a 15° one
+pressing 25 N, as the ch. 3 slide does, so that its wedge gets under the low object's edge); the fingers
 flex until they stop, the scoop closes; the hand lifts. The hand's verdict, read from the
 finger motor alone: the tendon stopped short of where it stops on nothing (calibrated once,
 with the hand empty) and still loaded above a threshold.
@@ -52,6 +54,10 @@ class SsgDeclutterSettings:
     approach_m: float = 0.10
     descent_speed_m_s: float = 0.05
     contact_force_n: float = 12.0
+    # a shallow scoop's slide presses its tip this hard into the table (as the ch. 3 slide
+    # does): the table's give lets the wedge get under a low object's edge, which at
+    # ``contact_force_n`` it pushes along
+    shallow_slide_force_n: float = 25.0
     overshoot_m: float = 0.02  # a push's descent aims this far into the table
     clearance_m: float = 0.004  # the checked descent ends with the hand's lowest point this high
     slide_m: float = 0.02
@@ -140,12 +146,12 @@ class SsgDeclutterPrimitives:
             else 0.005
         )
         details["slide_m"] = slide
+        shallow = alpha <= self.rules.shallow_rad + 1e-9
+        force = self.s.shallow_slide_force_n if shallow else self.s.contact_force_n
         end = self.arm.tcp_pose()
         end[:2, 3] += slide * heading(action.yaw_rad)
         with contextlib.suppress(MotionRejected):
-            self.arm.force_move_linear(
-                end, np.array([0.0, 0.0, -1.0]), self.s.contact_force_n, self.s.slide_speed_m_s
-            )
+            self.arm.force_move_linear(end, np.array([0.0, 0.0, -1.0]), force, self.s.slide_speed_m_s)
         details["tcp_z_m"] = float(self.arm.tcp_pose()[2, 3])
         self.hand.flex_fingers(1.0)
         self.hand.close_scoop(1.0)

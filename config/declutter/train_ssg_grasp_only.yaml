@@ -15,7 +15,14 @@ max_failures_in_row: 10
 transitions: 2000
 workers: 2
 seed: 0
-replay_per_step: 1
+trunk: wide
+replay_per_step: 2
 checkpoint_every: 50
+# Adam at 1e-3 (VPG's weight decay 2e-5), not the thesis's SGD at 1e-4: that rate tunes VPG's
+# ImageNet-trained trunks; ours starts from scratch, and SGD at 1e-4 left it at chance (held-out
+# AUC 0.47-0.49 after 4,800 updates on a recorded run's grasps, Adam 0.6-0.7).
 learning:
+  optimizer: adam
+  lr: 0.001
+  weight_decay: 0.00002
   epsilon_decay_steps: 800

@@ -6,6 +6,7 @@ exploration annealed from 0.5 to 0.1."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import torch
 from torch.nn import functional
@@ -19,11 +20,13 @@ PUSH_REWARD = 0.5
 
 @dataclass(frozen=True)
 class LearningSettings:
-    """The learner's constants (thesis ch. 5.2.3): discount γ, SGD learning rate, momentum and
-    weight decay (2⁻⁵), ε from ``epsilon_start`` to ``epsilon_end`` over ``epsilon_decay_steps``
-    transitions, target network copied every ``target_update_steps`` updates."""
+    """The learner's constants (thesis ch. 5.2.3): discount γ, the optimiser (the thesis's SGD
+    with momentum, or Adam) with its learning rate and weight decay (2⁻⁵), ε from
+    ``epsilon_start`` to ``epsilon_end`` over ``epsilon_decay_steps`` transitions, target
+    network copied every ``target_update_steps`` updates."""
 
     gamma: float = 0.5
+    optimizer: Literal["sgd", "adam"] = "sgd"
     lr: float = 1e-4
     momentum: float = 0.9
     weight_decay: float = 2.0**-5
@@ -38,8 +41,13 @@ class LearningSettings:
         return self.epsilon_start + (self.epsilon_end - self.epsilon_start) * f
 
 
-def sgd(net: DeclutterQNet, s: LearningSettings) -> torch.optim.SGD:
-    """The optimiser of the thesis: SGD with momentum and weight decay."""
+def make_optimizer(net: DeclutterQNet, s: LearningSettings) -> torch.optim.Optimizer:
+    """The settings' optimiser: the thesis's SGD with momentum and weight decay, or Adam with
+    the same learning rate and weight decay (``momentum`` unused). The thesis's SGD at 1e-4
+    tunes VPG's ImageNet-trained trunks; our trunk starts from scratch, and in a few thousand
+    updates SGD leaves it where it began."""
+    if s.optimizer == "adam":
+        return torch.optim.Adam(net.parameters(), lr=s.lr, weight_decay=s.weight_decay)
     return torch.optim.SGD(net.parameters(), lr=s.lr, momentum=s.momentum, weight_decay=s.weight_decay)
 
 

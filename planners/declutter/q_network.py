@@ -12,8 +12,11 @@ heightmap's own frame.
 Why not VPG's DenseNet-121 pair: no ImageNet weights can be downloaded here, a DenseNet
 trained from scratch on a few thousand transitions overfits, and one decision (16 turns × 2
 primitives) of a DenseNet-121 pair takes ~2.7 s on one core of this machine. The trunk here
-is three 3×3 conv–BN–ReLU blocks, the first of stride 2, and a 2× max-pool (a receptive field of
-~6 cm at 3 mm per pixel, the scale of a grasp) — about 30 k parameters per primitive.
+is three 3×3 conv–BN–ReLU blocks, the first of stride 2, and a 2× max-pool (``compact``: a
+receptive field of ~6 cm at 3 mm per pixel) — about 30 k parameters per primitive; ``wide``
+adds a second 2× max-pool and two more blocks, the last dilated (a receptive field of ~22 cm,
+~68 k parameters): the SSG's grasp puts its scoop's tip down on the free table up to 15 cm
+behind the pixel and its fingers ahead of it, which a 6 cm view of the pixel cannot see.
 
 Batch norm normalises with the statistics of the batch at hand, in training and in use alike
 (no running averages): the learner updates on one orientation of one heightmap, the policy
@@ -23,6 +26,7 @@ statistics, so the Q value learned at a pixel is the one the policy reads there.
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 import torch
 from torch import nn
@@ -50,30 +54,38 @@ def rotate_batch(x: torch.Tensor, yaw_rad: torch.Tensor) -> torch.Tensor:
     return functional.grid_sample(x, grid, mode="bilinear", padding_mode="zeros", align_corners=False)
 
 
-def _block(c_in: int, c_out: int) -> nn.Sequential:
+def _block(c_in: int, c_out: int, dilation: int = 1) -> nn.Sequential:
     return nn.Sequential(
-        nn.Conv2d(c_in, c_out, 3, padding=1, bias=False),
+        nn.Conv2d(c_in, c_out, 3, padding=dilation, dilation=dilation, bias=False),
         nn.BatchNorm2d(c_out, track_running_stats=False),
         nn.ReLU(inplace=True),
     )
 
 
-class Trunk(nn.Module):
-    """Three 3×3 conv–BN–ReLU blocks: the first of stride 2, a 2× max-pool, two more (stride 4)."""
+TrunkKind = Literal["compact", "wide"]
 
-    def __init__(self, c_in: int = 3, width: int = 32) -> None:
+
+class Trunk(nn.Module):
+    """``compact``: three 3×3 conv–BN–ReLU blocks, the first of stride 2, a 2× max-pool, two
+    more (stride 4); ``wide``: then another 2× max-pool, a block and a block dilated by 2
+    (stride 8)."""
+
+    def __init__(self, c_in: int = 3, width: int = 32, kind: TrunkKind = "compact") -> None:
         super().__init__()
-        self.net = nn.Sequential(
+        layers: list[nn.Module] = [
             nn.Conv2d(c_in, width // 2, 3, stride=2, padding=1, bias=False),
             nn.BatchNorm2d(width // 2, track_running_stats=False),
             nn.ReLU(inplace=True),
             nn.MaxPool2d(2),
             _block(width // 2, width),
             _block(width, width),
-        )
+        ]
+        if kind == "wide":
+            layers += [nn.MaxPool2d(2), _block(width, width), _block(width, width, dilation=2)]
+        self.net = nn.Sequential(*layers)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """Features (B, width, S/4, S/4) of images (B, c_in, S, S)."""
+        """Features (B, width, S/stride, S/stride) of images (B, c_in, S, S)."""
         out: torch.Tensor = self.net(x)
         return out
 
@@ -81,10 +93,10 @@ class Trunk(nn.Module):
 class PrimitiveFcn(nn.Module):
     """One primitive's FCN on turned, padded heightmaps: Q map (B, S, S) per input."""
 
-    def __init__(self, width: int = 32) -> None:
+    def __init__(self, width: int = 32, trunk: TrunkKind = "compact") -> None:
         super().__init__()
-        self.color = Trunk(3, width)
-        self.depth = Trunk(3, width)
+        self.color = Trunk(3, width, trunk)
+        self.depth = Trunk(3, width, trunk)
         self.head = nn.Sequential(
             nn.BatchNorm2d(2 * width, track_running_stats=False),
             nn.ReLU(inplace=True),
@@ -111,6 +123,7 @@ class DeclutterQNet(nn.Module):
         pixels: int = 100,
         width: int = 32,
         n_rotations: int = N_ROTATIONS,
+        trunk: TrunkKind = "compact",
     ) -> None:
         super().__init__()
         unknown = set(primitives) - set(PRIMITIVES)
@@ -118,8 +131,9 @@ class DeclutterQNet(nn.Module):
             raise ValueError(f"primitives must be among {PRIMITIVES}, got {primitives}")
         self.primitives = tuple(primitives)
         self.pixels, self.n_rotations = pixels, n_rotations
-        self.size = padded_size(pixels)
-        self.fcns = nn.ModuleDict({p: PrimitiveFcn(width) for p in self.primitives})
+        self.trunk = trunk
+        self.size = padded_size(pixels, 8 if trunk == "wide" else 4)
+        self.fcns = nn.ModuleDict({p: PrimitiveFcn(width, trunk) for p in self.primitives})
 
     def prepare(self, color_u8: torch.Tensor, height_m: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Padded network inputs (1, 3, S, S) ×2 from one heightmap: colour (H, W, 3) uint8 and height (H, W) m."""

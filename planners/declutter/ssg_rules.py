@@ -1,8 +1,9 @@
 """The SSG's model-based choices inside a learned grasp (thesis ch. 5.2.2), all read from the
 heightmap: where the scoop's tip goes down (on free table just past the edge of the object at
 the grasp point, so that the learned pixel says which object and the rule says where its side
-is), the scoop's inclination α from what lies behind the tip (tilted when the tilted scoop comes
-down clear of it), each finger's dovetail (turned inward on an object narrower than the fingers'
+is), the scoop's inclination α from the object's height and what lies behind the tip (nearly
+flat under a low object, tilted under a taller one, when that scoop comes down clear of what
+lies behind), each finger's dovetail (turned inward on an object narrower than the fingers'
 span, and away from clutter by a 2D mask of the extended fingertips); and the hand's pose.
 
 The thesis descends at the chosen pixel itself; putting the tip at the object's edge instead is
@@ -34,6 +35,10 @@ class SsgGraspRules:
     the dovetail step and limit of the finger mask, the fingertip's radius on the mask."""
 
     tilted_rad: float = math.radians(45.0)
+    # a low object (its top on the heightmap at most ``low_object_m``) is taken with the scoop
+    # nearly flat: its side is too low to ride up a 45° wedge, which pushes it along instead
+    shallow_rad: float = math.radians(15.0)
+    low_object_m: float = 0.045
     # "orthogonal": as steep as the iiwa reaches with the SSG's 45° mount over the whole
     # workspace (89 % of the positions × 16 headings at 70°, 66 % at 90°)
     orthogonal_rad: float = math.radians(70.0)
@@ -137,13 +142,23 @@ def grasp_tip(
     steep. With no free table in reach, the fixed offsets of ``tip_behind_m``."""
     d = np.array([math.cos(yaw_rad), math.sin(yaw_rad), 0.0])
     base = np.array([point_m[0], point_m[1], 0.0])
+    low = object_top_m(hm, point_m, rules) <= rules.low_object_m
     free = free_table_behind_m(hm, point_m, yaw_rad, spec, rules)
     if free is not None:
         tip = base - d * (free + rules.tip_margin_m)
-        return tip, scoop_inclination(hm, tip, yaw_rad, spec, rules)
+        return tip, scoop_inclination(hm, tip, yaw_rad, spec, rules, low)
     tilted_tip = base - d * tip_behind_m(rules.tilted_rad, spec, rules)
-    alpha = scoop_inclination(hm, tilted_tip, yaw_rad, spec, rules)
+    alpha = scoop_inclination(hm, tilted_tip, yaw_rad, spec, rules, low)
     return base - d * tip_behind_m(alpha, spec, rules), alpha
+
+
+def object_top_m(hm: Heightmap, point_m: np.ndarray, rules: SsgGraspRules) -> float:
+    """The top (m above the table) of the object at ``point_m`` on the heightmap (``object_at``);
+    the height at the point where it lies on free table."""
+    region = object_at(hm, point_m, rules)
+    if region.any():
+        return float(hm.height_m[region].max())
+    return float(point_m[2])
 
 
 def tilted_slide_m(
@@ -179,12 +194,21 @@ def scoop_clears(
 
 
 def scoop_inclination(
-    hm: Heightmap, tip_xy_m: np.ndarray, yaw_rad: float, spec: SoftScoopGripperSpec, rules: SsgGraspRules
+    hm: Heightmap,
+    tip_xy_m: np.ndarray,
+    yaw_rad: float,
+    spec: SoftScoopGripperSpec,
+    rules: SsgGraspRules,
+    low_object: bool = False,
 ) -> float:
-    """α: tilted when the tilted scoop comes down at ``tip_xy_m`` clear of what lies behind it
-    (``scoop_clears``), else orthogonal (the thesis's "obstacle-free or cluttered")."""
-    clear = scoop_clears(hm, tip_xy_m, yaw_rad, rules.tilted_rad, spec, rules)
-    return rules.tilted_rad if clear else rules.orthogonal_rad
+    """α: the first of shallow (for a ``low_object`` only) and tilted at which the scoop comes
+    down at ``tip_xy_m`` clear of what lies behind it (``scoop_clears``), else orthogonal (the
+    thesis's "obstacle-free or cluttered"; the shallow choice is this model's, see
+    ``SsgGraspRules``)."""
+    for alpha, allowed in ((rules.shallow_rad, low_object), (rules.tilted_rad, True)):
+        if allowed and scoop_clears(hm, tip_xy_m, yaw_rad, alpha, spec, rules):
+            return alpha
+    return rules.orthogonal_rad
 
 
 def fingertip_points_H(

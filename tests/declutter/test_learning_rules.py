@@ -12,7 +12,7 @@ from scoopcell.planners.declutter.q_learning import (
     LearningSettings,
     executed_pixel_loss,
     learn_step,
-    sgd,
+    make_optimizer,
     td_target,
 )
 from scoopcell.planners.declutter.q_network import DeclutterQNet
@@ -55,11 +55,12 @@ def test_td_target() -> None:
     assert td_target(1.0, None, 0.5) == 1.0  # the scene cleared: nothing follows
 
 
-def test_one_step_moves_the_executed_q_toward_its_target() -> None:
+@pytest.mark.parametrize("optimizer", ["sgd", "adam"])
+def test_one_step_moves_the_executed_q_toward_its_target(optimizer: str) -> None:
     torch.manual_seed(1)
     net = DeclutterQNet(("grasp",)).eval()
-    s = LearningSettings(lr=1e-3)
-    opt = sgd(net, s)
+    s = LearningSettings(lr=1e-3, optimizer=optimizer)  # type: ignore[arg-type]
+    opt = make_optimizer(net, s)
     c, d = _inputs(net)
     a = PixelAction("grasp", 3, 50, 50)
     with torch.no_grad():
@@ -120,3 +121,30 @@ def test_a_resumed_run_sets_aside_what_its_checkpoint_never_learned(tmp_path) ->
     assert [json.loads(x)["step"] for x in log.read_text().splitlines()] == [1, 2, 3, 4, 5]
     aside = tmp_path / "transitions_after_checkpoint.jsonl"
     assert [json.loads(x)["step"] for x in aside.read_text().splitlines()] == [6, 7]
+
+
+def test_the_wide_trunk_sees_what_lies_where_the_scoop_goes_down() -> None:
+    """A box 12 cm from a pixel (where the SSG's tip goes down behind an object) changes that
+    pixel's Q through the wide trunk's convolutions; the compact trunk's (a 6 cm view) do not
+    see it. (The batch norms, which normalise over the whole image, are taken out: they couple
+    every pixel to every other through the statistics alone.)"""
+    h = torch.zeros(100, 100)
+    color = torch.zeros(100, 100, 3, dtype=torch.uint8)
+    moved = h.clone()
+    moved[48:53, 8:13] = 0.05  # 40 px = 12 cm left of pixel (50, 50)
+    for trunk, sees in (("compact", False), ("wide", True)):
+        torch.manual_seed(0)
+        net = DeclutterQNet(("grasp",), trunk=trunk).eval()  # type: ignore[arg-type]
+        _without_batch_norm(net)
+        with torch.no_grad():
+            a = net.q_maps(*net.prepare(color, h), rotations=[0])["grasp"][0, 50, 50]
+            b = net.q_maps(*net.prepare(color, moved), rotations=[0])["grasp"][0, 50, 50]
+        assert (abs(float(a - b)) > 1e-6) == sees, trunk
+
+
+def _without_batch_norm(module: torch.nn.Module) -> None:
+    for name, child in module.named_children():
+        if isinstance(child, torch.nn.BatchNorm2d):
+            setattr(module, name, torch.nn.Identity())
+        else:
+            _without_batch_norm(child)

@@ -17,7 +17,7 @@ from scoopcell.app.declutter.policy import QPolicy, load_model
 from scoopcell.app.declutter.session import DeclutterSession
 from tests.conftest import ROOT
 
-OBJECT = "spray_can"
+OBJECT = "small_cylinder"
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +32,7 @@ def trained(tmp_path_factory: pytest.TempPathFactory) -> Path:
         f"objects: {ROOT / 'config/objects/table_5_1.yaml'}\n"
         f"training_objects: [{OBJECT}]\nprimitives: [grasp]\nobjects_per_scene: 1\n"
         "transitions: 30\nworkers: 1\nseed: 3\nreplay_per_step: 2\ncheckpoint_every: 15\n"
-        "learning: {gamma: 0.0, lr: 0.001, epsilon_decay_steps: 20}\n"
+        "trunk: wide\nlearning: {gamma: 0.0, optimizer: adam, lr: 0.001, weight_decay: 0.00002, epsilon_decay_steps: 20}\n"
     )
     out = tmp / "model"
     assert main(["declutter", "train", str(cfg), "--out", str(out), "--no-progress", "--json"]) == 0
@@ -62,8 +62,8 @@ def test_a_short_training_learns_to_grasp_better_than_chance(trained: Path) -> N
         seed=11,
     )
     try:
-        greedy = _success_rate(session, lambda hm, rng: policy.choose(hm).action, range(100, 105))
-        chance = _success_rate(session, lambda hm, rng: policy.choose(hm, 1.0, rng).action, range(100, 105))
+        greedy = _success_rate(session, lambda hm, rng: policy.choose(hm).action, range(100, 108))
+        chance = _success_rate(session, lambda hm, rng: policy.choose(hm, 1.0, rng).action, range(100, 108))
     finally:
         session.close()
     assert greedy > chance, (greedy, chance)

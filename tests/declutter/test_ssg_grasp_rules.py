@@ -115,3 +115,21 @@ def test_fingers_turn_in_on_a_narrow_object_and_away_from_a_neighbour() -> None:
     crowded = scene((cx, cy, 0.02, 0.045, 0.04), (fingertip[0], fingertip[1] + 0.01, 0.015, 0.015, 0.12))
     r, lft = finger_dovetails(crowded, T, SPEC, RULES, object_at(crowded, point, RULES), 0.0)
     assert r > 0 and lft == 0.0
+
+
+def test_a_low_object_gets_the_shallow_scoop_a_tall_one_the_tilted_and_clutter_the_steep() -> None:
+    """The inclination follows the object's top on the heightmap: a lying box (28 mm) is
+    taken nearly flat, a standing cup (70 mm) at 45°; with a tall neighbour behind the tip
+    neither tilted scoop comes down clear, and the scoop goes steep."""
+    cx, cy = WS.centre_xy_m
+    point_low = np.array([cx, cy, 0.028])
+    _, alpha = grasp_tip(scene((cx, cy, 0.04, 0.035, 0.028)), point_low, 0.0, SPEC, RULES)
+    assert alpha == RULES.shallow_rad
+    point_tall = np.array([cx, cy, 0.07])
+    _, alpha = grasp_tip(scene((cx, cy, 0.035, 0.035, 0.07)), point_tall, 0.0, SPEC, RULES)
+    assert alpha == RULES.tilted_rad
+    # a 12 cm neighbour just behind where the tip lands behind the low box
+    crowded = scene((cx, cy, 0.04, 0.035, 0.028), (cx - 0.09, cy, 0.02, 0.05, 0.12))
+    tip, alpha = grasp_tip(crowded, point_low, 0.0, SPEC, RULES)
+    assert height_at(crowded, tip[:2]) == 0.0  # still on the free table past the edge
+    assert alpha == RULES.orthogonal_rad
