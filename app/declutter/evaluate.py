@@ -101,7 +101,10 @@ def run_case(case: str, run: int, max_failures: int, max_actions_per_object: int
         and failures < max_failures
         and rec.actions < max_actions_per_object * rec.objects
     ):
-        result, hm = session.execute(policy.choose(hm).action, hm)
+        before = hm
+        result, hm = session.execute(policy.choose(before).action, before)
+        if not result.executed:
+            policy.note_refused(result.action, before)
         _record(rec, result)
         failures = (
             0 if (result.grasped or (result.action.primitive == "push" and result.changed)) else failures + 1

@@ -12,7 +12,7 @@ import numpy as np
 import torch
 
 from scoopcell.planners.declutter.actions import PixelAction, Primitive
-from scoopcell.planners.declutter.heightmap import Heightmap
+from scoopcell.planners.declutter.heightmap import Heightmap, heightmap_changed
 from scoopcell.planners.declutter.q_network import DeclutterQNet
 
 
@@ -32,14 +32,52 @@ def heightmap_tensors(net: DeclutterQNet, hm: Heightmap) -> tuple[torch.Tensor, 
     )
 
 
+class RefusedActions:
+    """Actions the arm refused on the scene now on the table (the approach out of its reach:
+    nothing moved, the scene is as it was). The greedy choice skips each one's neighbourhood —
+    the same primitive and orientation within ``radius_px`` — until the heightmap changes; a
+    greedy policy on an unchanged scene would otherwise choose the refused action again, ten
+    times in a row."""
+
+    def __init__(self, radius_px: int = 5) -> None:
+        self.radius_px = radius_px
+        self._hm: Heightmap | None = None
+        self._actions: list[PixelAction] = []
+
+    def note(self, action: PixelAction, hm: Heightmap) -> None:
+        """``action``, chosen on ``hm``, was refused."""
+        if self._hm is None or heightmap_changed(self._hm, hm):
+            self._actions = []
+        self._hm = hm
+        self._actions.append(action)
+
+    def masked(self, maps: dict[str, np.ndarray], hm: Heightmap) -> dict[str, np.ndarray]:
+        """The Q maps with the refused neighbourhoods at −∞ (the same maps when ``hm`` is a
+        new scene)."""
+        if self._hm is None or not self._actions or heightmap_changed(self._hm, hm):
+            return maps
+        out = {k: v.copy() for k, v in maps.items()}
+        for a in self._actions:
+            m = out[a.primitive][a.rotation]
+            rows, cols = np.ogrid[: m.shape[0], : m.shape[1]]
+            m[(rows - a.row) ** 2 + (cols - a.col) ** 2 <= self.radius_px**2] = -np.inf
+        return out
+
+
 class QPolicy:
     """Greedy (ε = 0) or ε-greedy choice over a ``DeclutterQNet``: the action of the largest
-    Q over primitives, orientations and pixels; with probability ε a random primitive,
-    orientation and a pixel of the clutter (VPG explores over primitives only, keeping the
-    argmax pixel; a random pixel of the empty table teaches nothing)."""
+    Q over primitives, orientations and pixels, skipping what the arm refused on this scene
+    (``RefusedActions``); with probability ε a random primitive, orientation and a pixel of the
+    clutter (VPG explores over primitives only, keeping the argmax pixel; a random pixel of the
+    empty table teaches nothing)."""
 
     def __init__(self, net: DeclutterQNet) -> None:
         self.net = net.eval()
+        self.refused = RefusedActions()
+
+    def note_refused(self, action: PixelAction, hm: Heightmap) -> None:
+        """The arm refused ``action`` (chosen on ``hm``): not chosen again on this scene."""
+        self.refused.note(action, hm)
 
     @torch.no_grad()
     def q_maps(self, hm: Heightmap) -> dict[str, np.ndarray]:
@@ -53,14 +91,17 @@ class QPolicy:
 
     def choose(self, hm: Heightmap, epsilon: float = 0.0, rng: np.random.Generator | None = None) -> Decision:
         """The action for the state ``hm``."""
-        maps = self.q_maps(hm)
+        raw = self.q_maps(hm)
+        maps = self.refused.masked(raw, hm)
         if epsilon > 0.0 and rng is not None and rng.random() < epsilon:
             prim: Primitive = self.net.primitives[int(rng.integers(len(self.net.primitives)))]  # type: ignore[assignment]
             occupied = hm.occupied()
             cells = np.argwhere(occupied if occupied.any() else np.ones_like(occupied))
             r, c = cells[int(rng.integers(len(cells)))]
             rot = int(rng.integers(self.net.n_rotations))
-            return Decision(PixelAction(prim, rot, int(r), int(c)), float(maps[prim][rot, r, c]), True)
+            return Decision(PixelAction(prim, rot, int(r), int(c)), float(raw[prim][rot, r, c]), True)
+        if all(np.isneginf(m).all() for m in maps.values()):  # every action refused here
+            maps = raw
         best: tuple[float, PixelAction] | None = None
         for prim_name, m in maps.items():
             k, i, j = (int(v) for v in np.unravel_index(int(np.argmax(m)), m.shape))

@@ -29,6 +29,9 @@ class ActionChooser(Protocol):
 
     def action_for(self, hm: Heightmap) -> PixelAction: ...
 
+    def note_refused(self, action: PixelAction, hm: Heightmap) -> None:
+        """The arm refused ``action``, chosen on ``hm`` (not to be chosen again on that scene)."""
+
 
 @dataclass(frozen=True)
 class DeclutterLine:
@@ -123,6 +126,7 @@ class DeclutterAction:
         )
         self.ctx.empty_flex_rad = self.prims.empty_flex_rad
         if not self._outcome.executed:
+            self.ctx.chooser.note_refused(a, self._hm)
             return "failed", self._outcome.reason
         return "succeeded", None
 

@@ -4,15 +4,14 @@ ScoopHand interfaces.
 Grasp at the action's point (on the object to take) with heading β, by the rules of
 ``planners.declutter.ssg_rules``: the scoop's tip goes down on the free table just past the
 object's edge behind the point, as the heightmap shows it (``grasp_tip``); the inclination α is
-15° under a low object and 45° under a taller one when that scoop comes down clear of what
-lies behind, else steep; the fingers'
-dovetails start turned inward on an object narrower than their span and turn away from clutter
-by the hand mask. Then a straight descent that stops when the wrist feels the table or an
-object; a tilted scoop slides its tip along the table to just behind the point (a 15° one
-pressing 25 N, as the ch. 3 slide does, so that its wedge gets under the low object's edge); the fingers
-flex until they stop, the scoop closes; the hand lifts. The hand's verdict, read from the
-finger motor alone: the tendon stopped short of where it stops on nothing (calibrated once,
-with the hand empty) and still loaded above a threshold.
+15° under a low object and 45° under a taller one when that scoop comes down clear of what lies
+behind, else steep; the fingers' dovetails start turned inward on an object narrower than their
+span and turn away from clutter by the hand mask. Then a straight descent that stops when the
+wrist feels the table or an object; a tilted scoop slides its tip along the table to just behind
+the point (a 15° one pressing 25 N, as the ch. 3 slide does, so that its wedge gets under the
+low object's edge); the fingers flex until they stop, the scoop closes; the hand lifts. The
+hand's verdict, read from the finger motor alone: the tendon stopped short of where it stops on
+nothing (calibrated once, with the hand empty) and still loaded above a threshold.
 
 Push: the fingers flexed, the scoop flat on the table at the action's point, a hybrid
 force–velocity straight move along the scoop's y (the push's direction β) pressing the table
