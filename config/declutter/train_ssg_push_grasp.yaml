@@ -1,7 +1,6 @@
 # Training of the ssg push-grasp policy (thesis ch. 5.3.2): scenes of 12 of the 21 training
 # objects of Table 5.1 dropped at random poses, a new scene when cleared or after 10 failed
-# actions in a row; the learner's constants are the thesis's (ch. 5.2.3) but for the optimiser
-# and the trunk (below). 1500 transitions take
+# actions in a row; the learner's constants are the thesis's (ch. 5.2.3). 1500 transitions take
 # ~20 min with two workers on this 2-core machine.
 # scoopcell declutter train config/declutter/train_ssg_push_grasp.yaml --out models/declutter/ssg_push_grasp
 kind: declutter
@@ -16,12 +15,7 @@ max_failures_in_row: 10
 transitions: 1500
 workers: 2
 seed: 0
-trunk: wide
-replay_per_step: 2
+replay_per_step: 1
 checkpoint_every: 50
-# the learner of train_ssg_grasp_only.yaml (Adam at 1e-3, a wide trunk): see there
 learning:
-  optimizer: adam
-  lr: 0.001
-  weight_decay: 0.00002
   epsilon_decay_steps: 800
