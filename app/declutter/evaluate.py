@@ -103,8 +103,8 @@ def run_case(case: str, run: int, max_failures: int, max_actions_per_object: int
     ):
         before = hm
         result, hm = session.execute(policy.choose(before).action, before)
-        if not result.executed:
-            policy.note_refused(result.action, before)
+        if not result.motor_success:  # futile if the scene is also unchanged (the policy checks)
+            policy.note_futile(result.action, before)
         _record(rec, result)
         failures = (
             0 if (result.grasped or (result.action.primitive == "push" and result.changed)) else failures + 1

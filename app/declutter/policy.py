@@ -32,52 +32,55 @@ def heightmap_tensors(net: DeclutterQNet, hm: Heightmap) -> tuple[torch.Tensor, 
     )
 
 
-class RefusedActions:
-    """Actions the arm refused on the scene now on the table (the approach out of its reach:
-    nothing moved, the scene is as it was). The greedy choice skips each one's neighbourhood —
-    the same primitive and orientation within ``radius_px`` — until the heightmap changes; a
-    greedy policy on an unchanged scene would otherwise choose the refused action again, ten
-    times in a row."""
+class FutileActions:
+    """Actions that did nothing on the scene now on the table: refused by the arm (the
+    approach out of its reach) or run without taking anything or changing the heightmap. The
+    greedy choice skips each one's neighbourhood — the same primitive, its orientation and the
+    next ones on either side, within ``radius_px`` — until the heightmap changes; a greedy
+    policy on an unchanged scene would otherwise choose the same action again, ten times in a
+    row."""
 
-    def __init__(self, radius_px: int = 5) -> None:
-        self.radius_px = radius_px
+    def __init__(self, radius_px: int = 8, rotations_either_side: int = 1) -> None:
+        self.radius_px, self.either_side = radius_px, rotations_either_side
         self._hm: Heightmap | None = None
         self._actions: list[PixelAction] = []
 
     def note(self, action: PixelAction, hm: Heightmap) -> None:
-        """``action``, chosen on ``hm``, was refused."""
+        """``action``, chosen on ``hm``, took nothing: futile if the next heightmap is ``hm``'s
+        scene unchanged (``masked`` tells)."""
         if self._hm is None or heightmap_changed(self._hm, hm):
             self._actions = []
         self._hm = hm
         self._actions.append(action)
 
     def masked(self, maps: dict[str, np.ndarray], hm: Heightmap) -> dict[str, np.ndarray]:
-        """The Q maps with the refused neighbourhoods at −∞ (the same maps when ``hm`` is a
-        new scene)."""
+        """The Q maps with those neighbourhoods at −∞ (the same maps when ``hm`` is a new scene)."""
         if self._hm is None or not self._actions or heightmap_changed(self._hm, hm):
             return maps
         out = {k: v.copy() for k, v in maps.items()}
         for a in self._actions:
-            m = out[a.primitive][a.rotation]
-            rows, cols = np.ogrid[: m.shape[0], : m.shape[1]]
-            m[(rows - a.row) ** 2 + (cols - a.col) ** 2 <= self.radius_px**2] = -np.inf
+            n_rot, rows_n, cols_n = out[a.primitive].shape
+            rows, cols = np.ogrid[:rows_n, :cols_n]
+            disc = (rows - a.row) ** 2 + (cols - a.col) ** 2 <= self.radius_px**2
+            for dk in range(-self.either_side, self.either_side + 1):
+                out[a.primitive][(a.rotation + dk) % n_rot][disc] = -np.inf
         return out
 
 
 class QPolicy:
     """Greedy (ε = 0) or ε-greedy choice over a ``DeclutterQNet``: the action of the largest
-    Q over primitives, orientations and pixels, skipping what the arm refused on this scene
-    (``RefusedActions``); with probability ε a random primitive, orientation and a pixel of the
+    Q over primitives, orientations and pixels, skipping what did nothing on this scene
+    (``FutileActions``); with probability ε a random primitive, orientation and a pixel of the
     clutter (VPG explores over primitives only, keeping the argmax pixel; a random pixel of the
     empty table teaches nothing)."""
 
     def __init__(self, net: DeclutterQNet) -> None:
         self.net = net.eval()
-        self.refused = RefusedActions()
+        self.futile = FutileActions()
 
-    def note_refused(self, action: PixelAction, hm: Heightmap) -> None:
-        """The arm refused ``action`` (chosen on ``hm``): not chosen again on this scene."""
-        self.refused.note(action, hm)
+    def note_futile(self, action: PixelAction, hm: Heightmap) -> None:
+        """``action`` (chosen on ``hm``) took nothing: not chosen again while the scene stays as it was."""
+        self.futile.note(action, hm)
 
     @torch.no_grad()
     def q_maps(self, hm: Heightmap) -> dict[str, np.ndarray]:
@@ -92,7 +95,7 @@ class QPolicy:
     def choose(self, hm: Heightmap, epsilon: float = 0.0, rng: np.random.Generator | None = None) -> Decision:
         """The action for the state ``hm``."""
         raw = self.q_maps(hm)
-        maps = self.refused.masked(raw, hm)
+        maps = self.futile.masked(raw, hm)
         if epsilon > 0.0 and rng is not None and rng.random() < epsilon:
             prim: Primitive = self.net.primitives[int(rng.integers(len(self.net.primitives)))]  # type: ignore[assignment]
             occupied = hm.occupied()
@@ -100,7 +103,7 @@ class QPolicy:
             r, c = cells[int(rng.integers(len(cells)))]
             rot = int(rng.integers(self.net.n_rotations))
             return Decision(PixelAction(prim, rot, int(r), int(c)), float(raw[prim][rot, r, c]), True)
-        if all(np.isneginf(m).all() for m in maps.values()):  # every action refused here
+        if all(np.isneginf(m).all() for m in maps.values()):  # every action futile here
             maps = raw
         best: tuple[float, PixelAction] | None = None
         for prim_name, m in maps.items():

@@ -58,8 +58,8 @@ class SceneRunner:
         decision = self.policy.choose(before, epsilon, self.rng)
         decide_s = time.perf_counter() - t0
         result, after = self.session.execute(decision.action, before)
-        if not result.executed:
-            self.policy.note_refused(decision.action, before)
+        if not result.motor_success:  # futile if the scene is also unchanged (the policy checks)
+            self.policy.note_futile(decision.action, before)
         self.failures = 0 if result.reward > 0 else self.failures + 1
         self.hm = after
         info = asdict(result)

@@ -29,8 +29,9 @@ class ActionChooser(Protocol):
 
     def action_for(self, hm: Heightmap) -> PixelAction: ...
 
-    def note_refused(self, action: PixelAction, hm: Heightmap) -> None:
-        """The arm refused ``action``, chosen on ``hm`` (not to be chosen again on that scene)."""
+    def note_futile(self, action: PixelAction, hm: Heightmap) -> None:
+        """``action``, chosen on ``hm``, did nothing: the arm refused it, or it took nothing and
+        changed nothing (not to be chosen again on that scene)."""
 
 
 @dataclass(frozen=True)
@@ -126,7 +127,7 @@ class DeclutterAction:
         )
         self.ctx.empty_flex_rad = self.prims.empty_flex_rad
         if not self._outcome.executed:
-            self.ctx.chooser.note_refused(a, self._hm)
+            self.ctx.chooser.note_futile(a, self._hm)
             return "failed", self._outcome.reason
         return "succeeded", None
 
@@ -135,6 +136,8 @@ class DeclutterAction:
         self.prims.release(over_bin=held)
         self.report.held = held
         took = held or (self._outcome is not None and self._outcome.primitive == "push")
+        if not held and self._hm is not None and self.report.action is not None:
+            self.ctx.chooser.note_futile(self.report.action, self._hm)  # if the scene stays as it was
         self.ctx.failures_in_row = 0 if took else self.ctx.failures_in_row + 1
         return "succeeded", None
 

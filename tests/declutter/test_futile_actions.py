@@ -1,6 +1,6 @@
-"""The greedy policy does not choose again, on an unchanged scene, an action the arm refused
-(an approach out of its reach): it would otherwise repeat it until the run's ten failures in a
-row, as the shipped grasp-only policy did on both novel test scenes."""
+"""The greedy policy does not choose again, on an unchanged scene, an action that took nothing
+(refused by the arm, or run without effect): it would otherwise repeat it until the run's ten
+failures in a row, as the grasp-only policy did on both novel test scenes."""
 
 from __future__ import annotations
 
@@ -30,23 +30,24 @@ def _scene(*peaks: tuple[int, int, float, int]) -> Heightmap:
     return Heightmap(np.zeros((*h.shape, 3), np.uint8), h, WS)
 
 
-def test_a_refused_action_is_not_chosen_again_until_the_scene_changes() -> None:
+def test_a_futile_action_is_not_chosen_again_until_the_scene_changes() -> None:
     net = DeclutterQNet(("grasp",))
     net.fcns["grasp"] = DepthIsQ()
     policy = QPolicy(net)
     hm = _scene((30, 30, 0.08, 3), (70, 60, 0.05, 10))
     first = policy.choose(hm).action
     assert (first.row, first.col) == (30, 30)
-    policy.note_refused(first, hm)
+    policy.note_futile(first, hm)
     again = policy.choose(hm).action
-    # not the refused action's neighbourhood at its orientation
-    near = abs(again.row - 30) <= 5 and abs(again.col - 30) <= 5
-    assert again.rotation != first.rotation or not near
-    # refused at every orientation there: the other object is taken
+    # not the futile action's neighbourhood at its orientation or the next ones
+    near = abs(again.row - 30) <= 8 and abs(again.col - 30) <= 8
+    turned = min((again.rotation - first.rotation) % 16, (first.rotation - again.rotation) % 16)
+    assert turned > 1 or not near
+    # futile at every orientation there: the other object is chosen
     for k in range(16):
-        policy.note_refused(type(first)("grasp", k, 30, 30), hm)
+        policy.note_futile(type(first)("grasp", k, 30, 30), hm)
     other = policy.choose(hm).action
     assert (other.row, other.col) == (70, 60)
-    # the scene changed (an object moved): the refusals no longer apply
+    # the scene changed (an object moved): the notes no longer apply
     moved = _scene((30, 30, 0.08, 3), (70, 85, 0.05, 10))
     assert (policy.choose(moved).action.row, policy.choose(moved).action.col) == (30, 30)
