@@ -2,7 +2,8 @@
 
 - decision_ms_grasp_only / decision_ms_push_grasp: one action chosen (16 orientations × the
   policy's primitives, argmax) from a heightmap of a 12-object training scene, one core,
-  median of 20 (target ≤ 300 ms; a DenseNet-121 pair would take ~2.7 s here).
+  median of 20 (target ≤ 300 ms; a DenseNet-121 pair would take ~2.7 s here), with the
+  training config's trunk; the same with the other trunk under ``_compact`` / ``_wide``.
 - train_transitions_per_hour: a short real training run (SSG, grasp-only, 12-object scenes,
   ``--workers`` rollout processes, the learner in this process) from its own wall clock.
 
@@ -34,8 +35,8 @@ from scoopcell.app.declutter.train import train  # noqa: E402
 from scoopcell.planners.declutter.q_network import DeclutterQNet  # noqa: E402
 
 
-def decision_ms(primitives: tuple[str, ...], hm) -> float:  # type: ignore[no-untyped-def]
-    policy = QPolicy(DeclutterQNet(primitives))
+def decision_ms(primitives: tuple[str, ...], hm, trunk: str) -> float:  # type: ignore[no-untyped-def]
+    policy = QPolicy(DeclutterQNet(primitives, trunk=trunk))  # type: ignore[arg-type]
     policy.choose(hm)
     times = []
     for _ in range(20):
@@ -58,10 +59,11 @@ def main() -> None:
     session.drop_scene(random_scene(objects, cfg.training_objects, 12, rng), rng)
     hm = session.observe()
     session.close()
-    out: dict[str, float] = {
-        "decision_ms_grasp_only": decision_ms(("grasp",), hm),
-        "decision_ms_push_grasp": decision_ms(("push", "grasp"), hm),
-    }
+    out: dict[str, float] = {}
+    for trunk in (cfg.trunk, *({"compact", "wide"} - {cfg.trunk})):
+        suffix = "" if trunk == cfg.trunk else f"_{trunk}"
+        out[f"decision_ms_grasp_only{suffix}"] = decision_ms(("grasp",), hm, trunk)
+        out[f"decision_ms_push_grasp{suffix}"] = decision_ms(("push", "grasp"), hm, trunk)
     with tempfile.TemporaryDirectory() as tmp:
         run = cfg.model_copy(
             update={"transitions": args.transitions, "workers": args.workers, "checkpoint_every": 10_000}
