@@ -1,8 +1,8 @@
 # Training of the ssg grasp-only policy (thesis ch. 5.3.2): scenes of 12 of the 21 training
 # objects of Table 5.1 dropped at random poses, a new scene when cleared or after 10 failed
 # actions in a row; the learner's constants are the thesis's (ch. 5.2.3) but for the optimiser
-# and the trunk (below). 2000 transitions take
-# ~30 min with two workers on this 2-core machine (the thesis trained ~2,500).
+# and the trunk (below). 2000 transitions took 49 min with two workers on this 2-core machine
+# (2026-12-25; the thesis trained ~2,500).
 # scoopcell declutter train config/declutter/train_ssg_grasp_only.yaml --out models/declutter/ssg_grasp_only
 kind: declutter
 cell: ../cells/ssg_iiwa_declutter.yaml
