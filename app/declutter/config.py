@@ -14,7 +14,8 @@ from scoopcell.app.config.kinds import find_config
 from scoopcell.app.config.loading import read_yaml, validate
 from scoopcell.devices.zenoh_config import ZenohSettings
 from scoopcell.planners.declutter.cell_spec import DeclutterCellSpec
-from scoopcell.planners.declutter.q_learning import LearningSettings
+from scoopcell.planners.declutter.q_learning import LearningSettings, OptimizerKind
+from scoopcell.planners.declutter.q_network import TrunkKind
 from scoopcell.planners.specs import StrictModel
 
 Positive = Annotated[int, Field(ge=1)]
@@ -24,7 +25,7 @@ class LearningConfig(StrictModel):
     """``LearningSettings`` as config (thesis ch. 5.2.3's values by default)."""
 
     gamma: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.5
-    optimizer: Literal["sgd", "adam"] = "sgd"
+    optimizer: OptimizerKind = "sgd"
     lr: Annotated[float, Field(gt=0.0)] = 1e-4
     momentum: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.9
     weight_decay: Annotated[float, Field(ge=0.0)] = 2.0**-5
@@ -55,7 +56,7 @@ class TrainConfig(StrictModel):
     workers: Positive = 2
     seed: int = 0
     width: Positive = 32
-    trunk: Literal["compact", "wide"] = "compact"  # the Q-network's trunk (``q_network``)
+    trunk: TrunkKind = "compact"  # the Q-network's trunk (``q_network``)
     replay_per_step: Annotated[int, Field(ge=0)] = 2
     checkpoint_every: Positive = 50
     learning: LearningConfig = LearningConfig()

@@ -14,6 +14,7 @@ from torch.nn import functional
 from scoopcell.planners.declutter.actions import PixelAction
 from scoopcell.planners.declutter.q_network import DeclutterQNet
 
+OptimizerKind = Literal["sgd", "adam"]
 GRASP_REWARD = 1.0
 PUSH_REWARD = 0.5
 
@@ -26,7 +27,7 @@ class LearningSettings:
     network copied every ``target_update_steps`` updates."""
 
     gamma: float = 0.5
-    optimizer: Literal["sgd", "adam"] = "sgd"
+    optimizer: OptimizerKind = "sgd"
     lr: float = 1e-4
     momentum: float = 0.9
     weight_decay: float = 2.0**-5
