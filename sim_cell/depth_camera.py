@@ -25,6 +25,10 @@ class SimDepthCamera:
         self._view = world.bc.computeViewMatrix(list(spec.eye_m), list(spec.target_m), list(spec.up))
         self._T = self._pose()
 
+    def reseed(self, seed: int) -> None:
+        """Restart the depth noise's random stream from ``seed``."""
+        self._rng = np.random.default_rng(seed)
+
     def _pose(self) -> np.ndarray:
         eye, target, up = (
             np.asarray(v, dtype=float) for v in (self.spec.eye_m, self.spec.target_m, self.spec.up)

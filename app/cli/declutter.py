@@ -163,13 +163,16 @@ def play_command(args: argparse.Namespace) -> int:
     session = DeclutterSession(cell, objects, seed=args.seed, gui=args.gui)
     try:
         session.place_scene(case)
-        total, grasped, policy = session.objects_left, 0, QPolicy(net)
+        total, grasped, policy = session.objects_left, 0, QPolicy(net, session.reach)
         hm = session.observe()
         for k in range(args.max_actions):
             if not session.objects_left:
                 break
             d = policy.choose(hm)
-            r, hm = session.execute(d.action, hm)
+            before = hm
+            r, hm = session.execute(d.action, before)
+            if not r.motor_success:  # futile if the scene is also unchanged (the policy checks)
+                policy.note_futile(d.action, before)
             grasped += int(r.grasped is not None)
             row = {
                 "step": k + 1,

@@ -62,8 +62,8 @@ def _init_worker(cell_path: str, objects_path: str, policy_path: str, seed: int)
     torch.set_num_threads(1)
     net, _ = load_model(Path(policy_path))
     objects = load_object_set(Path(objects_path))
-    _SESSION["session"] = DeclutterSession(load_cell(Path(cell_path)), objects, seed=seed)
-    _SESSION["policy"] = QPolicy(net)
+    session = DeclutterSession(load_cell(Path(cell_path)), objects, seed=seed)
+    _SESSION["session"], _SESSION["policy"] = session, QPolicy(net, session.reach)
 
 
 def _record(rec: RunRecord, r: StepResult) -> None:
@@ -88,10 +88,18 @@ def _record(rec: RunRecord, r: StepResult) -> None:
     )
 
 
-def run_case(case: str, run: int, max_failures: int, max_actions_per_object: int) -> RunRecord:
-    """One run of a test case in this worker's session (greedy policy)."""
+def run_seed(seed: int, case_index: int, run: int) -> int:
+    """The seed of run ``run`` of the ``case_index``-th test case: each run its own noise,
+    the same whichever worker runs it, after whatever."""
+    return int(np.random.SeedSequence([seed, case_index, run]).generate_state(1)[0])
+
+
+def run_case(case: str, run: int, max_failures: int, max_actions_per_object: int, seed: int = 0) -> RunRecord:
+    """One run of a test case in this worker's session (greedy policy), its noise from ``seed``."""
     session: DeclutterSession = _SESSION["session"]
     policy: QPolicy = _SESSION["policy"]
+    session.reseed(seed)
+    policy.futile.forget()
     session.place_scene(read_test_case(Path(case)))
     rec = RunRecord(Path(case).stem, run, session.objects_left)
     hm = session.observe()
@@ -112,7 +120,7 @@ def run_case(case: str, run: int, max_failures: int, max_actions_per_object: int
     return rec
 
 
-def _job(args: tuple[str, int, int, int]) -> RunRecord:
+def _job(args: tuple[str, int, int, int, int]) -> RunRecord:
     return run_case(*args)
 
 
@@ -144,8 +152,8 @@ def evaluate(cfg: EvalConfig, policy_path: Path, out: Path, progress: bool = Tru
     _, train_cfg = load_model(policy_path)
     cell = cfg.cell or find_config(Path(train_cfg["cell"]))
     jobs = [
-        (str(c), k, cfg.max_failures_in_row, cfg.max_actions_per_object)
-        for c in cfg.test_cases
+        (str(c), k, cfg.max_failures_in_row, cfg.max_actions_per_object, run_seed(cfg.seed, i, k))
+        for i, c in enumerate(cfg.test_cases)
         for k in range(cfg.runs_per_scene)
     ]
     for c in cfg.test_cases:

@@ -31,7 +31,7 @@ class SceneRunner:
         self.objects = load_object_set(cfg.objects)
         self.session = DeclutterSession(load_cell(cfg.cell), self.objects, seed=seed)
         self.net = DeclutterQNet(tuple(cfg.primitives), width=cfg.width, trunk=cfg.trunk)
-        self.policy = QPolicy(self.net)
+        self.policy = QPolicy(self.net, self.session.reach)
         self.rng = np.random.default_rng(seed)
         self.failures = 0
         self.scene = 0

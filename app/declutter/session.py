@@ -28,6 +28,7 @@ from scoopcell.planners.declutter.actions import PixelAction
 from scoopcell.planners.declutter.cell_spec import DeclutterCellSpec
 from scoopcell.planners.declutter.heightmap import Heightmap, heightmap_changed, heightmap_from_rgbd
 from scoopcell.planners.declutter.q_learning import GRASP_REWARD, PUSH_REWARD
+from scoopcell.planners.declutter.reach import ReachCheck
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 from scoopcell.planners.objects import GraspObject
 from scoopcell.sim_cell.declutter.cell import DeclutterSimCell, build_declutter_sim_cell
@@ -90,10 +91,23 @@ class DeclutterSession:
         self.cell, self.objects = cell, objects
         self.sim = build_declutter_sim_cell(cell, seed=seed, gui=gui, cache_dir=cache_dir)
         self.primitives = make_primitives(cell, self.sim)
+        self.reach = ReachCheck(
+            self.sim.kinematics,
+            self.primitives.approach_pose,
+            np.asarray(cell.arm.home_q_rad),
+            cell.safety.workspace_min_m,
+            cell.safety.workspace_max_m,
+        )
+        """Whether the arm would start an action (a ``QPolicy``'s ``feasible``)."""
 
     def close(self) -> None:
         """Release the physics."""
         self.sim.close()
+
+    def reseed(self, seed: int) -> None:
+        """Restart the cell's randomness (the depth camera's noise) from ``seed``: a run started
+        after it goes the same way whatever ran before it in this session."""
+        self.sim.camera.reseed(seed)
 
     # -- scenes -----------------------------------------------------------------------
     def _tidy(self) -> None:

@@ -27,9 +27,14 @@ from scoopcell.app.services.cell_service import Printer
 from scoopcell.app.services.ssg_order_service import SsgOrderService, log_event
 from scoopcell.behaviors.declutter.machine import DECLUTTER_ORDER_MACHINE
 from scoopcell.behaviors.declutter.order import DeclutterContext, DeclutterOrder
-from scoopcell.behaviors.declutter.ssg_primitives import SsgDeclutterSettings
+from scoopcell.behaviors.declutter.ssg_primitives import SsgDeclutterSettings, ssg_approach_pose
 from scoopcell.behaviors.grasp_order import OrderSettings
+from scoopcell.planners.declutter.actions import PixelAction
+from scoopcell.planners.declutter.heightmap import Heightmap
+from scoopcell.planners.declutter.reach import ReachCheck
+from scoopcell.planners.declutter.ssg_rules import SsgGraspRules
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
+from scoopcell.planners.kinematics import cell_arm_kinematics
 
 
 @dataclass(frozen=True)
@@ -44,6 +49,29 @@ class ResolvedDeclutterTask:
     policy_path: Path
 
 
+def ssg_declutter_settings(cell: DeclutterCellFile) -> SsgDeclutterSettings:
+    """The SSG primitives' settings in ``cell``: its home, the bin's release pose, the defaults."""
+    return SsgDeclutterSettings(tuple(cell.arm.home_q_rad), np.asarray(bin_release_pose(cell)))
+
+
+def reach_check(cell: DeclutterCellFile) -> ReachCheck:
+    """Whether the cell's arm would start an action (the served policy's ``feasible``)."""
+    assert isinstance(cell.gripper, SoftScoopGripperSpec)
+    spec, settings, rules = cell.gripper, ssg_declutter_settings(cell), SsgGraspRules()
+
+    def approach(action: PixelAction, hm: Heightmap) -> np.ndarray:
+        return ssg_approach_pose(action, hm, spec, settings, rules)
+
+    kin = cell_arm_kinematics(cell.arm, spec.T_flange_tcp(), cell.safety)
+    return ReachCheck(
+        kin,
+        approach,
+        np.asarray(cell.arm.home_q_rad),
+        cell.safety.workspace_min_m,
+        cell.safety.workspace_max_m,
+    )
+
+
 def load_declutter_task(path: Path) -> ResolvedDeclutterTask:
     """Load and check the task, its cell and its policy (ConfigError naming file and field)."""
     task = validate(DeclutterTask, read_yaml(path), path)
@@ -56,7 +84,7 @@ def load_declutter_task(path: Path) -> ResolvedDeclutterTask:
         net, _ = load_model(policy_path)
     except (ValueError, FileNotFoundError) as e:
         raise ConfigError(f"{path}: field policy: {e}") from None
-    return ResolvedDeclutterTask(path, task, cell, cell_path, QPolicy(net), policy_path)
+    return ResolvedDeclutterTask(path, task, cell, cell_path, QPolicy(net, reach_check(cell)), policy_path)
 
 
 class DeclutterService(SsgOrderService):
@@ -90,7 +118,7 @@ class DeclutterService(SsgOrderService):
             chooser=self.resolved.policy,
             workspace=cell.workspace,
             spec=cell.gripper,
-            settings=SsgDeclutterSettings(home, np.asarray(bin_release_pose(cell))),
+            settings=ssg_declutter_settings(cell),
             max_failures_in_row=req.max_failures_in_row,
         )
         self._begin([])

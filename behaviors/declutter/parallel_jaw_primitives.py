@@ -71,6 +71,23 @@ class ParallelJawDeclutterPrimitives:
         """Back to the home joints (out of the camera's view)."""
         self.arm.move_joints(np.asarray(self.s.home_q_rad))
 
+    def _grasp_pose(self, action: PixelAction, hm: Heightmap) -> np.ndarray:
+        p = action.point_m(hm)
+        p[2] = max(p[2] - self.s.grasp_depth_m, self.s.min_tcp_height_m)
+        return top_down(p, action.yaw_rad)
+
+    def _push_pose(self, action: PixelAction, hm: Heightmap) -> np.ndarray:
+        p = action.point_m(hm)
+        p[2] = self.s.min_tcp_height_m
+        return top_down(p, action.yaw_rad)
+
+    def approach_pose(self, action: PixelAction, hm: Heightmap) -> np.ndarray:
+        """T_world_tcp the arm first goes to (a joint move from home) to run ``action``:
+        ``approach_m`` above the grasp's or the push's start."""
+        T = self._grasp_pose(action, hm) if action.primitive == "grasp" else self._push_pose(action, hm)
+        T[2, 3] += self.s.approach_m
+        return T
+
     def _descend(self, T: np.ndarray) -> None:
         above = T.copy()
         above[2, 3] += self.s.approach_m
@@ -85,11 +102,9 @@ class ParallelJawDeclutterPrimitives:
 
     def grasp(self, action: PixelAction, hm: Heightmap) -> ActionOutcome:
         """The grasp at ``action`` (see the module doc); ends lifted."""
-        p = action.point_m(hm)
-        p[2] = max(p[2] - self.s.grasp_depth_m, self.s.min_tcp_height_m)
         self.gripper.open(self.spec.max_opening_m)
         try:
-            self._descend(top_down(p, action.yaw_rad))
+            self._descend(self._grasp_pose(action, hm))
         except MotionRejected as e:
             return ActionOutcome("grasp", False, reason=f"approach refused: {e}")
         self.gripper.close(1.0)
@@ -102,12 +117,9 @@ class ParallelJawDeclutterPrimitives:
 
     def push(self, action: PixelAction, hm: Heightmap) -> ActionOutcome:
         """The push from ``action``'s point along β (see the module doc)."""
-        p = action.point_m(hm)
-        p[2] = self.s.min_tcp_height_m
         self.gripper.close(1.0)
-        T = top_down(p, action.yaw_rad)
         try:
-            self._descend(T)
+            self._descend(self._push_pose(action, hm))
             end = self.arm.tcp_pose()
             end[:2, 3] += self.s.push_length_m * np.array(
                 [math.cos(action.yaw_rad), math.sin(action.yaw_rad)]

@@ -24,7 +24,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from scoopcell.behaviors.declutter.primitives import ActionOutcome
 from scoopcell.behaviors.grippers.ssg_moves import release_tipping
@@ -35,10 +34,9 @@ from scoopcell.planners.declutter.heightmap import Heightmap
 from scoopcell.planners.declutter.ssg_rules import (
     SsgGraspRules,
     finger_dovetails,
-    grasp_frame,
-    grasp_tip,
-    lowest_point_lift_m,
+    grasp_pose,
     object_at,
+    push_frame,
     tilted_slide_m,
 )
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
@@ -71,6 +69,30 @@ class SsgDeclutterSettings:
     push_force_n: float = 5.0
     push_speed_m_s: float = 0.1
     release_tilt_rad: float = math.radians(50.0)
+
+
+def raised(T: np.ndarray, dz_m: float) -> np.ndarray:
+    """``T`` moved up by ``dz_m`` (world z)."""
+    A = np.array(T, dtype=float)
+    A[2, 3] += dz_m
+    return A
+
+
+def ssg_approach_pose(
+    action: PixelAction,
+    hm: Heightmap,
+    spec: SoftScoopGripperSpec,
+    settings: SsgDeclutterSettings,
+    rules: SsgGraspRules,
+) -> np.ndarray:
+    """T_world_tcp above where ``action``'s primitive starts (``approach_m`` over the grasp's
+    descent end or the push's start): the first pose it asks of the arm, by a joint move."""
+    point = action.point_m(hm)
+    if action.primitive == "grasp":
+        T = grasp_pose(hm, point, action.yaw_rad, spec, rules, settings.clearance_m)[0]
+    else:
+        T = push_frame(point, action.yaw_rad, spec)
+    return raised(T, settings.approach_m)
 
 
 class SsgDeclutterPrimitives:
@@ -112,17 +134,17 @@ class SsgDeclutterPrimitives:
         self.arm.move_joints(np.asarray(self.s.home_q_rad))
 
     def _above(self, T: np.ndarray) -> np.ndarray:
-        A = T.copy()
-        A[2, 3] += self.s.approach_m
-        return A
+        return raised(T, self.s.approach_m)
+
+    def approach_pose(self, action: PixelAction, hm: Heightmap) -> np.ndarray:
+        """T_world_tcp the arm first goes to (a joint move from home) to run ``action``."""
+        return ssg_approach_pose(action, hm, self.spec, self.s, self.rules)
 
     def grasp(self, action: PixelAction, hm: Heightmap) -> ActionOutcome:
         """The grasp at ``action`` (see the module doc); ends lifted."""
         empty = self._calibrate_empty()
         point = action.point_m(hm)
-        tip, alpha = grasp_tip(hm, point, action.yaw_rad, self.spec, self.rules)
-        T = grasp_frame(tip, action.yaw_rad, alpha, self.spec)
-        T[2, 3] += lowest_point_lift_m(T, self.spec, self.s.clearance_m)
+        T, tip, alpha = grasp_pose(hm, point, action.yaw_rad, self.spec, self.rules, self.s.clearance_m)
         target = object_at(hm, point, self.rules)
         theta_r, theta_l = finger_dovetails(hm, T, self.spec, self.rules, target, action.yaw_rad)
         details = {"alpha_rad": alpha, "dovetail_r_rad": theta_r, "dovetail_l_rad": theta_l}
@@ -167,13 +189,8 @@ class SsgDeclutterPrimitives:
 
     def push(self, action: PixelAction, hm: Heightmap) -> ActionOutcome:
         """The push from ``action``'s point along β (see the module doc)."""
-        start = action.point_m(hm)
-        start[2] = self.spec.scoop_thickness_m
         d = np.array([math.cos(action.yaw_rad), math.sin(action.yaw_rad), 0.0])
-        # the scoop flat, its y axis along the push: H's x is β − 90°
-        T = np.eye(4)
-        T[:3, :3] = Rotation.from_euler("z", action.yaw_rad - math.pi / 2).as_matrix()
-        T[:3, 3] = start
+        T = push_frame(action.point_m(hm), action.yaw_rad, self.spec)
         self.hand.open_scoop(wait=False)
         self.hand.flex_fingers(1.0)
         try:

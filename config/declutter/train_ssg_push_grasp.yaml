@@ -1,7 +1,7 @@
 # Training of the ssg push-grasp policy (thesis ch. 5.3.2): scenes of 12 of the 21 training
 # objects of Table 5.1 dropped at random poses, a new scene when cleared or after 10 failed
-# actions in a row; the learner's constants are the thesis's (ch. 5.2.3). 1500 transitions take
-# ~20 min with two workers on this 2-core machine.
+# actions in a row; the learner's constants are the thesis's (ch. 5.2.3) but for the optimiser
+# and the trunk (below), as for the grasp-only policy. TIME_PLACEHOLDER
 # scoopcell declutter train config/declutter/train_ssg_push_grasp.yaml --out models/declutter/ssg_push_grasp
 kind: declutter
 cell: ../cells/ssg_iiwa_declutter.yaml
@@ -12,10 +12,16 @@ training_objects: [apple, peach, orange, strawberry, tennis_ball, baseball, dolp
 primitives: [push, grasp]
 objects_per_scene: 12
 max_failures_in_row: 10
-transitions: 1500
+transitions: 2000
 workers: 2
 seed: 0
-replay_per_step: 1
+trunk: wide
+replay_per_step: 2
 checkpoint_every: 50
 learning:
+  # Adam at 1e-3 (VPG's weight decay 2e-5), not the thesis's SGD at 1e-4: that rate tunes VPG's
+  # ImageNet-trained trunks; ours starts from scratch (see train_ssg_grasp_only.yaml)
+  optimizer: adam
+  lr: 0.001
+  weight_decay: 0.00002
   epsilon_decay_steps: 800

@@ -323,3 +323,29 @@ def lowest_point_lift_m(T_world_H: np.ndarray, spec: SoftScoopGripperSpec, clear
     pts_H = np.vstack([tip_H, fingertip_points_H(spec, "r", 0.0)[:1], fingertip_points_H(spec, "l", 0.0)[:1]])
     z = pts_H @ T_world_H[2, :3] + T_world_H[2, 3]
     return clearance_m - float(z.min())
+
+
+def grasp_pose(
+    hm: Heightmap,
+    point_m: np.ndarray,
+    yaw_rad: float,
+    spec: SoftScoopGripperSpec,
+    rules: SsgGraspRules,
+    clearance_m: float,
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """Where a grasp's checked descent ends: T_world_H with the scoop at ``grasp_tip``'s tip
+    and inclination, raised so that the hand's lowest point is ``clearance_m`` above the table;
+    with that tip (world, m) and α (rad)."""
+    tip, alpha = grasp_tip(hm, point_m, yaw_rad, spec, rules)
+    T = grasp_frame(tip, yaw_rad, alpha, spec)
+    T[2, 3] += lowest_point_lift_m(T, spec, clearance_m)
+    return T, tip, alpha
+
+
+def push_frame(point_m: np.ndarray, yaw_rad: float, spec: SoftScoopGripperSpec) -> np.ndarray:
+    """T_world_H of a push's start: the scoop flat on the table at ``point_m`` (x, y), its y
+    axis along the push's direction ``yaw_rad`` (H's x at β − 90°)."""
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_euler("z", yaw_rad - math.pi / 2).as_matrix()
+    T[:3, 3] = [point_m[0], point_m[1], spec.scoop_thickness_m]
+    return T
