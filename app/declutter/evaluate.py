@@ -84,6 +84,7 @@ def _record(rec: RunRecord, r: StepResult) -> None:
             "physics": r.physics_success,
             "grasped": r.grasped,
             "reason": r.reason,
+            "details": {k: round(v, 4) for k, v in r.details.items()},
         }
     )
 

@@ -46,6 +46,18 @@ def greedy(maps: dict[str, np.ndarray]) -> tuple[float, PixelAction]:
     return best
 
 
+def grasps_on_clutter(maps: dict[str, np.ndarray], hm: Heightmap) -> dict[str, np.ndarray]:
+    """The Q maps with the grasp's pixels off the clutter (``hm.occupied()``: free table) at
+    −∞, when there is clutter: a grasp goes for the object at its pixel, and on free table
+    there is none. The domain the exploration draws from; pushes keep every pixel."""
+    occupied = hm.occupied()
+    if "grasp" not in maps or not occupied.any():
+        return maps
+    out = dict(maps)
+    out["grasp"] = np.where(occupied[None], maps["grasp"], -np.inf)
+    return out
+
+
 def heightmap_tensors(net: DeclutterQNet, hm: Heightmap) -> tuple[torch.Tensor, torch.Tensor]:
     """The network's padded inputs from a heightmap."""
     return net.prepare(
@@ -93,7 +105,8 @@ class FutileActions:
 
 class QPolicy:
     """Greedy (ε = 0) or ε-greedy choice over a ``DeclutterQNet``: the action of the largest
-    Q over primitives, orientations and pixels, skipping what did nothing on this scene
+    Q over primitives, orientations and pixels — a grasp's pixel on the clutter
+    (``grasps_on_clutter``) —, skipping what did nothing on this scene
     (``FutileActions``) and, given ``feasible`` (``planners.declutter.reach.ReachCheck``),
     what the arm would refuse: the best ``max_checks`` candidates are asked in turn, each
     refused one's neighbourhood (``refused_radius_px``, its orientation) set aside. With
@@ -164,9 +177,10 @@ class QPolicy:
         raw = self.q_maps(hm)
         if epsilon > 0.0 and rng is not None and rng.random() < epsilon:
             return self._explore(raw, hm, rng)
-        maps = self.futile.masked(raw, hm)
+        on_clutter = grasps_on_clutter(raw, hm)
+        maps = self.futile.masked(on_clutter, hm)
         if all(np.isneginf(m).all() for m in maps.values()):  # every action futile here
-            maps = raw
+            maps = on_clutter
         return self._exploit(maps, hm)
 
 

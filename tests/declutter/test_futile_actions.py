@@ -51,3 +51,21 @@ def test_a_futile_action_is_not_chosen_again_until_the_scene_changes() -> None:
     # the scene changed (an object moved): the notes no longer apply
     moved = _scene((30, 30, 0.08, 3), (70, 85, 0.05, 10))
     assert (policy.choose(moved).action.row, policy.choose(moved).action.col) == (30, 30)
+
+
+class LowIsQ(torch.nn.Module):
+    """Q = minus the height: the best pixels are those of the empty table."""
+
+    def forward(self, color: torch.Tensor, ddd: torch.Tensor) -> torch.Tensor:
+        return -ddd[:, 0]
+
+
+def test_a_grasp_goes_for_the_clutter_however_high_the_q_of_the_empty_table() -> None:
+    net = DeclutterQNet(("grasp",))
+    net.fcns["grasp"] = LowIsQ()
+    hm = _scene((40, 70, 0.03, 4))
+    a = QPolicy(net).choose(hm).action
+    assert hm.occupied()[a.row, a.col], a
+    # the empty table: any pixel (nothing to go for)
+    empty = Heightmap(np.zeros_like(hm.color), np.zeros_like(hm.height_m), WS)
+    assert QPolicy(net).choose(empty).action.primitive == "grasp"
