@@ -4,6 +4,9 @@
   policy's primitives, argmax) from a heightmap of a 12-object training scene, one core,
   median of 20 (target ≤ 300 ms; a DenseNet-121 pair would take ~2.7 s here), with the
   training config's trunk; the same with the other trunk under ``_compact`` / ``_wide``.
+- decision_ms_shipped_with_reach / _p90: the shipped grasp-only policy's whole choice on 8
+  heightmaps of 12-object training scenes, the arm's reach check included (each candidate's
+  approach asked of the kinematics until one is reachable), median and 90th percentile.
 - train_transitions_per_hour: a short real training run (SSG, grasp-only, 12-object scenes,
   ``--workers`` rollout processes, the learner in this process) from its own wall clock.
 
@@ -28,7 +31,7 @@ import torch  # noqa: E402
 
 from scoopcell.app.config.objects import load_object_set  # noqa: E402
 from scoopcell.app.declutter.config import load_cell, load_train_config  # noqa: E402
-from scoopcell.app.declutter.policy import QPolicy  # noqa: E402
+from scoopcell.app.declutter.policy import QPolicy, load_model  # noqa: E402
 from scoopcell.app.declutter.scenes import random_scene  # noqa: E402
 from scoopcell.app.declutter.session import DeclutterSession  # noqa: E402
 from scoopcell.app.declutter.train import train  # noqa: E402
@@ -46,6 +49,19 @@ def decision_ms(primitives: tuple[str, ...], hm, trunk: str) -> float:  # type: 
     return round(1000 * float(np.median(times)), 1)
 
 
+def decision_with_reach_ms(session: DeclutterSession, hms: list) -> tuple[float, float]:  # type: ignore[type-arg]
+    net, _ = load_model(ROOT / "models/declutter/ssg_grasp_only/model.pt")
+    times = []
+    for hm in hms:
+        policy = QPolicy(net, session.reach)
+        policy.choose(hm)
+        for _ in range(3):
+            t0 = time.perf_counter()
+            policy.choose(hm)
+            times.append(time.perf_counter() - t0)
+    return round(1000 * float(np.median(times)), 1), round(1000 * float(np.percentile(times, 90)), 1)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--transitions", type=int, default=30, help="(default: %(default)s)")
@@ -56,10 +72,16 @@ def main() -> None:
     objects = load_object_set(cfg.objects)
     session = DeclutterSession(load_cell(cfg.cell), objects, seed=0)
     rng = np.random.default_rng(0)
-    session.drop_scene(random_scene(objects, cfg.training_objects, 12, rng), rng)
-    hm = session.observe()
-    session.close()
+    hms = []
+    for _ in range(8):
+        session.drop_scene(random_scene(objects, cfg.training_objects, 12, rng), rng)
+        hms.append(session.observe())
+    hm = hms[0]
     out: dict[str, float] = {}
+    out["decision_ms_shipped_with_reach"], out["decision_ms_shipped_with_reach_p90"] = decision_with_reach_ms(
+        session, hms
+    )
+    session.close()
     for trunk in (cfg.trunk, *({"compact", "wide"} - {cfg.trunk})):
         suffix = "" if trunk == cfg.trunk else f"_{trunk}"
         out[f"decision_ms_grasp_only{suffix}"] = decision_ms(("grasp",), hm, trunk)
