@@ -33,10 +33,12 @@ from scoopcell.planners.declutter.actions import PixelAction, heading
 from scoopcell.planners.declutter.heightmap import Heightmap
 from scoopcell.planners.declutter.ssg_rules import (
     SsgGraspRules,
+    extent_ahead_m,
     finger_dovetails,
     grasp_pose,
     object_at,
     push_frame,
+    shallow_slide_m,
     tilted_slide_m,
 )
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
@@ -147,7 +149,16 @@ class SsgDeclutterPrimitives:
         T, tip, alpha = grasp_pose(hm, point, action.yaw_rad, self.spec, self.rules, self.s.clearance_m)
         target = object_at(hm, point, self.rules)
         theta_r, theta_l = finger_dovetails(hm, T, self.spec, self.rules, target, action.yaw_rad)
-        details = {"alpha_rad": alpha, "dovetail_r_rad": theta_r, "dovetail_l_rad": theta_l}
+        d = heading(action.yaw_rad)
+        details = {
+            "alpha_rad": alpha,
+            "dovetail_r_rad": theta_r,
+            "dovetail_l_rad": theta_l,
+            "tip_behind_m": float(np.dot(point[:2] - tip[:2], d)),  # where the tip went down
+            "object_pixels": float(target.sum()),
+            # how far the object at the point reaches past it along β (m; NaN: no object there)
+            "object_ahead_m": extent_ahead_m(hm, target, point, action.yaw_rad),
+        }
         self.hand.open_scoop(wait=False)
         self.hand.extend_fingers(wait=False)
         self.hand.set_dovetails(theta_r, theta_l)
@@ -161,13 +172,16 @@ class SsgDeclutterPrimitives:
         details["target_z_m"] = float(T[2, 3])
         # press on down to the table (a contact move: the checker's table is not in the way),
         # the tilted scoop's tip sliding forward under what it meets
-        slide = (
-            tilted_slide_m(tip, point, action.yaw_rad, self.s.slide_m, self.rules)
-            if alpha < math.radians(60.0)
-            else 0.005
-        )
-        details["slide_m"] = slide
         shallow = alpha <= self.rules.shallow_rad + 1e-9
+        if shallow:
+            slide = shallow_slide_m(
+                tip, point, action.yaw_rad, details["object_ahead_m"], self.s.slide_m, self.spec, self.rules
+            )
+        elif alpha < math.radians(60.0):
+            slide = tilted_slide_m(tip, point, action.yaw_rad, self.s.slide_m, self.rules)
+        else:
+            slide = 0.005
+        details["slide_m"] = slide
         force = self.s.shallow_slide_force_n if shallow else self.s.contact_force_n
         end = self.arm.tcp_pose()
         end[:2, 3] += slide * heading(action.yaw_rad)

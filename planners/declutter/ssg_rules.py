@@ -56,6 +56,9 @@ class SsgGraspRules:
     tip_side_margin_m: float = 0.01  # the band reaches this far past each side of the scoop
     max_tip_search_m: float = 0.15
     slide_end_behind_m: float = 0.01  # a tilted slide ends with the tip this far behind the point
+    # a shallow slide goes on under the low object until its tip is this far short of the
+    # object's far side (the heightmap's), however near its edge the point was
+    shallow_far_margin_m: float = 0.015
     # a height step this large between neighbouring pixels separates two objects
     object_edge_step_m: float = 0.02
 
@@ -170,6 +173,36 @@ def tilted_slide_m(
     return max(min_slide_m, behind - rules.slide_end_behind_m)
 
 
+def extent_ahead_m(hm: Heightmap, region: np.ndarray, point_m: np.ndarray, yaw_rad: float) -> float:
+    """How far the heightmap region reaches past ``point_m`` along heading β (m; NaN when empty)."""
+    if not region.any():
+        return float("nan")
+    rows, cols = np.nonzero(region)
+    res, (x0, y0) = hm.workspace.resolution_m, hm.workspace.origin_xy_m
+    xy = np.column_stack([x0 + (cols + 0.5) * res, y0 + (rows + 0.5) * res])
+    return float(np.max((xy - np.asarray(point_m[:2])) @ heading(yaw_rad)))
+
+
+def shallow_slide_m(
+    tip_m: np.ndarray,
+    point_m: np.ndarray,
+    yaw_rad: float,
+    ahead_m: float,
+    min_slide_m: float,
+    spec: SoftScoopGripperSpec,
+    rules: SsgGraspRules,
+) -> float:
+    """How far a shallow scoop slides its tip along β on the table (m): under the low object
+    to ``shallow_far_margin_m`` short of its far side (``ahead_m`` past the point; at most a
+    scoop's length past it), and at least as far as ``tilted_slide_m``."""
+    tilted = tilted_slide_m(tip_m, point_m, yaw_rad, min_slide_m, rules)
+    if not math.isfinite(ahead_m):
+        return tilted
+    behind = float(np.dot(np.asarray(point_m[:2]) - np.asarray(tip_m[:2]), heading(yaw_rad)))
+    under = min(ahead_m - rules.shallow_far_margin_m, spec.scoop_length_m)
+    return max(tilted, behind + under)
+
+
 def scoop_clears(
     hm: Heightmap,
     tip_xy_m: np.ndarray,
@@ -243,8 +276,9 @@ def _tip_hits(hm: Heightmap, T_world_H: np.ndarray, pts_H: np.ndarray, radius_m:
 def object_at(hm: Heightmap, point_m: np.ndarray, rules: SsgGraspRules) -> np.ndarray:
     """The pixels of the object at ``point_m`` (bool H×W): the heightmap's connected region above
     the clutter height that holds the point, split from its neighbours where the height steps by
-    more than ``object_edge_step_m`` between adjacent pixels, and grown over its own rim. Empty
-    when the point is on free table."""
+    more than ``object_edge_step_m`` between adjacent pixels, and grown over its own rim; at a
+    point on a rim that is all steps (a cup's side seen from above), the occupied region there.
+    Empty when the point is on free table."""
     h = hm.height_m.astype(np.float32)
     occupied = h > rules.clutter_height_m
     kernel = np.ones((3, 3), np.uint8)
@@ -258,7 +292,11 @@ def object_at(hm: Heightmap, point_m: np.ndarray, rules: SsgGraspRules) -> np.nd
     r0, r1, c0, c1 = max(r - 2, 0), r + 3, max(c - 2, 0), c + 3
     near = labels[r0:r1, c0:c1]
     if not near.any():
-        return np.zeros_like(occupied)
+        # on a steep rim (every pixel near it a step): the object is the occupied region there
+        if not occupied[r0:r1, c0:c1].any():
+            return np.zeros_like(occupied)
+        _, labels = cv2.connectedComponents(occupied.astype(np.uint8), connectivity=8)
+        near = labels[r0:r1, c0:c1]
     ids, counts = np.unique(near[near > 0], return_counts=True)
     region = (labels == ids[np.argmax(counts)]).astype(np.uint8)
     return (cv2.dilate(region, kernel, iterations=2) > 0) & occupied

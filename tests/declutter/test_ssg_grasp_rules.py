@@ -13,12 +13,14 @@ from scoopcell.planners.declutter.actions import heading
 from scoopcell.planners.declutter.heightmap import Heightmap, WorkspaceSpec
 from scoopcell.planners.declutter.ssg_rules import (
     SsgGraspRules,
+    extent_ahead_m,
     finger_dovetails,
     fingertip_points_H,
     free_table_behind_m,
     grasp_frame,
     grasp_tip,
     object_at,
+    shallow_slide_m,
 )
 from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 
@@ -133,3 +135,46 @@ def test_a_low_object_gets_the_shallow_scoop_a_tall_one_the_tilted_and_clutter_t
     tip, alpha = grasp_tip(crowded, point_low, 0.0, SPEC, RULES)
     assert height_at(crowded, tip[:2]) == 0.0  # still on the free table past the edge
     assert alpha == RULES.orthogonal_rad
+
+
+def test_a_point_on_a_cups_steep_side_is_the_cup_and_gets_the_tilted_scoop() -> None:
+    """Seen from above, a cup's side is all steps: a pixel on it belongs to the cup (not to free
+    table), so the cup's top decides the inclination, not the rim pixel's blurred height."""
+    cx, cy = WS.centre_xy_m
+    cup = scene((cx, cy, 0.035, 0.035, 0.09))
+    rows, cols = np.indices(cup.height_m.shape)
+    r0, c0 = WS.world_to_pixel(np.array([cx, cy]))
+    ring = (
+        (np.abs(rows - r0) <= 11)
+        & (np.abs(cols - c0) <= 11)
+        & ~((np.abs(rows - r0) <= 9) & (np.abs(cols - c0) <= 9))
+    )
+    h = cup.height_m.copy()
+    h[ring] = np.where((rows + cols)[ring] % 2 == 0, 0.09, 0.012)  # a rim of 8 cm steps
+    h[(np.abs(rows - r0) <= 9) & (np.abs(cols - c0) <= 9)] = 0.012  # the cup's inside, seen low
+    rim = Heightmap(cup.color, h, WS)
+    point = WS.pixel_to_world(r0, c0 - 10, 0.012)
+    region = object_at(rim, point, RULES)
+    assert region.sum() > 50 and float(rim.height_m[region].max()) == np.float32(0.09)
+    _, alpha = grasp_tip(rim, point, 0.0, SPEC, RULES)
+    assert alpha != RULES.shallow_rad
+
+
+@settings(max_examples=30, deadline=None)
+@given(half_len_m=st.floats(0.02, 0.06), offset=st.floats(-0.9, 0.9))
+def test_a_shallow_slide_goes_under_a_low_object_to_near_its_far_side(
+    half_len_m: float, offset: float
+) -> None:
+    """Wherever on the low box the point lies, the shallow scoop's tip ends the slide just short
+    of the box's far side (along β), not short of the point."""
+    cx, cy = WS.centre_xy_m
+    box = scene((cx, cy, half_len_m, 0.03, 0.025))
+    point = np.array([cx + offset * half_len_m, cy, 0.025])
+    tip, alpha = grasp_tip(box, point, 0.0, SPEC, RULES)
+    assert alpha == RULES.shallow_rad
+    region = object_at(box, point, RULES)
+    ahead = extent_ahead_m(box, region, point, 0.0)
+    slide = shallow_slide_m(tip, point, 0.0, ahead, 0.02, SPEC, RULES)
+    tip_end_x = tip[0] + slide
+    far_x = cx + half_len_m
+    assert far_x - RULES.shallow_far_margin_m - 0.01 <= tip_end_x <= far_x
