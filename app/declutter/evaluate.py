@@ -1,8 +1,9 @@
 """``scoopcell declutter eval``: a policy on the test cases (thesis ch. 5.3.3, Table 5.2),
 greedy, each case run ``runs_per_scene`` times in parallel worker processes.
 
-A run ends when the scene is clear, after ``max_failures_in_row`` failed actions in a row, or
-after ``max_actions_per_object`` × the scene's objects. Per run (Table 5.2's definitions):
+A run ends when the scene is clear (or the heightmap shows it clear: what is left lies beyond
+the camera's map), after ``max_failures_in_row`` failed actions in a row, or after
+``max_actions_per_object`` × the scene's objects. Per run (Table 5.2's definitions):
 completion = objects grasped / objects in the scene; action efficiency = objects grasped /
 actions; grasp success = successful grasps / grasp actions. An object counts as grasped when
 it lands in the bin (the physics' verdict); the hand's own verdict (finger motor) is reported
@@ -107,6 +108,7 @@ def run_case(case: str, run: int, max_failures: int, max_actions_per_object: int
     failures = 0
     while (
         session.objects_left
+        and not hm.looks_clear()  # what is left lies beyond the camera's map (VPG's end too)
         and failures < max_failures
         and rec.actions < max_actions_per_object * rec.objects
     ):

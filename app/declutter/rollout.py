@@ -51,7 +51,12 @@ class SceneRunner:
 
     def step(self, epsilon: float) -> dict[str, Any]:
         """Act once; the transition as plain data."""
-        if self.hm is None or self.session.objects_left == 0 or self.failures >= self.cfg.max_failures_in_row:
+        if (
+            self.hm is None
+            or self.session.objects_left == 0
+            or self.hm.looks_clear()  # what is left lies beyond the camera's map
+            or self.failures >= self.cfg.max_failures_in_row
+        ):
             self.hm = self._new_scene()
         t0 = time.perf_counter()
         before = self.hm

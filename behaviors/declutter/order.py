@@ -109,7 +109,7 @@ class DeclutterAction:
         self._hm = heightmap_from_rgbd(
             f.image_bgr[:, :, ::-1], f.depth_m, f.intrinsics.matrix(), f.T_world_camera, self.ctx.workspace
         )
-        if int(self._hm.occupied().sum()) < 20:  # fewer pixels than a 2 cm object shows
+        if self._hm.looks_clear():
             self.ctx.cleared = self.report.cleared = True
             return "cleared", "the table is clear"
         return "succeeded", None

@@ -62,6 +62,11 @@ class Heightmap:
         """Pixels higher than ``threshold_m`` above the table (bool H×W)."""
         return self.height_m > threshold_m
 
+    def looks_clear(self, min_pixels: int = 20) -> bool:
+        """Whether the camera sees the table clear: fewer ``occupied`` pixels than a 2 cm object
+        shows (what is left, if anything, lies beyond the heightmap's edge)."""
+        return int(self.occupied().sum()) < min_pixels
+
 
 def points_from_depth(
     depth_m: np.ndarray, K: np.ndarray, T_world_camera: np.ndarray
