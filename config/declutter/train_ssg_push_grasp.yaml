@@ -1,7 +1,8 @@
 # Training of the ssg push-grasp policy (thesis ch. 5.3.2): scenes of 12 of the 21 training
 # objects of Table 5.1 dropped at random poses, a new scene when cleared or after 10 failed
 # actions in a row; the learner's constants are the thesis's (ch. 5.2.3) but for the optimiser
-# and the trunk (below), as for the grasp-only policy.
+# and the trunk (below), as for the grasp-only policy. 2000 transitions took 82 min with two
+# workers on this 2-core machine (2026-12-25; an evaluation shared it for about 50 of them).
 # scoopcell declutter train config/declutter/train_ssg_push_grasp.yaml --out models/declutter/ssg_push_grasp
 kind: declutter
 cell: ../cells/ssg_iiwa_declutter.yaml

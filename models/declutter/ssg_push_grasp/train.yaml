@@ -28,17 +28,19 @@ primitives:
 - grasp
 objects_per_scene: 12
 max_failures_in_row: 10
-transitions: 1500
+transitions: 2000
 workers: 2
 seed: 0
 width: 32
-replay_per_step: 1
+trunk: wide
+replay_per_step: 2
 checkpoint_every: 50
 learning:
   gamma: 0.5
-  lr: 0.0001
+  optimizer: adam
+  lr: 0.001
   momentum: 0.9
-  weight_decay: 0.03125
+  weight_decay: 2.0e-05
   epsilon_start: 0.5
   epsilon_end: 0.1
   epsilon_decay_steps: 800
