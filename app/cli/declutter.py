@@ -159,7 +159,7 @@ def play_command(args: argparse.Namespace) -> int:
         case = read_test_case(find_config(Path(args.case)), set(objects))
     except (TestCaseError, ValueError, OSError) as e:
         return _bad(str(e))
-    cell = load_cell(Path(args.cell) if args.cell else Path(train_cfg["cell"]))
+    cell = load_cell(Path(args.cell) if args.cell else find_config(Path(train_cfg["cell"])))
     session = DeclutterSession(cell, objects, seed=args.seed, gui=args.gui)
     try:
         session.place_scene(case)

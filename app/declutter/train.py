@@ -120,7 +120,9 @@ class Learner:
         tmp.replace(out / "checkpoint.pt")
         self.store.save(out / "replay.npz")
         save_model(
-            out / "model.pt", self.net, {**self.cfg.model_dump(mode="json"), "trained_transitions": self.step}
+            out / "model.pt",
+            self.net,
+            {**_portable(self.cfg).model_dump(mode="json"), "trained_transitions": self.step},
         )
 
     def restore(self, out: Path) -> None:

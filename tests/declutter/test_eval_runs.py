@@ -70,3 +70,18 @@ def test_a_run_ends_when_what_is_left_lies_beyond_the_cameras_map(tmp_path: Path
     finally:
         evaluate._SESSION.pop("session").close()
         evaluate._SESSION.clear()
+
+
+def test_every_shipped_policy_names_files_found_from_any_checkout() -> None:
+    """A shipped model's config names its cell and objects inside the package (relative), so
+    ``declutter eval`` and ``play`` find them on a checkout at any path."""
+    from scoopcell.app.config.kinds import find_config
+    from scoopcell.app.declutter.policy import load_model
+
+    models = sorted((ROOT / "models/declutter").glob("*/model.pt"))
+    assert len(models) == 4
+    for m in models:
+        _, cfg = load_model(m)
+        for key in ("cell", "objects"):
+            assert not Path(cfg[key]).is_absolute(), (m, cfg[key])
+            assert find_config(Path(cfg[key])).is_file(), (m, cfg[key])
