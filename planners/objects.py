@@ -47,6 +47,7 @@ class GraspObject:
     friction: float | None = None
     rgba: Rgba = (0.8, 0.2, 0.2, 1.0)
     shape_class: str | None = None
+    keep_upright: bool = False  # set down only as it rests (a container: its opening up)
 
     @property
     def com_m(self) -> np.ndarray:
@@ -75,6 +76,8 @@ class _ObjectBase(StrictModel):
     rolling_friction_m: Annotated[float, Field(ge=0.0, le=0.05)] = 0.005
     rgba: Rgba = (0.8, 0.2, 0.2, 1.0)
     rest_rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    # set down only in that resting pose, never on another face (a mug or bowl: opening up)
+    keep_upright: bool = False
     size_mm: tuple[PositiveFloat, ...] | None = None  # as a table lists it; default: the extents
     # what a person would call its shape (thesis ch. 4's shape model learns from it); optional
     shape_class: Literal["sphere", "cylinder", "hollow", "cuboid"] | None = None
@@ -363,4 +366,5 @@ def build_object(e: ObjectEntry, base_dir: Path, where: str = "objects file") ->
         friction=e.friction,
         rgba=e.rgba,
         shape_class=e.shape_class,
+        keep_upright=e.keep_upright,
     )

@@ -33,8 +33,9 @@ from scoopcell.app.runs.recording_sources import TrialRecording
 from scoopcell.app.runs.voxel_files import save_voxels
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
 from scoopcell.app.scoop_grasp.scene_voxels import scene_voxels
-from scoopcell.app.scoop_grasp.wall_sides import side_on_wall_yaws
+from scoopcell.app.scoop_grasp.wall_sides import wall_orientations
 from scoopcell.planners.grippers.scoop_part import ScoopParams
+from scoopcell.planners.resting_poses import turned_object
 from scoopcell.planners.specs import StrictModel
 
 # Thesis Table 3.4: Exp. 1 and Exp. 2 (wall, table) successes, with Exp. 2's trial counts.
@@ -58,8 +59,9 @@ THESIS_TOTALS: dict[str, str] = {"exp1": "94/110", "wall": "56/99", "table": "85
 class SsgCondition(StrictModel):
     """One condition: where the object is — free on the table; against the wall at any yaw
     (``against_wall``: a box may touch it with a corner, a long object with an end); or with
-    a side of its footprint flat on the wall (``side_on_wall``, as the thesis placed them: the
-    distinct orientations in turn, ±3° each) — and the plane the scoop slides on."""
+    a side of its footprint flat on the wall (``side_on_wall``, as the thesis placed them: on
+    each face it may rest on, each side on the wall — ``wall_orientations`` —, the distinct
+    orientations in turn, ±3° each) — and the plane the scoop slides on."""
 
     name: Annotated[str, Field(pattern=r"^[a-z0-9_]+$")]
     placement: Literal["free", "against_wall", "side_on_wall"]
@@ -104,6 +106,9 @@ class SsgTrialsConfig(StrictModel):
     cell: str
     seed: int = 0
     trials_per_condition: Annotated[int, Field(ge=1, le=100)] = 10
+    # side_on_wall conditions: this many trials of each orientation (the thesis's Exp. 2: 3),
+    # instead of trials_per_condition per object (``--trials-per-condition`` still replaces both)
+    trials_per_orientation: Annotated[int, Field(ge=1, le=30)] | None = None
     objects_file: str | None = None  # relative to the trials file; default: Table 3.3's objects
     objects: list[str] | None = None  # of the objects file; all of them when absent
     conditions: list[SsgCondition]
@@ -142,6 +147,9 @@ class SsgTrialSpec:
     scoop_part: tuple[float, float, float, float, float] | None = None
     # where to save the scene's voxel grid seen before the grasp (the scoop-selection CNN's input)
     voxels_path: str | None = None
+    # side_on_wall: the object turned from its own resting pose onto another face first
+    # (R, 3x3 row-major, object frame; ``planners.resting_poses``)
+    rest_rotation: tuple[float, ...] | None = None
 
 
 @dataclass
@@ -216,13 +224,19 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
     )
     for cond in cfg.conditions:
         for name in cfg.object_names():
-            offset = rng.uniform(0.0, math.pi / k)
-            sides = side_on_wall_yaws(known[name]) if cond.placement == "side_on_wall" else ()
-            for t in range(k):
+            orients = wall_orientations(known[name]) if cond.placement == "side_on_wall" else ()
+            n = k
+            if orients and cfg.trials_per_orientation is not None and per_condition is None:
+                n = cfg.trials_per_orientation * len(orients)
+            offset = rng.uniform(0.0, math.pi / n)
+            for t in range(n):
                 jitter = rng.uniform(-cfg.xy_jitter_m, cfg.xy_jitter_m, 2)
-                yaw = offset + t * math.pi / k
-                if sides:
-                    yaw = sides[t % len(sides)] + rng.uniform(-SIDE_YAW_JITTER_RAD, SIDE_YAW_JITTER_RAD)
+                yaw = offset + t * math.pi / n
+                rest: tuple[float, ...] | None = None
+                if orients:
+                    R, side_yaw = orients[t % len(orients)]
+                    yaw = side_yaw + rng.uniform(-SIDE_YAW_JITTER_RAD, SIDE_YAW_JITTER_RAD)
+                    rest = None if np.allclose(R, np.eye(3)) else tuple(float(v) for v in R.ravel())
                 specs.append(
                     SsgTrialSpec(
                         index=len(specs),
@@ -238,6 +252,7 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
                         object_friction=cfg.object_friction,
                         objects_path=objects,
                         grasp=tuple(sorted(cfg.grasp.values().items())),
+                        rest_rotation=rest,
                     )
                 )
     return specs
@@ -279,9 +294,26 @@ def _contact_probe(sim: Any, placed: Any, contacts: list[str]) -> Callable[[str,
     return probe
 
 
+def place_trial_object(sim: Any, cell: Any, spec: SsgTrialSpec) -> Any:
+    """Put the trial's object on the bench: turned onto its ``rest_rotation`` face, at its
+    yaw, against the wall unless ``free``; then let it settle for 0.5 s. Returns the placed
+    object of ``sim.world``."""
+    from scoopcell.app.scoop_grasp.run import against_wall_xy
+
+    obj = load_object_set(spec.objects_path)[spec.object]
+    if spec.rest_rotation is not None:
+        obj = turned_object(obj, np.reshape(spec.rest_rotation, (3, 3)))
+    xy = spec.xy_m
+    if spec.placement != "free":
+        xy = against_wall_xy(cell, obj, xy, spec.yaw_rad)
+    placed = sim.world.place_object(obj, xy, spec.yaw_rad, lateral_friction=spec.object_friction)
+    sim.world.advance(0.5)
+    return placed
+
+
 def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
     """Build the bench, place the object, run the scoop grasp, judge by the physics."""
-    from scoopcell.app.scoop_grasp.run import against_wall_xy, bench_grasp_settings, grasp_in_sim
+    from scoopcell.app.scoop_grasp.run import bench_grasp_settings, grasp_in_sim
     from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
 
     t0 = time.perf_counter()
@@ -297,12 +329,7 @@ def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:
         else None
     )
     try:
-        obj = load_object_set(spec.objects_path)[spec.object]
-        xy = spec.xy_m
-        if spec.placement != "free":
-            xy = against_wall_xy(cell, obj, xy, spec.yaw_rad)
-        placed = sim.world.place_object(obj, xy, spec.yaw_rad, lateral_friction=spec.object_friction)
-        sim.world.advance(0.5)
+        placed = place_trial_object(sim, cell, spec)
         floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
 
         def held() -> bool:

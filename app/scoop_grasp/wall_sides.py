@@ -1,10 +1,11 @@
 """The orientations in which an object stands against the bench's wall with a side on it, as
 the thesis placed its Experiment 2 objects ("one side touching the wall and one touching the
-table", a few trials per distinct orientation, ch. 3.3.2).
+table", a few trials per distinct orientation, ch. 3.3.2): on each face it may rest on, each
+distinct side of its footprint on the wall.
 
-Frames: yaws (rad) about the world's z, turning the object from its resting pose in the
-objects file; the wall's face looks toward −x (``SsgCellFile.wall_face_x_m``), so a side lies
-on it when its outward normal points along +x.
+Frames: yaws (rad) about the world's z, turning the object from a resting pose (its own in
+the objects file, or one of ``planners.resting_poses``); the wall's face looks toward −x
+(``SsgCellFile.wall_face_x_m``), so a side lies on it when its outward normal points along +x.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import cv2
 import numpy as np
 
 from scoopcell.planners.objects import GraspObject
+from scoopcell.planners.resting_poses import resting_poses, turned_object
 
 
 def side_on_wall_yaws(obj: GraspObject, same_within_m: float = 0.002) -> tuple[float, ...]:
@@ -37,3 +39,12 @@ def side_on_wall_yaws(obj: GraspObject, same_within_m: float = 0.002) -> tuple[f
         seen.append(extent)
         yaws.append(yaw)
     return tuple(yaws)
+
+
+def wall_orientations(obj: GraspObject) -> tuple[tuple[np.ndarray, float], ...]:
+    """Every distinct way ``obj`` stands with a side on the wall: (R, yaw) — each resting pose
+    (``resting_poses``: its own first; a box on each of its three faces) turned by R (3x3,
+    object frame), then each of that pose's ``side_on_wall_yaws``. The thesis's counts for
+    its Table 3.3 objects: a box 6, a lying bar 2, a standing can 3 (standing; lying along
+    the wall or end-on), a ball 1."""
+    return tuple((R, yaw) for R in resting_poses(obj) for yaw in side_on_wall_yaws(turned_object(obj, R)))

@@ -113,7 +113,7 @@ def test_the_hand_and_depth_camera_nodes_refuse_bad_calls_and_send_exact_depth(t
 
 
 def test_experiment_2_trials_report_wall_and_table_in_table_3_4_layout(tmp_path: Path) -> None:
-    src = (ROOT / "config" / "trials" / "ssg_exp2.yaml").read_text()
+    src = (ROOT / "config" / "trials" / "ssg_exp2_any_yaw.yaml").read_text()
     objects_file = ROOT / "config" / "objects" / "table_3_3.yaml"
     src = src.replace("../cells/ssg_iiwa.yaml", str(CELL)).replace(
         "../objects/table_3_3.yaml", str(objects_file)
@@ -213,7 +213,7 @@ def _wall_grasp_peaks(
     return the largest push of the object on the table and wall together (N), the TCP's
     fastest speed over one physics step (m/s) and the state the grasp failed in; the arm's
     force moves' end statuses go to ``force_moves``."""
-    path = ROOT / "config" / "trials" / "ssg_exp2.yaml"
+    path = ROOT / "config" / "trials" / "ssg_exp2_any_yaw.yaml"
     spec = plan_ssg_trials(load_ssg_trials(path), path)[spec_index]
     cell = load_ssg_cell(CELL)
     sim = build_ssg_sim_cell(cell, seed=spec.seed)
