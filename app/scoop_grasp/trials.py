@@ -92,6 +92,7 @@ class GraspOverrides(StrictModel):
     carry_retreat_m: Annotated[float, Field(ge=0.0, le=0.3)] | None = None
     lift_m: Annotated[float, Field(gt=0.0, le=0.4)] | None = None
     back_off_m: Annotated[float, Field(ge=0.0, le=0.15)] | None = None
+    lift_clear_m: Annotated[float, Field(ge=0.0, le=0.05)] | None = None
 
     def values(self) -> dict[str, float | bool]:
         """The fields that are set."""

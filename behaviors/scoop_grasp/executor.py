@@ -80,6 +80,7 @@ class ScoopGraspSettings:
     slender_ratio: float = 1.5  # taller than this times its narrowest width: the scoop stays open
     curl_for_tall: bool = True  # on the table, objects taller than the fingers: slide with them curled
     back_off_m: float = 0.02  # against the slide before the lift (an object pinned by the scoop drags)
+    lift_clear_m: float = 0.01  # off the plane with the back-off (see ``_do_lift``)
     lift_m: float = 0.15
     carry_speed_scale: float = 0.5  # of the joint limits, where the straight carry is not possible
     carry_speed_m_s: float = 0.1
@@ -378,14 +379,18 @@ class ScoopGrasp:
         wall, lifted there, drags on the wall and is pulled out of the hand. Not far: an object
         that leans on the wall stays there while the scoop backs out from under it (the table
         toward a wall, seeds 3302 / 9302: 66 / 70 of 99 carried with 5 cm, 71 / 71 with 3 cm,
-        73 / 72 with 2 cm)."""
+        73 / 72 with 2 cm). With the back-off the hand leaves the plane by ``lift_clear_m``:
+        down a wall the scoop holds the object pressed on the wall's face, which drags it
+        out of the fingers as it rises (the thesis's Exp. 2, seed 3302: 46 → 50 of 99 held
+        down the wall with 1 cm instead of 2 mm, 48 with 2 cm; seed 9302: 45 and 45; the
+        table toward the wall 67 → 70)."""
         assert self._poses is not None
         n = self._poses.normal_world
         u = self._poses.T_slide_end[:3, 0] - (self._poses.T_slide_end[:3, 0] @ n) * n
         back_m = self.s.back_off_m
         if back_m > 0.0 and np.linalg.norm(u) > 1e-6:
             T = self.arm.tcp_pose()
-            T[:3, 3] += 0.002 * n - back_m * u / np.linalg.norm(u)
+            T[:3, 3] += self.s.lift_clear_m * n - back_m * u / np.linalg.norm(u)
             try:
                 self.arm.move_linear(T, 0.02)
             except MotionRejected:  # near the arm's reach the line is refused: the same few cm in joint space
