@@ -110,7 +110,11 @@ def run_grasp(
     cell = load_ssg_cell(cell_path)
     sim = None if connect else build_ssg_sim_cell(cell, seed=seed)
     object_name = obj.name
-    placed = _place_object(sim, cell, obj, against_wall, yaw_rad) if sim is not None else None
+    placed = (
+        place_on_bench(sim, cell, obj, cell.object_area_xy_m, yaw_rad, against_wall)
+        if sim is not None
+        else None
+    )
     z = loopback_settings().with_endpoints(connect=connect)
     with contextlib.ExitStack() as stack:  # unwound in reverse: clients, log, nodes, session, world
         if sim is not None:
@@ -203,13 +207,19 @@ def _recorded_camera(
     return RecordingCamera(camera, recording)
 
 
-def _place_object(
-    sim: SsgSimCell, cell: SsgCellFile, obj: GraspObject, against_wall: bool, yaw_rad: float
+def place_on_bench(
+    sim: SsgSimCell,
+    cell: SsgCellFile,
+    obj: GraspObject,
+    xy_m: tuple[float, float],
+    yaw_rad: float,
+    against_wall: bool,
+    lateral_friction: float = 0.5,
 ) -> PlacedObject:
-    """Put ``obj`` on the bench's table (against the wall if asked) and let it settle."""
-    xy = cell.object_area_xy_m
+    """Put ``obj`` on the bench's table at ``xy_m`` (world, m) turned by ``yaw_rad`` — moved
+    along x until it touches the wall if ``against_wall`` — and let it settle for 0.5 s."""
     if against_wall:
-        xy = against_wall_xy(cell, obj, xy, yaw_rad)
-    placed = sim.world.place_object(obj, xy, yaw_rad)
+        xy_m = against_wall_xy(cell, obj, xy_m, yaw_rad)
+    placed = sim.world.place_object(obj, xy_m, yaw_rad, lateral_friction=lateral_friction)
     sim.world.advance(0.5)
     return placed

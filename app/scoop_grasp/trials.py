@@ -223,9 +223,10 @@ def plan_ssg_trials(cfg: SsgTrialsConfig, path: Path, per_condition: int | None 
     known = (
         load_object_set(Path(objects)) if any(c.placement == "side_on_wall" for c in cfg.conditions) else {}
     )
+    orientations = {name: wall_orientations(obj) for name, obj in known.items() if name in cfg.object_names()}
     for cond in cfg.conditions:
         for name in cfg.object_names():
-            orients = wall_orientations(known[name]) if cond.placement == "side_on_wall" else ()
+            orients = orientations[name] if cond.placement == "side_on_wall" else ()
             n = k
             if orients and cfg.trials_per_orientation is not None and per_condition is None:
                 n = cfg.trials_per_orientation * len(orients)
@@ -296,20 +297,17 @@ def _contact_probe(sim: Any, placed: Any, contacts: list[str]) -> Callable[[str,
 
 
 def place_trial_object(sim: Any, cell: Any, spec: SsgTrialSpec) -> Any:
-    """Put the trial's object on the bench: turned onto its ``rest_rotation`` face, at its
-    yaw, against the wall unless ``free``; then let it settle for 0.5 s. Returns the placed
+    """Put the trial's object on the bench (``place_on_bench``): turned onto its
+    ``rest_rotation`` face, at its yaw, against the wall unless ``free``. Returns the placed
     object of ``sim.world``."""
-    from scoopcell.app.scoop_grasp.run import against_wall_xy
+    from scoopcell.app.scoop_grasp.run import place_on_bench
 
     obj = load_object_set(spec.objects_path)[spec.object]
     if spec.rest_rotation is not None:
         obj = turned_object(obj, np.reshape(spec.rest_rotation, (3, 3)))
-    xy = spec.xy_m
-    if spec.placement != "free":
-        xy = against_wall_xy(cell, obj, xy, spec.yaw_rad)
-    placed = sim.world.place_object(obj, xy, spec.yaw_rad, lateral_friction=spec.object_friction)
-    sim.world.advance(0.5)
-    return placed
+    return place_on_bench(
+        sim, cell, obj, spec.xy_m, spec.yaw_rad, spec.placement != "free", spec.object_friction
+    )
 
 
 def run_ssg_trial(spec: SsgTrialSpec) -> SsgTrialResult:

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from scoopcell.app.config.objects import load_object_set
@@ -95,6 +95,8 @@ def test_the_thesis_protocol_runs_the_thesis_count_of_trials_of_each_orientation
 @settings(max_examples=20, deadline=None)
 @given(sizes=st.lists(st.floats(0.02, 0.2), min_size=3, max_size=3))
 def test_a_box_rests_on_each_of_its_distinct_faces_and_a_container_only_upright(sizes: list[float]) -> None:
+    # Faces within resting_poses' same_within_m (5 mm) of each other stand alike: one pose.
+    assume(min(abs(a - b) for i, a in enumerate(sizes) for b in sizes[i + 1 :]) > 0.006)
     box = GraspObject("box", 0.1, (), trimesh.creation.box(sizes))
     poses = resting_poses(box)
     assert np.allclose(poses[0], np.eye(3))  # its own pose first
