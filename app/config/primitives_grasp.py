@@ -24,5 +24,6 @@ def grasp_settings(
         dropoff_pose=dropoff_pose(cell),
         primitive_index=primitive_index,
         scoop_length_m=cell.gripper.scoop_length_m,
+        scoop_width_m=cell.gripper.scoop_width_m,
         finger_underside_m=cell.gripper.palm_height_m,
     )

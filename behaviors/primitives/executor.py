@@ -3,7 +3,9 @@ interfaces: the object's cloud from the fixed RGB-D camera gives its frame {O} a
 ``GraspChooser`` (the learned primitives, or a synthetic demonstrator) gives the pre-grasp, the
 dovetails and the approach path; the arm follows the path, the fingers flex until they touch,
 the scoop closes, the hand lifts and turns the scoop level against gravity and carries the
-object to the drop-off.
+object to the drop-off. A path that ends sliding on the table first sets the scoop's tip down
+short of the object (``behaviors.primitives.lineup``): the learned path's last leg descends
+diagonally, and followed as it is the scoop lands on the object instead of sliding under it.
 
 An object standing taller than the extended fingers' underside, under a scoop slid in nearly
 flat, is grasped as the ch. 3 scoop grasp does it (``behaviors.scoop_grasp.executor``): the
@@ -27,6 +29,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from scoopcell.behaviors.grippers.ssg_moves import release_tipping, retreat_open
+from scoopcell.behaviors.primitives.lineup import along_m, lineup_pose
 from scoopcell.devices.errors import MotionRejected
 from scoopcell.devices.interfaces import Arm, DepthCamera, MoveResult, RgbdFrame, ScoopHand
 from scoopcell.planners.primitives.choice import GraspChoice, GraspChooser, NoPrimitive
@@ -53,6 +56,7 @@ class PrimitiveGraspSettings:
     primitive_index: int | None = None
     approach_speed_m_s: float = 0.1
     scoop_length_m: float = 0.101  # where the scoop's tip is: H's origin is the scoop's centre
+    scoop_width_m: float = 0.070
     table_tip_height_m: float = 0.01  # a pre-grasp with the tip this low slides on the table
     slide_force_n: float = 25.0  # pressing the table on that last leg, as a user's hand would
     slide_speed_m_s: float = 0.05
@@ -75,6 +79,12 @@ class PrimitiveGraspSettings:
     tall_tilt_back_rad: float = math.radians(10.0)  # past level, tip up, under a tall object
     tall_overtravel_m: float = 0.04  # the slide on past the pre-grasp under a tall object
     slide_stop_n: float = 50.0  # the slide ends where the force against it rises this much
+    # a slide begins with the scoop's tip set down this far short of the object's nearest point
+    # in the scoop's lane (the scoop's width and lineup_lane_margin_m each side), this high
+    # above the pre-grasp (the slide presses it down to the table): ``behaviors.primitives.lineup``
+    lineup_clear_m: float = 0.015
+    lineup_lane_margin_m: float = 0.01
+    lineup_above_m: float = 0.005
 
 
 @dataclass
@@ -259,6 +269,8 @@ class PrimitiveGrasp:
         keep = np.unique(np.round(np.linspace(0, len(path) - 1, self.s.path_waypoints)).astype(int))
         poses = [path[i] for i in keep]
         slide = self._on_table(path[-1])
+        if slide:
+            poses = self._lined_up(poses)
         try:
             r, rest = self._to_first_reachable(poses)
             if rest:
@@ -283,6 +295,25 @@ class PrimitiveGrasp:
             with contextlib.suppress(MotionRejected):
                 self.arm.move_linear(T, 0.02)
         return "succeeded", None
+
+    def _lined_up(self, poses: list[np.ndarray]) -> list[np.ndarray]:
+        """The approach's poses, ending in a slide, with the scoop first set down on the table
+        short of the object (``lineup_pose``; the waypoints at or ahead of it dropped): the
+        slide then meets the object with the wedge."""
+        assert self.object_points is not None
+        T_pre = poses[-1]
+        L = lineup_pose(
+            T_pre,
+            self.object_points,
+            self.s.scoop_length_m,
+            self.s.scoop_width_m / 2 + self.s.lineup_lane_margin_m,
+            self.s.lineup_clear_m,
+        )
+        if L is None:
+            return poses
+        L[2, 3] += self.s.lineup_above_m
+        self._emit("lineup", {"back_m": round(-along_m(L, T_pre), 4)})
+        return [*(T for T in poses[:-1] if along_m(T, L) < 0.0), L, T_pre]
 
     def _slide_to(self, T_world_hand: np.ndarray) -> MoveResult:
         """The last leg on the table, pressing it, ended where the resistance rises by
