@@ -91,10 +91,19 @@ class SphereObject(_ObjectBase):
 
 
 class EllipsoidObject(_ObjectBase):
-    """An ellipsoid with semi-axes ``radii_m`` along x, y, z."""
+    """An ellipsoid with semi-axes ``radii_m`` along x, y, z; ``seat_m`` (optional) cuts its
+    bottom flat that high (m): a soft thing, a stuffed toy, settles on a seat of its own
+    weight where a rigid ellipsoid would balance on one point."""
 
     shape: Literal["ellipsoid"]
     radii_m: tuple[PositiveFloat, PositiveFloat, PositiveFloat]
+    seat_m: NonNegFloat = 0.0
+
+    @model_validator(mode="after")
+    def _seat_below_the_middle(self) -> EllipsoidObject:
+        if self.seat_m >= self.radii_m[2]:
+            raise ValueError("an ellipsoid's seat_m is lower than its middle (less than radii_m[2])")
+        return self
 
 
 class BoxObject(_ObjectBase):
@@ -235,6 +244,23 @@ class ObjectsFileError(ValueError):
     """An objects file that cannot be read: the message names the file and the field."""
 
 
+def _ellipsoid(radii_m: tuple[float, float, float], seat_m: float) -> trimesh.Trimesh:
+    """An ellipsoid centred on the origin, its bottom cut flat ``seat_m`` high (the hull of
+    its surface points above the cut and the ellipse of the cut)."""
+    mesh: trimesh.Trimesh = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+    mesh.apply_scale(radii_m)
+    if seat_m <= 0.0:
+        return mesh
+    a, b, c = radii_m
+    z_cut = seat_m - c
+    s = float(np.sqrt(1.0 - (z_cut / c) ** 2))
+    t = np.linspace(0.0, 2 * np.pi, 48, endpoint=False)
+    ring = np.c_[a * s * np.cos(t), b * s * np.sin(t), np.full(len(t), z_cut)]
+    above = mesh.vertices[mesh.vertices[:, 2] > z_cut]
+    hull: trimesh.Trimesh = trimesh.convex.convex_hull(np.vstack([above, ring]))
+    return hull
+
+
 def _frustum(r_bottom_m: float, r_top_m: float, h_m: float, sections: int = 20) -> trimesh.Trimesh:
     a = np.linspace(0.0, 2 * np.pi, sections, endpoint=False)
     ring = np.stack([np.cos(a), np.sin(a)], 1)
@@ -291,7 +317,7 @@ def _primitive_mesh(e: ObjectEntry) -> trimesh.Trimesh:
     if isinstance(e, SphereObject):
         mesh = trimesh.creation.icosphere(subdivisions=2, radius=e.radius_m)
     elif isinstance(e, EllipsoidObject):
-        mesh = trimesh.creation.icosphere(subdivisions=2, radius=1.0).apply_scale(e.radii_m)
+        mesh = _ellipsoid(e.radii_m, e.seat_m)
     elif isinstance(e, BoxObject):
         mesh = trimesh.creation.box(e.size_m)
     elif isinstance(e, CylinderObject):

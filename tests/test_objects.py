@@ -130,3 +130,39 @@ def test_plan_takes_an_objects_file_and_a_mesh_object() -> None:
         capture_output=True, text=True, timeout=120, check=False,
     )  # fmt: skip
     assert bad.returncode == 2 and "unknown object 'apple'" in bad.stderr and "cup" in bad.stderr
+
+
+def _tipped_and_let_go(tmp_path: Path, text: str) -> float:
+    """The object of a one-entry file set down tipped 12° about x and let go for 2 s: how far
+    its z axis leans at the end (rad)."""
+    obj = next(iter(load_object_set(_write(tmp_path, text)).values()))
+    bc = BulletClient(connection_mode=pybullet.DIRECT)
+    try:
+        bc.setGravity(0, 0, -9.81)
+        bc.createMultiBody(0, bc.createCollisionShape(pybullet.GEOM_PLANE))
+        q = pybullet.getQuaternionFromEuler((np.radians(12.0), 0.0, 0.0))
+        body = create_object_body(bc, obj, (0.0, 0.0, float(obj.com_m[2]) + 0.01), q, tmp_path, 0.6)
+        for _ in range(480):
+            bc.stepSimulation()
+        R = np.asarray(pybullet.getMatrixFromQuaternion(bc.getBasePositionAndOrientation(body)[1])).reshape(
+            3, 3
+        )
+        return float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))
+    finally:
+        bc.disconnect()
+
+
+def test_a_seated_ellipsoid_keeps_its_sizes_and_rights_itself_where_a_rigid_one_falls(tmp_path: Path) -> None:
+    """A stuffed toy of Table 4.3's 140 × 70 × 140 mm, as an ellipsoid with a 15 mm seat: its
+    sizes are kept, its bottom is flat, and tipped 12° onto its narrow side it rocks back; the
+    same ellipsoid without a seat, balanced on its end, falls over."""
+    seated = "objects:\n  - {name: toy, shape: ellipsoid, radii_m: [0.070, 0.035, 0.0775], seat_m: 0.015, mass_kg: 0.102}\n"
+    obj = next(iter(load_object_set(_write(tmp_path, seated)).values()))
+    assert obj.mesh.extents == pytest.approx([0.14, 0.07, 0.14], abs=1e-3)
+    bottom = obj.mesh.vertices[obj.mesh.vertices[:, 2] < 1e-6]
+    assert np.ptp(bottom[:, 0]) > 0.07 and np.ptp(bottom[:, 1]) > 0.035  # a 82 × 41 mm seat
+    assert _tipped_and_let_go(tmp_path, seated) < np.radians(2.0)
+    rigid = "objects:\n  - {name: toy, shape: ellipsoid, radii_m: [0.070, 0.035, 0.070], mass_kg: 0.102}\n"
+    assert _tipped_and_let_go(tmp_path, rigid) > np.radians(45.0)
+    with pytest.raises(ConfigError, match="seat_m"):
+        load_object_set(_write(tmp_path, seated.replace("seat_m: 0.015", "seat_m: 0.08")))

@@ -185,3 +185,47 @@ def test_box_classes_by_bic() -> None:
     assert classes.classify(np.array([0.06, 0.07, 0.2])) == "2"  # classes numbered by volume
     assert classes.classify(np.array([0.11, 0.15, 0.06])) == "3"
     assert len(set(classes.labels()[:30])) == 1
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.floats(0.015, 0.07),
+    st.floats(0.03, 0.25),
+    st.floats(-math.pi, math.pi),
+    st.floats(0.3, 0.7),
+    st.floats(-0.3, 0.3),
+    st.booleans(),
+)
+def test_a_round_objects_frame_points_away_from_the_base_however_the_cloud_lies(
+    r: float, h: float, spin: float, x: float, y: float, half_seen: bool
+) -> None:
+    """A can's footprint has no longest side (the rectangle OpenCV fits a disc lies at any
+    angle): its x points from the base to its centre whatever the cloud's own turn, seen
+    whole or only its near half, so a grasp demonstrated beside one can is put beside the next."""
+    rng = np.random.default_rng(1)
+    a = rng.uniform(-math.pi / 2 if half_seen else -math.pi, math.pi / 2 if half_seen else math.pi, 600)
+    a += math.atan2(-y, -x) + spin * (not half_seen)  # the near half faces the base
+    z = rng.uniform(0.0, h, 600)
+    world = np.c_[x + r * np.cos(a), y + r * np.sin(a), z]
+    frame = object_frame(world)
+    T = frame.T_world_object
+    away = (T[:2, 3]) / np.linalg.norm(T[:2, 3])
+    assert T[:2, 0] @ away > math.cos(math.radians(1.0))
+    assert np.allclose(np.cross(T[:3, 1], T[:3, 2]), T[:3, 0])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(0.02, 0.12), st.floats(-math.pi, math.pi), st.floats(0.3, 0.7), st.floats(-0.3, 0.3))
+def test_a_square_objects_frame_keeps_its_sides_and_faces_the_base(
+    s: float, yaw: float, x: float, y: float
+) -> None:
+    """A cube's x is the one of its four side directions nearest to pointing away from the base."""
+    rng = np.random.default_rng(2)
+    local = rng.uniform(-0.5, 0.5, size=(400, 3)) * [s, s, s] + [0, 0, s / 2]
+    c, si = math.cos(yaw), math.sin(yaw)
+    world = local @ np.array([[c, -si, 0], [si, c, 0], [0, 0, 1]]).T + [x, y, 0]
+    T = object_frame(world).T_world_object
+    sides = [np.array([math.cos(yaw + k * math.pi / 2), math.sin(yaw + k * math.pi / 2)]) for k in range(4)]
+    away = np.array([x, y]) / math.hypot(x, y)
+    best = max(sides, key=lambda d: float(d @ away))
+    assert T[:2, 0] @ best > math.cos(math.radians(2.0))
