@@ -11,6 +11,7 @@ CNN says which)."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -98,6 +99,21 @@ def _range(data: object) -> tuple[np.ndarray, np.ndarray] | None:
 
 
 PRIMITIVE_REG_COVAR = 0.05  # of each standardised variable's variance: a few demonstrations per component
+# a demonstration approaching more than this from its cluster's mean direction (circular) is
+# left out of that primitive: fewer than ``min_demos`` such, it cannot be a primitive of its
+# own, and averaged in (as an angle, φ ≈ +90° with one at −90°) it turns the primitive's hand
+# away from every demonstration
+OPPOSITE_APPROACH_RAD = math.pi / 2
+
+
+def _same_approach(phi_rad: np.ndarray) -> np.ndarray:
+    """Which of a cluster's approach directions φ (rad) lie within ``OPPOSITE_APPROACH_RAD`` of
+    their circular mean (all of them where the directions have no mean: spread evenly)."""
+    c, s = float(np.cos(phi_rad).mean()), float(np.sin(phi_rad).mean())
+    if math.hypot(c, s) < 1e-6:
+        return np.ones(len(phi_rad), dtype=bool)
+    off = np.angle(np.exp(1j * (np.asarray(phi_rad) - math.atan2(s, c))))
+    return np.asarray(np.abs(off) <= OPPOSITE_APPROACH_RAD)
 
 
 def fit_class_primitives(
@@ -113,7 +129,8 @@ def fit_class_primitives(
     object properties ``properties`` (N, k): clusters of (o, h_z) by K-means and the silhouette
     among the clusterings whose every cluster holds ``min_demos`` demonstrations (one cluster
     where none does), one mixture over [p, d] per cluster, ordered by strategy, then by the
-    approach direction φ."""
+    approach direction φ. A cluster's demonstrations that approach from the opposite side of
+    the rest are left out of its primitive (``OPPOSITE_APPROACH_RAD``)."""
     P = np.asarray(poses, dtype=float)
     D = np.asarray(properties, dtype=float).reshape(len(P), -1)
     if len(P) < min_demos:
@@ -123,6 +140,7 @@ def fit_class_primitives(
     found: list[tuple[Strategy, float, MixtureFit, int, tuple[np.ndarray, np.ndarray]]] = []
     for c in range(clusters.n):
         members = clusters.labels == c
+        members[members] = _same_approach(P[members, 3])
         if members.sum() < min_demos:
             continue
         X = np.hstack([P[members], D[members]])

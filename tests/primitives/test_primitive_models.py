@@ -229,3 +229,24 @@ def test_a_square_objects_frame_keeps_its_sides_and_faces_the_base(
     away = np.array([x, y]) / math.hypot(x, y)
     best = max(sides, key=lambda d: float(d @ away))
     assert T[:2, 0] @ best > math.cos(math.radians(2.0))
+
+
+def test_a_demonstration_from_the_opposite_side_does_not_turn_a_side_grasp_primitive() -> None:
+    """Eleven strategy-C grasps beside a can approached along +y (φ = 90°, the hand 3.5 cm to
+    −x) and one along −y: the primitive stays beside the can as the eleven were, facing +y —
+    averaged in, the one would pull the hand toward the can's axis and turn it."""
+    rng = np.random.default_rng(3)
+    n = 12
+    phi = np.r_[np.full(n - 1, math.pi / 2), -math.pi / 2] + rng.normal(0.0, 0.02, n)
+    p = np.zeros((n, 8))
+    p[:, 0] = -0.035 * np.sin(phi) + rng.normal(0.0, 0.002, n)  # beside the can, on its near side
+    p[:, 2] = 0.115 + rng.normal(0.0, 0.002, n)
+    p[:, 3], p[:, 4] = phi, math.radians(90.0) + rng.normal(0.0, 0.02, n)
+    d = np.c_[rng.uniform(0.04, 0.07, n), rng.uniform(0.2, 0.23, n)]
+    prims = fit_class_primitives("cylinder", p, d, seed=0)
+    assert prims and all(q.strategy == "C" for q in prims)
+    assert sum(q.n_demos for q in prims) == n - 1
+    for prim in prims:
+        q = prim.pregrasp(np.array([0.05, 0.21]))
+        assert q[3] == pytest.approx(math.pi / 2, abs=0.05)
+        assert q[0] == pytest.approx(-0.035, abs=0.005)
