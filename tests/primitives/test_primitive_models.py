@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from scoopcell.planners.mixtures import fit_mixture_bic, kmeans_by_silhouette, regress
@@ -219,7 +219,9 @@ def test_a_round_objects_frame_points_away_from_the_base_however_the_cloud_lies(
 def test_a_square_objects_frame_keeps_its_sides_and_faces_the_base(
     s: float, yaw: float, x: float, y: float
 ) -> None:
-    """A cube's x is the one of its four side directions nearest to pointing away from the base."""
+    """A cube's x is the one of its four side directions nearest to pointing away from the base
+    (drawn where one is nearer by more than 4°: at a tie either is right, and the cloud's
+    rectangle lies within a degree or so of the cube's own)."""
     rng = np.random.default_rng(2)
     local = rng.uniform(-0.5, 0.5, size=(400, 3)) * [s, s, s] + [0, 0, s / 2]
     c, si = math.cos(yaw), math.sin(yaw)
@@ -227,6 +229,8 @@ def test_a_square_objects_frame_keeps_its_sides_and_faces_the_base(
     T = object_frame(world).T_world_object
     sides = [np.array([math.cos(yaw + k * math.pi / 2), math.sin(yaw + k * math.pi / 2)]) for k in range(4)]
     away = np.array([x, y]) / math.hypot(x, y)
+    off_deg = sorted(math.degrees(math.acos(float(np.clip(d @ away, -1.0, 1.0)))) for d in sides)
+    assume(off_deg[1] - off_deg[0] > 4.0)
     best = max(sides, key=lambda d: float(d @ away))
     assert T[:2, 0] @ best > math.cos(math.radians(2.0))
 
