@@ -102,7 +102,7 @@ class EllipsoidObject(_ObjectBase):
     @model_validator(mode="after")
     def _seat_below_the_middle(self) -> EllipsoidObject:
         if self.seat_m >= self.radii_m[2]:
-            raise ValueError("an ellipsoid's seat_m is lower than its middle (less than radii_m[2])")
+            raise ValueError("an ellipsoid's seat_m must lie below its middle (less than radii_m[2])")
         return self
 
 
