@@ -1,6 +1,6 @@
 """``scoopcell demos`` (``generate``: synthetic demonstrations on the simulated bench;
 ``record``: a teleoperated demonstration, live in the PyBullet GUI or replayed from its input
-file) and ``scoopcell primitives fit`` (the two object models, the trajectory models and the
+file, or one by freedrive on the real UR5) and ``scoopcell primitives fit`` (the two object models, the trajectory models and the
 shape CNN from a dataset). The bodies are imported when a command runs (torch only for fit)."""
 
 from __future__ import annotations
@@ -42,7 +42,25 @@ def register(sub: Subparsers) -> None:
     src.add_argument(
         "--gui", action="store_true", help="drive the hand with the keyboard in the PyBullet GUI"
     )
+    src.add_argument(
+        "--freedrive",
+        action="store_true",
+        help="on the real UR5: guide the arm by hand (teach mode) with the bench file's drivers"
+        " (e.g. --cell config/cells/ssg_ur5_primitives_real.yaml); keys c close, y held, n fell, q give up",
+    )
     re.add_argument("--save-input", default=None, help="with --gui: write the keys pressed to this file")
+    re.add_argument(
+        "--keys", default=None, help="with --freedrive: take the keys from this file, not the terminal"
+    )
+    re.add_argument(
+        "--operator", default="operator", help="with --freedrive: who demonstrates (default: %(default)s)"
+    )
+    re.add_argument(
+        "--rate-hz",
+        type=int,
+        default=125,
+        help="with --freedrive: frames per second recorded (default: %(default)s)",
+    )
     re.add_argument("--out", default="runs/primitives/teleop", help="dataset folder (default: %(default)s)")
     re.add_argument("--seed", type=int, default=0, help="placement and sensor noise (default: %(default)s)")
     re.add_argument("--json", action="store_true", help="print the episode's summary as one JSON object")
@@ -88,6 +106,8 @@ def record_command(args: argparse.Namespace) -> int:
     from scoopcell.app.config.objects import load_object_set, pick_objects
     from scoopcell.app.primitives.teleop import FileKeys
 
+    if args.freedrive:
+        return freedrive_command(args)
     objects = find_config(Path(args.objects))
     pick_objects(load_object_set(objects), [args.object], "--object")  # ConfigError naming the known ones
     if args.input is not None:
@@ -105,6 +125,47 @@ def record_command(args: argparse.Namespace) -> int:
         args.seed,
         None if args.save_input is None else Path(args.save_input),
     )
+    _print(summary, args.json)
+    return EXIT_OK if summary.get("held") else 1
+
+
+def freedrive_command(args: argparse.Namespace) -> int:
+    """``demos record --freedrive``: the object need not be in the objects file (its shape
+    class is taken from there when it is)."""
+    from scoopcell.app.cli.primitives_freedrive import record_freedrive
+    from scoopcell.app.config.objects import load_object_set
+    from scoopcell.app.primitives.freedrive import FREEDRIVE_KEYS, FreedriveAborted, FreedriveSettings
+    from scoopcell.app.primitives.teleop import FileKeys
+    from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
+    from scoopcell.app.services.device_process import NoSuchBackend
+    from scoopcell.devices.errors import DeviceError
+
+    known = load_object_set(find_config(Path(args.objects)))
+    shape_class = known[args.object].shape_class if args.object in known else None
+    if args.rate_hz < 1 or args.rate_hz > 500:
+        print("scoopcell: --rate-hz must be within 1..500 (the controller's rate)", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.keys is not None:
+        try:
+            list(FileKeys(Path(args.keys), FREEDRIVE_KEYS).presses())
+        except (OSError, ValueError) as e:
+            print(f"scoopcell: --keys: {e}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+    try:
+        summary = record_freedrive(
+            load_ssg_cell(find_config(Path(args.cell))),
+            args.object,
+            shape_class,
+            Path(args.out),
+            None if args.keys is None else Path(args.keys),
+            FreedriveSettings(rate_hz=args.rate_hz, operator=args.operator),
+        )
+    except NoSuchBackend as e:
+        print(f"scoopcell: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except (DeviceError, FreedriveAborted, ValueError) as e:
+        print(f"scoopcell: {e}", file=sys.stderr)
+        return 1
     _print(summary, args.json)
     return EXIT_OK if summary.get("held") else 1
 

@@ -14,10 +14,13 @@ from __future__ import annotations
 import contextlib
 import json
 import math
+import os
+import sys
+import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Protocol
+from typing import Protocol, TextIO
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -45,9 +48,10 @@ class KeySource(Protocol):
 
 @dataclass
 class FileKeys:
-    """The keys of an input file, in order."""
+    """The keys of an input file, in order (each one of ``allowed``)."""
 
     path: Path
+    allowed: frozenset[str] = KEYS
 
     def presses(self) -> Iterator[tuple[float, str]]:
         """Each line's (t_s, key); a bad line is a ValueError naming the file and the line."""
@@ -61,11 +65,35 @@ class FileKeys:
                 raise ValueError(
                     f"{self.path}: line {n}: expected {{'t_s': number, 'key': str}} ({e})"
                 ) from None
-            if key not in KEYS:
+            if key not in self.allowed:
                 raise ValueError(
-                    f"{self.path}: line {n}: unknown key {key!r} (keys: {''.join(sorted(KEYS))})"
+                    f"{self.path}: line {n}: unknown key {key!r} (keys: {''.join(sorted(self.allowed))})"
                 )
             yield t, key
+
+
+@dataclass
+class TerminalKeys:
+    """Keys typed on a terminal (``stream``: stdin by default), one at a time without Enter
+    (cbreak mode, restored when the iteration ends), lower-cased, with their time (s) since
+    the first was asked for."""
+
+    stream: TextIO = field(default_factory=lambda: sys.stdin)
+
+    def presses(self) -> Iterator[tuple[float, str]]:
+        """Each key as it is typed, until the stream ends."""
+        import termios
+        import tty
+
+        fd = self.stream.fileno()
+        saved = termios.tcgetattr(fd)
+        t0 = time.monotonic()
+        try:
+            tty.setcbreak(fd)
+            while ch := os.read(fd, 1).decode("utf-8", "replace"):
+                yield time.monotonic() - t0, ch.lower()
+        finally:
+            termios.tcsetattr(fd, termios.TCSADRAIN, saved)
 
 
 @dataclass

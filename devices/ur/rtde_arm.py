@@ -3,7 +3,8 @@
 Joint moves are our own ruckig trajectories streamed with ``servoJ`` at the controller's
 500 Hz; straight-line moves use the controller's ``moveL`` (asynchronous, so ``stop`` can cut
 them); guarded moves zero the wrist sensor and stop ``moveL`` when the TCP force exceeds the
-threshold; ``stop`` calls ``stopJ``/``stopL`` at once. Protective and emergency stops are
+threshold; ``stop`` calls ``stopJ``/``stopL`` at once; freedrive (for recording
+demonstrations) is the controller's ``teachMode``. Protective and emergency stops are
 checked before and during every motion and reported by ``safety_status``. Poses cross the
 interface in the world frame and go to the robot in its base frame.
 """
@@ -296,6 +297,20 @@ class URRtdeArm:
         finally:
             c.forceModeStop()
         return self._result(status, t0)
+
+    # -- freedrive (an operator guiding the arm by hand) ---------------------------------
+    def start_freedrive(self) -> None:
+        """Teach mode (``teachMode``): the arm yields to the operator's hand; refused in a
+        protective or emergency stop."""
+        self._check_safety()
+        if self.control is None:
+            raise DeviceNotConnectedError("the UR RTDE interfaces are not connected")
+        self.control.teachMode()
+
+    def end_freedrive(self) -> None:
+        """Out of teach mode (``endTeachMode``): the arm holds where it is."""
+        if self.control is not None:
+            self.control.endTeachMode()
 
     def stop(self) -> None:
         """Stop now: flag the running motion and tell the controller to decelerate."""
