@@ -243,14 +243,104 @@ def plan_linear_move(
         if np.any(step > 0.2):
             raise LimitViolation("the straight line passes a singularity or needs a joint flip")
         traj = SampledTrajectory(times, q)
-        v, a, j = traj.max_derivatives()
-        if (
-            np.all(v <= limits.max_velocity * 1.001)
-            and np.all(a <= limits.max_acceleration * 1.001)
-            and np.all(j <= limits.max_jerk * 1.001)
-        ):
+        if _within(traj, limits):
+            return traj
+    # Near a singularity a small move can turn the joints far: the IK samples' own noise, over
+    # the short profile's sample period, reads as jerk. The same line paced by the joints.
+    return _joint_paced_line(kin, np.asarray(q_start_rad, dtype=float), T0, T1, limits, speed, period_s)
+
+
+def _within(traj: SampledTrajectory, limits: MotionLimits) -> bool:
+    v, a, j = traj.max_derivatives()
+    return bool(
+        np.all(v <= limits.max_velocity * 1.001)
+        and np.all(a <= limits.max_acceleration * 1.001)
+        and np.all(j <= limits.max_jerk * 1.001)
+    )
+
+
+LINE_FIT_TOLERANCE_M = 0.001  # how far the smoothed joint path may leave the line (and rad/m of turn)
+
+
+def _smooth_joint_path(
+    kin: ArmKinematics, q0: np.ndarray, T0: np.ndarray, T1: np.ndarray, n: int = 41
+) -> list[np.polynomial.Polynomial]:
+    """The joints along the line T0 → T1 as one smooth polynomial per joint in s ∈ [0, 1]
+    (the chord q0 → q1 plus s(1 − s)·cubic, fitted to IK samples: exact at both ends, free of
+    the samples' noise). LimitViolation where the IK jumps or the fit leaves the line by more
+    than ``LINE_FIT_TOLERANCE_M`` (or 0.01 rad)."""
+    rots = Rotation.from_matrix(np.stack([T0[:3, :3], T1[:3, :3]]))
+    s = np.linspace(0.0, 1.0, n)
+    R = Slerp([0.0, 1.0], rots)(s).as_matrix()
+    poses = np.tile(np.eye(4), (n, 1, 1))
+    poses[:, :3, :3] = R
+    poses[:, :3, 3] = T0[:3, 3] + s[:, None] * (T1[:3, 3] - T0[:3, 3])
+    qs = [q0]
+    for T in poses[1:]:
+        qs.append(kin.ik(T, qs[-1]).q_rad)
+    q = np.stack(qs)
+    if np.any(np.abs(np.diff(q, axis=0)) > 0.2):
+        raise LimitViolation("the straight line passes a singularity or needs a joint flip")
+    chord = q[0] + s[:, None] * (q[-1] - q[0])
+    basis = np.stack([s * (1 - s) * s**k for k in range(4)], axis=1)
+    coef, *_ = np.linalg.lstsq(basis, q - chord, rcond=None)
+    P = np.polynomial.Polynomial
+    x = P([0.0, 1.0])
+    bump = [P([0.0, 1.0, -1.0]) * x**k for k in range(4)]
+    polys = [
+        P([q[0, i], q[-1, i] - q[0, i]])
+        + sum((c * b for c, b in zip(coef[:, i], bump, strict=True)), P([0.0]))
+        for i in range(q.shape[1])
+    ]
+    fitted = np.stack([p(s) for p in polys], axis=1)
+    for T_fit, T_line in zip((kin.fk(qi) for qi in fitted), poses, strict=True):
+        turn = float(
+            (Rotation.from_matrix(T_fit[:3, :3]).inv() * Rotation.from_matrix(T_line[:3, :3])).magnitude()
+        )
+        if np.linalg.norm(T_fit[:3, 3] - T_line[:3, 3]) > LINE_FIT_TOLERANCE_M or turn > 0.01:
+            raise LimitViolation("the straight line bends the joints too sharply to follow smoothly")
+    return polys
+
+
+def _joint_paced_line(
+    kin: ArmKinematics,
+    q0: np.ndarray,
+    T0: np.ndarray,
+    T1: np.ndarray,
+    limits: MotionLimits,
+    speed_m_s: float,
+    period_s: float,
+) -> SampledTrajectory:
+    """The line T0 → T1 on its smoothed joint path (``_smooth_joint_path``), its pace set from
+    how fast the joints turn per metre of it: the path's speed, acceleration and jerk capped so
+    that every joint's stays within ``limits`` (with margins for the path's curvature), then
+    halved until the sampled trajectory checks. LimitViolation when even an eighth does not."""
+    polys = _smooth_joint_path(kin, q0, T0, T1)
+    dp = float(np.linalg.norm(T1[:3, 3] - T0[:3, 3]))
+    angle = float((Rotation.from_matrix(T0[:3, :3]).inv() * Rotation.from_matrix(T1[:3, :3])).magnitude())
+    length = max(dp, angle * 0.1, 1e-6)  # metres of path; a pure turn counts 10 cm per rad
+    s = np.linspace(0.0, 1.0, 201)
+    d = [np.stack([p.deriv(k)(s) for p in polys], axis=1) for k in (1, 2, 3)]
+    d1, d2, d3 = (np.abs(x).max(axis=0) / length**k + 1e-9 for k, x in enumerate(d, 1))  # per metre^k
+    v = min(
+        speed_m_s,
+        float(np.min(0.9 * limits.max_velocity / d1)),
+        float(np.min(np.sqrt(0.4 * limits.max_acceleration / d2))),
+        float(np.min(np.cbrt(0.2 * limits.max_jerk / d3))),
+    )
+    a = float(np.min(0.4 * limits.max_acceleration / d1))
+    j = float(np.min(0.2 * limits.max_jerk / d1))
+    for scale in (1.0, 0.5, 0.25, 0.125):
+        prof = _path_profile(length, v * scale, a * scale, j * scale)
+        n = max(int(np.ceil(prof.duration / period_s)), 1)
+        times = np.linspace(0.0, prof.duration, n + 1)
+        u = np.clip([prof.at_time(float(t))[0][0] / length for t in times], 0.0, 1.0)
+        q = np.stack([p(u) for p in polys], axis=1)
+        q[0] = q0
+        traj = SampledTrajectory(times, q)
+        if _within(traj, limits):
             return traj
     raise LimitViolation(
         "the straight line needs joint speeds, accelerations or jerks beyond the limits"
-        " even at a quarter of the TCP speed"
+        " even at an eighth of the pace its joints allow"
     )

@@ -77,6 +77,7 @@ class PrimitiveGraspSettings:
     slid_under_max_pitch_rad: float = math.radians(20.0)
     slender_ratio: float = 1.5  # standing taller than this × its narrow side: the scoop stays open
     tall_tilt_back_rad: float = math.radians(10.0)  # past level, tip up, under a tall object
+    tilt_speed_scale: float = 0.1  # of the joints' speed limits, turning back under a tall object
     tall_overtravel_m: float = 0.04  # the slide on past the pre-grasp under a tall object
     slide_stop_n: float = 50.0  # the slide ends where the force against it rises this much
     # a slide begins with the scoop's tip set down this far short of the object's nearest point
@@ -364,17 +365,18 @@ class PrimitiveGrasp:
 
     def _tilt_back(self) -> None:
         """Under a tall object, before it leaves the table: the scoop turned to its carry pose
-        about its back edge (the tip rises, the back edge stays), 5 mm up."""
+        about its back edge (the tip rises, the back edge stays), 5 mm up — a slow joint move
+        (``tilt_speed_scale``), not a straight line: the two end a few millimetres apart, but
+        a tall object standing near the tip fell more often with the line (tall objects slid
+        under, Table 4.4's placements: held 73/118 and 72/112 on two seeds with the line,
+        83/118 and 83/112 with the joint move)."""
         T = self.arm.tcp_pose()
         half = np.array([self.s.scoop_length_m / 2, 0.0, 0.0])
         back_edge = T[:3, 3] - T[:3, :3] @ half
         G = self._carry_pose(T)
         G[:3, 3] = back_edge + G[:3, :3] @ half + np.array([0.0, 0.0, 0.005])
-        try:
-            self.arm.move_linear(G, 0.03)
-        except MotionRejected:
-            with contextlib.suppress(MotionRejected):
-                self.arm.move_to_pose(G, 0.1)
+        with contextlib.suppress(MotionRejected):
+            self.arm.move_to_pose(G, self.s.tilt_speed_scale)
 
     def _do_lift(self) -> tuple[str, str | None]:
         if self._tall:
