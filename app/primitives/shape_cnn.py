@@ -1,8 +1,9 @@
 """The shape model's classifier (thesis ch. 4.3.1): the voxel CNN of ``planners.learning``
 (32³ grid; conv 32@5³, conv 32@3³, max-pool 2³, dense 128, dense 4) naming an object's shape —
 sphere, cylinder, hollow, cuboid — from its partial cloud, trained on the training objects'
-clouds from the cell's depth camera (the demonstrations'), augmented by turns about the
-vertical and shifts.
+clouds from the cell's depth camera (the demonstrations'), augmented by stretches along the
+object frame's axes (×0.6 to ×1.6 each: a dozen training objects, objects met of every
+proportion), turns about the vertical and shifts.
 
 The input: two grids centred on the object's box, their axes the object frame's (z up), one
 holding the shape in its proportions and one filled by it (``shape_grid``): a departure from
@@ -45,16 +46,37 @@ def shape_grid(points_world_m: np.ndarray, frame: ObjectFrame, n: int = GRID) ->
     return np.stack([whole, filled])
 
 
+SCALE_RANGE = (0.6, 1.6)  # each of the object frame's axes stretched by a factor in this range
+
+
+def stretched(pts: np.ndarray, factors: np.ndarray) -> np.ndarray:
+    """A cloud (world, m) stretched along its object frame's axes by ``factors`` (3,), about
+    its box's bottom centre (it still stands on the table): a box stays a box of other
+    proportions, a cylinder a cylinder (elliptic across), a cup a cup."""
+    frame = object_frame(pts)
+    T = frame.T_world_object
+    local = (pts - T[:3, 3]) @ T[:3, :3]
+    return np.asarray(local * factors @ T[:3, :3].T + T[:3, 3])
+
+
 def augmented_grids(
-    clouds: list[np.ndarray], labels: list[int], turns: int, rng: np.random.Generator
+    clouds: list[np.ndarray],
+    labels: list[int],
+    turns: int,
+    rng: np.random.Generator,
+    scale_range: tuple[float, float] = SCALE_RANGE,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Each cloud turned about the vertical through its centre by ``turns`` random angles (the
-    object frame found again for each: a turned partial cloud is what another yaw would show,
-    roughly) and jittered by up to 3 mm, as grids with their labels."""
+    """Each cloud ``turns`` times: stretched along its frame's axes by factors drawn
+    log-uniformly from ``scale_range`` (``stretched``: the training objects are a dozen; the
+    objects met are of every size and proportion), turned about the vertical through its
+    centre by a random angle (the object frame found again: a turned partial cloud is what
+    another yaw would show, roughly) and jittered by up to 3 mm, as grids with their labels."""
     grids, ys = [], []
-    for pts, y in zip(clouds, labels, strict=True):
-        c = pts.mean(0)
+    lo, hi = np.log(scale_range[0]), np.log(scale_range[1])
+    for pts0, y in zip(clouds, labels, strict=True):
         for _ in range(turns):
+            pts = stretched(pts0, np.exp(rng.uniform(lo, hi, 3))) if hi > lo else pts0
+            c = pts.mean(0)
             R = Rotation.from_euler("z", rng.uniform(-math.pi, math.pi)).as_matrix()
             moved = (
                 (pts - c) @ R.T
@@ -68,7 +90,13 @@ def augmented_grids(
 
 
 def train_shape_cnn(
-    clouds: list[np.ndarray], shapes: list[str], out: Path, epochs: int = 25, turns: int = 4, seed: int = 0
+    clouds: list[np.ndarray],
+    shapes: list[str],
+    out: Path,
+    epochs: int = 25,
+    turns: int = 4,
+    seed: int = 0,
+    scale_range: tuple[float, float] = SCALE_RANGE,
 ) -> dict[str, Any]:
     """Train the classifier on labelled clouds (world frame, m), save it in ``out`` with its
     settings and learning curve; the held-out accuracy (20 % of the clouds, never augmented
@@ -83,7 +111,9 @@ def train_shape_cnn(
     order = rng.permutation(len(clouds))
     n_val = max(1, round(0.2 * len(clouds)))
     val, train = order[:n_val], order[n_val:]
-    Xtr, ytr = augmented_grids([clouds[i] for i in train], [labels[i] for i in train], turns, rng)
+    Xtr, ytr = augmented_grids(
+        [clouds[i] for i in train], [labels[i] for i in train], turns, rng, scale_range
+    )
     Xva = np.stack([shape_grid(clouds[i], object_frame(clouds[i])) for i in val])
     yva = np.asarray([labels[i] for i in val])
     settings = TrainSettings(epochs=epochs, seed=seed, max_shift_voxels=1)
@@ -97,6 +127,7 @@ def train_shape_cnn(
         "edge_scale": EDGE_SCALE,
         "epochs": epochs,
         "turns": turns,
+        "scale_range": list(scale_range),
         "seed": seed,
         "train_grids": len(Xtr),
         "held_out_clouds": len(val),

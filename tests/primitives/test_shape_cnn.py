@@ -37,3 +37,21 @@ def test_the_cnn_names_held_aside_shapes(
     classify = ShapeClassifier(tmp_path)
     right = sum(classify(c, object_frame(c)) == s for s in SHAPES for c in held_aside[s])
     assert right >= 0.95 * sum(len(v) for v in held_aside.values())
+
+
+def test_a_stretched_cloud_keeps_its_shape_in_other_proportions() -> None:
+    """The training augmentation: a box's cloud stretched along its own frame's axes is a box
+    whose sides are stretched by those factors, still standing on the table where it stood."""
+    import numpy as np
+
+    from scoopcell.app.primitives.shape_cnn import stretched
+
+    rng = np.random.default_rng(4)
+    yaw = 0.6
+    R = np.array([[np.cos(yaw), -np.sin(yaw), 0.0], [np.sin(yaw), np.cos(yaw), 0.0], [0.0, 0.0, 1.0]])
+    local = rng.uniform([-0.02, -0.05, 0.0], [0.02, 0.05, 0.07], (400, 3))  # 4 × 10 × 7 cm
+    cloud = local @ R.T + [0.55, 0.05, 0.0]
+    before = object_frame(cloud)
+    after = object_frame(stretched(cloud, np.array([1.5, 0.7, 1.2])))
+    np.testing.assert_allclose(after.lwh_m, before.lwh_m * [1.5, 0.7, 1.2], rtol=0.03)
+    np.testing.assert_allclose(after.T_world_object[:3, 3], before.T_world_object[:3, 3], atol=2e-3)
