@@ -9,7 +9,6 @@ and stay put while it is off. The keys come from a file, or from a real pseudo-t
 
 from __future__ import annotations
 
-import math
 import os
 import threading
 from collections.abc import Callable, Iterator
@@ -28,24 +27,19 @@ from scoopcell.app.primitives.freedrive import (
 )
 from scoopcell.app.primitives.teleop import FileKeys, TerminalKeys
 from scoopcell.app.scoop_grasp.bench_file import load_ssg_cell
-from scoopcell.devices.dynamixel.ssg_hand import (
-    XM430_MODEL_NUMBER,
-    DynamixelScoopHand,
-    DynamixelScoopHandConfig,
-    JointMotor,
-)
+from scoopcell.devices.dynamixel.ssg_hand import DynamixelScoopHand
 from scoopcell.devices.ur.rtde_arm import URConfig, URRtdeArm, pose_vector
-from scoopcell.planners.grippers.ssg import SoftScoopGripperSpec
 from scoopcell.planners.primitives.object_model import object_frame
 from scoopcell.planners.primitives.pregrasp import pose_vector as pregrasp_vector
 from scoopcell.planners.trajectory import MotionLimits
 from scoopcell.sim_cell.scoop_grasp.bench import ssg_kinematics
 from tests.conftest import ROOT
-from tests.peers.dxl_bus_emulator import DynamixelBusEmulator, EmulatedMotor
+from tests.devices import test_dynamixel_ssg_hand as hand_test
+from tests.peers.dxl_bus_emulator import DynamixelBusEmulator
 
+bus = hand_test.bus  # the hand driver test's bus emulator, its four motors at their zero ticks
+ZERO = hand_test.ZERO
 CELL = ROOT / "config" / "cells" / "ssg_ur5_primitives_real.yaml"
-PER_RAD = 4096 / (2 * math.pi)
-ZERO = {1: 2048, 2: 2048, 3: 3000, 4: 3000}
 RATE_HZ = 50
 
 
@@ -128,15 +122,6 @@ class StandInReceive:
 
 
 @pytest.fixture()
-def bus() -> Iterator[DynamixelBusEmulator]:
-    emu = DynamixelBusEmulator(
-        [EmulatedMotor(i, position=ZERO[i], model=XM430_MODEL_NUMBER) for i in (1, 2, 3, 4)]
-    )
-    yield emu
-    emu.close()
-
-
-@pytest.fixture()
 def bench(
     bus: DynamixelBusEmulator,
 ) -> Iterator[tuple[URRtdeArm, DynamixelScoopHand, OperatorRobot, FakeClock]]:
@@ -164,18 +149,7 @@ def bench(
         control_factory=lambda host: StandInControl(robot),
         receive_factory=lambda host: StandInReceive(robot, kin),
     )
-    hand = DynamixelScoopHand(
-        DynamixelScoopHandConfig(
-            port=bus.port,
-            baud_rate=1_000_000,
-            dovetail_r=JointMotor(id=1, zero_ticks=ZERO[1], ticks_per_rad=PER_RAD),
-            dovetail_l=JointMotor(id=2, zero_ticks=ZERO[2], ticks_per_rad=-PER_RAD),
-            fingers=JointMotor(id=3, zero_ticks=ZERO[3], ticks_per_rad=-0.5 * PER_RAD),
-            scoop=JointMotor(id=4, zero_ticks=ZERO[4], ticks_per_rad=-PER_RAD),
-            profile_velocity=0,
-        ),
-        SoftScoopGripperSpec(),
-    )
+    hand = hand_test._hand(bus)  # calibrated as in the hand driver's own test
     with arm, hand:
         yield arm, hand, robot, clock
 
