@@ -259,7 +259,7 @@ def _within(traj: SampledTrajectory, limits: MotionLimits) -> bool:
     )
 
 
-LINE_FIT_TOLERANCE_M = 0.001  # how far the smoothed joint path may leave the line (and rad/m of turn)
+LINE_FIT_TOLERANCE_M = 0.001  # how far (m) the smoothed joint path may leave the line (its turn: 0.01 rad)
 
 
 def _smooth_joint_path(

@@ -120,6 +120,9 @@ class FreedriveSession:
         finally:
             with contextlib.suppress(Exception):
                 self.arm.end_freedrive()
+            close_keys = getattr(self.keys, "close", None)  # a terminal's mode restored
+            if close_keys is not None:
+                close_keys()
         rec.stop()
         return self._episode(rec, held)
 

@@ -20,7 +20,7 @@ import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Protocol, TextIO
+from typing import Any, Protocol, TextIO
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -75,10 +75,11 @@ class FileKeys:
 @dataclass
 class TerminalKeys:
     """Keys typed on a terminal (``stream``: stdin by default), one at a time without Enter
-    (cbreak mode, restored when the iteration ends), lower-cased, with their time (s) since
-    the first was asked for."""
+    (cbreak mode, restored when the iteration ends or ``close`` is called), lower-cased, with
+    their time (s) since the first was asked for."""
 
     stream: TextIO = field(default_factory=lambda: sys.stdin)
+    _saved: tuple[int, list[Any]] | None = field(default=None, init=False, repr=False)
 
     def presses(self) -> Iterator[tuple[float, str]]:
         """Each key as it is typed, until the stream ends."""
@@ -86,14 +87,24 @@ class TerminalKeys:
         import tty
 
         fd = self.stream.fileno()
-        saved = termios.tcgetattr(fd)
+        self._saved = (fd, termios.tcgetattr(fd))
         t0 = time.monotonic()
         try:
             tty.setcbreak(fd)
             while ch := os.read(fd, 1).decode("utf-8", "replace"):
                 yield time.monotonic() - t0, ch.lower()
         finally:
-            termios.tcsetattr(fd, termios.TCSADRAIN, saved)
+            self.close()
+
+    def close(self) -> None:
+        """The terminal's mode as it was (a reader blocked on a thread of its own never reaches
+        its own ``finally`` before the process ends)."""
+        import termios
+
+        if self._saved is not None:
+            fd, mode = self._saved
+            self._saved = None
+            termios.tcsetattr(fd, termios.TCSADRAIN, mode)
 
 
 @dataclass

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import threading
+import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -252,6 +253,19 @@ def test_terminal_keys_come_one_at_a_time_without_enter() -> None:
             assert [next(presses)[1], next(presses)[1]] == ["c", "y"]
             presses.close()
         assert termios.tcgetattr(slave)[3] == saved[3]  # the local modes, echo and canonical
+        # a reader blocked on its own thread (as the recorder's is): close() restores the mode
+        with os.fdopen(os.dup(slave), "r") as stream:
+            keys = TerminalKeys(stream)
+            reader = threading.Thread(target=lambda: next(keys.presses(), None), daemon=True)
+            reader.start()
+            deadline = time.monotonic() + 2.0
+            while termios.tcgetattr(slave)[3] == saved[3] and time.monotonic() < deadline:
+                time.sleep(0.01)
+            assert termios.tcgetattr(slave)[3] != saved[3]  # in cbreak mode while it reads
+            keys.close()
+            assert termios.tcgetattr(slave)[3] == saved[3]
+            os.write(master, b"q\n")  # let the reader go
+            reader.join(2.0)
     finally:
         os.close(master)
         os.close(slave)
