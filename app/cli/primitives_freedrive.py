@@ -1,8 +1,9 @@
 """``scoopcell demos record --freedrive``: one demonstration on the real bench, the operator
 guiding the UR5 by hand (``app.primitives.freedrive``): the bench file's drivers (``devices:``
 — the arm over RTDE, the SSG's Dynamixel hand, the RealSense camera), the object perceived
-once before the arm is freed, the episode written as a one-episode dataset with the keys
-obeyed beside it (``input.jsonl``)."""
+once before the arm is freed, the episode added to the dataset at ``--out`` (sessions one after
+another build one dataset; one at another frame rate is refused before anything moves), the
+keys obeyed beside it (``input_episode_NNNNNN.jsonl``)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from scoopcell.app.config.primitives_grasp import grasp_settings
-from scoopcell.app.primitives.dataset import write_dataset
+from scoopcell.app.primitives.dataset import read_dataset, write_dataset
 from scoopcell.app.primitives.freedrive import FREEDRIVE_KEYS, FreedriveSession, FreedriveSettings
 from scoopcell.app.primitives.teleop import FileKeys, KeySource, TerminalKeys
 from scoopcell.app.scoop_grasp.bench_file import SsgCellFile
@@ -43,6 +44,12 @@ def ur_arm(cell: SsgCellFile) -> Any:
     )
 
 
+def dataset_fps(out: Path) -> int | None:
+    """The frame rate of the dataset already at ``out`` (None where there is none)."""
+    info = out / "meta" / "info.json"
+    return int(json.loads(info.read_text(encoding="utf-8"))["fps"]) if info.is_file() else None
+
+
 def record_freedrive(
     cell: SsgCellFile,
     object_name: str,
@@ -56,7 +63,13 @@ def record_freedrive(
 ) -> dict[str, Any]:
     """Connect the bench's devices (or use those given), perceive the object, record one
     freedrive demonstration and write it; the episode's summary. ``FreedriveAborted`` (frames
-    saved in ``out``) when the session breaks off."""
+    saved in ``out``) when the session breaks off; ValueError, before any device is touched,
+    when ``out`` holds a dataset recorded at another rate."""
+    fps = dataset_fps(out)
+    if fps is not None and fps != settings.rate_hz:
+        raise ValueError(
+            f"{out} holds demonstrations at {fps} Hz: record at --rate-hz {fps}, or to another --out"
+        )
     arm = arm if arm is not None else ur_arm(cell)
     hand = hand if hand is not None else make_backend(cell, "hand", {})[1]
     camera = camera if camera is not None else make_backend(cell, "camera", {})[1]
@@ -77,17 +90,18 @@ def record_freedrive(
             points,
             settings,
         )
+        earlier = read_dataset(out) if fps is not None else []
         try:
             episode = session.run(out)
         finally:
             out.mkdir(parents=True, exist_ok=True)
-            (out / "input.jsonl").write_text(
-                "".join(json.dumps(r) + "\n" for r in session.log), encoding="utf-8"
-            )
+            keys_file = out / f"input_episode_{len(earlier):06d}.jsonl"
+            keys_file.write_text("".join(json.dumps(r) + "\n" for r in session.log), encoding="utf-8")
     if episode is not None:
-        write_dataset(out, [episode], settings.rate_hz, {"synthetic": False})
+        write_dataset(out, [*earlier, episode], settings.rate_hz, {"synthetic": False})
     return {
         "dataset": str(out),
+        "episodes": len(earlier) + (episode is not None),
         "held": bool(episode is not None and episode.held),
         "keys": len(session.log),
         "pregrasp": None if episode is None else [round(float(v), 4) for v in episode.pregrasp],

@@ -12,7 +12,7 @@ happens:
 
 Whatever ends the session — a key, the time limit, a vanished device, Ctrl-C — the arm leaves
 teach mode; the frames recorded so far are saved beside the dataset when the session did not
-end with an episode (``aborted_frames.npz``)."""
+end with an episode (``aborted_frames_<date-time>.npz``)."""
 
 from __future__ import annotations
 
@@ -194,13 +194,13 @@ def _due_key(pressed: queue.Queue[tuple[float, str]], elapsed_s: float) -> str |
 
 
 def _save_frames(rec: FrameRecorder, directory: Path) -> Path | None:
-    """The frames recorded so far, saved as ``aborted_frames.npz`` (times s, states, the
-    pre-grasp frame or −1); None when there are none."""
+    """The frames recorded so far, saved as ``aborted_frames_<date-time>.npz`` (times s,
+    states, the pre-grasp frame or −1); None when there are none."""
     t, state = rec.arrays()
     if not len(t):
         return None
     directory.mkdir(parents=True, exist_ok=True)
-    path = directory / "aborted_frames.npz"
+    path = directory / f"aborted_frames_{time.strftime('%Y%m%d-%H%M%S')}.npz"
     np.savez(
         path,
         timestamps_s=t,

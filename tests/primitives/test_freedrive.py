@@ -122,24 +122,20 @@ class StandInReceive:
         pass
 
 
-@pytest.fixture()
-def bench(
-    bus: DynamixelBusEmulator,
-) -> Iterator[tuple[URRtdeArm, DynamixelScoopHand, OperatorRobot, FakeClock]]:
-    """The real bench file's arm (against the stand-in) and hand (against the emulator); the
-    operator's hand moves the TCP 20 cm toward the object and 15 cm down in 2 s, then holds."""
+def _devices(bus: DynamixelBusEmulator) -> tuple[URRtdeArm, DynamixelScoopHand, OperatorRobot, FakeClock]:
+    """The real bench file's arm (against the stand-in) and hand (against the emulator), not
+    connected; the operator's hand moves the TCP 10 cm toward the object and 15 cm down in
+    2 s (on the fake clock), then holds."""
     cell = load_ssg_cell(CELL)
     kin = ssg_kinematics(cell)
     q_home = np.asarray(cell.arm.home_q_rad, dtype=float)
-    T_home = kin.fk(q_home)
-    T_pre = T_home.copy()
+    T_pre = kin.fk(q_home)
     T_pre[:3, 3] += [0.10, 0.0, -0.15]
     q_pre = kin.ik(T_pre, q_home).q_rad
     clock = FakeClock()
 
     def hand_q(t: float) -> np.ndarray:
-        s = min(t / 2.0, 1.0)
-        return q_home + s * (q_pre - q_home)
+        return q_home + min(t / 2.0, 1.0) * (q_pre - q_home)
 
     robot = OperatorRobot(q_home, hand_q, clock)
     arm = URRtdeArm(
@@ -150,7 +146,15 @@ def bench(
         control_factory=lambda host: StandInControl(robot),
         receive_factory=lambda host: StandInReceive(robot, kin),
     )
-    hand = hand_test._hand(bus)  # calibrated as in the hand driver's own test
+    return arm, hand_test._hand(bus), robot, clock  # the hand calibrated as in its driver's test
+
+
+@pytest.fixture()
+def bench(
+    bus: DynamixelBusEmulator,
+) -> Iterator[tuple[URRtdeArm, DynamixelScoopHand, OperatorRobot, FakeClock]]:
+    """``_devices``, connected."""
+    arm, hand, robot, clock = _devices(bus)
     with arm, hand:
         yield arm, hand, robot, clock
 
@@ -293,3 +297,59 @@ def test_freedrive_on_a_simulated_bench_file_says_what_it_needs(tmp_path, capsys
     rc = main(["demos", "record", "--freedrive", "--cell", str(CELL), "--object", "cube", "--keys", str(bad)])
     assert rc == 2
     assert "unknown key 'w'" in capsys.readouterr().err
+
+
+class CameraDriver:
+    """The simulated bench's depth camera with a driver's lifecycle (connect, disconnect)."""
+
+    def __init__(self, camera) -> None:  # type: ignore[no-untyped-def]
+        self.camera = camera
+
+    def connect(self) -> None:
+        pass
+
+    def disconnect(self) -> None:
+        pass
+
+    def read_rgbd(self):  # type: ignore[no-untyped-def]
+        return self.camera.read_rgbd()
+
+
+def test_sessions_add_to_one_dataset_and_another_rate_is_refused(bus, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Two sessions to one ``--out`` make a dataset of two episodes, the keys of each kept
+    beside it; a third at another rate is refused before any device is touched."""
+    from scoopcell.app.cli.primitives_freedrive import record_freedrive
+    from scoopcell.app.config.objects import load_object_set
+    from scoopcell.sim_cell.scoop_grasp.bench import build_ssg_sim_cell
+
+    sim_cell = load_ssg_cell(ROOT / "config" / "cells" / "ssg_ur5_primitives.yaml")
+    sim = build_ssg_sim_cell(sim_cell, seed=3)
+    try:
+        cube = load_object_set(ROOT / "config" / "objects" / "primitives_train.yaml")["jelly_box"]
+        sim.world.place_object(cube, sim_cell.object_area_xy_m, 0.3, 0.5)
+        sim.world.step(120)
+        out = tmp_path / "demos"
+        keys = tmp_path / "keys.jsonl"
+        keys.write_text('{"t_s": 0.1, "key": "c"}\n{"t_s": 0.3, "key": "y"}\n', encoding="utf-8")
+        for n in (1, 2):
+            arm, hand, _, _ = _devices(bus)
+            summary = record_freedrive(
+                load_ssg_cell(CELL), "jelly_box", "cuboid", out, keys,
+                FreedriveSettings(rate_hz=RATE_HZ), arm, hand, CameraDriver(sim.camera),
+            )  # fmt: skip
+            assert summary["episodes"] == n and summary["held"]
+        episodes = read_dataset(out)
+        assert [e.source for e in episodes] == ["freedrive", "freedrive"]
+        assert all(abs(e.lwh_m[1] - 0.085) < 0.01 for e in episodes)  # the jelly box, as the camera saw it
+        assert (out / "input_episode_000000.jsonl").is_file() and (
+            out / "input_episode_000001.jsonl"
+        ).is_file()
+        arm, hand, robot, _ = _devices(bus)
+        with pytest.raises(ValueError, match=f"at {RATE_HZ} Hz"):
+            record_freedrive(
+                load_ssg_cell(CELL), "jelly_box", "cuboid", out, keys,
+                FreedriveSettings(rate_hz=125), arm, hand, CameraDriver(sim.camera),
+            )  # fmt: skip
+        assert robot.calls == [] and len(read_dataset(out)) == 2
+    finally:
+        sim.close()
