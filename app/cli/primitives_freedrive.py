@@ -3,12 +3,14 @@ guiding the UR5 by hand (``app.primitives.freedrive``): the bench file's drivers
 — the arm over RTDE, the SSG's Dynamixel hand, the RealSense camera), the object perceived
 once before the arm is freed, the episode added to the dataset at ``--out`` (sessions one after
 another build one dataset; one at another frame rate is refused before anything moves), the
-keys obeyed beside it (``input_episode_NNNNNN.jsonl``)."""
+keys obeyed beside it (``input_episode_NNNNNN.jsonl``; a session that wrote no episode
+``input_<date-time>_no_episode.jsonl``)."""
 
 from __future__ import annotations
 
 import contextlib
 import json
+import time
 from pathlib import Path
 from typing import Any
 
@@ -91,12 +93,17 @@ def record_freedrive(
             settings,
         )
         earlier = read_dataset(out) if fps is not None else []
+        episode = None
         try:
             episode = session.run(out)
         finally:
             out.mkdir(parents=True, exist_ok=True)
-            keys_file = out / f"input_episode_{len(earlier):06d}.jsonl"
-            keys_file.write_text("".join(json.dumps(r) + "\n" for r in session.log), encoding="utf-8")
+            name = (
+                f"input_episode_{len(earlier):06d}.jsonl"
+                if episode is not None
+                else f"input_{time.strftime('%Y%m%d-%H%M%S')}_no_episode.jsonl"
+            )
+            (out / name).write_text("".join(json.dumps(r) + "\n" for r in session.log), encoding="utf-8")
     if episode is not None:
         write_dataset(out, [*earlier, episode], settings.rate_hz, {"synthetic": False})
     return {
