@@ -21,7 +21,7 @@ import numpy as np
 from scoopcell.behaviors.cell_machine import CellController
 from scoopcell.behaviors.engine import CheckedDevice, EventSink, RunnerSettings, StateRunner
 from scoopcell.devices.errors import DeviceError, DeviceLost, DeviceTimeout
-from scoopcell.devices.interfaces import Arm, ScoopHand
+from scoopcell.devices.interfaces import Arm
 
 ARM_MOTIONS = frozenset(
     {"move_joints", "move_to_pose", "move_linear", "guarded_move_linear", "force_move_linear"}
@@ -52,7 +52,7 @@ class Grasp(Protocol):
         ...
 
 
-GraspFactory = Callable[[Any, Arm, ScoopHand], Grasp]
+GraspFactory = Callable[[Any, Arm, Any], Grasp]  # (line, checked arm, checked hand)
 
 
 def order_machine(grasp_machine: dict[str, Any]) -> dict[str, Any]:
@@ -120,12 +120,15 @@ class OrderSettings:
 
 
 class SsgGraspOrder:
-    """The executor of an order of SSG grasps (a ``TaskExecutor`` of ``behaviors.engine``)."""
+    """The executor of an order of SSG grasps (a ``TaskExecutor`` of ``behaviors.engine``);
+    another hand's order names its motions (``hand_motions``) and how it opens (``open_hand``)."""
+
+    hand_motions: frozenset[str] = HAND_MOTIONS
 
     def __init__(
         self,
         arm: Arm,
-        hand: ScoopHand,
+        hand: Any,
         lines: list[Any],
         controller: CellController,
         settings: OrderSettings,
@@ -160,7 +163,7 @@ class SsgGraspOrder:
             clock,
         )
         self.arm: Arm = CheckedDevice(arm, ARM_MOTIONS, self._runner.check, stop=arm.stop)
-        self.hand: ScoopHand = CheckedDevice(hand, HAND_MOTIONS, self._runner.check)
+        self.hand: Any = CheckedDevice(hand, self.hand_motions, self._runner.check)
         self.results = [GraspLineResult(line) for line in lines]
         self._index = 0
         self._t_line = clock()
@@ -239,8 +242,7 @@ class SsgGraspOrder:
         there is room) and home; the line that was interrupted is grasped again from the start."""
         with contextlib.suppress(DeviceError):
             self.arm.stop()
-        self.hand.open_scoop()
-        self.hand.extend_fingers()
+        self.open_hand()
         up = self.arm.tcp_pose()
         up[2, 3] += 0.08
         with contextlib.suppress(DeviceError):
@@ -250,6 +252,11 @@ class SsgGraspOrder:
             self.results[self._index] = GraspLineResult(self.results[self._index].line)
             self._grasp = self._new_grasp()
         self._emit("recovered", {"line": self._index})
+
+    def open_hand(self) -> None:
+        """Open the SSG: its scoop, then its fingers."""
+        self.hand.open_scoop()
+        self.hand.extend_fingers()
 
     def safe_stop(self) -> None:
         """On abort: the arm is stopped; the hand stops where it is (it may hold the object)."""

@@ -34,6 +34,14 @@ class DigitChain:
         if len(self.phalanx_lengths_m) != len(self.joint_ratios):
             raise ValueError("a digit needs one synergy ratio per phalanx")
 
+    @property
+    def leans_in(self) -> bool:
+        """Whether the open digit leans toward the way it flexes: pressed from below (coming
+        down on an object) it folds that way onto it, where one leaning out is pushed against
+        its extension stop and holds the hand up."""
+        d, a = np.asarray(self.open_direction, dtype=float), np.asarray(self.flex_axis, dtype=float)
+        return float(np.dot(np.cross(a, d), np.array([0.0, 0.0, 1.0]))) > 0.0
+
 
 def _rodrigues(axis: np.ndarray, angle: np.ndarray, v: np.ndarray) -> np.ndarray:
     """v (3,) turned about the unit ``axis`` (3,) by each ``angle`` (Q,): (Q, 3)."""

@@ -28,6 +28,16 @@ import numpy as np
 from pydantic import Field
 
 from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_options
+from scoopcell.app.cli.softhand_trials import (
+    SoftHandLoaded,
+    SoftHandTrialSpec,
+    describe_softhand,
+    load_softhand,
+    plan_softhand,
+    run_softhand_trial,
+    summarise_softhand,
+    write_softhand_outputs,
+)
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.config.objects import load_object_set, pick_objects
 from scoopcell.app.scoop_design.selection import (
@@ -99,11 +109,15 @@ class Loaded:
     scoops: dict[str, ScoopParams]
 
 
-def load(path: Path, options: CampaignOptions) -> Loaded:
-    """The checked file (with the command line's options) and its scoops."""
+def load(path: Path, options: CampaignOptions) -> Loaded | SoftHandLoaded:
+    """The checked file (with the command line's options) and its scoops; a file with
+    ``hand: softhand`` is the SoftHand's (``softhand_trials``)."""
+    data = read_yaml(path)
+    if isinstance(data, dict) and data.get("hand") == "softhand":
+        return load_softhand(path, options)
     if options.items:
         raise ConfigError(f"{path}: --items does not apply to scoop-design trials")
-    cfg = with_options(validate(ScoopDesignTrialsConfig, read_yaml(path), path), options)
+    cfg = with_options(validate(ScoopDesignTrialsConfig, data, path), options)
     if options.cell:
         cfg = cfg.model_copy(update={"cell": str(Path(options.cell).resolve())})
     if options.objects:
@@ -414,13 +428,42 @@ def describe(loaded: Loaded, n: int) -> str:
     return f"scoop design ({loaded.cfg.selection}): {n} wall-slide grasps, scoops {', '.join(loaded.scoops)}"
 
 
+def _plan_any(loaded: Loaded | SoftHandLoaded, path: Path, per_condition: int | None) -> list[Any]:
+    if isinstance(loaded, SoftHandLoaded):
+        return list(plan_softhand(loaded, path, per_condition))
+    return list(plan(loaded, path, per_condition))
+
+
+def _run_any(spec: ScoopDesignTrialSpec | SoftHandTrialSpec) -> Any:
+    return run_softhand_trial(spec) if isinstance(spec, SoftHandTrialSpec) else run_trial(spec)
+
+
+def _summarise_any(results: list[Any], loaded: Loaded | SoftHandLoaded) -> dict[str, Any]:
+    if isinstance(loaded, SoftHandLoaded):
+        return summarise_softhand(results, loaded)
+    return summarise(results, loaded)
+
+
+def _write_any(
+    out: Path, summary: dict[str, Any], results: list[Any], loaded: Loaded | SoftHandLoaded
+) -> None:
+    if isinstance(loaded, SoftHandLoaded):
+        write_softhand_outputs(out, summary, results, loaded)
+    else:
+        write_outputs(out, summary, results, loaded)
+
+
+def _describe_any(loaded: Loaded | SoftHandLoaded, n: int) -> str:
+    return describe_softhand(loaded, n) if isinstance(loaded, SoftHandLoaded) else describe(loaded, n)
+
+
 CAMPAIGN = Campaign(
     kind="scoop_design",
     load=load,
-    plan=plan,
-    run_trial=run_trial,
+    plan=_plan_any,
+    run_trial=_run_any,
     successes=lambda r: int(r.success),
-    summarise=summarise,
-    write_outputs=write_outputs,
-    describe=describe,
+    summarise=_summarise_any,
+    write_outputs=_write_any,
+    describe=_describe_any,
 )

@@ -30,6 +30,7 @@ from scoopcell.app.scoop_grasp.sim_service import connect_ssg_bench, serve_ssg_b
 from scoopcell.behaviors.scoop_grasp.executor import PlaneName, ScoopGraspReport, ScoopGraspSettings
 from scoopcell.behaviors.scoop_grasp.order import run_single_grasp
 from scoopcell.devices.zenoh_config import loopback_settings, make_zenoh_config
+from scoopcell.planners.bench_spec import ArmBenchSpec
 from scoopcell.planners.objects import GraspObject
 
 if TYPE_CHECKING:  # the simulation is imported only when a grasp runs in it
@@ -37,7 +38,7 @@ if TYPE_CHECKING:  # the simulation is imported only when a grasp runs in it
     from scoopcell.sim_cell.scoop_grasp.world import PlacedObject
 
 
-def dropoff_pose(cell: SsgCellFile, height_m: float = 0.12) -> np.ndarray:
+def dropoff_pose(cell: ArmBenchSpec, height_m: float = 0.12) -> np.ndarray:
     """T_world_tcp ``height_m`` above the drop-off box's floor (its walls are 5 cm), the scoop
     level and facing away from the base."""
     p = cell.container(cell.dropoff).pose.xyz_m
@@ -81,7 +82,7 @@ def grasp_in_sim(
 
 
 def against_wall_xy(
-    cell: SsgCellFile, obj: GraspObject, xy_m: tuple[float, float], yaw_rad: float
+    cell: ArmBenchSpec, obj: GraspObject, xy_m: tuple[float, float], yaw_rad: float
 ) -> tuple[float, float]:
     """Where ``obj`` turned by ``yaw_rad`` touches the wall's face (1 mm gap), at ``xy_m``'s y."""
     hull = obj.mesh.convex_hull

@@ -12,10 +12,14 @@ any (δx, δy). Units: m, rad, kg, N·m; frame H as ``planners.hand_closure.TopG
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Annotated
 
+import coal
+import numpy as np
 from pydantic import Field
 
+from scoopcell.planners.collision import ToolPart
 from scoopcell.planners.hand_closure import DigitChain, TopGraspHand
 from scoopcell.planners.specs import PositiveFloat, StrictModel, Vec3
 
@@ -29,7 +33,7 @@ class SoftHandDigit(StrictModel):
     closes_toward: Annotated[int, Field(ge=-1, le=1)]
     phalanx_lengths_m: tuple[PositiveFloat, ...]
     joint_ratios: tuple[PositiveFloat, ...]
-    splay_rad: float = 0.2  # the open digit leans away from the side it closes toward
+    splay_rad: float = 0.2  # the open digit leans away from the side it closes toward (< 0: toward it)
 
 
 def _default_digits() -> tuple[SoftHandDigit, ...]:
@@ -48,12 +52,16 @@ def _default_digits() -> tuple[SoftHandDigit, ...]:
             ("little", -0.033, (0.038, 0.022, 0.020)),
         )
     )
+    # the thumb, abducted and turned toward the palm as the real hand's is when open, leans in
+    # under it: pressed on an object's top it folds inward onto it (its ligaments are weak,
+    # ``open_hold_nm``) instead of propping the hand up
     thumb = SoftHandDigit(
         name="thumb",
         base_m=(0.045, -0.020, 0.0),
         closes_toward=-1,
         phalanx_lengths_m=(0.045, 0.032),
         joint_ratios=(1.0, 0.9),
+        splay_rad=-0.5,
     )
     return (*fingers, thumb)
 
@@ -69,10 +77,30 @@ class SoftHandSpec(StrictModel):
     max_synergy_rad: Annotated[float, Field(gt=0.0, lt=2.5)] = math.radians(90.0)
     joint_stiffness_nm_rad: PositiveFloat = 0.6  # each joint's elastic ligament, about its synergy target
     synergy_effort_nm: PositiveFloat = 1.2  # the tendon's torque at one joint at full effort
+    # with the tendon slack only the ligaments hold a digit straight: a digit coming down on
+    # the object bends out of the way (a few newtons at its tip) instead of holding the hand up
+    open_hold_nm: PositiveFloat = 0.05
     synergy_speed_rad_s: PositiveFloat = 1.2
     palm_mass_kg: PositiveFloat = 0.35
     phalanx_mass_kg: PositiveFloat = 0.012
     friction: Annotated[float, Field(ge=0.0)] = 1.0
+    # a scoop hangs inclined (the pocket on its back, thesis Fig. 6.5c): its lower edge this far
+    # out (rad about its hinge; < 0 toward the plate's outer face), so held by its hinge's spring
+    # it presses on the wall it slides down; the pocket stops it there: it swings in, not out
+    scoop_rest_rad: Annotated[float, Field(ge=-0.4, le=0.4)] = -0.1
+    mount_length_m: PositiveFloat = 0.05  # the wrist adapter, flange to the palm's back
+
+    def T_flange_hand(self) -> np.ndarray:
+        """H in the flange frame F: the palm's back on the adapter, its underside (H's origin)
+        ``mount_length_m`` + the palm's thickness out along F's z, H's z pointing back at the
+        flange (a palm facing down hangs under a flange pointing down), H's x along F's x."""
+        T = np.diag([1.0, -1.0, -1.0, 1.0])
+        T[2, 3] = self.mount_length_m + self.palm_thickness_m
+        return T
+
+    def open_reach_m(self) -> float:
+        """How far below the palm the open digits reach (m)."""
+        return self.top_grasp_hand().open_reach_m()
 
     def top_grasp_hand(self) -> TopGraspHand:
         """The hand for the quasi-static top-grasp model: each digit hanging down when open,
@@ -92,3 +120,31 @@ class SoftHandSpec(StrictModel):
                 )
             )
         return TopGraspHand("softhand", tuple(chains), self.palm_x_m, self.palm_half_width_m)
+
+
+@dataclass(frozen=True)
+class SoftHandToolGeometry:
+    """The SoftHand's collision shapes on the flange (a ``ToolGeometry``): the adapter and the
+    palm. The digits (and a scoop) are left out, as the SSG's scoop is: they are closed on the
+    object and slid along a wall by contact moves, and the grasp planner keeps them out of the
+    wall (``planners.scoop_design.bare_top_grasp``)."""
+
+    g: SoftHandSpec
+    prefix: str = "softhand_"
+
+    def parts(self) -> list[ToolPart]:
+        """The adapter (a 6 cm square) and the palm box, flange frame."""
+        g = self.g
+        x0, x1 = g.palm_x_m
+        T_palm = g.T_flange_hand()
+        T_palm[:3, 3] += T_palm[:3, :3] @ np.array([(x0 + x1) / 2, 0.0, g.palm_thickness_m / 2])
+        T_adapter = np.eye(4)
+        T_adapter[2, 3] = g.mount_length_m / 2
+        return [
+            ToolPart("softhand_adapter", coal.Box(0.06, 0.06, g.mount_length_m), T_adapter),
+            ToolPart("softhand_palm", coal.Box(x1 - x0, 2 * g.palm_half_width_m, g.palm_thickness_m), T_palm),
+        ]
+
+    def resized_part(self, open_rad: float) -> tuple[str, coal.CollisionGeometry] | None:
+        """Nothing of the envelope follows the synergy."""
+        return None

@@ -28,14 +28,15 @@ def scoop_plate_mesh(
     params: ScoopParams, thickness_m: float = 0.004, wedge_m: float = 0.015, tip_m: float = 0.0005
 ) -> trimesh.Trimesh:
     """The plate in P: a box of w × l × t whose last ``wedge_m`` before the lower edge thins
-    from t to ``tip_m`` on its outer side (+x), so the edge slides down between a wall and an
-    object."""
+    from t to ``tip_m`` on its inner side (toward the hand and the object it holds), its outer
+    face (+x) flat to the edge: the edge slides down a wall with its flat face on it and its
+    bevel pushes the object off the wall."""
     w, length, t = params.width_m, params.length_m, thickness_m
     wedge = min(wedge_m, length / 2)
     pts = []
     for y in (-w / 2, w / 2):
         pts += [(0.0, y, 0.0), (t, y, 0.0), (0.0, y, -length + wedge), (t, y, -length + wedge)]
-        pts += [(0.0, y, -length), (tip_m, y, -length)]
+        pts += [(t - tip_m, y, -length), (t, y, -length)]
     return trimesh.convex.convex_hull(np.asarray(pts))
 
 
@@ -47,9 +48,11 @@ def scoop_part_xml(
     thickness_m: float = 0.004,
     density_kg_m3: float = 1040.0,  # ABS
     rgba: str = "0.2 0.45 0.9 1",
+    hinge_range_rad: tuple[float, float] = (-0.5, 0.5),
 ) -> str:
     """The adapter (fixed to ``parent_link`` at (δx, δy, 0), turned by γs) and the plate on its
-    hinge (``<prefix>_hinge``, about P's y, ±0.5 rad), as URDF elements."""
+    hinge (``<prefix>_hinge``, about P's y, within ``hinge_range_rad``: negative swings the lower
+    edge out, positive in toward the hand), as URDF elements."""
     mass = density_kg_m3 * params.width_m * params.length_m * thickness_m
     adapter = f"{prefix}_adapter"
     plate = f"{prefix}_plate"
@@ -62,7 +65,7 @@ def scoop_part_xml(
         f"<collision>{geom}</collision>\n"
         f"{box_inertial_xml(mass, (thickness_m / 2, 0.0, -params.length_m / 2), (thickness_m, params.width_m, params.length_m))}</link>\n"
         f'<joint name="{prefix}_hinge" type="revolute"><parent link="{adapter}"/><child link="{plate}"/>'
-        f'<origin xyz="0 0 0"/><axis xyz="0 1 0"/><limit lower="-0.5" upper="0.5" effort="5" velocity="5"/></joint>'
+        f'<origin xyz="0 0 0"/><axis xyz="0 1 0"/><limit lower="{hinge_range_rad[0]:.4f}" upper="{hinge_range_rad[1]:.4f}" effort="5" velocity="5"/></joint>'
     )
 
 

@@ -1,7 +1,9 @@
 """The simulated Pisa/IIT SoftHand as a ``SynergyHand``: one tendon target σ drives every
 flexion joint toward ``ratio · σ`` with a per-joint torque limit (the adaptive synergy: a
-phalanx that meets the object stops, the rest go on wrapping); a scoop's passive hinge is held
-by a weak servo at 0 (the printed hinge's spring), so contacts turn it."""
+phalanx that meets the object stops, the rest go on wrapping); open, only the ligaments' weak
+torque holds the digits straight, so one that lands on the object yields; a scoop's passive hinge
+is held by a weak servo at its rest angle (``scoop_rest_rad``: the printed hinge's spring), so
+contacts turn it."""
 
 from __future__ import annotations
 
@@ -52,7 +54,7 @@ class SimSoftHand:
         self.joints = joints
         self.wait_timeout_s = wait_timeout_s
         self._closure = 0.0
-        self._force_nm = spec.synergy_effort_nm
+        self._force_nm = spec.open_hold_nm
         with world.lock:
             self._drive(0.0)
             if joints.scoop_hinge is not None:
@@ -60,7 +62,7 @@ class SimSoftHand:
                     joints.body,
                     joints.scoop_hinge,
                     pybullet.POSITION_CONTROL,
-                    targetPosition=0.0,
+                    targetPosition=spec.scoop_rest_rad,
                     force=HINGE_HOLD_NM,
                 )
 
@@ -96,8 +98,8 @@ class SimSoftHand:
         return self._done(wait)
 
     def open(self, wait: bool = True) -> SynergyHandState:
-        """Release the tendon: the digits straighten."""
-        self._closure, self._force_nm = 0.0, self.spec.synergy_effort_nm
+        """Release the tendon: the ligaments straighten the digits (``open_hold_nm``)."""
+        self._closure, self._force_nm = 0.0, self.spec.open_hold_nm
         with self.world.lock:
             self._drive(0.0)
         return self._done(wait)

@@ -14,12 +14,15 @@ import os
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from scoopcell.planners.grippers.scoop_part import ScoopParams
 from scoopcell.planners.grippers.soft_hand import SoftHandDigit, SoftHandSpec
+from scoopcell.sim_cell.grippers.dsg_model import GripperUrdfParts
 from scoopcell.sim_cell.grippers.scoop_part import scoop_part_xml, write_scoop_mesh
 
 PALM_LINK = "softhand_palm"
+BASE_LINK = "softhand_base"
 SCOOP_PREFIX = "softhand_scoop"
 
 
@@ -84,7 +87,9 @@ def soft_hand_links_xml(
         if mesh_dir is None:
             raise ValueError("a scoop needs a folder for its mesh")
         mesh = write_scoop_mesh(scoop, mesh_dir, f"{SCOOP_PREFIX}_plate")
-        xml.append(scoop_part_xml(scoop, PALM_LINK, mesh, prefix=SCOOP_PREFIX))
+        # the printed pocket is the hinge's outward stop: the plate swings in, not out past its rest
+        hinge = (spec.scoop_rest_rad, 0.5)
+        xml.append(scoop_part_xml(scoop, PALM_LINK, mesh, prefix=SCOOP_PREFIX, hinge_range_rad=hinge))
     return "\n".join(xml)
 
 
@@ -99,3 +104,21 @@ def write_soft_hand_urdf(
     tmp.write_text(text, encoding="utf-8")
     tmp.replace(path)
     return path
+
+
+def soft_hand_urdf_parts(spec: SoftHandSpec, scoop: ScoopParams | None, mesh_dir: Path) -> GripperUrdfParts:
+    """The hand (with ``scoop`` on its palm, if given) to bolt on an arm's flange: root
+    ``softhand_base`` at the flange frame, the adapter, the palm at ``T_flange_hand`` (its link
+    frame is H, the TCP)."""
+    T = spec.T_flange_hand()
+    x, y, z = (float(v) for v in T[:3, 3])
+    r, p, yw = (float(v) for v in Rotation.from_matrix(T[:3, :3]).as_euler("xyz"))
+    a = spec.mount_length_m
+    adapter = _box_link(BASE_LINK, (0.06, 0.06, a), np.array([0.0, 0.0, a / 2]), 0.0, 0.1, "0.3 0.3 0.3 1")
+    xml = (
+        f"{adapter}\n"
+        f'<joint name="softhand_mount" type="fixed"><parent link="{BASE_LINK}"/><child link="{PALM_LINK}"/>'
+        f'<origin xyz="{x:.6f} {y:.6f} {z:.6f}" rpy="{r:.6f} {p:.6f} {yw:.6f}"/></joint>\n'
+        f"{soft_hand_links_xml(spec, scoop, mesh_dir)}"
+    )
+    return GripperUrdfParts(root_link=BASE_LINK, xml=xml)

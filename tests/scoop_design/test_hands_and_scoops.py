@@ -40,9 +40,12 @@ def _digits_touching(world: PhysicsWorld, spec: SoftHandSpec, hand: int, ball: i
 @pytest.mark.parametrize("radius_m", [0.03, 0.04])
 def test_soft_hand_closes_on_a_sphere_with_every_digit(tmp_path: Path, radius_m: float) -> None:
     world, spec, hand, ball, softhand = _hand_over_sphere(tmp_path, radius_m)
+    leaning_in = {d.name for d in spec.digits if d.splay_rad < 0}  # the thumb, tucked under the palm
+    assert leaning_in == {"thumb"}
     try:
         world.advance(0.2)
-        assert _digits_touching(world, spec, hand, ball) == set()  # open: nothing touches
+        # open: only a digit leaning in under the palm may rest on the object, folded by it
+        assert _digits_touching(world, spec, hand, ball) <= leaning_in
         state = softhand.close(effort=1.0)
         touching = _digits_touching(world, spec, hand, ball)
         assert touching == {d.name for d in spec.digits}, f"only {sorted(touching)} touch"
@@ -50,7 +53,7 @@ def test_soft_hand_closes_on_a_sphere_with_every_digit(tmp_path: Path, radius_m:
         assert state.mean_flex_rad < 0.95 * spec.max_synergy_rad
         softhand.open()
         world.advance(0.5)
-        assert _digits_touching(world, spec, hand, ball) == set()
+        assert _digits_touching(world, spec, hand, ball) <= leaning_in
     finally:
         world.close()
 

@@ -1,0 +1,1 @@
+"""The scoop-design system's simulated benches: the Pisa/IIT SoftHand on an arm (thesis ch. 6)."""
