@@ -23,6 +23,7 @@ from pydantic import Field
 from scoopcell.app.campaigns.engine import CampaignOptions, with_options
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
 from scoopcell.app.config.objects import load_object_set, pick_objects
+from scoopcell.app.runs.recording_sources import TrialRecording
 from scoopcell.app.scoop_design.bench_file import SoftHandCellFile, load_softhand_cell
 from scoopcell.planners.grippers.scoop_part import ScoopParams
 from scoopcell.planners.specs import StrictModel
@@ -106,6 +107,7 @@ class SoftHandTrialSpec:
     objects_path: str
     object_friction: float
     scoops: tuple[tuple[str, tuple[float, float, float, float, float]], ...]
+    record_path: str | None = None  # trials --record: this trial's rerun recording
 
 
 @dataclass(frozen=True)
@@ -231,6 +233,11 @@ def run_softhand_trial(spec: SoftHandTrialSpec) -> SoftHandTrialResult:
         label = choose_scoop(spec) if spec.condition == "scoop" else None
         scoop = ScoopParams.of(dict(spec.scoops)[label]) if label else None
         sim, cell, placed = _bench(spec, scoop)
+        rec = (
+            TrialRecording(Path(spec.record_path), f"trial-{spec.index}", sim.world, sim.arm.tcp_pose)
+            if spec.record_path
+            else None
+        )
         try:
             floor_z = cell.container(cell.dropoff).pose.xyz_m[2]
 
@@ -240,15 +247,18 @@ def run_softhand_trial(spec: SoftHandTrialSpec) -> SoftHandTrialResult:
             rep = run_top_grasp(
                 sim.arm,
                 sim.hand,
-                sim.camera,
+                sim.camera if rec is None else rec.camera(sim.camera),
                 cell.gripper.top_grasp_hand(),
                 _settings(cell, scoop, spec.seed),
                 tuple(cell.arm.home_q_rad),
                 spec.object,
+                on_event=None if rec is None else rec.on_task_event,
                 held=held,
                 clock=lambda: sim.world.time_s,
             )
         finally:
+            if rec is not None:
+                rec.close()
             sim.close()
         return SoftHandTrialResult(
             spec.index,

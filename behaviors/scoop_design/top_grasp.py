@@ -4,13 +4,13 @@ on its palm or bare, as handlers of the states of ``behaviors.scoop_design.machi
 How it goes: the camera's frame gives the object and the wall (``wall_scene``); the planner
 gives the hand pose in O (``planners.scoop_design.hand_pose``: with a scoop its yaw, the hand
 put against the wall by its scoop; bare, x = [x, y, z, γ] by the GA). With a scoop the hand is
-moved back along the wall's direction until the scoop's hinge is ``hinge_clearance_m`` off the
-wall the camera saw (the model puts the scoop's face on a wall at the hull + its thickness;
-the object touches the real one): the scoop hangs inclined toward the wall, so its spring
-presses its edge on the wall it slides down, and the edge's bevel pushes the object off it.
+moved along the wall's direction until the scoop's face at its hinge is ``hinge_clearance_m``
+off the wall the camera saw (the model puts the scoop's face on a wall at the hull + its
+thickness; the object touches the real one): pressed a little into it, the sprung scoop swings
+in and presses its edge on the wall it slides down, and the edge's bevel pushes the object off it.
 The hand comes down from above (backed off the wall, then onto it), descends guarded (the
 digits or the scoop meeting the object or the wall stop it), closes its synergy, lifts
-(straight up, then off the wall), carries to the drop-off and opens. Frames: world, O (``WallScene``), H (the palm, the TCP)."""
+(straight up, then off the wall), carries to the drop-off in straight lines and opens. Frames: world, O (``WallScene``), H (the palm, the TCP)."""
 
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ class TopGraspSettings:
     workspace_lo_m: tuple[float, float, float] = (0.3, -0.27, -0.02)
     workspace_hi_m: tuple[float, float, float] = (0.85, 0.27, 0.30)
     scoop_thickness_m: float = 0.004
-    hinge_clearance_m: float = 0.003
+    hinge_clearance_m: float = -0.0015  # < 0: the plate pressed this far into the wall (it swings in)
     approach_rise_m: float = 0.12  # above the grasp pose (less where the scoop would clear the wall's top)
     back_off_m: float = 0.02  # away from the wall, before coming onto it
     descend_speed_m_s: float = 0.05
@@ -54,7 +54,7 @@ class TopGraspSettings:
     lift_m: float = 0.15
     lift_speed_m_s: float = 0.1
     clear_wall_m: float = 0.06  # off the wall after the lift, before the carry
-    carry_speed_scale: float = 0.25
+    carry_speed_m_s: float = 0.15
     effort: float = 1.0
 
 
@@ -166,8 +166,8 @@ class SoftHandTopGrasp:
         return "succeeded", None
 
     def _off_the_wall(self, T: np.ndarray, scene: WallScene) -> np.ndarray:
-        """The scoop's pose moved back along the wall's direction from the model's wall (the
-        hull's support + the scoop's thickness) to ``hinge_clearance_m`` off the seen one."""
+        """The scoop's pose moved along the wall's direction from the model's wall (the hull's
+        support + the scoop's thickness) to ``hinge_clearance_m`` off the seen one."""
         u = np.array([math.cos(scene.wall_yaw_rad), math.sin(scene.wall_yaw_rad)])
         verts = np.asarray(scene.obj.mesh.convex_hull.vertices)[:, :2]
         model_wall = float((verts @ u).max()) + self.s.scoop_thickness_m
@@ -231,11 +231,20 @@ class SoftHandTopGrasp:
         )
 
     def _do_carry(self) -> tuple[str, str | None]:
-        target = np.array(self.arm.tcp_pose(), dtype=float)  # the hand keeps its heading: a turn flings
-        target[:3, 3] = np.asarray(self.s.dropoff_pose)[:3, 3]
-        r = self.arm.move_to_pose(target, speed_scale=self.s.carry_speed_scale)
-        if r.status != "done":
-            return "failed", f"the carry ended {r.status}"
+        # straight lines at the lift's height, then down, the hand keeping its heading: a joint
+        # move's full accelerations (a speed scale slows its velocities only) and a turn of the
+        # hand fling out what friction holds
+        over = np.array(self.arm.tcp_pose(), dtype=float)
+        over[:2, 3] = np.asarray(self.s.dropoff_pose)[:2, 3]
+        down = np.array(over)
+        down[2, 3] = float(np.asarray(self.s.dropoff_pose)[2, 3])
+        for target in (over, down):
+            try:
+                r = self.arm.move_linear(target, self.s.carry_speed_m_s)
+            except MotionRejected:  # no straight line there (a singularity on the way): a joint move
+                r = self.arm.move_to_pose(target, speed_scale=0.25)
+            if r.status != "done":
+                return "failed", f"the carry ended {r.status}"
         if self._held is not None:
             self.report.held_at_dropoff = self._held()
             if not self.report.held_at_dropoff:

@@ -84,10 +84,13 @@ class SoftHandSpec(StrictModel):
     palm_mass_kg: PositiveFloat = 0.35
     phalanx_mass_kg: PositiveFloat = 0.012
     friction: Annotated[float, Field(ge=0.0)] = 1.0
-    # a scoop hangs inclined (the pocket on its back, thesis Fig. 6.5c): its lower edge this far
-    # out (rad about its hinge; < 0 toward the plate's outer face), so held by its hinge's spring
-    # it presses on the wall it slides down; the pocket stops it there: it swings in, not out
-    scoop_rest_rad: Annotated[float, Field(ge=-0.4, le=0.4)] = -0.1
+    # a scoop hangs from a sprung hinge: the pocket on its back (thesis Fig. 6.5c) stops it at
+    # ``scoop_stop_rad`` (rad about the hinge; 0 vertical, < 0 its lower edge out toward the
+    # plate's outer face), the spring pulls it toward ``scoop_spring_rad`` beyond the stop, so
+    # it rests on the stop preloaded: pushed in by the wall it slides down, it presses its edge
+    # on it; pushed out by the object it holds, it does not give
+    scoop_stop_rad: Annotated[float, Field(ge=-0.4, le=0.4)] = 0.0
+    scoop_spring_rad: Annotated[float, Field(ge=-0.4, le=0.4)] = -0.1
     mount_length_m: PositiveFloat = 0.05  # the wrist adapter, flange to the palm's back
 
     def T_flange_hand(self) -> np.ndarray:

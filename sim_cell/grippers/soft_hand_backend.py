@@ -2,8 +2,8 @@
 flexion joint toward ``ratio · σ`` with a per-joint torque limit (the adaptive synergy: a
 phalanx that meets the object stops, the rest go on wrapping); open, only the ligaments' weak
 torque holds the digits straight, so one that lands on the object yields; a scoop's passive hinge
-is held by a weak servo at its rest angle (``scoop_rest_rad``: the printed hinge's spring), so
-contacts turn it."""
+is pulled by a weak servo toward ``scoop_spring_rad`` (the printed hinge's spring), beyond the
+stop its joint's range ends at, so contacts turn it in and nothing turns it out."""
 
 from __future__ import annotations
 
@@ -62,7 +62,7 @@ class SimSoftHand:
                     joints.body,
                     joints.scoop_hinge,
                     pybullet.POSITION_CONTROL,
-                    targetPosition=spec.scoop_rest_rad,
+                    targetPosition=spec.scoop_spring_rad,
                     force=HINGE_HOLD_NM,
                 )
 

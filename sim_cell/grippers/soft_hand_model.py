@@ -87,8 +87,8 @@ def soft_hand_links_xml(
         if mesh_dir is None:
             raise ValueError("a scoop needs a folder for its mesh")
         mesh = write_scoop_mesh(scoop, mesh_dir, f"{SCOOP_PREFIX}_plate")
-        # the printed pocket is the hinge's outward stop: the plate swings in, not out past its rest
-        hinge = (spec.scoop_rest_rad, 0.5)
+        # the printed pocket is the hinge's outward stop: the plate swings in, not out past it
+        hinge = (spec.scoop_stop_rad, 0.5)
         xml.append(scoop_part_xml(scoop, PALM_LINK, mesh, prefix=SCOOP_PREFIX, hinge_range_rad=hinge))
     return "\n".join(xml)
 

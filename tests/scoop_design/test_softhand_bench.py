@@ -1,6 +1,6 @@
 """The SoftHand bench of Experiment 3: the bare hand's planner keeps the hand out of the wall,
-a mounted scoop hangs inclined toward the wall and swings only inward, and the top grasp runs
-end to end from the trials command, with and without the scoop."""
+a mounted scoop rests on its stop and swings only inward, and the top grasp runs end to end
+from the trials command, with and without the scoop."""
 
 from __future__ import annotations
 
@@ -51,7 +51,7 @@ def test_the_bare_hands_pose_keeps_its_palm_and_open_digits_off_the_wall(name: s
         assert float(((corners @ T[:3, :3].T + T[:3, 3])[:, :2] @ u).max()) <= wall + 1e-9
 
 
-def test_a_mounted_scoop_hangs_inclined_toward_the_wall_and_swings_only_inward() -> None:
+def test_a_mounted_scoop_rests_on_its_stop_and_swings_only_inward() -> None:
     cell = load_softhand_cell(CELL)
     sim = build_softhand_sim_cell(cell, SCOOP)
     try:
@@ -60,7 +60,8 @@ def test_a_mounted_scoop_hangs_inclined_toward_the_wall_and_swings_only_inward()
         assert hinge is not None
         w.advance(0.5)
         rest = float(w.bc.getJointState(w.robot, hinge)[0])
-        assert rest == pytest.approx(cell.gripper.scoop_rest_rad, abs=0.01)  # the lower edge out
+        assert cell.gripper.scoop_spring_rad < cell.gripper.scoop_stop_rad  # sprung beyond the stop
+        assert rest == pytest.approx(cell.gripper.scoop_stop_rad, abs=0.01)  # so it rests on it
         # pushed outward at its edge by far more than its spring holds, it stays at the stop
         lo, hi = w.bc.getAABB(w.robot, w.idx.scoop_link)
         edge = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2] + 0.005)
@@ -69,7 +70,7 @@ def test_a_mounted_scoop_hangs_inclined_toward_the_wall_and_swings_only_inward()
         for _ in range(240):
             w.bc.applyExternalForce(w.robot, w.idx.scoop_link, out.tolist(), edge, 1)  # WORLD_FRAME
             w.step()
-        assert float(w.bc.getJointState(w.robot, hinge)[0]) >= cell.gripper.scoop_rest_rad - 0.01
+        assert float(w.bc.getJointState(w.robot, hinge)[0]) >= cell.gripper.scoop_stop_rad - 0.01
         for _ in range(240):  # pushed inward, it swings in
             w.bc.applyExternalForce(w.robot, w.idx.scoop_link, (-out).tolist(), edge, 1)
             w.step()
