@@ -11,6 +11,7 @@ derives the order's machine from the grasp's."""
 from __future__ import annotations
 
 import contextlib
+import itertools
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -53,6 +54,29 @@ class Grasp(Protocol):
 
 
 GraspFactory = Callable[[Any, Arm, Any], Grasp]  # (line, checked arm, checked hand)
+
+
+def chain_machine(chain: list[str], before_moving: int) -> dict[str, Any]:
+    """A grasp's machine as data: the states of ``chain`` one after another on ``succeeded``,
+    the last to ``done``; a failure (``failed``, ``timed_out``) in the first ``before_moving``
+    of them (nothing has moved) ends the grasp in ``failed``, a later one goes to ``retreat``
+    first, which ends in ``failed`` whatever its outcome."""
+    steps = [*chain, "done"]
+    planning, moving = chain[:before_moving], chain[before_moving:]
+    return {
+        "states": [*chain, "retreat", "done", "failed"],
+        "initial": chain[0],
+        "transitions": [
+            *({"trigger": "succeeded", "source": a, "dest": b} for a, b in itertools.pairwise(steps)),
+            {"trigger": "failed", "source": planning, "dest": "failed"},
+            {"trigger": "timed_out", "source": planning, "dest": "failed"},
+            {"trigger": "failed", "source": moving, "dest": "retreat"},
+            {"trigger": "timed_out", "source": moving, "dest": "retreat"},
+            {"trigger": "succeeded", "source": "retreat", "dest": "failed"},
+            {"trigger": "failed", "source": "retreat", "dest": "failed"},
+            {"trigger": "timed_out", "source": "retreat", "dest": "failed"},
+        ],
+    }
 
 
 def order_machine(grasp_machine: dict[str, Any]) -> dict[str, Any]:

@@ -176,6 +176,24 @@ def with_options(cfg: Any, options: CampaignOptions) -> Any:
     return cfg.model_copy(update=upd)
 
 
+def with_object_options(cfg: Any, path: Path, options: CampaignOptions) -> Any:
+    """A trials config (``objects_file`` relative to its file ``path``, ``objects``, and a
+    ``cell`` where it has one) with the command line's cell, objects file and object names:
+    all of the file's objects where none are named; ConfigError naming the field for an
+    object the file does not hold."""
+    from scoopcell.app.config.objects import load_object_set, pick_objects
+
+    if options.cell:
+        cfg = cfg.model_copy(update={"cell": str(Path(options.cell).resolve())})
+    if options.objects:
+        cfg = cfg.model_copy(update={"objects_file": str(Path(options.objects).resolve()), "objects": None})
+    objects = load_object_set((path.parent / cfg.objects_file).resolve())
+    names = pick_objects(
+        objects, list(options.object_names) if options.object_names else cfg.objects, f"{path}: field objects"
+    )
+    return cfg.model_copy(update={"objects": names})
+
+
 def crashed(results: list[Any]) -> list[Any]:
     """The results whose trial raised (their ``error`` is set): the campaign did not run whole."""
     return [r for r in results if getattr(r, "error", None)]

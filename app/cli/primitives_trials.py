@@ -20,10 +20,9 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_options
+from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_object_options, with_options
 from scoopcell.app.cli.primitives_bench import Placement, grasp_on_bench
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
-from scoopcell.app.config.objects import load_object_set, pick_objects
 from scoopcell.planners.primitives.library import PrimitivesChooser
 from scoopcell.planners.specs import StrictModel
 
@@ -112,15 +111,7 @@ def load(path: Path, options: CampaignOptions) -> Loaded:
     if options.items:
         raise ConfigError(f"{path}: --items does not apply to primitives trials")
     cfg = with_options(validate(PrimitivesTrialsConfig, read_yaml(path), path), options)
-    if options.cell:
-        cfg = cfg.model_copy(update={"cell": str(Path(options.cell).resolve())})
-    if options.objects:
-        cfg = cfg.model_copy(update={"objects_file": str(Path(options.objects).resolve()), "objects": None})
-    objects = load_object_set((path.parent / cfg.objects_file).resolve())
-    names = pick_objects(
-        objects, list(options.object_names) if options.object_names else cfg.objects, f"{path}: field objects"
-    )
-    cfg = cfg.model_copy(update={"objects": names})
+    cfg = with_object_options(cfg, path, options)
     try:
         models = _models(cfg.models)
     except FileNotFoundError as e:

@@ -27,7 +27,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_options
+from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_object_options, with_options
 from scoopcell.app.cli.softhand_trials import (
     SoftHandLoaded,
     SoftHandTrialSpec,
@@ -39,7 +39,7 @@ from scoopcell.app.cli.softhand_trials import (
     write_softhand_outputs,
 )
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
-from scoopcell.app.config.objects import load_object_set, pick_objects
+from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.scoop_design.selection import (
     SelectionDataError,
     choose_scoop,
@@ -118,15 +118,7 @@ def load(path: Path, options: CampaignOptions) -> Loaded | SoftHandLoaded:
     if options.items:
         raise ConfigError(f"{path}: --items does not apply to scoop-design trials")
     cfg = with_options(validate(ScoopDesignTrialsConfig, data, path), options)
-    if options.cell:
-        cfg = cfg.model_copy(update={"cell": str(Path(options.cell).resolve())})
-    if options.objects:
-        cfg = cfg.model_copy(update={"objects_file": str(Path(options.objects).resolve()), "objects": None})
-    objects = load_object_set((path.parent / cfg.objects_file).resolve())
-    names = pick_objects(
-        objects, list(options.object_names) if options.object_names else cfg.objects, f"{path}: field objects"
-    )
-    cfg = cfg.model_copy(update={"objects": names})
+    cfg = with_object_options(cfg, path, options)
     if not Path(cfg.scoops_file).exists():
         raise ConfigError(
             f"{path}: field scoops_file: {cfg.scoops_file} is missing: run scoopcell design scoops first"

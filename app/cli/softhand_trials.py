@@ -20,9 +20,9 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field
 
-from scoopcell.app.campaigns.engine import CampaignOptions, with_options
+from scoopcell.app.campaigns.engine import CampaignOptions, with_object_options, with_options
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
-from scoopcell.app.config.objects import load_object_set, pick_objects
+from scoopcell.app.config.objects import load_object_set
 from scoopcell.app.runs.recording_sources import TrialRecording
 from scoopcell.app.scoop_design.bench_file import SoftHandCellFile, load_softhand_cell
 from scoopcell.planners.grippers.scoop_part import ScoopParams
@@ -61,15 +61,7 @@ def load_softhand(path: Path, options: CampaignOptions) -> SoftHandLoaded:
     if options.items:
         raise ConfigError(f"{path}: --items does not apply to scoop-design trials")
     cfg = with_options(validate(SoftHandTrialsConfig, read_yaml(path), path), options)
-    if options.cell:
-        cfg = cfg.model_copy(update={"cell": str(Path(options.cell).resolve())})
-    if options.objects:
-        cfg = cfg.model_copy(update={"objects_file": str(Path(options.objects).resolve()), "objects": None})
-    objects = load_object_set((path.parent / cfg.objects_file).resolve())
-    names = pick_objects(
-        objects, list(options.object_names) if options.object_names else cfg.objects, f"{path}: field objects"
-    )
-    cfg = cfg.model_copy(update={"objects": names})
+    cfg = with_object_options(cfg, path, options)
     load_softhand_cell((path.parent / cfg.cell).resolve())  # a bad bench file fails here, not in a worker
     scoops_path = Path(cfg.scoops_file)
     if not scoops_path.exists():

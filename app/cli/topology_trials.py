@@ -16,9 +16,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field
 
-from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_options
+from scoopcell.app.campaigns.engine import Campaign, CampaignOptions, with_object_options, with_options
 from scoopcell.app.config.loading import ConfigError, read_yaml, validate
-from scoopcell.app.config.objects import load_object_set, pick_objects
 from scoopcell.app.scoop_grasp.force_campaign import (
     ForceCampaignPlan,
     ForceTrialResult,
@@ -65,13 +64,7 @@ def load(path: Path, options: CampaignOptions) -> tuple[TopologyTrialsConfig, Pa
     if options.cell or options.items:
         raise ConfigError(f"{path}: --cell and --items do not apply to topology trials")
     cfg = with_options(validate(TopologyTrialsConfig, read_yaml(path), path), options)
-    if options.objects:
-        cfg = cfg.model_copy(update={"objects_file": str(Path(options.objects).resolve()), "objects": None})
-    objects = load_object_set((path.parent / cfg.objects_file).resolve())
-    names = pick_objects(
-        objects, list(options.object_names) if options.object_names else cfg.objects, f"{path}: field objects"
-    )
-    cfg = cfg.model_copy(update={"objects": names})
+    cfg = with_object_options(cfg, path, options)
     for scoop in SCOOPS:
         if not (Path(cfg.design_dir) / f"scoop_{scoop}.json").exists():
             raise ConfigError(

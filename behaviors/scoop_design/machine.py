@@ -6,37 +6,12 @@ the hand moves ends the grasp, any later one goes to ``retreat`` first."""
 
 from __future__ import annotations
 
-import itertools
 from typing import Any
 
-STATES = [
-    "perceive",
-    "plan",
-    "approach",
-    "descend",
-    "close",
-    "lift",
-    "carry",
-    "release",
-    "retreat",
-    "done",
-    "failed",
-]
-_CHAIN = [*STATES[:8], "done"]
-_MOVING = _CHAIN[2:8]
+from scoopcell.behaviors.grasp_order import chain_machine
 
-TOP_GRASP_MACHINE: dict[str, Any] = {
-    "states": STATES,
-    "initial": "perceive",
-    "transitions": [
-        *({"trigger": "succeeded", "source": a, "dest": b} for a, b in itertools.pairwise(_CHAIN)),
-        {"trigger": "failed", "source": ["perceive", "plan"], "dest": "failed"},
-        {"trigger": "timed_out", "source": ["perceive", "plan"], "dest": "failed"},
-        {"trigger": "failed", "source": _MOVING, "dest": "retreat"},
-        {"trigger": "timed_out", "source": _MOVING, "dest": "retreat"},
-        {"trigger": "succeeded", "source": "retreat", "dest": "failed"},
-        {"trigger": "failed", "source": "retreat", "dest": "failed"},
-        {"trigger": "timed_out", "source": "retreat", "dest": "failed"},
-    ],
-}
+TOP_GRASP_MACHINE: dict[str, Any] = chain_machine(
+    ["perceive", "plan", "approach", "descend", "close", "lift", "carry", "release"], before_moving=2
+)
+STATES: list[str] = TOP_GRASP_MACHINE["states"]
 SAFE_STATES = ("perceive", "plan")  # nothing held: a pause takes effect here

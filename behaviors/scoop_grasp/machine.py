@@ -5,46 +5,27 @@ any failure goes to ``retreat`` and then ``failed``.
 
 from __future__ import annotations
 
-import itertools
 from typing import Any
 
-from scoopcell.behaviors.grasp_order import order_machine, outcomes_in
+from scoopcell.behaviors.grasp_order import chain_machine, order_machine, outcomes_in
 
-STATES = [
-    "perceive",
-    "plan",
-    "set_fingers",
-    "orient",
-    "approach",
-    "slide",
-    "flex",
-    "cage",
-    "lift",
-    "carry",
-    "release",
-    "retreat",
-    "done",
-    "failed",
-]
-
-
-_CHAIN = [*STATES[:11], "done"]
-
-
-SCOOP_GRASP_MACHINE: dict[str, Any] = {
-    "states": STATES,
-    "initial": "perceive",
-    "transitions": [
-        *({"trigger": "succeeded", "source": a, "dest": b} for a, b in itertools.pairwise(_CHAIN)),
-        {"trigger": "failed", "source": ["perceive", "plan"], "dest": "failed"},
-        {"trigger": "timed_out", "source": ["perceive", "plan"], "dest": "failed"},
-        {"trigger": "failed", "source": _CHAIN[2:11], "dest": "retreat"},
-        {"trigger": "timed_out", "source": _CHAIN[2:11], "dest": "retreat"},
-        {"trigger": "succeeded", "source": "retreat", "dest": "failed"},
-        {"trigger": "failed", "source": "retreat", "dest": "failed"},
-        {"trigger": "timed_out", "source": "retreat", "dest": "failed"},
+SCOOP_GRASP_MACHINE: dict[str, Any] = chain_machine(
+    [
+        "perceive",
+        "plan",
+        "set_fingers",
+        "orient",
+        "approach",
+        "slide",
+        "flex",
+        "cage",
+        "lift",
+        "carry",
+        "release",
     ],
-}
+    before_moving=2,
+)
+STATES: list[str] = SCOOP_GRASP_MACHINE["states"]
 
 
 # An order of grasps under the cell machine (``behaviors.grasp_order``): where a single grasp

@@ -88,7 +88,8 @@ class SoftHandSpec(StrictModel):
     # ``scoop_stop_rad`` (rad about the hinge; 0 vertical, < 0 its lower edge out toward the
     # plate's outer face), the spring pulls it toward ``scoop_spring_rad`` beyond the stop, so
     # it rests on the stop preloaded: pushed in by the wall it slides down, it presses its edge
-    # on it; pushed out by the object it holds, it does not give
+    # on it (held only at the stop, unloaded, the edge barely presses and the orange of
+    # Experiment 3 was dropped); pushed out by the object it holds, it does not give
     scoop_stop_rad: Annotated[float, Field(ge=-0.4, le=0.4)] = 0.0
     scoop_spring_rad: Annotated[float, Field(ge=-0.4, le=0.4)] = -0.1
     mount_length_m: PositiveFloat = 0.05  # the wrist adapter, flange to the palm's back

@@ -2,7 +2,7 @@
 flexion joint toward ``ratio · σ`` with a per-joint torque limit (the adaptive synergy: a
 phalanx that meets the object stops, the rest go on wrapping); open, only the ligaments' weak
 torque holds the digits straight, so one that lands on the object yields; a scoop's passive hinge
-is pulled by a weak servo toward ``scoop_spring_rad`` (the printed hinge's spring), beyond the
+is pulled by a weak servo (the printed hinge's spring) toward ``scoop_spring_rad``, beyond the
 stop its joint's range ends at, so contacts turn it in and nothing turns it out."""
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pybullet
 import pytest
 
 from scoopcell.app.cli.main import main
@@ -68,11 +69,13 @@ def test_a_mounted_scoop_rests_on_its_stop_and_swings_only_inward() -> None:
         T = sim.arm.tcp_pose()
         out = T[:3, 0] * 5.0  # 5 N along H's x: out through the plate
         for _ in range(240):
-            w.bc.applyExternalForce(w.robot, w.idx.scoop_link, out.tolist(), edge, 1)  # WORLD_FRAME
+            w.bc.applyExternalForce(w.robot, w.idx.scoop_link, out.tolist(), edge, pybullet.WORLD_FRAME)
             w.step()
-        assert float(w.bc.getJointState(w.robot, hinge)[0]) >= cell.gripper.scoop_stop_rad - 0.01
+        # a stiff stop: it gives a few degrees (Bullet's limits are stiff springs), where the
+        # spring alone (0.3 N·m, with the push's 0.45 N·m) would let it swing out to its range's end
+        assert float(w.bc.getJointState(w.robot, hinge)[0]) >= cell.gripper.scoop_stop_rad - 0.06
         for _ in range(240):  # pushed inward, it swings in
-            w.bc.applyExternalForce(w.robot, w.idx.scoop_link, (-out).tolist(), edge, 1)
+            w.bc.applyExternalForce(w.robot, w.idx.scoop_link, (-out).tolist(), edge, pybullet.WORLD_FRAME)
             w.step()
         assert float(w.bc.getJointState(w.robot, hinge)[0]) > rest + 0.1
     finally:
@@ -83,7 +86,7 @@ def test_experiment_3_runs_from_the_trials_command_with_and_without_the_scoop(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     scoops = tmp_path / "scoops.json"
-    row = {"scoop": "2A", "dx_mm": 67.0, "dy_mm": 2.0, "l_mm": 90.0, "w_mm": 60.0, "gamma_s_deg": 1.5}
+    row = {"scoop": "2B", "dx_mm": 72.0, "dy_mm": 5.0, "l_mm": 95.0, "w_mm": 43.0, "gamma_s_deg": 0.0}
     scoops.write_text(json.dumps({"scoops": [row]}))
     trials = tmp_path / "exp3.yaml"
     text = (ROOT / "config" / "trials" / "scoop_design_exp3.yaml").read_text()
@@ -95,7 +98,7 @@ def test_experiment_3_runs_from_the_trials_command_with_and_without_the_scoop(
     assert main([*argv, "--out", str(tmp_path / "out"), "--json", "--quiet"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["scoop"]["trials"] == 2 and summary["bare"]["trials"] == 2
-    assert summary["chosen"] == {"orange": ["2A"]}
+    assert summary["chosen"] == {"orange": ["2B"]}
     # the orange against the wall: lifted and carried by the hand with its scoop
     assert summary["scoop"]["success"] >= 1, summary["failed_in"]
     assert summary["errors"] == []
