@@ -139,7 +139,8 @@ def trials_command(args: argparse.Namespace) -> int:
         print(json.dumps(summary))
     else:
         print((out / "results.md").read_text())
-        print(f"results in {out}/ (results.json, results.csv, results.md)")
+        written = ", ".join(sorted(f.name for f in out.glob("results*") if f.is_file()))
+        print(f"results in {out}/ ({written})")
     bad = crashed(results)
     if bad:
         to_stderr(f"scoopcell trials: {len(bad)} trial(s) crashed, e.g. #{bad[0].index}: {bad[0].error}")
