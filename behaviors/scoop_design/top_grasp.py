@@ -232,8 +232,8 @@ class SoftHandTopGrasp:
 
     def _do_carry(self) -> tuple[str, str | None]:
         # straight lines at the lift's height, then down, the hand keeping its heading: a joint
-        # move's full accelerations (a speed scale slows its velocities only) and a turn of the
-        # hand fling out what friction holds
+        # move's speed scale slows its velocities, not its accelerations, and a joint move turned
+        # the hand (a plush held by friction was lost in its first 0.6 s)
         over = np.array(self.arm.tcp_pose(), dtype=float)
         over[:2, 3] = np.asarray(self.s.dropoff_pose)[:2, 3]
         down = np.array(over)
