@@ -41,7 +41,9 @@ def register(sub: Subparsers) -> None:
     sc.add_argument("--quiet", action="store_true", help="no progress lines")
     sc.set_defaults(func=design_scoops_command)
     tr = what.add_parser("train-select", help="train the scoop-selection CNN on a labelling campaign (ch. 6)")
-    tr.add_argument("--hand", choices=HANDS, default="ssg", help="the hand (default: %(default)s)")
+    # the SSG only: no SoftHand grasps were labelled (Experiment 3 mounts the scoop its grasp
+    # model scores best)
+    tr.add_argument("--hand", choices=("ssg",), default="ssg", help="the hand (default: %(default)s)")
     tr.add_argument(
         "--labels",
         default="runs/trials/scoop_design_labels",
@@ -53,7 +55,7 @@ def register(sub: Subparsers) -> None:
     tr.add_argument("--json", action="store_true", help="print the training summary as one JSON object")
     tr.set_defaults(func=train_select_command)
     se = what.add_parser("select", help="the CNN's predicted success of each scoop for an object at a wall")
-    se.add_argument("--hand", choices=HANDS, default="ssg", help="the hand (default: %(default)s)")
+    se.add_argument("--hand", choices=("ssg",), default="ssg", help="the hand (default: %(default)s)")
     se.add_argument("--object", required=True, help="an object of the objects file")
     se.add_argument(
         "--objects",
