@@ -78,16 +78,6 @@ class ScoopDesignTrialsConfig(StrictModel):
     compare_cnn: bool = False
 
 
-def _params(row: dict[str, Any]) -> ScoopParams:
-    return ScoopParams(
-        row["dx_mm"] / 1e3,
-        row["dy_mm"] / 1e3,
-        row["l_mm"] / 1e3,
-        row["w_mm"] / 1e3,
-        math.radians(row["gamma_s_deg"]),
-    )
-
-
 def _part(p: ScoopParams) -> tuple[float, float, float, float, float]:
     return (p.dx_m, p.dy_m, p.length_m, p.width_m, p.yaw_rad)
 
@@ -95,8 +85,8 @@ def _part(p: ScoopParams) -> tuple[float, float, float, float, float]:
 def load_scoops(path: Path) -> dict[str, ScoopParams]:
     """The original scoop and the designed ones of a ``design scoops`` output, by label."""
     data = json.loads(path.read_text(encoding="utf-8"))
-    scoops = {ORIGINAL: _params(data["original"])} if data.get("original") else {}
-    scoops.update({row["scoop"]: _params(row) for row in data["scoops"]})
+    scoops = {ORIGINAL: ScoopParams.from_mm_deg(data["original"])} if data.get("original") else {}
+    scoops.update({row["scoop"]: ScoopParams.from_mm_deg(row) for row in data["scoops"]})
     return scoops
 
 

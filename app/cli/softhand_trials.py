@@ -47,6 +47,11 @@ class SoftHandTrialsConfig(StrictModel):
     object_friction: Annotated[float, Field(ge=0.0, le=2.0)] = 0.5
 
 
+def _xhat(p: ScoopParams) -> tuple[float, float, float, float, float]:
+    a, b, c, d, e = (float(v) for v in p.vector())
+    return (a, b, c, d, e)
+
+
 @dataclass(frozen=True)
 class SoftHandLoaded:
     """The checked file, its folder and the designed scoops (x̂ by label)."""
@@ -71,16 +76,7 @@ def load_softhand(path: Path, options: CampaignOptions) -> SoftHandLoaded:
     rows = json.loads(scoops_path.read_text(encoding="utf-8")).get("scoops") or []
     if not rows:
         raise ConfigError(f"{path}: field scoops_file: {scoops_path} holds no scoop")
-    scoops = {
-        str(r["scoop"]): (
-            r["dx_mm"] / 1e3,
-            r["dy_mm"] / 1e3,
-            r["l_mm"] / 1e3,
-            r["w_mm"] / 1e3,
-            math.radians(r["gamma_s_deg"]),
-        )
-        for r in rows
-    }
+    scoops = {str(r["scoop"]): _xhat(ScoopParams.from_mm_deg(r)) for r in rows}
     return SoftHandLoaded(cfg, path, scoops)
 
 

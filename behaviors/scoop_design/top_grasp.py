@@ -19,18 +19,16 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
+from scoopcell.behaviors.engine import EventSink
 from scoopcell.behaviors.scoop_design.wall_scene import WallScene, perceive_wall_scene
 from scoopcell.devices.errors import MotionRejected
 from scoopcell.devices.interfaces import Arm, DepthCamera, SynergyHand
 from scoopcell.planners.grippers.scoop_part import ScoopParams
 from scoopcell.planners.hand_closure import TopGraspHand
 from scoopcell.planners.scoop_design.hand_pose import TopGraspPlan, plan_bare, plan_with_scoop
-
-EventSink = Callable[[str, dict[str, Any]], None]
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,17 @@ class ScoopParams:
         """From x̂ (the first five entries of ``v``)."""
         return cls(*(float(a) for a in list(v)[:5]))
 
+    @classmethod
+    def from_mm_deg(cls, row: dict[str, float]) -> ScoopParams:
+        """The inverse of ``as_mm_deg`` (a row of a ``design scoops`` output)."""
+        return cls(
+            row["dx_mm"] / 1e3,
+            row["dy_mm"] / 1e3,
+            row["l_mm"] / 1e3,
+            row["w_mm"] / 1e3,
+            math.radians(row["gamma_s_deg"]),
+        )
+
     def as_mm_deg(self) -> dict[str, float]:
         """x̂ as Table 6.1 prints it: mm and degrees."""
         d = asdict(self)

@@ -22,8 +22,18 @@ import numpy as np
 from scoopcell.planners.grasp_quality import gii_batch, grasp_matrix_batch
 from scoopcell.planners.hand_closure import ConvexBody, TopGraspHand, digit_points, first_contacts
 from scoopcell.planners.objects import GraspObject
+from scoopcell.planners.scoop_design.top_grasp import palm_reach_m
 
 BARE_VARIABLES = ("x_m", "y_m", "z_above_m", "hand_yaw_rad")
+
+
+def yaw_pose(xyz_m: np.ndarray, yaw_rad: float) -> np.ndarray:
+    """A pose (4×4) at ``xyz_m`` turned by ``yaw_rad`` about z."""
+    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
+    T = np.eye(4)
+    T[:3, :3] = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+    T[:3, 3] = xyz_m
+    return T
 
 
 @dataclass
@@ -74,11 +84,7 @@ class BareTopGraspModel:
 
     def palm_pose(self, x: np.ndarray) -> np.ndarray:
         """T_object_hand (4×4) of one row x."""
-        c, s = math.cos(float(x[3])), math.sin(float(x[3]))
-        T = np.eye(4)
-        T[:3, :3] = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
-        T[:3, 3] = (float(x[0]), float(x[1]), self.lowest_palm_m + float(x[2]))
-        return T
+        return yaw_pose(np.array([x[0], x[1], self.lowest_palm_m + x[2]], dtype=float), float(x[3]))
 
     def _digits_O(self, X: np.ndarray, digits_H: np.ndarray | None = None) -> np.ndarray:
         """Digit samples in H (default the synergy's steps, (D, Q, K, 3)) placed by each row."""
@@ -93,13 +99,7 @@ class BareTopGraspModel:
         return np.stack([x, y, z], -1)
 
     def _palm_beyond_wall(self, X: np.ndarray) -> np.ndarray:
-        x0, x1 = self.hand.palm_x_m
-        hw = self.hand.palm_half_width_m
-        corners = np.array([[x0, -hw], [x0, hw], [x1, -hw], [x1, hw]])
-        c, s = np.cos(X[:, 3]), np.sin(X[:, 3])
-        cx = c[:, None] * corners[:, 0] - s[:, None] * corners[:, 1] + X[:, None, 0]
-        cy = s[:, None] * corners[:, 0] + c[:, None] * corners[:, 1] + X[:, None, 1]
-        return np.asarray((cx * self._u_c[0] + cy * self._u_c[1]).max(-1) > self._wall_m)
+        return palm_reach_m(self.hand, X[:, 3], X[:, :2], self._u_c) > self._wall_m
 
     def evaluate(self, X: np.ndarray) -> dict[str, np.ndarray]:
         """GII, feasibility, the digits' contacts and the fitness of every row of X (P, 4)."""

@@ -15,7 +15,7 @@ from scoopcell.planners.genetic import GASettings, maximise
 from scoopcell.planners.grippers.scoop_part import ScoopParams
 from scoopcell.planners.hand_closure import TopGraspHand
 from scoopcell.planners.objects import GraspObject
-from scoopcell.planners.scoop_design.bare_top_grasp import BareTopGraspModel
+from scoopcell.planners.scoop_design.bare_top_grasp import BareTopGraspModel, yaw_pose
 from scoopcell.planners.scoop_design.top_grasp import TopScoopGraspModel
 
 BARE_GA = GASettings(population=60, min_generations=15, max_generations=40)
@@ -31,14 +31,6 @@ class TopGraspPlan:
     gii: float
     digit_contacts: int
     scoop_contact: bool
-
-
-def _yaw_pose(xyz_m: np.ndarray, yaw_rad: float) -> np.ndarray:
-    c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-    T = np.eye(4)
-    T[:3, :3] = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
-    T[:3, 3] = xyz_m
-    return T
 
 
 def plan_with_scoop(
@@ -58,7 +50,7 @@ def plan_with_scoop(
     best = int(np.argmax(np.where(ok, e["fitness"], -np.inf)))
     p_H = model.place(X[best : best + 1])["p_H"][0]
     return TopGraspPlan(
-        _yaw_pose(p_H, float(yaws[best])),
+        yaw_pose(p_H, float(yaws[best])),
         float(e["fitness"][best]),
         float(e["gii"][best]),
         int(e["digit_contacts"][best]),

@@ -53,6 +53,18 @@ def _unit(a: np.ndarray) -> np.ndarray:
     return np.stack([np.cos(a), np.sin(a)], -1)
 
 
+def palm_reach_m(hand: TopGraspHand, yaw_rad: np.ndarray, xy_m: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """How far along the unit vector ``u`` (2,) the palm's footprint reaches (P,), for palms at
+    ``xy_m`` (P, 2) turned by ``yaw_rad`` (P,) in O (m)."""
+    x0, x1 = hand.palm_x_m
+    hw = hand.palm_half_width_m
+    corners = np.array([[x0, -hw], [x0, hw], [x1, -hw], [x1, hw]])
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    cx = c[:, None] * corners[:, 0] - s[:, None] * corners[:, 1] + xy_m[:, None, 0]
+    cy = s[:, None] * corners[:, 0] + c[:, None] * corners[:, 1] + xy_m[:, None, 1]
+    return np.asarray((cx * u[0] + cy * u[1]).max(-1))
+
+
 @dataclass
 class TopScoopGraspModel:
     """The vectorised evaluation of x (P, 6) for one object and one wall yaw (see the module
@@ -147,13 +159,7 @@ class TopScoopGraspModel:
         return np.stack([x, y, z], -1)
 
     def _palm_beyond_wall(self, X: np.ndarray, p_H: np.ndarray) -> np.ndarray:
-        x0, x1 = self.hand.palm_x_m
-        hw = self.hand.palm_half_width_m
-        corners = np.array([[x0, -hw], [x0, hw], [x1, -hw], [x1, hw]])
-        c, s = np.cos(X[:, 5]), np.sin(X[:, 5])
-        cx = c[:, None] * corners[:, 0] - s[:, None] * corners[:, 1] + p_H[:, None, 0]
-        cy = s[:, None] * corners[:, 0] + c[:, None] * corners[:, 1] + p_H[:, None, 1]
-        return np.asarray((cx * self._u_c[0] + cy * self._u_c[1]).max(-1) > self._wall_m + 1e-6)
+        return palm_reach_m(self.hand, X[:, 5], p_H[:, :2], self._u_c) > self._wall_m + 1e-6
 
     def evaluate(self, X: np.ndarray) -> dict[str, np.ndarray]:
         """GII, the alignment term, feasibility and the contacts of every row of X (P, 6)."""
